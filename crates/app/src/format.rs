@@ -1,0 +1,342 @@
+//! The JSON formats of DESIGN.md §6 (**fixed**): numbers, tensor, B-spline and triangle objects.
+//!
+//! Wherever a number is expected, a JSON number or a string holding an exact decimal or a
+//! fraction ("2.4", "12/5", "-3") is accepted ([`Num`]). A JSON number is the binary float it
+//! denotes; a string is taken exactly, so `dimension` can work with the point 12/5 itself.
+//! Unknown fields are ignored; missing fields and wrong counts are errors naming the field.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, ToPrimitive, Zero};
+use serde::{Deserialize, Deserializer, Serialize};
+use std::fmt;
+
+/// An error in a JSON document; the message names the field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct FormatError(pub String);
+
+impl From<serde_json::Error> for FormatError {
+    fn from(e: serde_json::Error) -> Self {
+        FormatError(format!("invalid JSON: {e}"))
+    }
+}
+
+impl From<blossom::Error> for FormatError {
+    fn from(e: blossom::Error) -> Self {
+        FormatError(e.to_string())
+    }
+}
+
+/// A number as written in a file: a binary float, or an exact rational from a string.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Num {
+    /// A JSON number.
+    Float(f64),
+    /// A string such as "2.4" or "12/5", taken exactly.
+    Exact(BigRational),
+}
+
+impl Num {
+    /// The value as `f64` (nearest float for exact values).
+    pub fn to_f64(&self) -> f64 {
+        match self {
+            Num::Float(x) => *x,
+            Num::Exact(q) => rational_to_f64(q),
+        }
+    }
+
+    /// The exact rational value: a float is the rational it denotes (2.4 as a float is not
+    /// 12/5). `None` for a non-finite float.
+    pub fn to_rational(&self) -> Option<BigRational> {
+        match self {
+            Num::Float(x) => BigRational::from_float(*x),
+            Num::Exact(q) => Some(q.clone()),
+        }
+    }
+
+    /// Parses "2.4", "-1e-3", "12/5", "7".
+    pub fn parse_exact(s: &str) -> Result<BigRational, FormatError> {
+        let s = s.trim();
+        let bad = || {
+            FormatError(format!(
+                "\"{s}\" is not a number (use e.g. \"2.4\" or \"12/5\")"
+            ))
+        };
+        if let Some((a, b)) = s.split_once('/') {
+            let n: BigInt = a.trim().parse().map_err(|_| bad())?;
+            let d: BigInt = b.trim().parse().map_err(|_| bad())?;
+            if d.is_zero() {
+                return Err(FormatError(format!("\"{s}\" divides by zero")));
+            }
+            return Ok(BigRational::new(n, d));
+        }
+        let (mant, exp) = match s.find(['e', 'E']) {
+            Some(p) => (&s[..p], s[p + 1..].parse::<i32>().map_err(|_| bad())?),
+            None => (s, 0),
+        };
+        let (neg, mant) = match mant.strip_prefix('-') {
+            Some(m) => (true, m),
+            None => (false, mant.strip_prefix('+').unwrap_or(mant)),
+        };
+        let (int, frac) = mant.split_once('.').unwrap_or((mant, ""));
+        if (int.is_empty() && frac.is_empty())
+            || !int.chars().all(|c| c.is_ascii_digit())
+            || !frac.chars().all(|c| c.is_ascii_digit())
+        {
+            return Err(bad());
+        }
+        if exp.unsigned_abs() > 400 {
+            return Err(FormatError(format!("\"{s}\": exponent too large")));
+        }
+        let digits: BigInt = format!("0{int}{frac}").parse().map_err(|_| bad())?;
+        let scale = exp - frac.len() as i32;
+        let ten = BigInt::from(10);
+        let mut q = BigRational::from_integer(digits);
+        if scale >= 0 {
+            q *= BigRational::from_integer(num_traits::pow(ten, scale as usize));
+        } else {
+            q /= BigRational::from_integer(num_traits::pow(ten, (-scale) as usize));
+        }
+        Ok(if neg { -q } else { q })
+    }
+}
+
+/// The nearest `f64` to a rational (via a scaled integer quotient, no overflow for moderate
+/// sizes).
+pub fn rational_to_f64(q: &BigRational) -> f64 {
+    if let (Some(n), Some(d)) = (q.numer().to_f64(), q.denom().to_f64())
+        && n.is_finite()
+        && d.is_finite()
+        && d != 0.0
+    {
+        return n / d;
+    }
+    // Very large numerator/denominator: shift both down.
+    let nb = q.numer().bits() as i64;
+    let db = q.denom().bits() as i64;
+    let shift = (nb.max(db) - 1000).max(0) as usize;
+    let n = (q.numer() >> shift).to_f64().unwrap_or(f64::NAN);
+    let d = (q.denom() >> shift).to_f64().unwrap_or(f64::NAN);
+    if d == 0.0 {
+        if n.is_sign_negative() {
+            f64::NEG_INFINITY
+        } else {
+            f64::INFINITY
+        }
+    } else {
+        n / d
+    }
+}
+
+impl<'de> Deserialize<'de> for Num {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Num;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number, or a string holding an exact decimal or fraction")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Num, E> {
+                Ok(Num::Float(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Num, E> {
+                Ok(Num::Float(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Num, E> {
+                Ok(Num::Float(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Num, E> {
+                Num::parse_exact(v)
+                    .map(Num::Exact)
+                    .map_err(|e| E::custom(e.0))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Serialize for Num {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Num::Float(x) => s.serialize_f64(*x),
+            Num::Exact(q) if q.denom().is_one() => s.serialize_str(&q.numer().to_string()),
+            Num::Exact(q) => s.serialize_str(&format!("{}/{}", q.numer(), q.denom())),
+        }
+    }
+}
+
+impl From<f64> for Num {
+    fn from(x: f64) -> Self {
+        Num::Float(x)
+    }
+}
+
+/// Converts a list of number lists to `f64` rows, checking each is finite and of length `dim`
+/// (when given); `what` names the field in errors.
+pub fn rows_f64(
+    what: &str,
+    rows: &[Vec<Num>],
+    dim: Option<usize>,
+) -> Result<Vec<Vec<f64>>, FormatError> {
+    let mut out = Vec::with_capacity(rows.len());
+    for (i, r) in rows.iter().enumerate() {
+        if let Some(d) = dim
+            && r.len() != d
+        {
+            return Err(FormatError(format!(
+                "{what}[{i}] has {} coordinates, expected {d}",
+                r.len()
+            )));
+        }
+        let v: Vec<f64> = r.iter().map(Num::to_f64).collect();
+        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+            return Err(FormatError(format!(
+                "{what}[{i}] contains the non-finite number {x}"
+            )));
+        }
+        out.push(v);
+    }
+    Ok(out)
+}
+
+/// Converts a list of numbers to finite `f64`s; `what` names the field.
+pub fn nums_f64(what: &str, v: &[Num]) -> Result<Vec<f64>, FormatError> {
+    v.iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let f = x.to_f64();
+            if f.is_finite() {
+                Ok(f)
+            } else {
+                Err(FormatError(format!("{what}[{i}] = {f} is not finite")))
+            }
+        })
+        .collect()
+}
+
+/// `{"type":"tensor","degree":[l,m,...],"points":[[x,y,...],...],"weights":[w,...]?}`
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct TensorJson {
+    /// Degree per parameter direction.
+    pub degree: Vec<usize>,
+    /// Control points, row-major, the last parameter fastest.
+    pub points: Vec<Vec<Num>>,
+    /// Weights (rational nets only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<Num>>,
+}
+
+/// `{"type":"bspline","degree":[p,...],"knots":[[...],...],"points":[[...],...],"weights":[...]?}`
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct BsplineJson {
+    /// Degree per parameter direction.
+    pub degree: Vec<usize>,
+    /// One full knot vector per direction.
+    pub knots: Vec<Vec<Num>>,
+    /// Control points, row-major as for tensor nets.
+    pub points: Vec<Vec<Num>>,
+    /// Weights (rational only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<Num>>,
+}
+
+/// `{"type":"triangle","degree":n,"domain":[[x1,y1],[x2,y2],[x3,y3]]?,"points":[[...],...],"weights":[...]?}`
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub struct TriangleJson {
+    /// The degree n.
+    pub degree: usize,
+    /// The domain triangle (P1, P2, P3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain: Option<Vec<Vec<Num>>>,
+    /// Ordinates in the order of DESIGN.md §3; a scalar ordinate may be written `[z]` or `z`.
+    pub points: Vec<OrdinateJson>,
+    /// Weights (rational only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<Num>>,
+}
+
+/// A triangle ordinate: a bare number (functional patch) or a coordinate list.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum OrdinateJson {
+    /// A scalar ordinate.
+    Scalar(Num),
+    /// A point.
+    Point(Vec<Num>),
+}
+
+impl OrdinateJson {
+    /// The coordinates (a scalar is a 1-vector).
+    pub fn coords(&self) -> Vec<Num> {
+        match self {
+            OrdinateJson::Scalar(x) => vec![x.clone()],
+            OrdinateJson::Point(v) => v.clone(),
+        }
+    }
+}
+
+/// Any geometric object of DESIGN.md §6, tagged by `"type"`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(tag = "type", rename_all = "lowercase")]
+pub enum ObjectJson {
+    /// A (rational) tensor-product Bézier net.
+    Tensor(TensorJson),
+    /// A (rational) tensor-product B-spline.
+    Bspline(BsplineJson),
+    /// A (rational) Bézier triangle.
+    Triangle(TriangleJson),
+}
+
+/// Parses JSON text into `T`, turning serde's message into one that names the problem.
+pub fn parse<T: for<'de> Deserialize<'de>>(text: &str) -> Result<T, FormatError> {
+    serde_json::from_str(text).map_err(FormatError::from)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_numbers() {
+        let q = |s: &str| Num::parse_exact(s).unwrap();
+        let r = |a: i64, b: i64| BigRational::new(a.into(), b.into());
+        assert_eq!(q("2.4"), r(12, 5));
+        assert_eq!(q("12/5"), r(12, 5));
+        assert_eq!(q("-3"), r(-3, 1));
+        assert_eq!(q("1e-3"), r(1, 1000));
+        assert_eq!(q("-.5"), r(-1, 2));
+        assert_eq!(q("2.5E2"), r(250, 1));
+        assert!(Num::parse_exact("abc").is_err());
+        assert!(Num::parse_exact("1/0").is_err());
+        assert!(Num::parse_exact("").is_err());
+        // A float 2.4 is not 12/5.
+        assert_ne!(Num::Float(2.4).to_rational().unwrap(), r(12, 5));
+        assert_eq!(Num::Exact(r(12, 5)).to_f64(), 2.4);
+    }
+
+    #[test]
+    fn objects_parse_with_named_errors() {
+        let t: ObjectJson =
+            parse(r#"{"type":"tensor","degree":[1],"points":[[0,"1/2"],[1,1]],"extra":5}"#)
+                .unwrap();
+        match t {
+            ObjectJson::Tensor(t) => assert_eq!(
+                t.points[0][1],
+                Num::Exact(BigRational::new(1.into(), 2.into()))
+            ),
+            _ => panic!("wrong type"),
+        }
+        let e = parse::<ObjectJson>(r#"{"type":"tensor","points":[]}"#).unwrap_err();
+        assert!(e.0.contains("degree"), "{e}");
+        let tri: ObjectJson =
+            parse(r#"{"type":"triangle","degree":1,"points":[1,[2],3]}"#).unwrap();
+        assert!(matches!(tri, ObjectJson::Triangle(_)));
+        assert!(
+            rows_f64("points", &[vec![Num::Float(1.0)]], Some(2))
+                .unwrap_err()
+                .0
+                .contains("points[0]")
+        );
+    }
+}

@@ -1,0 +1,34 @@
+//! The `blossom` binary: the editor with no subcommand, the JSON tools with one.
+
+use blossom_app::cli::{Cli, execute};
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match &cli.command {
+        Some(cmd) => match execute(cmd) {
+            Ok(v) => {
+                println!("{v}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("blossom: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        None => {
+            let opts = blossom_app::gui::EditorOptions {
+                open: cli.open.clone(),
+                smoke_frames: cli.smoke_frames,
+            };
+            match blossom_app::gui::run_editor(opts) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("blossom: the editor could not start: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+    }
+}

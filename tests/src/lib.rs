@@ -1,0 +1,1 @@
+//! Cross-crate tests for Blossom live in `tests/tests/*.rs`; this library is empty.
