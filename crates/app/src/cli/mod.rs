@@ -7,6 +7,7 @@
 
 pub mod clough_tocher;
 pub mod compose;
+pub mod compose_spline;
 pub mod dimension;
 pub mod join;
 
