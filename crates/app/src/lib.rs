@@ -5,5 +5,7 @@
 //! tiny-skia raster).
 
 pub mod cli;
+pub mod document;
 pub mod format;
 pub mod gui;
+pub mod history;

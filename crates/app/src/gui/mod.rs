@@ -16,13 +16,92 @@ pub struct EditorOptions {
     pub smoke_frames: Option<u64>,
 }
 
+/// Self-closing runs for CI and screenshots.
+///
+/// `BLOSSOM_SMOKE_FRAMES=N` (or `--smoke-frames N`) renders N frames, prints
+/// `smoke run: rendered N frames on <adapter>` on stderr and closes the window.
+/// `BLOSSOM_SCREENSHOT=out.png` additionally saves a screenshot of the last frame (egui's
+/// `ViewportCommand::Screenshot`) and closes once it is written.
+#[derive(Debug)]
+pub struct SmokeControl {
+    frames: Option<u64>,
+    screenshot: Option<PathBuf>,
+    frame: u64,
+    requested: bool,
+    done: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl SmokeControl {
+    /// From the options and the environment.
+    pub fn from_env(frames: Option<u64>) -> Self {
+        let frames = frames.or_else(|| {
+            std::env::var("BLOSSOM_SMOKE_FRAMES")
+                .ok()
+                .and_then(|s| s.trim().parse().ok())
+        });
+        let screenshot = std::env::var_os("BLOSSOM_SCREENSHOT").map(PathBuf::from);
+        let frames = frames.or(screenshot.as_ref().map(|_| 20));
+        SmokeControl {
+            frames,
+            screenshot,
+            frame: 0,
+            requested: false,
+            done: Default::default(),
+        }
+    }
+
+    /// Call once per frame.
+    pub fn tick(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
+        use std::sync::atomic::Ordering;
+        let Some(n) = self.frames else { return };
+        self.frame += 1;
+        ctx.request_repaint();
+        if self.frame < n {
+            return;
+        }
+        let adapter = frame
+            .wgpu_render_state()
+            .map(|rs| {
+                let info = rs.adapter.get_info();
+                format!("{} ({:?})", info.name, info.backend)
+            })
+            .unwrap_or_else(|| "no wgpu adapter".into());
+        match &self.screenshot {
+            Some(path) if !self.requested => {
+                self.requested = true;
+                let path = path.clone();
+                let done = self.done.clone();
+                ctx.request_screenshot(move |image| {
+                    let size = image.size;
+                    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+                    let saved = tiny_skia::IntSize::from_wh(size[0] as u32, size[1] as u32)
+                        .and_then(|s| tiny_skia::Pixmap::from_vec(bytes, s))
+                        .map(|p| p.save_png(&path));
+                    match saved {
+                        Some(Ok(())) => {
+                            eprintln!("smoke run: screenshot saved to {}", path.display())
+                        }
+                        _ => eprintln!(
+                            "smoke run: could not save the screenshot to {}",
+                            path.display()
+                        ),
+                    }
+                    done.store(true, Ordering::SeqCst);
+                });
+            }
+            Some(_) if !self.done.load(Ordering::SeqCst) && self.frame < n + 120 => {}
+            _ => {
+                eprintln!("smoke run: rendered {} frames on {adapter}", self.frame);
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                self.frames = None;
+            }
+        }
+    }
+}
+
 /// Opens the editor window and runs until it is closed.
 pub fn run_editor(opts: EditorOptions) -> Result<(), eframe::Error> {
-    let smoke = opts.smoke_frames.or_else(|| {
-        std::env::var("BLOSSOM_SMOKE_FRAMES")
-            .ok()
-            .and_then(|s| s.parse().ok())
-    });
+    let smoke = SmokeControl::from_env(opts.smoke_frames);
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -43,13 +122,12 @@ pub struct EditorApp {
     /// Control points of the example curve, in the unit square.
     pub points: Vec<DVec2>,
     dragging: Option<usize>,
-    smoke_frames: Option<u64>,
-    frame: u64,
+    smoke: SmokeControl,
 }
 
 impl EditorApp {
     /// The built-in example: one cubic curve.
-    pub fn new(smoke_frames: Option<u64>) -> Self {
+    pub fn new(smoke: SmokeControl) -> Self {
         EditorApp {
             points: vec![
                 DVec2::new(0.1, 0.2),
@@ -58,21 +136,14 @@ impl EditorApp {
                 DVec2::new(0.9, 0.8),
             ],
             dragging: None,
-            smoke_frames,
-            frame: 0,
+            smoke,
         }
     }
 }
 
 impl eframe::App for EditorApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        self.frame += 1;
-        if let Some(n) = self.smoke_frames {
-            ui.ctx().request_repaint();
-            if self.frame >= n {
-                ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
-            }
-        }
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.smoke.tick(ui.ctx(), frame);
         egui::CentralPanel::default().show(ui, |ui| {
             ui.heading("Blossom — cubic Bézier curve (drag the control points)");
             let (resp, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());

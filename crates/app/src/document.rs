@@ -1,0 +1,777 @@
+//! The editor's document: everything the user built, as versioned JSON (the scene format).
+//!
+//! A document is what the editor saves and opens, what autosave writes for recovery, and what
+//! `blossom render SCENE` draws headlessly. The geometric objects inside it are the fixed
+//! formats of DESIGN.md §6 ([`ObjectJson`]: `tensor`, `bspline`, `triangle`), so a surface can
+//! be pasted from a `blossom compose` input and back. Numbers keep their exactness: a string
+//! such as `"1/3"` in a file stays exact until the user drags that point.
+//!
+//! ```json
+//! {
+//!   "version": 1,
+//!   "title": "Bicubic surface with a cubic domain curve",
+//!   "surfaces": [
+//!     {"name": "surface", "object": {"type": "tensor", "degree": [3, 3], "points": [[x,y,z], ...]}}
+//!   ],
+//!   "curves": [
+//!     {"name": "curve 1", "surface": 0, "color": [220, 80, 120],
+//!      "object": {"type": "tensor", "degree": [3], "points": [[u,v], ...]}}
+//!   ],
+//!   "volumes": [],
+//!   "triangulations": [],
+//!   "view": {"workspace": "composition", "show_nets": true, ...}
+//! }
+//! ```
+//!
+//! * `surfaces`: two-parameter outer maps (`tensor` or `bspline` with 2 or 3 coordinates per
+//!   point; a 2-D surface is Lasser's "2D solid") or Bézier triangles.
+//! * `curves`: domain curves, each drawn in the parameter domain of the surface with index
+//!   `surface` (the unit square for a tensor net, the knot range for a B-spline, the domain
+//!   triangle for a triangle): a one-parameter `tensor` (Bézier curve, with `weights` when
+//!   rational) or `bspline` with 2-D points.
+//! * `volumes`: free-form deformation: a three-parameter `lattice` (`tensor` with 3-D points)
+//!   and the `embedded` surfaces, given in the lattice's parameter cube \[0,1\]³.
+//! * `triangulations`: planar point sets with triangles (and optional values) for the
+//!   triangle workspaces.
+//! * `view`: the workspace shown, display toggles and the 3-D camera.
+//!
+//! Every field except `version` may be omitted (empty lists, default view); unknown fields are
+//! ignored. A file whose `version` is newer than [`DOCUMENT_VERSION`] is refused with a message
+//! saying so, rather than half-read. [`Document::save`] writes a temporary file beside the
+//! target and renames it over the target, so a crash never leaves a truncated document.
+
+use crate::format::{BsplineJson, FormatError, Num, ObjectJson, TensorJson, nums_f64, rows_f64};
+use blossom::glam::{DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The document format version this build writes (and the newest it reads).
+pub const DOCUMENT_VERSION: u32 = 1;
+
+/// The built-in example scene (`assets/default.json`): a bicubic surface with one cubic domain
+/// curve, whose composed curve has degree (3+3)·3 = 18.
+pub const DEFAULT_SCENE: &str = include_str!("../../../assets/default.json");
+
+/// An error loading, validating or saving a document; the message names the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum DocumentError {
+    /// The text is not a valid document; the message names the field.
+    #[error("{0}")]
+    Format(#[from] FormatError),
+    /// The file was written by a newer Blossom.
+    #[error(
+        "this document has format version {found}, but this build of Blossom reads versions up \
+         to {DOCUMENT_VERSION}; open it with a newer Blossom"
+    )]
+    TooNew {
+        /// The version in the file.
+        found: u64,
+    },
+    /// Reading or writing a file failed.
+    #[error("{action} {path}: {source}")]
+    Io {
+        /// "cannot read", "cannot write", ...
+        action: &'static str,
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+fn err(msg: impl Into<String>) -> DocumentError {
+    DocumentError::Format(FormatError(msg.into()))
+}
+
+/// An sRGB colour.
+pub type Rgb = [u8; 3];
+
+/// The whole editor document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Document {
+    /// The format version ([`DOCUMENT_VERSION`] when written by this build).
+    pub version: u32,
+    /// A title shown in the window and the status bar.
+    #[serde(default)]
+    pub title: String,
+    /// Outer maps: TP surfaces (Bézier or B-spline) and Bézier triangles.
+    #[serde(default)]
+    pub surfaces: Vec<Surface>,
+    /// Curves drawn in the parameter domain of a surface.
+    #[serde(default)]
+    pub curves: Vec<DomainCurve>,
+    /// Free-form deformation lattices with their embedded surfaces.
+    #[serde(default)]
+    pub volumes: Vec<Volume>,
+    /// Planar triangulations (triangle workspaces).
+    #[serde(default)]
+    pub triangulations: Vec<Triangulation>,
+    /// View settings.
+    #[serde(default)]
+    pub view: ViewSettings,
+}
+
+/// An outer map: a two-parameter `tensor`/`bspline` net or a `triangle`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Surface {
+    /// Display name.
+    #[serde(default)]
+    pub name: String,
+    /// The geometry (DESIGN.md §6).
+    pub object: ObjectJson,
+    /// Display colour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<Rgb>,
+}
+
+/// A curve in the parameter domain of a surface (Lasser's inner map K(t)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DomainCurve {
+    /// Display name.
+    #[serde(default)]
+    pub name: String,
+    /// Index into [`Document::surfaces`] of the surface this curve lives on.
+    #[serde(default)]
+    pub surface: usize,
+    /// The curve: one-parameter `tensor` (Bézier, rational with `weights`) or `bspline`, 2-D.
+    pub object: ObjectJson,
+    /// Display colour (of the domain curve and its composed curve).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<Rgb>,
+}
+
+/// A free-form deformation: a TP volume and surfaces embedded in its parameter cube.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Volume {
+    /// Display name.
+    #[serde(default)]
+    pub name: String,
+    /// The lattice: a three-parameter `tensor` with 3-D points (Lasser's outer map of
+    /// Theorem 2/4).
+    pub lattice: ObjectJson,
+    /// Surfaces given in the lattice's parameter cube \[0,1\]³ (inner maps); two-parameter
+    /// `tensor` nets with 3-D points.
+    #[serde(default)]
+    pub embedded: Vec<ObjectJson>,
+    /// Display colour of the deformed model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<Rgb>,
+}
+
+/// A planar triangulation with optional data values at its vertices.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Triangulation {
+    /// Display name.
+    #[serde(default)]
+    pub name: String,
+    /// The vertices `[x, y]`.
+    pub points: Vec<Vec<Num>>,
+    /// Triangles as vertex index triples.
+    #[serde(default)]
+    pub triangles: Vec<[usize; 3]>,
+    /// Data values at the vertices.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<Num>>,
+}
+
+/// Which workspace the editor shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Workspace {
+    /// Domain curves on a surface.
+    #[default]
+    Composition,
+    /// Free-form deformation.
+    Ffd,
+    /// Triangles, C^r joins, Clough–Tocher.
+    Triangles,
+}
+
+/// Light or dark user interface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Theme {
+    /// Dark theme.
+    #[default]
+    Dark,
+    /// Light theme.
+    Light,
+}
+
+/// The 3-D camera: orbit about `target`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Camera {
+    /// Rotation about the vertical (z) axis, radians.
+    pub yaw: f64,
+    /// Elevation above the xy plane, radians.
+    pub pitch: f64,
+    /// Distance from the target.
+    pub distance: f64,
+    /// The point looked at.
+    pub target: [f64; 3],
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            yaw: -0.6,
+            pitch: 0.55,
+            distance: 3.2,
+            target: [0.5, 0.5, 0.2],
+        }
+    }
+}
+
+/// Display settings saved with the document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ViewSettings {
+    /// The workspace shown.
+    pub workspace: Workspace,
+    /// Draw the control nets of surfaces and domain curves.
+    pub show_nets: bool,
+    /// Draw the control polygons of composed curves.
+    pub show_composed_nets: bool,
+    /// Label control points.
+    pub show_labels: bool,
+    /// Draw the parameter grid in the domain.
+    pub show_grid: bool,
+    /// Light or dark theme.
+    pub theme: Theme,
+    /// The 3-D camera.
+    pub camera: Camera,
+}
+
+impl Default for ViewSettings {
+    fn default() -> Self {
+        ViewSettings {
+            workspace: Workspace::Composition,
+            show_nets: true,
+            show_composed_nets: false,
+            show_labels: false,
+            show_grid: true,
+            theme: Theme::Dark,
+            camera: Camera::default(),
+        }
+    }
+}
+
+impl Default for Document {
+    /// An empty document of the current version.
+    fn default() -> Self {
+        Document {
+            version: DOCUMENT_VERSION,
+            title: String::new(),
+            surfaces: Vec::new(),
+            curves: Vec::new(),
+            volumes: Vec::new(),
+            triangulations: Vec::new(),
+            view: ViewSettings::default(),
+        }
+    }
+}
+
+/// A TP surface net read from a document, in `f64` (2-D points padded with z = 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceNet {
+    /// Degrees (l, m).
+    pub degree: (usize, usize),
+    /// Control points `b_{i,j}` at `i*(m+1)+j` (DESIGN.md §3).
+    pub points: Vec<DVec3>,
+    /// Weights (rational nets only).
+    pub weights: Option<Vec<f64>>,
+    /// Number of coordinates in the file (2: Lasser's planar "2D solid", or 3).
+    pub dim: usize,
+}
+
+/// A Bézier domain curve read from a document, in `f64`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveNet {
+    /// Control points in the parameter domain.
+    pub points: Vec<DVec2>,
+    /// Weights (rational curves only).
+    pub weights: Option<Vec<f64>>,
+}
+
+impl CurveNet {
+    /// The degree N (number of points − 1).
+    pub fn degree(&self) -> usize {
+        self.points.len().saturating_sub(1)
+    }
+}
+
+fn num(x: f64) -> Num {
+    Num::Float(x)
+}
+
+impl Document {
+    /// The built-in example scene ([`DEFAULT_SCENE`]).
+    pub fn default_scene() -> Document {
+        // The asset is checked by a test; fall back to an empty document rather than panic.
+        Document::from_json(DEFAULT_SCENE).unwrap_or_default()
+    }
+
+    /// Parses and validates a document. A missing or newer `version` is refused with a message
+    /// that says so; other errors name the field.
+    pub fn from_json(text: &str) -> Result<Document, DocumentError> {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(FormatError::from)?;
+        let Some(obj) = value.as_object() else {
+            return Err(err("a Blossom document is a JSON object"));
+        };
+        match obj.get("version") {
+            None => {
+                return Err(err(
+                    "missing field `version`: this is not a Blossom document (a bare \
+                     tensor/bspline/triangle object is a `blossom compose` input)",
+                ));
+            }
+            Some(v) => match v.as_u64() {
+                Some(found) if found > DOCUMENT_VERSION as u64 => {
+                    return Err(DocumentError::TooNew { found });
+                }
+                Some(0) | None => {
+                    return Err(err(format!(
+                        "`version` must be a positive integer, found {v}"
+                    )));
+                }
+                Some(_) => {}
+            },
+        }
+        let doc: Document =
+            serde_json::from_value(value).map_err(|e| err(format!("invalid document: {e}")))?;
+        doc.validate()?;
+        Ok(doc)
+    }
+
+    /// The document as pretty-printed JSON (always written with the current version).
+    pub fn to_json(&self) -> String {
+        let mut d = self.clone();
+        d.version = DOCUMENT_VERSION;
+        // Serialising plain data with string keys cannot fail.
+        serde_json::to_string_pretty(&d).unwrap_or_default()
+    }
+
+    /// Reads and validates a document file.
+    pub fn load(path: &Path) -> Result<Document, DocumentError> {
+        let text = std::fs::read_to_string(path).map_err(|source| DocumentError::Io {
+            action: "cannot read",
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Document::from_json(&text).map_err(|e| match e {
+            DocumentError::Format(f) => err(format!("{}: {f}", path.display())),
+            other => other,
+        })
+    }
+
+    /// Saves atomically: writes `<path>.tmp` beside the target, flushes it to disk, then renames
+    /// it over `path`.
+    pub fn save(&self, path: &Path) -> Result<(), DocumentError> {
+        write_atomic(path, self.to_json().as_bytes())
+    }
+
+    /// Checks every object: shapes, counts, dimensions, finite numbers, curve → surface
+    /// references. The message names the offending field (e.g. `curves[0].object.points[3]`).
+    pub fn validate(&self) -> Result<(), DocumentError> {
+        for (i, s) in self.surfaces.iter().enumerate() {
+            let what = format!("surfaces[{i}].object");
+            match &s.object {
+                ObjectJson::Tensor(t) => {
+                    check_tensor(&what, t, 2, &[2, 3])?;
+                }
+                ObjectJson::Bspline(b) => check_bspline(&what, b, 2, &[2, 3])?,
+                ObjectJson::Triangle(t) => {
+                    let n = t.degree;
+                    let count = (n + 1) * (n + 2) / 2;
+                    if t.points.len() != count {
+                        return Err(err(format!(
+                            "{what}.points has {} ordinates, a degree-{n} triangle needs {count}",
+                            t.points.len()
+                        )));
+                    }
+                }
+            }
+        }
+        for (i, c) in self.curves.iter().enumerate() {
+            let what = format!("curves[{i}]");
+            if c.surface >= self.surfaces.len() {
+                return Err(err(format!(
+                    "{what}.surface = {} but the document has {} surface(s)",
+                    c.surface,
+                    self.surfaces.len()
+                )));
+            }
+            match &c.object {
+                ObjectJson::Tensor(t) => check_tensor(&format!("{what}.object"), t, 1, &[2])?,
+                ObjectJson::Bspline(b) => check_bspline(&format!("{what}.object"), b, 1, &[2])?,
+                ObjectJson::Triangle(_) => {
+                    return Err(err(format!(
+                        "{what}.object: a domain curve is a one-parameter tensor or bspline, \
+                         not a triangle"
+                    )));
+                }
+            }
+        }
+        for (i, v) in self.volumes.iter().enumerate() {
+            let what = format!("volumes[{i}]");
+            match &v.lattice {
+                ObjectJson::Tensor(t) => check_tensor(&format!("{what}.lattice"), t, 3, &[3])?,
+                _ => {
+                    return Err(err(format!(
+                        "{what}.lattice must be a three-parameter tensor"
+                    )));
+                }
+            }
+            for (k, e) in v.embedded.iter().enumerate() {
+                match e {
+                    ObjectJson::Tensor(t) => {
+                        check_tensor(&format!("{what}.embedded[{k}]"), t, 2, &[3])?
+                    }
+                    _ => {
+                        return Err(err(format!(
+                            "{what}.embedded[{k}] must be a two-parameter tensor"
+                        )));
+                    }
+                }
+            }
+        }
+        for (i, t) in self.triangulations.iter().enumerate() {
+            let what = format!("triangulations[{i}]");
+            rows_f64(&format!("{what}.points"), &t.points, Some(2))?;
+            for (k, tri) in t.triangles.iter().enumerate() {
+                if let Some(&bad) = tri.iter().find(|&&a| a >= t.points.len()) {
+                    return Err(err(format!(
+                        "{what}.triangles[{k}] uses vertex {bad}, but there are {} points",
+                        t.points.len()
+                    )));
+                }
+            }
+            if let Some(v) = &t.values {
+                if v.len() != t.points.len() {
+                    return Err(err(format!(
+                        "{what}.values has {} entries for {} points",
+                        v.len(),
+                        t.points.len()
+                    )));
+                }
+                nums_f64(&format!("{what}.values"), v)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The TP Bézier net of surface `i` in `f64`; `None` if it is not a `tensor` object (or
+    /// there is no such surface). The document must be valid ([`Document::validate`]).
+    pub fn surface_net(&self, i: usize) -> Option<SurfaceNet> {
+        let ObjectJson::Tensor(t) = &self.surfaces.get(i)?.object else {
+            return None;
+        };
+        let rows = rows_f64("points", &t.points, None).ok()?;
+        let dim = rows.first().map_or(3, Vec::len);
+        let points = rows
+            .iter()
+            .map(|r| DVec3::new(r[0], r[1], r.get(2).copied().unwrap_or(0.0)))
+            .collect();
+        let weights = match &t.weights {
+            Some(w) => Some(nums_f64("weights", w).ok()?),
+            None => None,
+        };
+        Some(SurfaceNet {
+            degree: (t.degree[0], t.degree[1]),
+            points,
+            weights,
+            dim,
+        })
+    }
+
+    /// Writes control point `k` of the `tensor` surface `i` (keeps its dimension).
+    pub fn set_surface_point(&mut self, i: usize, k: usize, p: DVec3) -> bool {
+        let Some(Surface {
+            object: ObjectJson::Tensor(t),
+            ..
+        }) = self.surfaces.get_mut(i)
+        else {
+            return false;
+        };
+        let Some(row) = t.points.get_mut(k) else {
+            return false;
+        };
+        let dim = row.len();
+        *row = [p.x, p.y, p.z].into_iter().take(dim).map(num).collect();
+        true
+    }
+
+    /// The Bézier domain curve `i` in `f64`; `None` if it is not a `tensor` object.
+    pub fn curve_net(&self, i: usize) -> Option<CurveNet> {
+        let ObjectJson::Tensor(t) = &self.curves.get(i)?.object else {
+            return None;
+        };
+        let rows = rows_f64("points", &t.points, Some(2)).ok()?;
+        let weights = match &t.weights {
+            Some(w) => Some(nums_f64("weights", w).ok()?),
+            None => None,
+        };
+        Some(CurveNet {
+            points: rows.iter().map(|r| DVec2::new(r[0], r[1])).collect(),
+            weights,
+        })
+    }
+
+    /// Replaces Bézier domain curve `i` by `net` (degree = number of points − 1).
+    pub fn set_curve_net(&mut self, i: usize, net: &CurveNet) -> bool {
+        let Some(c) = self.curves.get_mut(i) else {
+            return false;
+        };
+        c.object = curve_object(net);
+        true
+    }
+}
+
+/// A one-parameter `tensor` object holding a Bézier domain curve.
+pub fn curve_object(net: &CurveNet) -> ObjectJson {
+    ObjectJson::Tensor(TensorJson {
+        degree: vec![net.degree()],
+        points: net
+            .points
+            .iter()
+            .map(|p| vec![num(p.x), num(p.y)])
+            .collect(),
+        weights: net
+            .weights
+            .as_ref()
+            .map(|w| w.iter().copied().map(num).collect()),
+    })
+}
+
+fn check_tensor(
+    what: &str,
+    t: &TensorJson,
+    params: usize,
+    dims: &[usize],
+) -> Result<(), DocumentError> {
+    if t.degree.len() != params {
+        return Err(err(format!(
+            "{what}.degree has {} entries, expected {params} (one per parameter)",
+            t.degree.len()
+        )));
+    }
+    let count = t
+        .degree
+        .iter()
+        .try_fold(1usize, |acc, &d| acc.checked_mul(d.checked_add(1)?));
+    let Some(count) = count.filter(|&c| c <= 1 << 20) else {
+        return Err(err(format!("{what}.degree {:?} is too large", t.degree)));
+    };
+    if t.points.len() != count {
+        return Err(err(format!(
+            "{what}.points has {} points, degree {:?} needs {count}",
+            t.points.len(),
+            t.degree
+        )));
+    }
+    let dim = t.points.first().map_or(dims[0], Vec::len);
+    if !dims.contains(&dim) {
+        return Err(err(format!(
+            "{what}.points[0] has {dim} coordinates, expected {}",
+            dims.iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(" or ")
+        )));
+    }
+    rows_f64(&format!("{what}.points"), &t.points, Some(dim))?;
+    check_weights(what, t.weights.as_deref(), count)
+}
+
+fn check_bspline(
+    what: &str,
+    b: &BsplineJson,
+    params: usize,
+    dims: &[usize],
+) -> Result<(), DocumentError> {
+    if b.degree.len() != params || b.knots.len() != params {
+        return Err(err(format!(
+            "{what}: degree and knots need {params} entries (one per parameter)"
+        )));
+    }
+    let mut count = 1usize;
+    for (d, (p, k)) in b.degree.iter().zip(&b.knots).enumerate() {
+        let knots = nums_f64(&format!("{what}.knots[{d}]"), k)?;
+        if knots.windows(2).any(|w| w[1] < w[0]) {
+            return Err(err(format!("{what}.knots[{d}] must be non-decreasing")));
+        }
+        let n = knots
+            .len()
+            .checked_sub(p + 1)
+            .filter(|&n| n > 0)
+            .ok_or_else(|| {
+                err(format!(
+                    "{what}.knots[{d}] has {} knots, too few for degree {p}",
+                    knots.len()
+                ))
+            })?;
+        count = count.saturating_mul(n);
+    }
+    if b.points.len() != count {
+        return Err(err(format!(
+            "{what}.points has {} points, the degrees and knots need {count}",
+            b.points.len()
+        )));
+    }
+    let dim = b.points.first().map_or(dims[0], Vec::len);
+    if !dims.contains(&dim) {
+        return Err(err(format!("{what}.points[0] has {dim} coordinates")));
+    }
+    rows_f64(&format!("{what}.points"), &b.points, Some(dim))?;
+    check_weights(what, b.weights.as_deref(), count)
+}
+
+fn check_weights(what: &str, w: Option<&[Num]>, count: usize) -> Result<(), DocumentError> {
+    if let Some(w) = w {
+        if w.len() != count {
+            return Err(err(format!(
+                "{what}.weights has {} entries for {count} points",
+                w.len()
+            )));
+        }
+        let w = nums_f64(&format!("{what}.weights"), w)?;
+        if let Some(i) = w.iter().position(|&x| x <= 0.0) {
+            return Err(err(format!(
+                "{what}.weights[{i}] = {} must be positive",
+                w[i]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed, then
+/// renamed over `path` (a rename within one file system replaces the target in one step).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DocumentError> {
+    let io = |action, source| DocumentError::Io {
+        action,
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    let mut f = std::fs::File::create(&tmp).map_err(|e| io("cannot write", e))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .map_err(|e| io("cannot write", e))?;
+    drop(f);
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io("cannot replace", e)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scene_is_valid_and_round_trips() {
+        let doc = Document::from_json(DEFAULT_SCENE).unwrap();
+        assert_eq!(doc.surfaces.len(), 1);
+        let s = doc.surface_net(0).unwrap();
+        assert_eq!(s.degree, (3, 3));
+        assert_eq!(s.points.len(), 16);
+        let c = doc.curve_net(0).unwrap();
+        assert_eq!(c.degree(), 3);
+        // Composed degree (l + m)·N = 18 (Lasser, Theorem 1).
+        assert_eq!((s.degree.0 + s.degree.1) * c.degree(), 18);
+        let again = Document::from_json(&doc.to_json()).unwrap();
+        assert_eq!(again, doc);
+    }
+
+    #[test]
+    fn version_checks() {
+        let e = Document::from_json(r#"{"surfaces": []}"#).unwrap_err();
+        assert!(e.to_string().contains("version"), "{e}");
+        let e = Document::from_json(r#"{"version": 7}"#).unwrap_err();
+        assert!(matches!(e, DocumentError::TooNew { found: 7 }));
+        assert!(e.to_string().contains("newer Blossom"), "{e}");
+        let e = Document::from_json(r#"{"version": "x"}"#).unwrap_err();
+        assert!(e.to_string().contains("positive integer"), "{e}");
+        // Minimal document: everything else defaults; unknown fields are ignored.
+        let d = Document::from_json(r#"{"version": 1, "future_field": 3}"#).unwrap();
+        assert_eq!(d, Document::default());
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let bad_count = r#"{"version":1,"surfaces":[{"object":{"type":"tensor","degree":[1,1],
+            "points":[[0,0,0],[1,0,0],[0,1,0]]}}]}"#;
+        let e = Document::from_json(bad_count).unwrap_err().to_string();
+        assert!(
+            e.contains("surfaces[0].object.points") && e.contains("needs 4"),
+            "{e}"
+        );
+        let bad_ref = r#"{"version":1,"curves":[{"surface":0,"object":{"type":"tensor",
+            "degree":[1],"points":[[0,0],[1,1]]}}]}"#;
+        let e = Document::from_json(bad_ref).unwrap_err().to_string();
+        assert!(e.contains("curves[0].surface"), "{e}");
+        let bad_weight = r#"{"version":1,"surfaces":[{"object":{"type":"tensor","degree":[1,0],
+            "points":[[0,0],[1,0]],"weights":[1,0]}}]}"#;
+        let e = Document::from_json(bad_weight).unwrap_err().to_string();
+        assert!(e.contains("weights[1]"), "{e}");
+        let bad_dim = r#"{"version":1,"surfaces":[{"object":{"type":"tensor","degree":[1,0],
+            "points":[[0],[1]]}}]}"#;
+        let e = Document::from_json(bad_dim).unwrap_err().to_string();
+        assert!(e.contains("coordinates"), "{e}");
+        let e = Document::from_json("[1]").unwrap_err().to_string();
+        assert!(e.contains("JSON object"), "{e}");
+    }
+
+    #[test]
+    fn exact_numbers_survive_a_round_trip() {
+        let text = r#"{"version":1,"surfaces":[{"object":{"type":"tensor","degree":[1,0],
+            "points":[["1/3",0],[1,"2.4"]]}}]}"#;
+        let d = Document::from_json(text).unwrap();
+        let again = Document::from_json(&d.to_json()).unwrap();
+        assert_eq!(d, again);
+        assert!(d.to_json().contains("\"1/3\""));
+    }
+
+    #[test]
+    fn edits_through_the_helpers() {
+        let mut d = Document::default_scene();
+        assert!(d.set_surface_point(0, 5, DVec3::new(0.25, 0.5, 1.0)));
+        assert_eq!(
+            d.surface_net(0).unwrap().points[5],
+            DVec3::new(0.25, 0.5, 1.0)
+        );
+        let mut c = d.curve_net(0).unwrap();
+        c.points.push(DVec2::new(0.9, 0.9));
+        assert!(d.set_curve_net(0, &c));
+        assert_eq!(d.curve_net(0).unwrap().degree(), 4);
+        d.validate().unwrap();
+        assert!(!d.set_curve_net(9, &c));
+        assert!(!d.set_surface_point(0, 99, DVec3::ZERO));
+    }
+
+    #[test]
+    fn atomic_save_and_load() {
+        let dir = std::env::temp_dir().join(format!("blossom-doc-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("scene.json");
+        let doc = Document::default_scene();
+        doc.save(&path).unwrap();
+        // Overwrite: the rename replaces the old file, no temporary file stays behind.
+        doc.save(&path).unwrap();
+        assert_eq!(Document::load(&path).unwrap(), doc);
+        assert!(!dir.join("scene.json.tmp").exists());
+        let e = Document::load(&dir.join("missing.json")).unwrap_err();
+        assert!(e.to_string().contains("cannot read"), "{e}");
+        std::fs::write(&path, r#"{"version": 99}"#).unwrap();
+        assert!(matches!(
+            Document::load(&path).unwrap_err(),
+            DocumentError::TooNew { found: 99 }
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
