@@ -90,10 +90,7 @@ pub(crate) fn composed_degree(
     inner_degree: &[usize],
 ) -> Result<Vec<usize>> {
     let r: usize = outer_degree.iter().sum();
-    let deg: Vec<usize> = inner_degree
-        .iter()
-        .map(|&n| r.saturating_mul(n))
-        .collect();
+    let deg: Vec<usize> = inner_degree.iter().map(|&n| r.saturating_mul(n)).collect();
     for (j, &d) in deg.iter().enumerate() {
         check_degree(&format!("composed degree in inner direction {j}"), d)?;
     }
