@@ -1,0 +1,431 @@
+//! Bézier splines: piecewise Bézier curves with a stated continuity at each breakpoint
+//! (Lasser 1991, §V.1, the setting of Theorem 5).
+//!
+//! A Bézier spline of degree n over breakpoints x_0 < x_1 < … < x_L is L Bézier curves; piece k
+//! runs over [x_k, x_{k+1}] with local parameter s = (t − x_k)/(x_{k+1} − x_k). At each
+//! interior breakpoint x_k a continuity C^{c_k} is *stated*; [`BezierSpline::measured_continuity`]
+//! says what the points actually give.
+//!
+//! **Joins by blossoming.** Two pieces A (over [a, x]) and B (over [x, b]) join C^r at x iff
+//! their blossoms agree whenever at least n − r arguments equal x, i.e. iff the last r + 1
+//! Bézier points of A equal the last r + 1 Bézier points of B's polynomial written over [a, x]
+//! (its own continuation, obtained with [`crate::curve::BezierCurve::segment`]). To stay
+//! stable the longer piece is continued onto the shorter one's interval (a contraction of the
+//! parameter, never an amplification).
+//!
+//! **Conversion to a B-spline** (both ways, see also
+//! [`super::bspline::BSplineCurve::to_bezier`]): with knot multiplicity n − c_k at x_k and n + 1
+//! at the ends, control point i is the blossom of any piece over a span it influences at the
+//! knots (t_{i+1}, …, t_{i+n}) (de Boor–Fix / Ramshaw). Every eligible piece must give the
+//! same value when the stated continuity holds; the conversion checks that and refuses
+//! otherwise.
+
+use crate::curve::{
+    BezierCurve, blossom_slice, de_casteljau, falling_factorial, forward_differences,
+};
+use crate::point::Point;
+use crate::spline::bspline::BSplineCurve;
+use crate::{Error, Result};
+
+/// A piecewise Bézier curve of one degree with a stated continuity at each interior breakpoint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BezierSpline<P> {
+    degree: usize,
+    breaks: Vec<f64>,
+    pieces: Vec<Vec<P>>,
+    continuity: Vec<usize>,
+}
+
+/// Relative tolerance used by [`BezierSpline::to_bspline`] to accept the stated continuity.
+pub const DEFAULT_JOIN_TOL: f64 = 1e-8;
+
+impl<P: Point> BezierSpline<P> {
+    /// A spline from strictly increasing finite `breaks` (L + 1 of them), L pieces of
+    /// `degree + 1` finite points each, and L − 1 stated continuities (each ≤ degree).
+    pub fn new(
+        degree: usize,
+        breaks: Vec<f64>,
+        pieces: Vec<Vec<P>>,
+        continuity: Vec<usize>,
+    ) -> Result<Self> {
+        crate::bernstein::check_degree("Bézier spline degree", degree)?;
+        if pieces.is_empty() {
+            return Err(Error::Invalid(
+                "a Bézier spline needs at least one piece".into(),
+            ));
+        }
+        if breaks.len() != pieces.len() + 1 {
+            return Err(Error::count(
+                "breakpoints of a Bézier spline",
+                pieces.len() + 1,
+                breaks.len(),
+            ));
+        }
+        if continuity.len() != pieces.len() - 1 {
+            return Err(Error::count(
+                "continuities (one per interior breakpoint)",
+                pieces.len() - 1,
+                continuity.len(),
+            ));
+        }
+        crate::error::check_finite("breakpoints", breaks.iter().copied())?;
+        for k in 1..breaks.len() {
+            if breaks[k] <= breaks[k - 1] {
+                return Err(Error::Invalid(format!(
+                    "breakpoints must increase strictly: breaks[{}] = {} ≥ breaks[{k}] = {}",
+                    k - 1,
+                    breaks[k - 1],
+                    breaks[k]
+                )));
+            }
+        }
+        for (k, p) in pieces.iter().enumerate() {
+            if p.len() != degree + 1 {
+                return Err(Error::count(
+                    format!("Bézier points of piece {k} (degree {degree})"),
+                    degree + 1,
+                    p.len(),
+                ));
+            }
+            if let Some(i) = p.iter().position(|q| !q.is_finite_point()) {
+                return Err(Error::NonFinite(format!("point {i} of piece {k}")));
+            }
+        }
+        if let Some(k) = continuity.iter().position(|&c| c > degree) {
+            return Err(Error::Invalid(format!(
+                "stated continuity C^{} at breakpoint {} exceeds the degree {degree}",
+                continuity[k],
+                k + 1
+            )));
+        }
+        Ok(BezierSpline {
+            degree,
+            breaks,
+            pieces,
+            continuity,
+        })
+    }
+
+    /// A spline whose stated continuity is the one measured with tolerance `tol` (relative to
+    /// the size of the control points; see [`Self::measured_continuity`]).
+    pub fn with_measured_continuity(
+        degree: usize,
+        breaks: Vec<f64>,
+        pieces: Vec<Vec<P>>,
+        tol: f64,
+    ) -> Result<Self> {
+        let n = pieces.len().saturating_sub(1);
+        let mut s = Self::new(degree, breaks, pieces, vec![0; n])?;
+        s.continuity = s.measured_continuity(tol);
+        Ok(s)
+    }
+
+    /// The degree n of every piece.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+    /// The breakpoints x_0 < … < x_L.
+    pub fn breaks(&self) -> &[f64] {
+        &self.breaks
+    }
+    /// The Bézier points of every piece.
+    pub fn pieces(&self) -> &[Vec<P>] {
+        &self.pieces
+    }
+    /// Piece k as a Bézier curve over [0, 1] (local parameter).
+    pub fn piece(&self, k: usize) -> BezierCurve<P> {
+        BezierCurve::from_points_unchecked(self.pieces[k].clone())
+    }
+    /// The stated continuity at each interior breakpoint x_1, …, x_{L−1}.
+    pub fn continuity(&self) -> &[usize] {
+        &self.continuity
+    }
+    /// Replaces the stated continuities (same rules as in [`Self::new`]).
+    pub fn set_continuity(&mut self, continuity: Vec<usize>) -> Result<()> {
+        *self = Self::new(
+            self.degree,
+            std::mem::take(&mut self.breaks),
+            std::mem::take(&mut self.pieces),
+            continuity,
+        )?;
+        Ok(())
+    }
+    /// The parameter interval [x_0, x_L].
+    pub fn domain(&self) -> (f64, f64) {
+        (self.breaks[0], self.breaks[self.breaks.len() - 1])
+    }
+
+    /// The index of the piece that contains t (right-continuous; the last piece at and beyond
+    /// x_L, the first before x_0).
+    pub fn piece_index(&self, t: f64) -> usize {
+        let l = self.pieces.len();
+        // partition_point: number of interior breaks ≤ t.
+        self.breaks[1..l].partition_point(|&x| x <= t)
+    }
+
+    /// The local parameter of t in piece k.
+    fn local(&self, k: usize, t: f64) -> f64 {
+        (t - self.breaks[k]) / (self.breaks[k + 1] - self.breaks[k])
+    }
+
+    /// X(t) (extrapolating outside the domain with the end pieces).
+    pub fn eval(&self, t: f64) -> P {
+        let k = self.piece_index(t);
+        de_casteljau(&self.pieces[k], self.local(k, t))
+    }
+
+    /// The r-th derivative d^r X/dt^r with respect to the global parameter, from piece k:
+    /// n!/(n−r)! Σ Δ^r b_i B_i^{n−r}(s) / h_k^r.
+    pub fn derivative_in_piece(&self, k: usize, t: f64, r: usize) -> P {
+        let n = self.degree;
+        if r > n {
+            return P::zero();
+        }
+        let h = self.breaks[k + 1] - self.breaks[k];
+        let d = forward_differences(&self.pieces[k], r);
+        de_casteljau(&d, self.local(k, t)) * (falling_factorial(n, r) / h.powi(r as i32))
+    }
+
+    /// The r-th derivative at t (right-sided at breakpoints, left-sided at x_L).
+    pub fn derivative_at(&self, t: f64, r: usize) -> P {
+        self.derivative_in_piece(self.piece_index(t), t, r)
+    }
+
+    /// The r-th derivative at the interior breakpoint x_k (1 ≤ k ≤ L − 1) from the left and
+    /// from the right.
+    pub fn one_sided_derivatives(&self, k: usize, r: usize) -> (P, P) {
+        let x = self.breaks[k];
+        (
+            self.derivative_in_piece(k - 1, x, r),
+            self.derivative_in_piece(k, x, r),
+        )
+    }
+
+    /// The Bézier points of piece `from`'s polynomial written over piece `onto`'s interval.
+    fn continued(&self, from: usize, onto: usize) -> Vec<P> {
+        let (a, b) = (self.breaks[from], self.breaks[from + 1]);
+        let s0 = (self.breaks[onto] - a) / (b - a);
+        let s1 = (self.breaks[onto + 1] - a) / (b - a);
+        self.piece(from).segment(s0, s1).into_points()
+    }
+
+    /// The join defects at interior breakpoint x_k: entry r is the largest distance between
+    /// the Bézier points that C^r at x_k forces to agree (0 for an exact C^r join), using the
+    /// continuation of the longer piece onto the shorter one.
+    pub fn join_defects(&self, k: usize) -> Vec<f64> {
+        let n = self.degree;
+        let (l, r) = (k - 1, k);
+        let hl = self.breaks[k] - self.breaks[k - 1];
+        let hr = self.breaks[k + 1] - self.breaks[k];
+        // Compare, over the shorter piece's interval, its own points with the continuation.
+        let (own, cont, own_is_left) = if hl >= hr {
+            (self.pieces[r].clone(), self.continued(l, r), false)
+        } else {
+            (self.pieces[l].clone(), self.continued(r, l), true)
+        };
+        let mut defects = Vec::with_capacity(n + 1);
+        let mut worst: f64 = 0.0;
+        for q in 0..=n {
+            // C^q involves the q+1 points nearest the joint.
+            let i = if own_is_left { n - q } else { q };
+            worst = worst.max((own[i] - cont[i]).norm());
+            defects.push(worst);
+        }
+        defects
+    }
+
+    /// The size of the control points, max |b| (at least 1), used to make tolerances relative.
+    pub fn scale(&self) -> f64 {
+        self.pieces
+            .iter()
+            .flatten()
+            .map(|p| p.norm())
+            .fold(1.0, f64::max)
+    }
+
+    /// The continuity actually present at each interior breakpoint: the largest r ≤ n with
+    /// every join defect up to order r at most `tol · scale` (r = n means the two pieces are
+    /// one polynomial). A joint that is not even C⁰ reports 0 as well; check
+    /// [`Self::join_defects`] if that matters.
+    pub fn measured_continuity(&self, tol: f64) -> Vec<usize> {
+        let eps = tol * self.scale();
+        (1..self.pieces.len())
+            .map(|k| {
+                let d = self.join_defects(k);
+                d.iter()
+                    .take_while(|&&x| x <= eps)
+                    .count()
+                    .saturating_sub(1)
+            })
+            .collect()
+    }
+
+    /// Whether every joint is at least C⁰ within `tol` (relative).
+    pub fn is_continuous(&self, tol: f64) -> bool {
+        let eps = tol * self.scale();
+        (1..self.pieces.len()).all(|k| self.join_defects(k)[0] <= eps)
+    }
+
+    /// The blossom of piece k at global arguments.
+    pub fn piece_blossom(&self, k: usize, args: &[f64]) -> P {
+        let (a, b) = (self.breaks[k], self.breaks[k + 1]);
+        let local: Vec<f64> = args.iter().map(|&x| (x - a) / (b - a)).collect();
+        blossom_slice(&self.pieces[k], &local)
+    }
+
+    /// The B-spline with knot multiplicity n − c_k at x_k and n + 1 at the ends (clamped), using
+    /// the stated continuity; see the module doc. Refuses with an error naming the breakpoint
+    /// when the pieces do not join with the stated continuity within
+    /// [`DEFAULT_JOIN_TOL`] · [`Self::scale`].
+    pub fn to_bspline(&self) -> Result<BSplineCurve<P>> {
+        self.to_bspline_tol(DEFAULT_JOIN_TOL)
+    }
+
+    /// [`Self::to_bspline`] with a relative tolerance of your choice.
+    pub fn to_bspline_tol(&self, tol: f64) -> Result<BSplineCurve<P>> {
+        let n = self.degree;
+        if n == 0 {
+            return Err(Error::Invalid(
+                "a degree-0 Bézier spline has no continuous B-spline form".into(),
+            ));
+        }
+        let l = self.pieces.len();
+        let mut knots = vec![self.breaks[0]; n + 1];
+        // span_piece[k] = the piece over the knot span [knots[k], knots[k+1]] (nonempty spans).
+        for k in 1..l {
+            let mult = n - self.continuity[k - 1];
+            knots.extend(std::iter::repeat_n(self.breaks[k], mult));
+        }
+        knots.extend(std::iter::repeat_n(self.breaks[l], n + 1));
+        let npts = knots.len() - n - 1;
+        let eps = tol * self.scale();
+        let mut points = Vec::with_capacity(npts);
+        for i in 0..npts {
+            let args = &knots[i + 1..=i + n];
+            // The pieces over the nonempty spans k ∈ [i, i+n].
+            let mut best: Option<(f64, P)> = None;
+            let mut vals: Vec<P> = Vec::new();
+            let mid = 0.5 * (args[0] + args[n - 1]);
+            for k in i..=i + n {
+                if k + 1 >= knots.len() || knots[k + 1] <= knots[k] {
+                    continue;
+                }
+                let piece = self.piece_index(0.5 * (knots[k] + knots[k + 1]));
+                let v = self.piece_blossom(piece, args);
+                let c = 0.5 * (knots[k] + knots[k + 1]);
+                let dist = (c - mid).abs() / (self.breaks[piece + 1] - self.breaks[piece]);
+                if best.as_ref().is_none_or(|(d, _)| dist < *d) {
+                    best = Some((dist, v));
+                }
+                vals.push(v);
+            }
+            let (_, v) = best.ok_or_else(|| {
+                Error::Invalid(format!(
+                    "B-spline control point {i} influences no knot span"
+                ))
+            })?;
+            for w in &vals {
+                let d = (*w - v).norm();
+                if d > eps {
+                    let x = knots[i + 1..=i + n]
+                        .iter()
+                        .copied()
+                        .find(|x| self.breaks[1..l].contains(x))
+                        .unwrap_or(knots[i + 1]);
+                    return Err(Error::Invalid(format!(
+                        "the pieces do not join with the stated continuity near t = {x} \
+                         (blossom mismatch {d:.3e} for B-spline point {i})"
+                    )));
+                }
+            }
+            points.push(v);
+        }
+        BSplineCurve::new(n, knots, points)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+    use proptest::prelude::*;
+
+    /// A spline with C^c joins built by construction: piece k+1 starts with the C^c extension
+    /// of piece k (Farin eq. (19)), then free points.
+    fn build(n: usize, breaks: &[f64], c: &[usize], free: &[DVec2]) -> BezierSpline<DVec2> {
+        let mut free = free.iter().cycle().copied();
+        let mut pieces: Vec<Vec<DVec2>> = vec![(0..=n).map(|_| free.next().unwrap()).collect()];
+        for k in 1..breaks.len() - 1 {
+            let prev = BezierCurve::from_points_unchecked(pieces[k - 1].clone());
+            let h0 = breaks[k] - breaks[k - 1];
+            let h1 = breaks[k + 1] - breaks[k];
+            let ext = prev.segment(1.0, 1.0 + h1 / h0).into_points();
+            let mut p: Vec<DVec2> = ext[..=c[k - 1]].to_vec();
+            while p.len() < n + 1 {
+                p.push(free.next().unwrap());
+            }
+            pieces.push(p);
+        }
+        BezierSpline::new(n, breaks.to_vec(), pieces, c.to_vec()).unwrap()
+    }
+
+    fn pts() -> impl Strategy<Value = Vec<DVec2>> {
+        proptest::collection::vec((-3.0f64..3.0, -3.0f64..3.0), 40)
+            .prop_map(|v| v.into_iter().map(|(x, y)| DVec2::new(x, y)).collect())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        #[test]
+        fn measured_continuity_and_derivatives(n in 1usize..6, free in pts(), seed in 0usize..1000) {
+            let breaks = [0.0, 0.7, 1.0, 2.5];
+            let c: Vec<usize> = (0..2).map(|j| (seed >> (3 * j)) % n).collect();
+            let s = build(n, &breaks, &c, &free);
+            prop_assert_eq!(s.measured_continuity(1e-9), c.clone());
+            for k in 1..3 {
+                for r in 0..=c[k - 1] {
+                    let (a, b) = s.one_sided_derivatives(k, r);
+                    prop_assert!((a - b).length() <= 1e-7 * (1.0 + a.length()));
+                }
+                let (a, b) = s.one_sided_derivatives(k, c[k - 1] + 1);
+                prop_assert!((a - b).length() > 1e-6, "generic data should break C^{}", c[k-1]+1);
+            }
+        }
+
+        #[test]
+        fn bspline_round_trip(n in 1usize..6, free in pts(), seed in 0usize..1000, t in 0.0f64..2.5) {
+            let breaks = [0.0, 0.4, 1.0, 1.7, 2.5];
+            let c: Vec<usize> = (0..3).map(|j| (seed >> (3 * j)) % n).collect();
+            let s = build(n, &breaks, &c, &free);
+            let b = s.to_bspline().unwrap();
+            prop_assert!((b.eval(t) - s.eval(t)).length() < 1e-10 * s.scale());
+            // Multiplicities are n − c.
+            for (k, x) in breaks[1..4].iter().enumerate() {
+                let m = b.knots().iter().filter(|&&u| u == *x).count();
+                prop_assert_eq!(m, n - c[k]);
+            }
+            let back = b.to_bezier();
+            prop_assert_eq!(back.continuity(), &c[..]);
+            for (p, q) in back.pieces().iter().flatten().zip(s.pieces().iter().flatten()) {
+                prop_assert!((*p - *q).length() < 1e-10 * s.scale());
+            }
+        }
+    }
+
+    #[test]
+    fn wrong_stated_continuity_is_refused() {
+        let free: Vec<DVec2> = (0..20)
+            .map(|i| DVec2::new(i as f64, ((i * 7) % 5) as f64))
+            .collect();
+        let s = build(3, &[0.0, 1.0, 2.0], &[1], &free);
+        let mut s2 = s.clone();
+        s2.set_continuity(vec![2]).unwrap();
+        let e = s2.to_bspline().unwrap_err().to_string();
+        assert!(e.contains("t = 1"), "{e}");
+        assert!(s.to_bspline().is_ok());
+        assert!(BezierSpline::new(2, vec![0.0, 1.0], vec![vec![0.0; 3]], vec![]).is_ok());
+        assert!(BezierSpline::new(2, vec![0.0, 0.0], vec![vec![0.0; 3]], vec![]).is_err());
+        assert!(BezierSpline::new(2, vec![0.0, 1.0], vec![vec![0.0; 2]], vec![]).is_err());
+        assert!(BezierSpline::new(1, vec![0.0, 1.0, 2.0], vec![vec![0.0; 2]; 2], vec![2]).is_err());
+    }
+}
