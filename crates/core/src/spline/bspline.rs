@@ -518,7 +518,7 @@ fn remove_columns<P: Point>(
             worst = worst.max(res);
             next.push(q);
         }
-        if !(worst <= tol) {
+        if worst.is_nan() || worst > tol {
             break;
         }
         cols = next;
