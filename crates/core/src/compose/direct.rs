@@ -43,7 +43,7 @@ pub const TEACHING_LIMIT: usize = 20_000;
 
 /// Nondecreasing sequences of length `k` over 0..g (multisets of size k), in lexicographic
 /// order.
-fn multisets(g: usize, k: usize) -> Vec<Vec<usize>> {
+pub(crate) fn multisets_of(g: usize, k: usize) -> Vec<Vec<usize>> {
     let mut out = Vec::new();
     if g == 0 {
         if k == 0 {
@@ -78,7 +78,7 @@ fn multiset_count(g: usize, k: usize) -> f64 {
 }
 
 /// The number of orderings of a multiset (sorted): k! / Π mult!.
-fn orderings(m: &[usize]) -> f64 {
+pub(crate) fn orderings_of(m: &[usize]) -> f64 {
     let mut r = 1.0;
     let mut run = 0usize;
     for (i, x) in m.iter().enumerate() {
@@ -111,11 +111,11 @@ fn picks(inner: &InnerMap, dir: usize, k: usize) -> Vec<Pick> {
             c * inner.weight(f)
         })
         .collect();
-    multisets(g, k)
+    multisets_of(g, k)
         .into_iter()
         .map(|m| {
             let mut sum = vec![0usize; inner.params()];
-            let mut coeff = orderings(&m);
+            let mut coeff = orderings_of(&m);
             for &f in &m {
                 for (s, i) in sum.iter_mut().zip(inner.multi_index(f)) {
                     *s += i;
@@ -341,7 +341,7 @@ pub fn teaching<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> Result<Teac
             let args: Vec<Vec<f64>> = chosen.iter().map(|p| p.args.clone()).collect();
             let members: Vec<Vec<usize>> = chosen.iter().map(|p| p.members.clone()).collect();
             let h = hom.polar(&args)?;
-            let multiplicity = members.iter().map(|m| orderings(m)).product::<f64>() as usize;
+            let multiplicity = members.iter().map(|m| orderings_of(m)).product::<f64>() as usize;
             let (net, weights) = if rational {
                 let pts: Vec<P> = h.points().iter().map(Hom::project).collect();
                 let w: Vec<f64> = h.points().iter().map(|x| x.w).collect();

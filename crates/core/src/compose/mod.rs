@@ -61,14 +61,17 @@
 //! # Triangles
 //!
 //! A curve of degree N inside the domain triangle of a Bézier triangle of degree n maps to a
-//! curve of degree n·N (Lasser's Remark 1; DeRose 1988).
+//! curve of degree n·N (Lasser's Remark 1; DeRose 1988): [`compose_triangle`] with a
+//! [`TriangleMap`] built on [`crate::triangle::TrianglePatch`].
 
 pub mod direct;
 pub mod product;
+pub mod triangle;
 
 pub use direct::{
     AuxNet, Combination, DIRECT_TERM_LIMIT, Stage, TEACHING_LIMIT, Teaching, teaching,
 };
+pub use triangle::{TriangleMap, compose_triangle};
 
 use crate::point::Point;
 use crate::tensor::{RationalTensorNet, TensorMap, TensorNet, net_size};

@@ -60,24 +60,24 @@ fn hom_inner(inner: &InnerMap) -> HomInner {
     }
 }
 
-fn times(deg: &[usize], k: usize) -> Vec<usize> {
+pub(crate) fn times_deg(deg: &[usize], k: usize) -> Vec<usize> {
     deg.iter().map(|d| d * k).collect()
 }
 
-fn add(a: &[usize], b: &[usize]) -> Vec<usize> {
+pub(crate) fn add_deg(a: &[usize], b: &[usize]) -> Vec<usize> {
     a.iter().zip(b).map(|(x, y)| x + y).collect()
 }
 
-fn len_of(deg: &[usize]) -> usize {
+pub(crate) fn len_of(deg: &[usize]) -> usize {
     deg.iter().map(|d| d + 1).product()
 }
 
 /// Powers p^0, …, p^k of scaled coefficients `p` of degree `n` (p^i has degree i·n).
-fn powers(p: &[f64], n: &[usize], k: usize) -> Vec<Vec<f64>> {
+pub(crate) fn powers_of(p: &[f64], n: &[usize], k: usize) -> Vec<Vec<f64>> {
     let mut out = vec![vec![1.0]];
     for i in 1..=k {
-        let prev_deg = times(n, i - 1);
-        let mut next = vec![0.0; len_of(&times(n, i))];
+        let prev_deg = times_deg(n, i - 1);
+        let mut next = vec![0.0; len_of(&times_deg(n, i))];
         convolve_acc(p, n, &out[i - 1], &prev_deg, &mut next);
         out.push(next);
     }
@@ -128,17 +128,17 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
     // Step 1: A_{d,i} = C(l_d,i) U_d^i (W−U_d)^{l_d−i}, degree l_d·N (scaled basis).
     let basis: Vec<Vec<Vec<f64>>> = (0..k)
         .map(|d| {
-            let up = powers(&h.u[d], n, l[d]);
-            let sp = powers(&h.s[d], n, l[d]);
-            let deg_a = times(n, l[d]);
+            let up = powers_of(&h.u[d], n, l[d]);
+            let sp = powers_of(&h.s[d], n, l[d]);
+            let deg_a = times_deg(n, l[d]);
             (0..=l[d])
                 .map(|i| {
                     let mut a = vec![0.0; len_of(&deg_a)];
                     convolve_acc(
                         &up[i],
-                        &times(n, i),
+                        &times_deg(n, i),
                         &sp[l[d] - i],
-                        &times(n, l[d] - i),
+                        &times_deg(n, l[d] - i),
                         &mut a,
                     );
                     let c = binomial(l[d], i);
@@ -152,7 +152,7 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
     let pts = outer.points();
     let last = k - 1;
     let len_last = l[last] + 1;
-    let mut cur_deg = times(n, l[last]);
+    let mut cur_deg = times_deg(n, l[last]);
     let mut sz = len_of(&cur_deg);
     let mut prefix = pts.len() / len_last;
     let mut cur = vec![T::zero(); prefix * sz];
@@ -168,8 +168,8 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
     // Step 3: the remaining directions, by convolution.
     for d in (0..last).rev() {
         let len_d = l[d] + 1;
-        let deg_a = times(n, l[d]);
-        let new_deg = add(&cur_deg, &deg_a);
+        let deg_a = times_deg(n, l[d]);
+        let new_deg = add_deg(&cur_deg, &deg_a);
         let new_sz = len_of(&new_deg);
         let new_prefix = prefix / len_d;
         let mut next = vec![T::zero(); new_prefix * new_sz];

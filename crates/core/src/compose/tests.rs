@@ -399,3 +399,104 @@ fn bad_input_is_an_error() {
     assert!("fast".parse::<Method>().is_err());
     assert_eq!("direct".parse::<Method>().unwrap(), Method::Direct);
 }
+
+mod triangle_outer {
+    use super::*;
+    use crate::triangle::{Domain, multi_indices};
+
+    fn patch_points(n: usize) -> Vec<DVec3> {
+        multi_indices(n)
+            .into_iter()
+            .map(|[i, j, k]| {
+                let (x, y, z) = (i as f64, j as f64, k as f64);
+                DVec3::new(
+                    x + 0.3 * (y * 1.1).sin(),
+                    y - 0.2 * (z * 0.9).cos(),
+                    (x * z * 0.5).sin(),
+                )
+            })
+            .collect()
+    }
+
+    fn domain() -> Domain {
+        Domain::new(
+            DVec2::new(-1.0, 0.0),
+            DVec2::new(2.0, 0.5),
+            DVec2::new(0.0, 2.0),
+        )
+        .unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+
+        #[test]
+        fn curve_into_triangle_has_degree_n_times_big_n(
+            n in 0usize..5, big_n in 0usize..4, rational_outer in any::<bool>(),
+            rational_inner in any::<bool>(), with_domain in any::<bool>(),
+            xs in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0), 4),
+            w in proptest::collection::vec(0.3f64..3.0, 21),
+        ) {
+            let pts = patch_points(n);
+            let cnt = pts.len();
+            let dom = with_domain.then(domain);
+            let outer = TriangleMap::new(n, pts, rational_outer.then(|| w[..cnt].to_vec()), dom).unwrap();
+            // Inner control points: random barycentric mixtures (inside the triangle), given
+            // as cartesian points of the frame.
+            let frame = dom.unwrap_or_else(|| Domain::new(DVec2::ZERO, DVec2::X, DVec2::Y).unwrap());
+            let pts2: Vec<DVec2> = xs[..=big_n].iter().map(|&(a, b)| {
+                let (a, b) = if a + b > 1.0 { (1.0 - a, 1.0 - b) } else { (a, b) };
+                frame.cartesian(DVec3::new(1.0 - a - b, a, b))
+            }).collect();
+            let inner = InnerMap::new(
+                vec![big_n],
+                vec![pts2.iter().map(|p| p.x).collect(), pts2.iter().map(|p| p.y).collect()],
+                rational_inner.then(|| w[..=big_n].to_vec()),
+            ).unwrap();
+            let c = compose_triangle(&outer, &inner, Method::Product).unwrap();
+            prop_assert_eq!(c.degree(), &[n * big_n][..]);
+            prop_assert_eq!(c.is_rational(), rational_outer || rational_inner);
+            let d = compose_triangle(&outer, &inner, Method::Direct).unwrap();
+            for s in 0..=8 {
+                let t = s as f64 / 8.0;
+                let k = inner.eval(&[t]).unwrap();
+                let want = outer.eval(outer.barycentric(&k).unwrap()).unwrap();
+                let x = c.eval(&[t]).unwrap();
+                prop_assert!((x - want).length() < 1e-11 * (1.0 + want.length()), "{x} vs {want}");
+                prop_assert!((d.eval(&[t]).unwrap() - want).length() < 1e-11 * (1.0 + want.length()));
+            }
+        }
+    }
+
+    #[test]
+    fn surface_into_triangle_and_barycentric_input() {
+        // A bilinear surface given in barycentric coordinates (3 per point) into a cubic patch.
+        let outer = TriangleMap::new(3, patch_points(3), None, None).unwrap();
+        let bary = |u: f64, v: f64| [1.0 - u - v, u, v];
+        let corners = [
+            bary(0.1, 0.1),
+            bary(0.1, 0.6),
+            bary(0.5, 0.1),
+            bary(0.3, 0.3),
+        ];
+        let coords: Vec<Vec<f64>> = (0..3)
+            .map(|a| corners.iter().map(|c| c[a]).collect())
+            .collect();
+        let inner = InnerMap::new(vec![1, 1], coords, None).unwrap();
+        let c = compose_triangle(&outer, &inner, Method::Product).unwrap();
+        assert_eq!(c.degree(), [3, 3]);
+        for a in 0..=4 {
+            for b in 0..=4 {
+                let t = [a as f64 / 4.0, b as f64 / 4.0];
+                let k = inner.eval(&t).unwrap();
+                let want = outer.eval(outer.barycentric(&k).unwrap()).unwrap();
+                assert!((c.eval(&t).unwrap() - want).length() < 1e-13);
+            }
+        }
+        let bad = InnerMap::new(vec![1], vec![vec![0.0, 1.0]; 4], None).unwrap();
+        assert!(matches!(
+            compose_triangle(&outer, &bad, Method::Product),
+            Err(Error::Shape(_))
+        ));
+    }
+}
