@@ -1,11 +1,377 @@
-//! `blossom compose` (DESIGN.md §6).
+//! `blossom compose FILE` (DESIGN.md §6, **fixed**):
+//!
+//! ```text
+//! {"outer": <tensor|bspline|triangle>, "inner": <tensor|bspline>, "method": "product"|"direct"?}
+//!   -> {"result": <tensor>, "degree": [...], "rational": bool, "method": "...", "timing"?}
+//! ```
+//!
+//! The outer map is a K-parameter tensor net (its inner map then has K-dimensional points) or
+//! a Bézier triangle (inner points with 2 cartesian coordinates in the triangle's domain —
+//! the unit triangle (0,0), (1,0), (0,1) when none is given — or 3 barycentric ones). When
+//! either side is a `bspline`, the whole input goes to [`super::compose_spline::run`]
+//! (Lasser §V). Outer points may have 1 to 4 coordinates. A rational result lists Euclidean
+//! points and weights. Errors are one line naming the field or the problem.
 
-use super::CliError;
-use serde_json::Value;
+use super::{CliError, timed, with_timing};
+use crate::format::{FormatError, Num, ObjectJson, TensorJson, TriangleJson, nums_f64, rows_f64};
+use blossom::Point;
+use blossom::compose::{InnerMap, Method, TriangleMap, compose_triangle, compose_with};
+use blossom::glam::{DVec2, DVec3, DVec4};
+use blossom::tensor::TensorMap;
+use blossom::triangle::Domain;
+use serde_json::{Value, json};
+
+fn input_err(msg: impl Into<String>) -> CliError {
+    CliError::Input(FormatError(msg.into()))
+}
 
 /// Runs the subcommand on the JSON input `text`.
-pub fn run(_text: &str, _repeat: Option<u32>) -> Result<Value, CliError> {
-    Err(CliError::Input(crate::format::FormatError(
-        "`compose` is not implemented yet".into(),
-    )))
+pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
+    let value: Value = serde_json::from_str(text).map_err(FormatError::from)?;
+    let obj = value
+        .as_object()
+        .ok_or_else(|| input_err("the input must be a JSON object with \"outer\" and \"inner\""))?;
+    let outer_v = obj
+        .get("outer")
+        .ok_or_else(|| input_err("missing field \"outer\""))?;
+    let inner_v = obj
+        .get("inner")
+        .ok_or_else(|| input_err("missing field \"inner\""))?;
+    let is_bspline = |v: &Value| v.get("type").and_then(Value::as_str) == Some("bspline");
+    if is_bspline(outer_v) || is_bspline(inner_v) {
+        return super::compose_spline::run(&value, repeat);
+    }
+    let method = match obj.get("method") {
+        None | Some(Value::Null) => Method::Product,
+        Some(Value::String(s)) => s
+            .parse::<Method>()
+            .map_err(|e| input_err(format!("method: {e}")))?,
+        Some(other) => {
+            return Err(input_err(format!(
+                "method must be \"product\" or \"direct\", got {other}"
+            )));
+        }
+    };
+    let outer: ObjectJson =
+        serde_json::from_value(outer_v.clone()).map_err(|e| input_err(format!("outer: {e}")))?;
+    let inner: ObjectJson =
+        serde_json::from_value(inner_v.clone()).map_err(|e| input_err(format!("inner: {e}")))?;
+    let inner = match inner {
+        ObjectJson::Tensor(t) => inner_map(&t)?,
+        _ => {
+            return Err(input_err(
+                "inner: the inner map must be a \"tensor\" or \"bspline\" object",
+            ));
+        }
+    };
+    let dim = match &outer {
+        ObjectJson::Tensor(t) => point_dim("outer.points", t.points.iter().map(Vec::len))?,
+        ObjectJson::Triangle(t) => {
+            point_dim("outer.points", t.points.iter().map(|o| o.coords().len()))?
+        }
+        ObjectJson::Bspline(_) => return Err(input_err("outer: unexpected bspline object")),
+    };
+    let out = match dim {
+        1 => compose_dim::<f64>(&outer, &inner, method, repeat)?,
+        2 => compose_dim::<DVec2>(&outer, &inner, method, repeat)?,
+        3 => compose_dim::<DVec3>(&outer, &inner, method, repeat)?,
+        4 => compose_dim::<DVec4>(&outer, &inner, method, repeat)?,
+        d => {
+            return Err(input_err(format!(
+                "outer.points: points with {d} coordinates are not supported (1 to 4)"
+            )));
+        }
+    };
+    Ok(out)
+}
+
+/// The common length of the coordinate lists (an error if they differ or there are none).
+fn point_dim(what: &str, mut lens: impl Iterator<Item = usize>) -> Result<usize, CliError> {
+    let first = lens
+        .next()
+        .ok_or_else(|| input_err(format!("{what} is empty")))?;
+    for (i, l) in lens.enumerate() {
+        if l != first {
+            return Err(input_err(format!(
+                "{what}[{}] has {l} coordinates, expected {first} like {what}[0]",
+                i + 1
+            )));
+        }
+    }
+    if first == 0 {
+        return Err(input_err(format!("{what}[0] has no coordinates")));
+    }
+    Ok(first)
+}
+
+fn inner_map(t: &TensorJson) -> Result<InnerMap, CliError> {
+    let k = point_dim("inner.points", t.points.iter().map(Vec::len))?;
+    let rows = rows_f64("inner.points", &t.points, Some(k))?;
+    let weights = t
+        .weights
+        .as_ref()
+        .map(|w| nums_f64("inner.weights", w))
+        .transpose()?;
+    let coords: Vec<Vec<f64>> = (0..k)
+        .map(|d| rows.iter().map(|r| r[d]).collect())
+        .collect();
+    InnerMap::new(t.degree.clone(), coords, weights).map_err(|e| input_err(format!("inner: {e}")))
+}
+
+fn points_of<P: Point>(what: &str, rows: &[Vec<Num>]) -> Result<Vec<P>, CliError> {
+    Ok(rows_f64(what, rows, Some(P::DIM))?
+        .iter()
+        .map(|r| P::from_coords(r))
+        .collect())
+}
+
+fn outer_tensor<P: Point>(t: &TensorJson) -> Result<TensorMap<P>, CliError> {
+    let pts = points_of::<P>("outer.points", &t.points)?;
+    let weights = t
+        .weights
+        .as_ref()
+        .map(|w| nums_f64("outer.weights", w))
+        .transpose()?;
+    TensorMap::new(t.degree.clone(), pts, weights).map_err(|e| input_err(format!("outer: {e}")))
+}
+
+fn outer_triangle<P: Point>(t: &TriangleJson) -> Result<TriangleMap<P>, CliError> {
+    let rows: Vec<Vec<Num>> = t.points.iter().map(|o| o.coords()).collect();
+    let pts = points_of::<P>("outer.points", &rows)?;
+    let weights = t
+        .weights
+        .as_ref()
+        .map(|w| nums_f64("outer.weights", w))
+        .transpose()?;
+    let domain = match &t.domain {
+        None => None,
+        Some(d) => {
+            if d.len() != 3 {
+                return Err(input_err(format!(
+                    "outer.domain must list 3 vertices, got {}",
+                    d.len()
+                )));
+            }
+            let v = rows_f64("outer.domain", d, Some(2))?;
+            Some(
+                Domain::new(
+                    DVec2::new(v[0][0], v[0][1]),
+                    DVec2::new(v[1][0], v[1][1]),
+                    DVec2::new(v[2][0], v[2][1]),
+                )
+                .map_err(|e| input_err(format!("outer.domain: {e}")))?,
+            )
+        }
+    };
+    TriangleMap::new(t.degree, pts, weights, domain).map_err(|e| input_err(format!("outer: {e}")))
+}
+
+fn compose_dim<P: Point>(
+    outer: &ObjectJson,
+    inner: &InnerMap,
+    method: Method,
+    repeat: Option<u32>,
+) -> Result<Value, CliError> {
+    let (result, timing) = match outer {
+        ObjectJson::Tensor(t) => {
+            let o = outer_tensor::<P>(t)?;
+            if inner.dim() != o.params() {
+                return Err(input_err(format!(
+                    "inner.points have {} coordinates but the outer tensor has {} parameters (degree has {} entries)",
+                    inner.dim(),
+                    o.params(),
+                    o.params()
+                )));
+            }
+            timed(repeat, || compose_with(&o, inner, method))?
+        }
+        ObjectJson::Triangle(t) => {
+            let o = outer_triangle::<P>(t)?;
+            timed(repeat, || compose_triangle(&o, inner, method))?
+        }
+        ObjectJson::Bspline(_) => return Err(input_err("outer: unexpected bspline object")),
+    };
+    let method_name = match method {
+        Method::Product => "product",
+        Method::Direct => "direct",
+    };
+    let out = json!({
+        "result": tensor_json(&result),
+        "degree": result.degree(),
+        "rational": result.is_rational(),
+        "method": method_name,
+    });
+    Ok(with_timing(out, timing))
+}
+
+/// The tensor object JSON of a map (DESIGN.md §6).
+pub fn tensor_json<P: Point>(m: &TensorMap<P>) -> Value {
+    let points: Vec<Vec<f64>> = m.points().iter().map(|p| p.coords()).collect();
+    let mut v = json!({"type": "tensor", "degree": m.degree(), "points": points});
+    if let Some(w) = m.weights() {
+        v["weights"] = json!(w);
+    }
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use blossom::tensor::TensorNet;
+
+    fn eval_result(out: &Value, t: &[f64]) -> Vec<f64> {
+        let r = &out["result"];
+        let degree: Vec<usize> = serde_json::from_value(r["degree"].clone()).unwrap();
+        let pts: Vec<Vec<f64>> = serde_json::from_value(r["points"].clone()).unwrap();
+        let w: Option<Vec<f64>> = serde_json::from_value(r["weights"].clone()).unwrap();
+        let p: Vec<DVec3> = pts.iter().map(|c| DVec3::from_coords(c)).collect();
+        let m = TensorMap::new(degree, p, w).unwrap();
+        m.eval(t).unwrap().coords()
+    }
+
+    const SURFACE: &str = r#"{"type":"tensor","degree":[2,1],
+        "points":[[0,0,0],[0,1,0.5],[0.5,0,1],[0.5,1,0],[1,0,0.2],[1,1,1]]}"#;
+
+    fn surface() -> TensorNet<DVec3> {
+        let v: Vec<[f64; 3]> = vec![
+            [0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.5],
+            [0.5, 0.0, 1.0],
+            [0.5, 1.0, 0.0],
+            [1.0, 0.0, 0.2],
+            [1.0, 1.0, 1.0],
+        ];
+        TensorNet::new(
+            vec![2, 1],
+            v.iter().map(|a| DVec3::from_array(*a)).collect(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn curve_into_surface_both_methods_and_timing() {
+        for method in ["product", "direct"] {
+            let text = format!(
+                r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[2],
+                   "points":[[0.1,0.2],["1/2","0.9"],[0.8,0.3]]}},"method":"{method}"}}"#
+            );
+            let out = run(&text, Some(3)).unwrap();
+            assert_eq!(out["degree"], json!([6]));
+            assert_eq!(out["method"], json!(method));
+            assert_eq!(out["rational"], json!(false));
+            assert_eq!(out["result"]["type"], json!("tensor"));
+            assert_eq!(out["timing"]["runs"], json!(3));
+            let s = surface();
+            for i in 0..=5 {
+                let t = i as f64 / 5.0;
+                // K(t) by hand: quadratic Bernstein.
+                let (a, b, c) = ((1.0 - t) * (1.0 - t), 2.0 * t * (1.0 - t), t * t);
+                let k = [0.1 * a + 0.5 * b + 0.8 * c, 0.2 * a + 0.9 * b + 0.3 * c];
+                let want = s.eval(&k).unwrap();
+                let got = eval_result(&out, &[t]);
+                assert!((DVec3::from_coords(&got) - want).length() < 1e-13);
+            }
+        }
+    }
+
+    #[test]
+    fn rational_and_triangle_outer() {
+        let text = r#"{"outer":{"type":"tensor","degree":[1],"points":[[0,0],[2,2]],"weights":[1,3]},
+                       "inner":{"type":"tensor","degree":[1],"points":[[0],[1]],"weights":[1,2]}}"#;
+        let out = run(text, None).unwrap();
+        assert_eq!(out["rational"], json!(true));
+        assert_eq!(out["degree"], json!([1]));
+        assert!(out["result"]["weights"].is_array());
+        assert!(out.get("timing").is_none());
+        // Degree-2 triangle over a domain, a line inside it: degree 2·1.
+        let tri = r#"{"outer":{"type":"triangle","degree":2,"domain":[[0,0],[2,0],[0,2]],
+                      "points":[1,2,3,4,5,6]},
+                      "inner":{"type":"tensor","degree":[1],"points":[[0.2,0.2],[1.0,0.5]]}}"#;
+        let out = run(tri, None).unwrap();
+        assert_eq!(out["degree"], json!([2]));
+        assert_eq!(out["result"]["points"].as_array().unwrap().len(), 3);
+        // The first point is the patch value at (0.2, 0.2): barycentric (0.8, 0.1, 0.1).
+        let (u, v, w) = (0.8, 0.1, 0.1);
+        let want = u * u
+            + 2.0 * 2.0 * u * v
+            + 3.0 * v * v
+            + 4.0 * 2.0 * u * w
+            + 5.0 * 2.0 * v * w
+            + 6.0 * w * w;
+        let got = out["result"]["points"][0][0].as_f64().unwrap();
+        assert!((got - want).abs() < 1e-14, "{got} vs {want}");
+    }
+
+    #[test]
+    fn bad_input_gives_one_line_errors() {
+        let cases = [
+            (r#"{"inner":{}}"#, "outer"),
+            (r#"[1,2]"#, "object"),
+            (
+                &format!(
+                    r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[1],"points":[[0,0,0],[1,1,1]]}}}}"#
+                ),
+                "parameters",
+            ),
+            (
+                &format!(
+                    r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[2],"points":[[0,0],[1,1]]}}}}"#
+                ),
+                "expected 3",
+            ),
+            (
+                &format!(
+                    r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[1],"points":[[0,0],[1,"x"]]}}}}"#
+                ),
+                "inner",
+            ),
+            (
+                &format!(
+                    r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[400],"points":{}}}}}"#,
+                    serde_json::to_string(&vec![[0.5, 0.5]; 401]).unwrap()
+                ),
+                "exceeds the limit",
+            ),
+            (
+                &format!(
+                    r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[1],"points":[[0,0],[1,1]]}},"method":"fast"}}"#
+                ),
+                "method",
+            ),
+            (
+                r#"{"outer":{"type":"tensor","degree":[1],"points":[[0],[1,2]]},"inner":{"type":"tensor","degree":[0],"points":[[0]]}}"#,
+                "outer.points[1]",
+            ),
+            (
+                r#"{"outer":{"type":"tensor","degree":[1],"points":[[0],[1]],"weights":[1,-1]},"inner":{"type":"tensor","degree":[0],"points":[[0]]}}"#,
+                "weight",
+            ),
+            (
+                r#"{"outer":{"type":"triangle","degree":1,"points":[1,2,3]},"inner":{"type":"triangle","degree":1,"points":[1,2,3]}}"#,
+                "inner",
+            ),
+        ];
+        for (text, needle) in cases {
+            let e = run(text, None).unwrap_err().to_string();
+            assert!(!e.contains('\n'), "{e}");
+            assert!(e.contains(needle), "{text}: {e}");
+        }
+        // NaN cannot be written in JSON; a huge exact string overflows to infinity.
+        let text = format!(
+            r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[1],"points":[[0,0],["1e400",1]]}}}}"#
+        );
+        assert!(run(&text, None).is_err());
+    }
+
+    #[test]
+    fn bspline_input_is_delegated() {
+        let text = r#"{"outer":{"type":"bspline","degree":[1],"knots":[[0,0,1,1]],"points":[[0],[1]]},
+                       "inner":{"type":"tensor","degree":[1],"points":[[0],[1]]}}"#;
+        let direct = crate::cli::compose_spline::run(&serde_json::from_str(text).unwrap(), None);
+        let via = run(text, None);
+        assert_eq!(
+            direct.map_err(|e| e.to_string()),
+            via.map_err(|e| e.to_string())
+        );
+    }
 }
