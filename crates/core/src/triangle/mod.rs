@@ -37,7 +37,9 @@
 //!
 //! Barycentric coordinates and directions are [`DVec3`] `(u, v, w)` ([`Bary`]).
 
+pub mod clough_tocher;
 pub mod mesh;
+pub mod scattered;
 
 use crate::bernstein::{binomial, check_degree};
 use crate::curve::{BezierCurve, falling_factorial};

@@ -1,0 +1,621 @@
+//! Clough–Tocher interpolants over a whole triangulation, and their fast evaluation.
+//!
+//! Every triangle gets the split of [`super::c1`] or [`super::c2`]; neighbours compute their
+//! shared edge's data the same way, so the pieces join C¹ (resp. C²) across triangulation
+//! edges. Query points are located with a uniform bucket grid over the bounding box (about
+//! one cell per triangle, each cell listing the triangles whose bounding boxes meet it),
+//! then evaluated by de Casteljau in the subtriangle that contains them: the value and, from
+//! the last de Casteljau level, the gradient `n·Σ_m b^{n−1}_m ∇u_m`.
+
+use super::c1::{C1Data, C1Split, EdgeDatum, EdgeRule, sub_barycentric};
+use super::c2::{C2Data, C2Edge, C2Split};
+use super::{centroid, check_triangle};
+use crate::triangle::mesh::Triangulation;
+use crate::triangle::scattered::{Jet, Source};
+use crate::triangle::{Domain, TrianglePatch, casteljau_step, ordinate_count};
+use crate::{Error, Result};
+use glam::{DVec2, DVec3};
+use std::collections::HashMap;
+
+/// Which scheme an interpolant uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Scheme {
+    /// C¹, cubic on the split, with the given edge rule.
+    C1(EdgeRule),
+    /// C², sextic on the split (reconstruction of Fig. 11).
+    C2,
+}
+
+/// What evaluation does with a point outside the triangulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Outside {
+    /// Return NaN (value and gradient).
+    Nan,
+    /// Return [`Error::OutOfDomain`].
+    Error,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Grid {
+    origin: DVec2,
+    inv: DVec2,
+    nx: usize,
+    ny: usize,
+    max: DVec2,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(points: &[DVec2], tris: &[[usize; 3]]) -> Self {
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for t in tris {
+            for &v in t {
+                lo = lo.min(points[v]);
+                hi = hi.max(points[v]);
+            }
+        }
+        let size = (hi - lo).max(DVec2::splat(1e-300));
+        let cells = (tris.len() as f64).max(1.0);
+        let aspect = size.x / size.y;
+        let nx = ((cells * aspect).sqrt().ceil() as usize).clamp(1, 4096);
+        let ny = ((cells / nx as f64).ceil() as usize).clamp(1, 4096);
+        let inv = DVec2::new(nx as f64 / size.x, ny as f64 / size.y);
+        let cell = |p: DVec2| {
+            let c = ((p - lo) * inv).floor();
+            (
+                (c.x.max(0.0) as usize).min(nx - 1),
+                (c.y.max(0.0) as usize).min(ny - 1),
+            )
+        };
+        let mut count = vec![0u32; nx * ny + 1];
+        let ranges: Vec<_> = tris
+            .iter()
+            .map(|t| {
+                let ps = t.map(|v| points[v]);
+                let (a, b) = (ps[0].min(ps[1]).min(ps[2]), ps[0].max(ps[1]).max(ps[2]));
+                (cell(a), cell(b))
+            })
+            .collect();
+        for &((x0, y0), (x1, y1)) in &ranges {
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    count[y * nx + x + 1] += 1;
+                }
+            }
+        }
+        for i in 1..count.len() {
+            count[i] += count[i - 1];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; *count.last().unwrap_or(&0) as usize];
+        for (t, &((x0, y0), (x1, y1))) in ranges.iter().enumerate() {
+            for y in y0..=y1 {
+                for x in x0..=x1 {
+                    let c = y * nx + x;
+                    items[fill[c] as usize] = t as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        Grid {
+            origin: lo,
+            inv,
+            nx,
+            ny,
+            max: hi,
+            start: count,
+            items,
+        }
+    }
+
+    #[inline]
+    fn candidates(&self, p: DVec2) -> &[u32] {
+        let eps = 1e-12 * (self.max - self.origin).max_element().max(1.0);
+        if !(p.x >= self.origin.x - eps
+            && p.y >= self.origin.y - eps
+            && p.x <= self.max.x + eps
+            && p.y <= self.max.y + eps)
+        {
+            return &[];
+        }
+        let c = ((p - self.origin) * self.inv).floor();
+        let x = (c.x.max(0.0) as usize).min(self.nx - 1);
+        let y = (c.y.max(0.0) as usize).min(self.ny - 1);
+        let k = y * self.nx + x;
+        &self.items[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+}
+
+/// Per-triangle inputs kept to rebuild the construction record for the editor.
+#[derive(Debug, Clone, PartialEq)]
+enum TriData {
+    C1([EdgeDatum; 3]),
+    C2([C2Edge; 3]),
+}
+
+/// A Clough–Tocher interpolant over a triangulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CloughTocher {
+    scheme: Scheme,
+    degree: usize,
+    points: Vec<DVec2>,
+    triangles: Vec<[usize; 3]>,
+    jets: Vec<Jet>,
+    data: Vec<TriData>,
+    ords: Vec<f64>,
+    /// Barycentric maps: λ0 = a0·p + c0, λ1 = a1·p + c1 as (a0x, a0y, c0, a1x, a1y, c1).
+    bary: Vec<[f64; 6]>,
+    grid: Grid,
+}
+
+/// Counter-clockwise triangles of a triangulation and the edge index of each (a, b) pair.
+type EdgeMap = HashMap<(usize, usize), usize>;
+
+fn oriented(tri: &Triangulation) -> (Vec<[usize; 3]>, EdgeMap) {
+    let tris = tri
+        .triangles()
+        .iter()
+        .map(|&[a, b, c]| {
+            if tri.orient(a, b, c) < 0 {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
+        })
+        .collect();
+    let map = tri
+        .edges()
+        .iter()
+        .enumerate()
+        .map(|(i, e)| ((e.a, e.b), i))
+        .collect();
+    (tris, map)
+}
+
+fn key(a: usize, b: usize) -> (usize, usize) {
+    (a.min(b), a.max(b))
+}
+
+/// The third vertex of the other triangle on edge `e`, seen from triangle `t`.
+fn across(tri: &Triangulation, tris: &[[usize; 3]], e: usize, t: usize) -> Option<usize> {
+    let me = tri.edges()[e];
+    let other = if me.left == t { me.right? } else { me.left };
+    tris[other]
+        .iter()
+        .copied()
+        .find(|&v| v != me.a && v != me.b)
+}
+
+fn other_triangle(tri: &Triangulation, e: usize, t: usize) -> Option<usize> {
+    let me = tri.edges()[e];
+    if me.left == t {
+        me.right
+    } else {
+        Some(me.left)
+    }
+}
+
+impl CloughTocher {
+    /// The C¹ interpolant (Fig. 9) over `tri` from vertex jets (order ≥ 1, one per point) and
+    /// the edge rule; `edge_gradients` (one per edge of [`Triangulation::edges`], the
+    /// gradient at the edge midpoint) is required for [`EdgeRule::Data`].
+    pub fn c1(
+        tri: &Triangulation,
+        jets: &[Jet],
+        rule: EdgeRule,
+        edge_gradients: Option<&[DVec2]>,
+    ) -> Result<Self> {
+        let pts = tri.points();
+        check_jets(pts.len(), jets, 1)?;
+        let (tris, emap) = oriented(tri);
+        if rule == EdgeRule::Data {
+            match edge_gradients {
+                None => {
+                    return Err(Error::Invalid(
+                        "edge rule \"data\" needs a gradient at every edge midpoint".into(),
+                    ));
+                }
+                Some(g) if g.len() != tri.edges().len() => {
+                    return Err(Error::count(
+                        "edge gradients (one per edge)",
+                        tri.edges().len(),
+                        g.len(),
+                    ));
+                }
+                _ => {}
+            }
+        }
+        let mut data = Vec::with_capacity(tris.len());
+        let mut ords = Vec::with_capacity(tris.len() * 30);
+        for (t, &tv) in tris.iter().enumerate() {
+            let v = tv.map(|i| pts[i]);
+            let c = centroid(v);
+            let edges = [0, 1, 2].map(|s| {
+                let (a, b) = (tv[s], tv[(s + 1) % 3]);
+                let e = emap[&key(a, b)];
+                let (pa, pb) = (pts[a], pts[b]);
+                let (ga, gb) = (jets[a].gradient(), jets[b].gradient());
+                match rule {
+                    EdgeRule::Data => {
+                        let g = edge_gradients.map(|g| g[e]).unwrap_or_default();
+                        EdgeDatum::from_gradient(pa, pb, g)
+                    }
+                    EdgeRule::NormalLinear => {
+                        EdgeDatum::linear((pb - pa).perp().normalize_or_zero(), ga, gb)
+                    }
+                    EdgeRule::CentroidLinear => {
+                        let dir = match other_triangle(tri, e, t) {
+                            Some(u) => centroid(tris[u].map(|i| pts[i])) - c,
+                            None => c - (pa + pb) * 0.5,
+                        };
+                        EdgeDatum::linear(dir, ga, gb)
+                    }
+                }
+            });
+            let split = C1Split::new(&C1Data {
+                vertices: v,
+                jets: tv.map(|i| jets[i].clone()),
+                edges,
+            })
+            .map_err(|e| in_triangle(t, e))?;
+            for p in split.patches() {
+                ords.extend_from_slice(p.points());
+            }
+            data.push(TriData::C1(edges));
+        }
+        Self::finish(Scheme::C1(rule), 3, tri, tris, jets, data, ords)
+    }
+
+    /// The C² interpolant (reconstructed Fig. 11) over `tri` from vertex 3-jets (one per
+    /// point) and, per edge of [`Triangulation::edges`], the second derivative across the
+    /// edge at its midpoint, D_N²f(M) with N the unit normal.
+    pub fn c2(tri: &Triangulation, jets: &[Jet], edge_second: &[f64]) -> Result<Self> {
+        let pts = tri.points();
+        check_jets(pts.len(), jets, 3)?;
+        if edge_second.len() != tri.edges().len() {
+            return Err(Error::count(
+                "edge second derivatives (one per edge)",
+                tri.edges().len(),
+                edge_second.len(),
+            ));
+        }
+        crate::error::check_finite("edge second derivatives", edge_second.iter().copied())?;
+        let (tris, emap) = oriented(tri);
+        let mut data = Vec::with_capacity(tris.len());
+        let mut ords = Vec::with_capacity(tris.len() * 3 * 28);
+        for (t, &tv) in tris.iter().enumerate() {
+            let v = tv.map(|i| pts[i]);
+            let edges = [0, 1, 2].map(|s| {
+                let e = emap[&key(tv[s], tv[(s + 1) % 3])];
+                C2Edge {
+                    second: edge_second[e],
+                    neighbour: across(tri, &tris, e, t).map(|i| pts[i]),
+                }
+            });
+            let split = C2Split::new(&C2Data {
+                vertices: v,
+                jets: tv.map(|i| jets[i].clone()),
+                edges,
+            })
+            .map_err(|e| in_triangle(t, e))?;
+            for p in split.patches() {
+                ords.extend_from_slice(p.points());
+            }
+            data.push(TriData::C2(edges));
+        }
+        Self::finish(Scheme::C2, 6, tri, tris, jets, data, ords)
+    }
+
+    /// The interpolant of a test function with every datum taken exactly from it: jets
+    /// (order 1 or 3), edge-midpoint gradients (C¹ with [`EdgeRule::Data`]) or second normal
+    /// derivatives (C²).
+    pub fn from_source(tri: &Triangulation, source: &Source, scheme: Scheme) -> Result<Self> {
+        let pts = tri.points();
+        match scheme {
+            Scheme::C1(rule) => {
+                let jets: Vec<Jet> = pts.iter().map(|p| source.jet(*p, 1)).collect();
+                let eg: Vec<DVec2> = tri
+                    .edges()
+                    .iter()
+                    .map(|e| source.gradient((pts[e.a] + pts[e.b]) * 0.5))
+                    .collect();
+                Self::c1(tri, &jets, rule, Some(&eg))
+            }
+            Scheme::C2 => {
+                let jets: Vec<Jet> = pts.iter().map(|p| source.jet(*p, 3)).collect();
+                let second: Vec<f64> = tri
+                    .edges()
+                    .iter()
+                    .map(|e| {
+                        let (a, b) = (pts[e.a], pts[e.b]);
+                        let n = (b - a).perp().normalize();
+                        source.jet((a + b) * 0.5, 2).directional(&[n, n])
+                    })
+                    .collect();
+                Self::c2(tri, &jets, &second)
+            }
+        }
+    }
+
+    /// The C² edge data estimated from vertex 3-jets: D_N²f(M) as the mean of the two end
+    /// vertices' cubic Taylor predictions (exact for cubics).
+    pub fn edge_second_from_jets(tri: &Triangulation, jets: &[Jet]) -> Result<Vec<f64>> {
+        let pts = tri.points();
+        check_jets(pts.len(), jets, 2)?;
+        Ok(tri
+            .edges()
+            .iter()
+            .map(|e| {
+                let (a, b) = (pts[e.a], pts[e.b]);
+                let m = (a + b) * 0.5;
+                let n = (b - a).perp().normalize();
+                let pred = |j: &Jet, h: DVec2| {
+                    // Second derivative of the Taylor polynomial at offset h: the jet's
+                    // second derivative plus the third-order term's gradient·h.
+                    let j3 = j.truncated(3);
+                    j3.directional(&[n, n]) + j3.directional(&[n, n, h])
+                };
+                0.5 * (pred(&jets[e.a], m - a) + pred(&jets[e.b], m - b))
+            })
+            .collect())
+    }
+
+    fn finish(
+        scheme: Scheme,
+        degree: usize,
+        tri: &Triangulation,
+        tris: Vec<[usize; 3]>,
+        jets: &[Jet],
+        data: Vec<TriData>,
+        ords: Vec<f64>,
+    ) -> Result<Self> {
+        let pts = tri.points();
+        let bary = tris
+            .iter()
+            .map(|t| {
+                let [p0, p1, p2] = t.map(|i| pts[i]);
+                let a = (p1 - p0).perp_dot(p2 - p0);
+                // λ0 = (p1 − p)×(p2 − p)/a, linear in p.
+                let g0 = (p1 - p2).perp() / a; // ∇λ0 = perp(p2 − p1)·(−1)/a
+                let g1 = (p2 - p0).perp() / a;
+                let g0 = -g0;
+                let g1 = -g1;
+                let c0 = 1.0 - g0.dot(p0);
+                let c1 = -g1.dot(p0);
+                [g0.x, g0.y, c0, g1.x, g1.y, c1]
+            })
+            .collect();
+        let grid = Grid::new(pts, &tris);
+        Ok(CloughTocher {
+            scheme,
+            degree,
+            points: pts.to_vec(),
+            triangles: tris,
+            jets: jets.to_vec(),
+            data,
+            ords,
+            bary,
+            grid,
+        })
+    }
+
+    /// The scheme.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// The polynomial degree on the subtriangles (3 or 6).
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The triangles, counter-clockwise, in the triangulation's order.
+    pub fn triangles(&self) -> &[[usize; 3]] {
+        &self.triangles
+    }
+
+    /// The vertex jets used.
+    pub fn jets(&self) -> &[Jet] {
+        &self.jets
+    }
+
+    #[inline]
+    fn lambda(&self, t: usize, p: DVec2) -> DVec3 {
+        let b = &self.bary[t];
+        let l0 = b[0] * p.x + b[1] * p.y + b[2];
+        let l1 = b[3] * p.x + b[4] * p.y + b[5];
+        DVec3::new(l0, l1, 1.0 - l0 - l1)
+    }
+
+    /// The triangle containing p and p's barycentric coordinates there, or `None` outside.
+    pub fn locate(&self, p: DVec2) -> Option<(usize, DVec3)> {
+        for &t in self.grid.candidates(p) {
+            let l = self.lambda(t as usize, p);
+            if l.min_element() >= -1e-12 {
+                return Some((t as usize, l));
+            }
+        }
+        None
+    }
+
+    /// Value and gradient in triangle t at macro barycentric coordinates l.
+    #[inline]
+    pub fn eval_in(&self, t: usize, l: DVec3) -> (f64, DVec2) {
+        let n = self.degree;
+        let m = ordinate_count(n);
+        let (s, u) = sub_barycentric(l);
+        let base = (3 * t + s) * m;
+        let mut buf = [0.0f64; 28];
+        buf[..m].copy_from_slice(&self.ords[base..base + m]);
+        for deg in (2..=n).rev() {
+            casteljau_step(&mut buf[..], deg, u);
+        }
+        let value = u.x * buf[0] + u.y * buf[1] + u.z * buf[2];
+        let b = &self.bary[t];
+        let gl = [
+            DVec2::new(b[0], b[1]),
+            DVec2::new(b[3], b[4]),
+            DVec2::new(-b[0] - b[3], -b[1] - b[4]),
+        ];
+        let o = (s + 2) % 3;
+        let ga = gl[s] - gl[o];
+        let gb = gl[(s + 1) % 3] - gl[o];
+        let gc = gl[o] * 3.0;
+        let grad = (ga * buf[0] + gb * buf[1] + gc * buf[2]) * n as f64;
+        (value, grad)
+    }
+
+    /// Value and gradient at p, `None` outside the triangulation.
+    #[inline]
+    pub fn eval(&self, p: DVec2) -> Option<(f64, DVec2)> {
+        self.locate(p).map(|(t, l)| self.eval_in(t, l))
+    }
+
+    /// The value at p, `None` outside.
+    pub fn value(&self, p: DVec2) -> Option<f64> {
+        self.eval(p).map(|x| x.0)
+    }
+
+    /// Value and gradient at p; outside the triangulation NaN or an error, as chosen.
+    pub fn eval_or(&self, p: DVec2, outside: Outside) -> Result<(f64, DVec2)> {
+        match (self.eval(p), outside) {
+            (Some(x), _) => Ok(x),
+            (None, Outside::Nan) => Ok((f64::NAN, DVec2::splat(f64::NAN))),
+            (None, Outside::Error) => Err(Error::OutOfDomain(format!(
+                "the point {p} lies outside the triangulation"
+            ))),
+        }
+    }
+
+    /// The three subtriangle patches of triangle t, over (P_s, P_{s+1}, C), with domains.
+    pub fn patches(&self, t: usize) -> Result<[TrianglePatch<f64>; 3]> {
+        if t >= self.triangles.len() {
+            return Err(Error::Invalid(format!(
+                "triangle {t} does not exist ({} triangles)",
+                self.triangles.len()
+            )));
+        }
+        let v = self.triangles[t].map(|i| self.points[i]);
+        check_triangle(v, "triangle")?;
+        let c = centroid(v);
+        let m = ordinate_count(self.degree);
+        let mut out = Vec::with_capacity(3);
+        for s in 0..3 {
+            let d = Domain::new(v[s], v[(s + 1) % 3], c)?;
+            let base = (3 * t + s) * m;
+            out.push(TrianglePatch::with_domain(
+                self.degree,
+                self.ords[base..base + m].to_vec(),
+                d,
+            )?);
+        }
+        Ok([out[0].clone(), out[1].clone(), out[2].clone()])
+    }
+
+    /// The C¹ construction record of triangle t (Fig. 9 steps), for a C¹ interpolant.
+    pub fn c1_split(&self, t: usize) -> Result<C1Split> {
+        match self.data.get(t) {
+            Some(TriData::C1(edges)) => {
+                let tv = self.triangles[t];
+                C1Split::new(&C1Data {
+                    vertices: tv.map(|i| self.points[i]),
+                    jets: tv.map(|i| self.jets[i].clone()),
+                    edges: *edges,
+                })
+            }
+            _ => Err(Error::Invalid(format!(
+                "triangle {t} has no C¹ construction in this interpolant"
+            ))),
+        }
+    }
+
+    /// The C² construction record of triangle t (Fig. 11 steps), for a C² interpolant.
+    pub fn c2_split(&self, t: usize) -> Result<C2Split> {
+        match self.data.get(t) {
+            Some(TriData::C2(edges)) => {
+                let tv = self.triangles[t];
+                C2Split::new(&C2Data {
+                    vertices: tv.map(|i| self.points[i]),
+                    jets: tv.map(|i| self.jets[i].clone()),
+                    edges: *edges,
+                })
+            }
+            _ => Err(Error::Invalid(format!(
+                "triangle {t} has no C² construction in this interpolant"
+            ))),
+        }
+    }
+
+    /// The derivatives of order `order` (all ∂^{order}/∂x^a∂y^b, b = 0..=order) of the piece
+    /// of triangle t at the point p (extrapolated from the subtriangle of p).
+    pub fn partials_in(&self, t: usize, p: DVec2, order: usize) -> Result<Vec<f64>> {
+        let patches = self.patches(t)?;
+        let (s, u) = sub_barycentric(self.lambda(t, p));
+        let d = patches[s].domain().copied().expect("with domain");
+        let (dx, dy) = (d.direction(DVec2::X), d.direction(DVec2::Y));
+        Ok((0..=order)
+            .map(|b| {
+                let mut dirs = vec![dx; order - b];
+                dirs.extend(std::iter::repeat_n(dy, b));
+                patches[s].mixed_derivative(u, &dirs)
+            })
+            .collect())
+    }
+
+    /// The largest jump of the derivatives of order 0..=`order` across the interior edges of
+    /// the triangulation, sampled at `samples` points per edge (the ends excluded):
+    /// `jumps[r]` = max over edges, points and partials of order r.
+    pub fn edge_jumps(&self, order: usize, samples: usize) -> Result<Vec<f64>> {
+        let mut owner: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+        for (t, tv) in self.triangles.iter().enumerate() {
+            for s in 0..3 {
+                owner
+                    .entry(key(tv[s], tv[(s + 1) % 3]))
+                    .or_default()
+                    .push(t);
+            }
+        }
+        let mut jumps = vec![0.0f64; order + 1];
+        for ((a, b), ts) in owner {
+            if ts.len() != 2 {
+                continue;
+            }
+            for q in 1..=samples {
+                let t = q as f64 / (samples + 1) as f64;
+                let p = self.points[a] * (1.0 - t) + self.points[b] * t;
+                for (r, jump) in jumps.iter_mut().enumerate() {
+                    let x = self.partials_in(ts[0], p, r)?;
+                    let y = self.partials_in(ts[1], p, r)?;
+                    for (u, v) in x.iter().zip(&y) {
+                        *jump = jump.max((u - v).abs());
+                    }
+                }
+            }
+        }
+        Ok(jumps)
+    }
+}
+
+fn check_jets(n: usize, jets: &[Jet], order: usize) -> Result<()> {
+    if jets.len() != n {
+        return Err(Error::count("vertex data (one per point)", n, jets.len()));
+    }
+    if let Some(v) = jets.iter().position(|j| j.order() < order) {
+        return Err(Error::Invalid(format!(
+            "point {v} has derivatives up to order {}, the scheme needs {order}",
+            jets[v].order()
+        )));
+    }
+    Ok(())
+}
+
+fn in_triangle(t: usize, e: Error) -> Error {
+    match e {
+        Error::Degenerate(m) => Error::Degenerate(format!("triangle {t}: {m}")),
+        Error::Invalid(m) => Error::Invalid(format!("triangle {t}: {m}")),
+        Error::NonFinite(m) => Error::NonFinite(format!("triangle {t}: {m}")),
+        other => other,
+    }
+}

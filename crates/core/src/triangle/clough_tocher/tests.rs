@@ -1,0 +1,392 @@
+use super::c1::{EdgeDatum, EdgeRule, sub_barycentric};
+use super::c2::completion_diagnostics;
+use super::*;
+use crate::triangle::mesh::Triangulation;
+use crate::triangle::scattered::{Source, local_jets, min_energy_gradients};
+use crate::triangle::{Domain, TrianglePatch, multi_indices};
+use glam::{DVec2, DVec3};
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn point(&mut self) -> DVec2 {
+        DVec2::new(self.next(), self.next())
+    }
+}
+
+fn scattered(n: usize, seed: u64) -> Vec<DVec2> {
+    let mut r = Rng(seed);
+    let mut pts = vec![
+        DVec2::new(0.0, 0.0),
+        DVec2::new(1.0, 0.0),
+        DVec2::new(1.0, 1.0),
+        DVec2::new(0.0, 1.0),
+    ];
+    while pts.len() < n {
+        pts.push(r.point());
+    }
+    pts
+}
+
+fn cubic() -> Source {
+    Source::Polynomial(vec![
+        (0.5, 0, 0),
+        (1.0, 1, 0),
+        (-2.0, 0, 1),
+        (1.5, 2, 0),
+        (0.7, 1, 1),
+        (-1.0, 0, 2),
+        (2.0, 3, 0),
+        (-1.2, 2, 1),
+        (0.9, 1, 2),
+        (1.1, 0, 3),
+    ])
+}
+
+fn quadratic() -> Source {
+    Source::Polynomial(vec![
+        (0.5, 0, 0),
+        (1.0, 1, 0),
+        (-2.0, 0, 1),
+        (1.5, 2, 0),
+        (0.7, 1, 1),
+        (-1.0, 0, 2),
+    ])
+}
+
+fn sextic() -> Source {
+    Source::Polynomial(vec![
+        (0.3, 0, 0),
+        (1.0, 1, 1),
+        (-0.5, 2, 2),
+        (0.8, 3, 3),
+        (1.3, 6, 0),
+        (-0.9, 0, 6),
+        (0.6, 5, 1),
+        (-1.4, 1, 4),
+        (0.7, 4, 0),
+        (2.0, 2, 3),
+    ])
+}
+
+#[test]
+fn jet_ordinates_are_the_polynomials_bezier_ordinates() {
+    // A patch whose every ordinate is read off the jet at P1 (exact when the jet order is
+    // the degree) evaluates to the polynomial: an independent check of the blossom formula.
+    let s = cubic();
+    let v = [
+        DVec2::new(0.1, 0.2),
+        DVec2::new(1.3, -0.1),
+        DVec2::new(0.4, 0.9),
+    ];
+    let jet = s.jet(v[0], 3);
+    let pts = multi_indices(3)
+        .into_iter()
+        .map(|[_, j, k]| jet_ordinate(&jet, v[1] - v[0], v[2] - v[0], 3, j, k))
+        .collect();
+    let p = TrianglePatch::with_domain(3, pts, Domain::from_array(v).unwrap()).unwrap();
+    let mut r = Rng(3);
+    for _ in 0..20 {
+        let q = r.point();
+        assert!((p.eval_at(q).unwrap() - s.value(q)).abs() < 1e-12);
+    }
+}
+
+fn c1_data(s: &Source, v: [DVec2; 3]) -> C1Data {
+    C1Data {
+        vertices: v,
+        jets: v.map(|p| s.jet(p, 1)),
+        edges: [0, 1, 2].map(|m| {
+            let (a, b) = (v[m], v[(m + 1) % 3]);
+            EdgeDatum::from_gradient(a, b, s.gradient((a + b) * 0.5))
+        }),
+    }
+}
+
+#[test]
+fn c1_split_has_cubic_precision_and_is_c2_at_the_centroid() {
+    let s = cubic();
+    let v = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(2.0, 0.3),
+        DVec2::new(0.7, 1.6),
+    ];
+    let split = C1Split::new(&c1_data(&s, v)).unwrap();
+    let mut r = Rng(7);
+    for _ in 0..50 {
+        let l = DVec3::new(r.next(), r.next(), r.next());
+        let l = l / (l.x + l.y + l.z);
+        let p = v[0] * l.x + v[1] * l.y + v[2] * l.z;
+        assert!((split.value(p) - s.value(p)).abs() < 1e-12);
+        assert!((split.gradient(p) - s.gradient(p)).length() < 1e-11);
+    }
+    // Every ordinate is set exactly once, by the step of Fig. 9 it belongs to.
+    let counts: Vec<usize> = C1Step::ALL
+        .iter()
+        .map(|&st| split.step(st).count())
+        .collect();
+    assert_eq!(counts, vec![12, 3, 3, 1]);
+    // Corollary 8: C² at the centroid even for non-polynomial data.
+    let split = C1Split::new(&c1_data(&Source::Franke, v)).unwrap();
+    let c = split.centroid();
+    let second: Vec<Vec<f64>> = split
+        .patches()
+        .iter()
+        .map(|p| {
+            let d = *p.domain().unwrap();
+            let u = d.barycentric(c);
+            let (dx, dy) = (d.direction(DVec2::X), d.direction(DVec2::Y));
+            vec![
+                p.mixed_derivative(u, &[dx, dx]),
+                p.mixed_derivative(u, &[dx, dy]),
+                p.mixed_derivative(u, &[dy, dy]),
+            ]
+        })
+        .collect();
+    let mut worst: f64 = 0.0;
+    for a in &second[1..] {
+        for (x, y) in a.iter().zip(&second[0]) {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    println!("C¹ split, Franke: largest second-derivative jump at the centroid {worst:.2e}");
+    assert!(worst < 1e-9 * (1.0 + second[0][0].abs()));
+}
+
+#[test]
+fn c1_rejects_bad_input() {
+    let s = cubic();
+    let v = [DVec2::ZERO, DVec2::X, DVec2::X * 2.0];
+    assert!(matches!(
+        C1Split::new(&c1_data(&s, v)),
+        Err(crate::Error::Degenerate(_))
+    ));
+    let v = [DVec2::ZERO, DVec2::X, DVec2::Y];
+    let mut d = c1_data(&s, v);
+    d.edges[0].direction = DVec2::X; // parallel to edge 0
+    let e = C1Split::new(&d).unwrap_err();
+    assert!(e.to_string().contains("parallel"), "{e}");
+    assert!(EdgeRule::parse("normal").is_err());
+    assert_eq!(
+        EdgeRule::parse("centroid-linear").unwrap(),
+        EdgeRule::CentroidLinear
+    );
+}
+
+fn max_error(ct: &CloughTocher, s: &Source, seed: u64) -> (f64, f64) {
+    let mut r = Rng(seed);
+    let (mut ev, mut eg) = (0.0f64, 0.0f64);
+    for _ in 0..300 {
+        let p = r.point();
+        let (v, g) = ct.eval(p).expect("inside the unit square");
+        ev = ev.max((v - s.value(p)).abs());
+        eg = eg.max((g - s.gradient(p)).length());
+    }
+    (ev, eg)
+}
+
+#[test]
+fn c1_over_a_triangulation_precision_and_continuity() {
+    let tri = Triangulation::delaunay(scattered(60, 11)).unwrap();
+    // Cubic precision with E1 data.
+    let ct = CloughTocher::from_source(&tri, &cubic(), Scheme::C1(EdgeRule::Data)).unwrap();
+    let (ev, eg) = max_error(&ct, &cubic(), 1);
+    println!("C¹ data rule, cubic: max value error {ev:.2e}, gradient error {eg:.2e}");
+    assert!(ev < 1e-12 && eg < 1e-10);
+    // Quadratic precision of both reduced rules; they are not exact for cubics.
+    for rule in [EdgeRule::NormalLinear, EdgeRule::CentroidLinear] {
+        let ct = CloughTocher::from_source(&tri, &quadratic(), Scheme::C1(rule)).unwrap();
+        let (ev, eg) = max_error(&ct, &quadratic(), 2);
+        println!(
+            "C¹ {}, quadratic: max value error {ev:.2e}, gradient error {eg:.2e}",
+            rule.name()
+        );
+        assert!(ev < 1e-12 && eg < 1e-10);
+        let ct = CloughTocher::from_source(&tri, &cubic(), Scheme::C1(rule)).unwrap();
+        let (ev, _) = max_error(&ct, &cubic(), 2);
+        assert!(ev > 1e-6, "{} should not reproduce cubics", rule.name());
+    }
+    // Gradient continuity across every interior edge, for data from Franke's function.
+    for rule in [
+        EdgeRule::Data,
+        EdgeRule::NormalLinear,
+        EdgeRule::CentroidLinear,
+    ] {
+        let ct = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C1(rule)).unwrap();
+        let j = ct.edge_jumps(2, 5).unwrap();
+        println!(
+            "C¹ {}, Franke: largest jump across interior edges: value {:.2e}, gradient {:.2e}, second derivatives {:.2e}",
+            rule.name(),
+            j[0],
+            j[1],
+            j[2]
+        );
+        assert!(j[0] < 1e-13 && j[1] < 1e-11, "{j:?}");
+        // Only C¹: the second derivatives do jump.
+        assert!(j[2] > 1e-3);
+    }
+}
+
+#[test]
+fn fast_evaluation_matches_the_patches_and_outside_is_reported() {
+    let tri = Triangulation::delaunay(scattered(30, 5)).unwrap();
+    for scheme in [Scheme::C1(EdgeRule::CentroidLinear), Scheme::C2] {
+        let ct = CloughTocher::from_source(&tri, &Source::Franke, scheme).unwrap();
+        let mut r = Rng(9);
+        for _ in 0..100 {
+            let p = r.point();
+            let (t, l) = ct.locate(p).unwrap();
+            let (v, g) = ct.eval_in(t, l);
+            let patches = ct.patches(t).unwrap();
+            let (s, u) = sub_barycentric(l);
+            assert!((patches[s].eval(u) - v).abs() < 1e-12);
+            let pg = patches[s].gradient(u).unwrap();
+            assert!((DVec2::new(pg[0], pg[1]) - g).length() < 1e-9 * (1.0 + g.length()));
+        }
+        for q in [
+            DVec2::new(-0.1, 0.5),
+            DVec2::new(0.5, 1.0001),
+            DVec2::splat(9.0),
+        ] {
+            assert!(ct.eval(q).is_none());
+            assert!(ct.eval_or(q, Outside::Nan).unwrap().0.is_nan());
+            assert!(matches!(
+                ct.eval_or(q, Outside::Error),
+                Err(crate::Error::OutOfDomain(_))
+            ));
+        }
+        // Boundary points and vertices are inside.
+        assert!(ct.eval(DVec2::new(0.5, 0.0)).is_some());
+        assert!(ct.eval(DVec2::new(1.0, 1.0)).is_some());
+    }
+}
+
+#[test]
+fn c1_with_estimated_gradients_reproduces_linear_data() {
+    let tri = Triangulation::delaunay(scattered(40, 2)).unwrap();
+    let pts = tri.points();
+    let lin = Source::Polynomial(vec![(1.0, 0, 0), (-0.5, 1, 0), (2.0, 0, 1)]);
+    let vals: Vec<f64> = pts.iter().map(|p| lin.value(*p)).collect();
+    let edges: Vec<[usize; 2]> = tri.edges().iter().map(|e| [e.a, e.b]).collect();
+    let g = min_energy_gradients(pts, &vals, &edges).unwrap();
+    let jets: Vec<_> = vals
+        .iter()
+        .zip(&g.gradients)
+        .map(|(v, g)| crate::triangle::scattered::Jet::linear(*v, *g))
+        .collect();
+    let ct = CloughTocher::c1(&tri, &jets, EdgeRule::CentroidLinear, None).unwrap();
+    let (ev, eg) = max_error(&ct, &lin, 4);
+    assert!(ev < 1e-12 && eg < 1e-11, "{ev} {eg}");
+}
+
+#[test]
+fn c2_completion_has_four_free_ordinates_and_a_unique_rule() {
+    let (unknowns, rank, sigma) = completion_diagnostics();
+    println!(
+        "C² completion: {unknowns} ordinates after step 1, C² rank {rank}, C³-rule smallest singular value {sigma:.3e}"
+    );
+    assert_eq!((unknowns, rank), (16, 12));
+    assert!(sigma > 1e-6);
+}
+
+#[test]
+fn c2_has_sextic_precision_and_is_c2_everywhere() {
+    let tri = Triangulation::delaunay(scattered(25, 21)).unwrap();
+    let s = sextic();
+    let ct = CloughTocher::from_source(&tri, &s, Scheme::C2).unwrap();
+    let (ev, eg) = max_error(&ct, &s, 8);
+    println!("C² scheme, sextic data: max value error {ev:.2e}, gradient error {eg:.2e}");
+    assert!(ev < 1e-10 && eg < 1e-9, "{ev} {eg}");
+    // C² across all triangulation edges, for Franke's function (not C³).
+    let ct = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C2).unwrap();
+    let j = ct.edge_jumps(3, 4).unwrap();
+    println!(
+        "C² scheme, Franke: largest jumps across triangulation edges by order 0..3: {:?}",
+        j.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>()
+    );
+    assert!(j[0] < 1e-12 && j[1] < 1e-10 && j[2] < 1e-7, "{j:?}");
+    assert!(j[3] > 1e-3);
+    // Inside each split: C² across the interior edges, C³ at the centroid (Corollary 8,
+    // Theorem 10).
+    let mut worst = [0.0f64; 4];
+    let mut centre3 = 0.0f64;
+    for t in 0..ct.triangles().len() {
+        let split = ct.c2_split(t).unwrap();
+        let v = split.vertices();
+        let c = centroid(v);
+        let patches = split.patches();
+        let partials = |s: usize, p: DVec2, r: usize| {
+            let d = *patches[s].domain().unwrap();
+            let u = d.barycentric(p);
+            let (dx, dy) = (d.direction(DVec2::X), d.direction(DVec2::Y));
+            (0..=r)
+                .map(|b| {
+                    let mut dirs = vec![dx; r - b];
+                    dirs.extend(std::iter::repeat_n(dy, b));
+                    patches[s].mixed_derivative(u, &dirs)
+                })
+                .collect::<Vec<_>>()
+        };
+        for s in 0..3 {
+            // Edge P_{s+1}C between T_s and T_{s+1}.
+            for q in 1..=4 {
+                let tt = q as f64 / 5.0;
+                let p = v[(s + 1) % 3] * (1.0 - tt) + c * tt;
+                for r in 0..=3 {
+                    let a = partials(s, p, r);
+                    let b = partials((s + 1) % 3, p, r);
+                    for (x, y) in a.iter().zip(&b) {
+                        worst[r] = worst[r].max((x - y).abs());
+                    }
+                }
+            }
+            let a = partials(s, c, 3);
+            let b = partials((s + 1) % 3, c, 3);
+            for (x, y) in a.iter().zip(&b) {
+                centre3 = centre3.max((x - y).abs());
+            }
+        }
+        if t == 0 {
+            let counts: Vec<usize> = C2Step::ALL
+                .iter()
+                .map(|&st| split.step(st).count())
+                .collect();
+            assert_eq!(counts.iter().sum::<usize>(), 64);
+            assert_eq!(&counts[3..], &[4, 6, 6]);
+        }
+    }
+    println!(
+        "C² scheme, Franke: largest jumps across the split's interior edges by order 0..3: {:?}; third derivatives at the centroid: {centre3:.2e}",
+        worst.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>()
+    );
+    assert!(
+        worst[0] < 1e-12 && worst[1] < 1e-10 && worst[2] < 1e-7,
+        "{worst:?}"
+    );
+    assert!(centre3 < 1e-5 * (1.0 + worst[3]), "{centre3}");
+}
+
+#[test]
+fn c2_with_estimated_jets_reproduces_cubics() {
+    let tri = Triangulation::delaunay(scattered(50, 4)).unwrap();
+    let pts = tri.points();
+    let s = cubic();
+    let vals: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+    let mut adj = vec![Vec::new(); pts.len()];
+    for e in tri.edges() {
+        adj[e.a].push(e.b);
+        adj[e.b].push(e.a);
+    }
+    let jets = local_jets(pts, &vals, &adj, 3).unwrap();
+    let second = CloughTocher::edge_second_from_jets(&tri, &jets).unwrap();
+    let ct = CloughTocher::c2(&tri, &jets, &second).unwrap();
+    let (ev, eg) = max_error(&ct, &s, 5);
+    println!("C² with estimated 3-jets, cubic data: value error {ev:.2e}, gradient {eg:.2e}");
+    assert!(ev < 1e-8 && eg < 1e-7);
+}
