@@ -218,7 +218,7 @@ impl Default for Camera {
         Camera {
             yaw: -0.6,
             pitch: 0.55,
-            distance: 3.2,
+            distance: 2.6,
             target: [0.5, 0.5, 0.2],
         }
     }

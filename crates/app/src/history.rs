@@ -81,6 +81,11 @@ impl History {
         }
     }
 
+    /// The most recent undo entry (the state before the last recorded edit).
+    pub fn last(&self) -> Option<&Document> {
+        self.undo.last()
+    }
+
     /// Whether [`History::undo`] would do something.
     pub fn can_undo(&self) -> bool {
         !self.undo.is_empty() || self.pending.is_some()

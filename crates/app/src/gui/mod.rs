@@ -1,11 +1,30 @@
 //! The editor window (eframe 0.37, wgpu renderer).
 //!
-//! First version: a cubic Bézier curve whose control points can be dragged.
+//! Layout: a menu bar (with keyboard shortcuts), a status bar with live figures, an inspector
+//! on the left, and the workspace in the middle — for composition the parameter domain of the
+//! surface (where the user draws domain curves) beside the 3-D view of the surface carrying the
+//! composed curves (Lasser 1991, Theorem 1: a degree-N curve in the domain of a degree-(l, m)
+//! surface is a Bézier curve of degree (l+m)·N on it).
+//!
+//! [`EditorApp::show`] draws one frame into any [`egui::Ui`]; the eframe window and the
+//! egui_kittest tests (no GPU) both call it.
 
-use blossom::curve::BezierCurve;
-use blossom::glam::DVec2;
+mod compute;
+mod domain;
+mod files;
+mod inspector;
+mod menu;
+mod view3d;
+
+pub use compute::{ComposedCurve, Composer};
+pub use domain::DomainMap;
+pub use files::{Autosave, FileDialog, FileDialogKind, examples};
+
+use crate::document::{Document, Theme, Workspace};
+use crate::history::History;
 use eframe::egui;
 use std::path::PathBuf;
+use std::time::Duration;
 
 /// How the editor starts.
 #[derive(Debug, Clone, Default)]
@@ -32,6 +51,17 @@ pub struct SmokeControl {
 }
 
 impl SmokeControl {
+    /// No smoke run: the window stays open.
+    pub fn none() -> Self {
+        SmokeControl {
+            frames: None,
+            screenshot: None,
+            frame: 0,
+            requested: false,
+            done: Default::default(),
+        }
+    }
+
     /// From the options and the environment.
     pub fn from_env(frames: Option<u64>) -> Self {
         let frames = frames.or_else(|| {
@@ -44,10 +74,13 @@ impl SmokeControl {
         SmokeControl {
             frames,
             screenshot,
-            frame: 0,
-            requested: false,
-            done: Default::default(),
+            ..SmokeControl::none()
         }
+    }
+
+    /// Whether this is a self-closing run (no autosave, no recovery prompt).
+    pub fn active(&self) -> bool {
+        self.frames.is_some()
     }
 
     /// Call once per frame.
@@ -112,86 +145,377 @@ pub fn run_editor(opts: EditorOptions) -> Result<(), eframe::Error> {
     eframe::run_native(
         "Blossom",
         native,
-        Box::new(move |_cc| Ok(Box::new(EditorApp::new(smoke)))),
+        Box::new(move |_cc| {
+            let autosave = if smoke.active() {
+                None
+            } else {
+                Some(Autosave::default_location())
+            };
+            let mut app = EditorApp::new(autosave);
+            if let Some(path) = &opts.open {
+                app.open_path(path.clone());
+            }
+            app.smoke = smoke;
+            Ok(Box::new(app))
+        }),
     )
+}
+
+/// What is selected in the document.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Selection {
+    /// Control point `point` of domain curve `curve`.
+    CurvePoint {
+        /// Index into `Document::curves`.
+        curve: usize,
+        /// Control point index.
+        point: usize,
+    },
+    /// Control point `point` of surface `surface`.
+    SurfacePoint {
+        /// Index into `Document::surfaces`.
+        surface: usize,
+        /// Control point index (row-major, DESIGN.md §3).
+        point: usize,
+    },
+}
+
+/// A status line message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    /// The text.
+    pub text: String,
+    /// An error (shown in red) or information.
+    pub error: bool,
 }
 
 /// The editor's state.
 #[derive(Debug)]
 pub struct EditorApp {
-    /// Control points of the example curve, in the unit square.
-    pub points: Vec<DVec2>,
-    dragging: Option<usize>,
+    /// The document being edited.
+    pub doc: Document,
+    /// Undo/redo.
+    pub history: History,
+    /// Where the document was opened from / saved to.
+    pub path: Option<PathBuf>,
+    /// The document as last saved or opened (for the unsaved-changes mark).
+    pub saved: Document,
+    /// The selected control point.
+    pub selection: Option<Selection>,
+    /// The domain curve new points go to.
+    pub active_curve: Option<usize>,
+    /// The next click in the domain starts a new curve.
+    pub new_curve_pending: bool,
+    /// The composed curves (cache keyed on the inputs).
+    pub composer: Composer,
+    /// An open file dialog (path field, with the system dialog where available).
+    pub file_dialog: Option<FileDialog>,
+    /// The last status message.
+    pub message: Option<Message>,
+    /// Autosave and crash recovery (`None` in tests and smoke runs).
+    pub autosave: Option<Autosave>,
+    /// A recovery file found at start-up, offered to the user.
+    pub recovery: Option<(PathBuf, Document)>,
+    /// Screen rectangle of the domain view in the last frame (for tests).
+    pub domain_rect: Option<egui::Rect>,
+    /// Screen rectangle of the 3-D view in the last frame.
+    pub view_rect: Option<egui::Rect>,
+    /// Show the keyboard shortcuts window.
+    pub show_shortcuts: bool,
+    /// Show the About window.
+    pub show_about: bool,
+    /// Teaching view state.
+    pub teaching: Option<inspector::TeachingState>,
+    view3d: view3d::ViewState,
+    domain: domain::DomainState,
     smoke: SmokeControl,
+    /// Show the control-point-only approximation of FFD instead of the exact one.
+    pub show_approx_ffd: bool,
+    examples: Option<Vec<(String, PathBuf)>>,
+    pending_png: Option<PathBuf>,
+    png_export: Option<std::sync::mpsc::Receiver<Result<String, String>>>,
+    window_title: String,
 }
 
 impl EditorApp {
-    /// The built-in example: one cubic curve.
-    pub fn new(smoke: SmokeControl) -> Self {
+    /// The editor on the built-in example scene. With `autosave`, a recovery file left by an
+    /// unclean exit is offered, and the document is autosaved periodically.
+    pub fn new(autosave: Option<Autosave>) -> Self {
+        let doc = Document::default_scene();
+        let recovery = autosave.as_ref().and_then(Autosave::find_recovery);
         EditorApp {
-            points: vec![
-                DVec2::new(0.1, 0.2),
-                DVec2::new(0.3, 0.9),
-                DVec2::new(0.7, 0.1),
-                DVec2::new(0.9, 0.8),
-            ],
-            dragging: None,
-            smoke,
+            saved: doc.clone(),
+            doc,
+            history: History::new(),
+            path: None,
+            selection: None,
+            active_curve: Some(0),
+            new_curve_pending: false,
+            composer: Composer::default(),
+            file_dialog: None,
+            message: None,
+            autosave,
+            recovery,
+            domain_rect: None,
+            view_rect: None,
+            show_shortcuts: false,
+            show_about: false,
+            teaching: None,
+            view3d: view3d::ViewState::default(),
+            domain: domain::DomainState::default(),
+            smoke: SmokeControl::none(),
+            show_approx_ffd: false,
+            examples: None,
+            pending_png: None,
+            png_export: None,
+            window_title: String::new(),
         }
+    }
+
+    /// Whether the document differs from the saved one (the camera alone does not count).
+    pub fn dirty(&self) -> bool {
+        self.doc.view.camera == self.saved.view.camera && self.doc != self.saved
+            || self.doc.view.camera != self.saved.view.camera && {
+                let mut d = self.doc.clone();
+                d.view.camera = self.saved.view.camera.clone();
+                d != self.saved
+            }
+    }
+
+    /// Sets an information message in the status bar.
+    pub fn info(&mut self, text: impl Into<String>) {
+        self.message = Some(Message {
+            text: text.into(),
+            error: false,
+        });
+    }
+
+    /// Sets an error message in the status bar.
+    pub fn error(&mut self, text: impl Into<String>) {
+        self.message = Some(Message {
+            text: text.into(),
+            error: true,
+        });
+    }
+
+    /// Replaces the document (New, Open, an example, recovery): clears history and selection.
+    pub fn set_document(&mut self, doc: Document, path: Option<PathBuf>) {
+        self.saved = doc.clone();
+        self.doc = doc;
+        self.path = path;
+        self.history.clear();
+        self.selection = None;
+        self.active_curve = if self.doc.curves.is_empty() {
+            None
+        } else {
+            Some(0)
+        };
+        self.new_curve_pending = false;
+        self.teaching = None;
+    }
+
+    /// Opens a scene file; errors go to the status bar (and the file dialog stays usable).
+    pub fn open_path(&mut self, path: PathBuf) -> bool {
+        match Document::load(&path) {
+            Ok(doc) => {
+                self.info(format!("opened {}", path.display()));
+                self.set_document(doc, Some(path));
+                true
+            }
+            Err(e) => {
+                self.error(format!("could not open: {e}"));
+                false
+            }
+        }
+    }
+
+    /// Saves to `path` (atomically); remembers the path on success.
+    pub fn save_to(&mut self, path: PathBuf) -> bool {
+        match self.doc.save(&path) {
+            Ok(()) => {
+                self.info(format!("saved {}", path.display()));
+                self.saved = self.doc.clone();
+                self.path = Some(path);
+                true
+            }
+            Err(e) => {
+                self.error(format!("could not save: {e}"));
+                false
+            }
+        }
+    }
+
+    /// Records a completed single-step edit (`before` = the document before it).
+    pub fn record(&mut self, before: Document) {
+        self.history.record(before, &self.doc);
+    }
+
+    /// Undo (Ctrl+Z).
+    pub fn undo(&mut self) {
+        let view = self.doc.view.clone();
+        if self.history.undo(&mut self.doc) {
+            // View settings are not edits: keep the current ones.
+            self.doc.view = view;
+            self.fix_selection();
+            self.info("undone");
+        }
+    }
+
+    /// Redo (Ctrl+Shift+Z, Ctrl+Y).
+    pub fn redo(&mut self) {
+        let view = self.doc.view.clone();
+        if self.history.redo(&mut self.doc) {
+            self.doc.view = view;
+            self.fix_selection();
+            self.info("redone");
+        }
+    }
+
+    /// Drops a selection or active curve that no longer exists.
+    fn fix_selection(&mut self) {
+        let doc = &self.doc;
+        let valid = |s: &Selection| match *s {
+            Selection::CurvePoint { curve, point } => {
+                doc.curve_net(curve).is_some_and(|c| point < c.points.len())
+            }
+            Selection::SurfacePoint { surface, point } => doc
+                .surface_net(surface)
+                .is_some_and(|s| point < s.points.len()),
+        };
+        if !self.selection.as_ref().is_some_and(valid) {
+            self.selection = None;
+        }
+        if self
+            .active_curve
+            .is_some_and(|c| c >= self.doc.curves.len())
+        {
+            self.active_curve = self.doc.curves.len().checked_sub(1);
+        }
+    }
+
+    /// Deletes the selected control point (a curve left without points is removed).
+    pub fn delete_selected(&mut self) {
+        let Some(Selection::CurvePoint { curve, point }) = self.selection else {
+            if self.selection.is_some() {
+                self.info("surface control points cannot be deleted; change the degree instead");
+            }
+            return;
+        };
+        let Some(mut net) = self.doc.curve_net(curve) else {
+            return;
+        };
+        let before = self.doc.clone();
+        net.points.remove(point);
+        if let Some(w) = &mut net.weights {
+            w.remove(point);
+        }
+        if net.points.is_empty() {
+            self.doc.curves.remove(curve);
+            self.selection = None;
+            self.info("curve deleted");
+        } else {
+            self.doc.set_curve_net(curve, &net);
+            self.selection = Some(Selection::CurvePoint {
+                curve,
+                point: point.min(net.points.len() - 1),
+            });
+        }
+        self.record(before);
+        self.fix_selection();
+    }
+
+    /// Draws one frame of the editor into `ui` (the whole window).
+    pub fn show(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        ctx.set_theme(match self.doc.view.theme {
+            Theme::Dark => egui::Theme::Dark,
+            Theme::Light => egui::Theme::Light,
+        });
+        self.handle_shortcuts(&ctx);
+        egui::Panel::top("menu_bar").show(ui, |ui| self.menu_bar(ui));
+        egui::Panel::bottom("status_bar").show(ui, |ui| self.status_bar(ui));
+        egui::Panel::left("inspector")
+            .default_size(250.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.inspector(ui));
+            });
+        egui::CentralPanel::default().show(ui, |ui| match self.doc.view.workspace {
+            Workspace::Composition | Workspace::Triangles => self.composition_workspace(ui),
+            Workspace::Ffd => self.ffd_workspace(ui),
+        });
+        self.windows(&ctx);
+        self.poll_png_export(&ctx);
+        // Inspector edits (drag values, text fields) end when the pointer is released and no
+        // field has keyboard focus: that makes one undo step.
+        if self.history.in_progress()
+            && !ctx.input(|i| i.pointer.any_down())
+            && !ctx.egui_wants_keyboard_input()
+        {
+            self.history.commit(&self.doc);
+        }
+        let dirty = self.dirty();
+        if let Some(a) = &mut self.autosave {
+            if let Err(e) = a.tick(&self.doc, dirty) {
+                self.message = Some(Message {
+                    text: format!("autosave failed: {e}"),
+                    error: true,
+                });
+            }
+            ctx.request_repaint_after(Duration::from_secs(5));
+        }
+    }
+
+    fn composition_workspace(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        let gap = 6.0;
+        let half = (rect.width() - gap) / 2.0;
+        let left = egui::Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
+        let right = egui::Rect::from_min_max(egui::pos2(left.right() + gap, rect.top()), rect.max);
+        self.composer.update(&self.doc);
+        self.domain_view(ui, left);
+        self.view_3d(ui, right);
+        ui.allocate_rect(rect, egui::Sense::hover());
+    }
+
+    fn ffd_workspace(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        self.composer.update(&self.doc);
+        self.view_3d(ui, rect);
+        ui.allocate_rect(rect, egui::Sense::hover());
     }
 }
 
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.smoke.tick(ui.ctx(), frame);
-        egui::CentralPanel::default().show(ui, |ui| {
-            ui.heading("Blossom — cubic Bézier curve (drag the control points)");
-            let (resp, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
-            let rect = resp.rect;
-            let to_screen = |p: DVec2| {
-                egui::pos2(
-                    rect.left() + p.x as f32 * rect.width(),
-                    rect.bottom() - p.y as f32 * rect.height(),
-                )
-            };
-            let from_screen = |q: egui::Pos2| {
-                DVec2::new(
-                    ((q.x - rect.left()) / rect.width()) as f64,
-                    ((rect.bottom() - q.y) / rect.height()) as f64,
-                )
-            };
-            if resp.drag_started()
-                && let Some(pos) = resp.interact_pointer_pos()
-            {
-                self.dragging = self
-                    .points
-                    .iter()
-                    .position(|&p| to_screen(p).distance(pos) < 12.0);
-            }
-            if resp.dragged()
-                && let (Some(i), Some(pos)) = (self.dragging, resp.interact_pointer_pos())
-            {
-                self.points[i] = from_screen(pos).clamp(DVec2::ZERO, DVec2::ONE);
-            }
-            if resp.drag_stopped() {
-                self.dragging = None;
-            }
-            let curve = BezierCurve::from_points_unchecked(self.points.clone());
-            let poly: Vec<egui::Pos2> = (0..=200)
-                .map(|k| to_screen(curve.eval(k as f64 / 200.0)))
-                .collect();
-            let net: Vec<egui::Pos2> = self.points.iter().map(|&p| to_screen(p)).collect();
-            painter.add(egui::Shape::line(
-                net.clone(),
-                egui::Stroke::new(1.0, egui::Color32::GRAY),
-            ));
-            painter.add(egui::Shape::line(
-                poly,
-                egui::Stroke::new(2.5, egui::Color32::from_rgb(220, 80, 120)),
-            ));
-            for p in net {
-                painter.circle_filled(p, 6.0, egui::Color32::from_rgb(60, 120, 220));
-            }
-        });
+        let title = format!(
+            "Blossom — {}{}",
+            self.path
+                .as_ref()
+                .and_then(|p| p.file_name())
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| {
+                    if self.doc.title.is_empty() {
+                        "untitled".into()
+                    } else {
+                        self.doc.title.clone()
+                    }
+                }),
+            if self.dirty() { " •" } else { "" }
+        );
+        if title != self.window_title {
+            ui.ctx()
+                .send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.window_title = title;
+        }
+        self.show(ui);
+    }
+
+    fn on_exit(&mut self) {
+        // A clean exit: no recovery offer next time.
+        if let Some(a) = &self.autosave {
+            a.remove();
+        }
     }
 }

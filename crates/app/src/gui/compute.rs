@@ -1,0 +1,309 @@
+//! What the views draw, computed by `blossom` and cached on the inputs: the composed curves
+//! (Lasser 1991, Theorem 1/3: [`blossom::compose::compose`]), their deviation from F(K(t))
+//! evaluated pointwise, the surface tessellations, and for free-form deformation the exact
+//! deformed surfaces (Theorem 2/4) beside the common control-point-only approximation.
+//!
+//! Nothing is recomposed or approximated here: composed nets come from `blossom::compose`,
+//! points on them from `TensorMap::eval`.
+
+use crate::document::{CurveNet, Document, SurfaceNet};
+use crate::format::{ObjectJson, nums_f64, rows_f64};
+use blossom::compose::{InnerMap, compose};
+use blossom::glam::DVec3;
+use blossom::tensor::TensorMap;
+use std::time::Instant;
+
+/// Parameter samples used to measure the deviation |C(t) − F(K(t))| and to draw curves.
+pub const CURVE_SAMPLES: usize = 200;
+
+/// Grid resolution of surface tessellations (per direction).
+pub const SURFACE_GRID: usize = 32;
+
+/// A composed curve C = F∘K.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComposedCurve {
+    /// Its degree (l + m)·N.
+    pub degree: usize,
+    /// Its control points.
+    pub points: Vec<DVec3>,
+    /// Its weights (rational surface or curve).
+    pub weights: Option<Vec<f64>>,
+    /// C(t) at `CURVE_SAMPLES + 1` equally spaced t.
+    pub samples: Vec<DVec3>,
+    /// max_t |C(t) − F(K(t))| over the samples (F and K evaluated separately).
+    pub deviation: f64,
+    /// Wall time of the composition, ms.
+    pub compose_ms: f64,
+}
+
+/// A tessellated surface: a (g+1)×(g+1) grid of points and normals, row-major in u.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Mesh {
+    /// Grid size g (cells per direction).
+    pub grid: usize,
+    /// Points F(i/g, j/g) at `i*(g+1)+j`.
+    pub points: Vec<DVec3>,
+    /// Unit normals (from neighbouring grid points).
+    pub normals: Vec<DVec3>,
+}
+
+/// One free-form deformation: the deformed embedded surfaces.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Deformed {
+    /// Exact: lattice ∘ embedded surface (Lasser Theorem 2), tessellated.
+    pub exact: Vec<Mesh>,
+    /// Approximate: the embedded nets with each control point moved by the lattice.
+    pub approx: Vec<Mesh>,
+    /// Degrees of the exact composed surfaces.
+    pub degrees: Vec<(usize, usize)>,
+    /// max |exact − approx| over the grid points.
+    pub approx_error: f64,
+    /// Time to compose all patches, ms.
+    pub compose_ms: f64,
+    /// An error message if the lattice could not be used.
+    pub error: Option<String>,
+}
+
+/// The cache: recomputes an entry only when its inputs change.
+#[derive(Debug, Default)]
+pub struct Composer {
+    curve_keys: Vec<Option<(SurfaceNet, CurveNet)>>,
+    /// Per domain curve: its composition, or why there is none.
+    pub curves: Vec<Result<ComposedCurve, String>>,
+    surface_keys: Vec<Option<SurfaceNet>>,
+    /// Per surface: its tessellation (empty for non-tensor surfaces).
+    pub meshes: Vec<Mesh>,
+    volume_keys: Vec<Option<(ObjectJson, Vec<ObjectJson>)>>,
+    /// Per volume: the deformed surfaces.
+    pub deformed: Vec<Deformed>,
+}
+
+/// The surface as a `blossom` map.
+pub fn surface_map(s: &SurfaceNet) -> Result<TensorMap<DVec3>, String> {
+    TensorMap::new(
+        vec![s.degree.0, s.degree.1],
+        s.points.clone(),
+        s.weights.clone(),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// The domain curve as a `blossom` inner map (K = 2).
+pub fn curve_inner(c: &CurveNet) -> Result<InnerMap, String> {
+    if c.points.is_empty() {
+        return Err("the curve has no control points".into());
+    }
+    InnerMap::new(
+        vec![c.degree()],
+        vec![
+            c.points.iter().map(|p| p.x).collect(),
+            c.points.iter().map(|p| p.y).collect(),
+        ],
+        c.weights.clone(),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Composes curve `c` into surface `s` and measures it.
+pub fn compose_curve(s: &SurfaceNet, c: &CurveNet) -> Result<ComposedCurve, String> {
+    let outer = surface_map(s)?;
+    let inner = curve_inner(c)?;
+    let t0 = Instant::now();
+    let composed = compose(&outer, &inner).map_err(|e| e.to_string())?;
+    let compose_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let kmap = TensorMap::new(vec![c.degree()], c.points.clone(), c.weights.clone())
+        .map_err(|e| e.to_string())?;
+    let mut samples = Vec::with_capacity(CURVE_SAMPLES + 1);
+    let mut deviation: f64 = 0.0;
+    for k in 0..=CURVE_SAMPLES {
+        let t = k as f64 / CURVE_SAMPLES as f64;
+        let p = composed.eval(&[t]).map_err(|e| e.to_string())?;
+        let uv = kmap.eval(&[t]).map_err(|e| e.to_string())?;
+        let q = outer.eval(&[uv.x, uv.y]).map_err(|e| e.to_string())?;
+        deviation = deviation.max((p - q).length());
+        samples.push(p);
+    }
+    Ok(ComposedCurve {
+        degree: composed.degree()[0],
+        points: composed.points(),
+        weights: composed.weights(),
+        samples,
+        deviation,
+        compose_ms,
+    })
+}
+
+/// Tessellates a two-parameter map on a (g+1)² grid.
+pub fn tessellate(map: &TensorMap<DVec3>, g: usize) -> Mesh {
+    let n = g + 1;
+    let mut points = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let u = i as f64 / g as f64;
+            let v = j as f64 / g as f64;
+            points.push(map.eval(&[u, v]).unwrap_or(DVec3::ZERO));
+        }
+    }
+    let normals = grid_normals(&points, n);
+    Mesh {
+        grid: g,
+        points,
+        normals,
+    }
+}
+
+fn grid_normals(points: &[DVec3], n: usize) -> Vec<DVec3> {
+    let at = |i: usize, j: usize| points[i * n + j];
+    let mut normals = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let du = at((i + 1).min(n - 1), j) - at(i.saturating_sub(1), j);
+            let dv = at(i, (j + 1).min(n - 1)) - at(i, j.saturating_sub(1));
+            let nrm = du.cross(dv);
+            normals.push(if nrm.length() > 1e-14 {
+                nrm.normalize()
+            } else {
+                DVec3::Z
+            });
+        }
+    }
+    normals
+}
+
+fn tensor_of(obj: &ObjectJson) -> Result<TensorMap<DVec3>, String> {
+    let ObjectJson::Tensor(t) = obj else {
+        return Err("only tensor nets can be used here".into());
+    };
+    let rows = rows_f64("points", &t.points, None).map_err(|e| e.0)?;
+    let pts = rows
+        .iter()
+        .map(|r| DVec3::new(r[0], r[1], r.get(2).copied().unwrap_or(0.0)))
+        .collect();
+    let w = match &t.weights {
+        Some(w) => Some(nums_f64("weights", w).map_err(|e| e.0)?),
+        None => None,
+    };
+    TensorMap::new(t.degree.clone(), pts, w).map_err(|e| e.to_string())
+}
+
+/// Deforms the embedded surfaces by the lattice: exactly (composition) and approximately.
+pub fn deform(lattice: &ObjectJson, embedded: &[ObjectJson], g: usize) -> Deformed {
+    let mut out = Deformed::default();
+    let lat = match tensor_of(lattice) {
+        Ok(l) => l,
+        Err(e) => {
+            out.error = Some(e);
+            return out;
+        }
+    };
+    let t0 = Instant::now();
+    let mut composed = Vec::new();
+    for e in embedded {
+        match tensor_of(e).and_then(|m| {
+            let inner = InnerMap::from_map(&m);
+            let c = compose(&lat, &inner).map_err(|e| e.to_string())?;
+            Ok((m, c))
+        }) {
+            Ok(x) => composed.push(x),
+            Err(e) => {
+                out.error = Some(e);
+                return out;
+            }
+        }
+    }
+    out.compose_ms = t0.elapsed().as_secs_f64() * 1e3;
+    for (m, c) in composed {
+        out.degrees.push((c.degree()[0], c.degree()[1]));
+        let exact = tessellate(&c, g);
+        // The common approximation: move each control point of the embedded net by the
+        // lattice, keep the net's degree.
+        let moved: Vec<DVec3> = m
+            .points()
+            .iter()
+            .map(|p| lat.eval(&[p.x, p.y, p.z]).unwrap_or(*p))
+            .collect();
+        let approx = TensorMap::new(m.degree().to_vec(), moved, m.weights())
+            .map(|a| tessellate(&a, g))
+            .unwrap_or_default();
+        for (a, b) in exact.points.iter().zip(&approx.points) {
+            out.approx_error = out.approx_error.max((*a - *b).length());
+        }
+        out.exact.push(exact);
+        out.approx.push(approx);
+    }
+    out
+}
+
+impl Composer {
+    /// Brings every entry up to date with `doc`.
+    pub fn update(&mut self, doc: &Document) {
+        let ns = doc.surfaces.len();
+        self.surface_keys.resize(ns, None);
+        self.meshes.resize(ns, Mesh::default());
+        for i in 0..ns {
+            let key = doc.surface_net(i);
+            if self.surface_keys[i] != key {
+                self.meshes[i] = key
+                    .as_ref()
+                    .and_then(|s| surface_map(s).ok())
+                    .map(|m| tessellate(&m, SURFACE_GRID))
+                    .unwrap_or_default();
+                self.surface_keys[i] = key;
+            }
+        }
+        let nc = doc.curves.len();
+        self.curve_keys.resize(nc, None);
+        self.curves.resize(nc, Err("not composed yet".to_string()));
+        for i in 0..nc {
+            let surface = doc.curves[i].surface;
+            let key = match (doc.surface_net(surface), doc.curve_net(i)) {
+                (Some(s), Some(c)) => Some((s, c)),
+                _ => None,
+            };
+            if self.curve_keys[i] != key || key.is_none() {
+                self.curves[i] = match &key {
+                    Some((s, c)) => compose_curve(s, c),
+                    None => Err(
+                        "only Bézier (tensor) surfaces and curves are composed in the editor"
+                            .to_string(),
+                    ),
+                };
+                self.curve_keys[i] = key;
+            }
+        }
+        let nv = doc.volumes.len();
+        self.volume_keys.resize(nv, None);
+        self.deformed.resize(nv, Deformed::default());
+        for i in 0..nv {
+            let v = &doc.volumes[i];
+            let key = Some((v.lattice.clone(), v.embedded.clone()));
+            if self.volume_keys[i] != key {
+                self.deformed[i] = deform(&v.lattice, &v.embedded, 10);
+                self.volume_keys[i] = key;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scene_composes_to_degree_18_on_the_surface() {
+        let doc = Document::default_scene();
+        let mut c = Composer::default();
+        c.update(&doc);
+        let k = c.curves[0].as_ref().unwrap();
+        assert_eq!(k.degree, 18);
+        assert_eq!(k.points.len(), 19);
+        // The composition is exact: C(t) = F(K(t)) to rounding.
+        assert!(k.deviation < 1e-12, "deviation {}", k.deviation);
+        // Endpoints: C(0) = F(K(0)), independently from the surface net by de Casteljau.
+        let s = doc.surface_net(0).unwrap();
+        let f = surface_map(&s).unwrap();
+        let k0 = doc.curve_net(0).unwrap().points[0];
+        assert!((k.points[0] - f.eval(&[k0.x, k0.y]).unwrap()).length() < 1e-14);
+        assert_eq!(c.meshes[0].points.len(), (SURFACE_GRID + 1).pow(2));
+    }
+}

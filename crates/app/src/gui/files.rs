@@ -1,0 +1,349 @@
+//! Files: the open/save dialog (system dialog through `rfd` where a desktop portal runs, a path
+//! field always), the examples under `assets/`, autosave and crash recovery.
+//!
+//! Nothing here fails silently: a dialog that returns nothing says so and leaves the path
+//! field open; a file that cannot be read or written puts the reason in the status bar.
+
+use super::EditorApp;
+use crate::document::{Document, write_atomic};
+use eframe::egui;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// What a file dialog is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileDialogKind {
+    /// Open a scene.
+    Open,
+    /// Save the scene under a new name.
+    SaveAs,
+    /// Save a picture of the window.
+    ExportPng,
+    /// Save the current view as SVG.
+    ExportSvg,
+}
+
+impl FileDialogKind {
+    fn title(self) -> &'static str {
+        match self {
+            FileDialogKind::Open => "Open scene",
+            FileDialogKind::SaveAs => "Save scene as",
+            FileDialogKind::ExportPng => "Export PNG",
+            FileDialogKind::ExportSvg => "Export SVG",
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            FileDialogKind::Open | FileDialogKind::SaveAs => "json",
+            FileDialogKind::ExportPng => "png",
+            FileDialogKind::ExportSvg => "svg",
+        }
+    }
+}
+
+/// An open file dialog: a path field, plus a "Browse…" button for the system dialog.
+#[derive(Debug, Clone)]
+pub struct FileDialog {
+    /// What the dialog does.
+    pub kind: FileDialogKind,
+    /// The path typed (or picked).
+    pub path: String,
+    /// A note shown under the field (why the system dialog was not used, ...).
+    pub note: Option<String>,
+}
+
+/// Whether a system file dialog can work: an XDG desktop portal is reached over the D-Bus
+/// session bus, so without `DBUS_SESSION_BUS_ADDRESS` (Xvfb, containers, plain X servers) it
+/// cannot, and `rfd` would only report "cancelled".
+pub fn system_dialog_available() -> bool {
+    if cfg!(target_os = "linux") {
+        std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some_and(|v| !v.is_empty())
+    } else {
+        true
+    }
+}
+
+fn pick_with_system_dialog(kind: FileDialogKind, start: &str) -> Option<PathBuf> {
+    let mut d = rfd::FileDialog::new().add_filter(kind.extension(), &[kind.extension()]);
+    let start = Path::new(start);
+    if let Some(dir) = start.parent().filter(|d| d.is_dir()) {
+        d = d.set_directory(dir);
+    }
+    if let Some(name) = start.file_name() {
+        d = d.set_file_name(name.to_string_lossy());
+    }
+    match kind {
+        FileDialogKind::Open => d.pick_file(),
+        _ => d.save_file(),
+    }
+}
+
+/// The example scenes: every Blossom document (a JSON file with `"version"`) under `assets/`
+/// of the source tree (or `./assets`), sorted by file name.
+pub fn examples() -> Vec<(String, PathBuf)> {
+    let mut dirs = vec![PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets"
+    ))];
+    dirs.push(PathBuf::from("assets"));
+    for dir in dirs {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        let mut found: Vec<(String, PathBuf)> = entries
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|e| e == "json"))
+            .filter_map(|p| {
+                let text = std::fs::read_to_string(&p).ok()?;
+                let doc = Document::from_json(&text).ok()?;
+                let stem = p.file_stem()?.to_string_lossy().into_owned();
+                let name = if doc.title.is_empty() {
+                    stem
+                } else {
+                    format!("{} ({stem})", doc.title)
+                };
+                Some((name, p))
+            })
+            .collect();
+        if !found.is_empty() {
+            found.sort_by(|a, b| a.1.cmp(&b.1));
+            return found;
+        }
+    }
+    Vec::new()
+}
+
+impl EditorApp {
+    /// Opens the file dialog of `kind` with a suggested path.
+    pub fn open_file_dialog(&mut self, kind: FileDialogKind) {
+        let suggested = match (&self.path, kind) {
+            (Some(p), FileDialogKind::Open | FileDialogKind::SaveAs) => p.display().to_string(),
+            (Some(p), _) => p.with_extension(kind.extension()).display().to_string(),
+            (None, FileDialogKind::Open) => String::new(),
+            (None, _) => format!("scene.{}", kind.extension()),
+        };
+        let note = (!system_dialog_available())
+            .then(|| "No desktop portal (D-Bus session) found: type a path.".to_string());
+        self.file_dialog = Some(FileDialog {
+            kind,
+            path: suggested,
+            note,
+        });
+    }
+
+    /// Save (Ctrl+S): to the current path, or Save As.
+    pub fn save(&mut self) {
+        match self.path.clone() {
+            Some(p) => {
+                self.save_to(p);
+            }
+            None => self.open_file_dialog(FileDialogKind::SaveAs),
+        }
+    }
+
+    /// Carries out a dialog's action on `path`; true when done (the dialog closes).
+    pub fn file_action(&mut self, kind: FileDialogKind, path: PathBuf) -> bool {
+        if path.as_os_str().is_empty() {
+            self.error("type a file path first");
+            return false;
+        }
+        match kind {
+            FileDialogKind::Open => self.open_path(path),
+            FileDialogKind::SaveAs => self.save_to(path),
+            FileDialogKind::ExportPng => {
+                self.request_png_export(path);
+                true
+            }
+            FileDialogKind::ExportSvg => self.export_svg(path),
+        }
+    }
+
+    /// Saves a screenshot of the window (taken at the next frame) as PNG.
+    fn request_png_export(&mut self, path: PathBuf) {
+        self.pending_png = Some(path);
+        self.info("exporting the window as PNG…");
+    }
+
+    /// Starts a pending PNG export and reports a finished one (called every frame).
+    pub(super) fn poll_png_export(&mut self, ctx: &egui::Context) {
+        if let Some(path) = self.pending_png.take() {
+            let (tx, rx) = std::sync::mpsc::channel();
+            self.png_export = Some(rx);
+            ctx.request_screenshot(move |image| {
+                let size = image.size;
+                let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+                let r = tiny_skia::IntSize::from_wh(size[0] as u32, size[1] as u32)
+                    .and_then(|s| tiny_skia::Pixmap::from_vec(bytes, s))
+                    .ok_or_else(|| "empty picture".to_string())
+                    .and_then(|p| p.encode_png().map_err(|e| e.to_string()))
+                    .and_then(|png| write_atomic(&path, &png).map_err(|e| e.to_string()))
+                    .map(|()| path.display().to_string());
+                let _ = tx.send(r);
+            });
+        }
+        if let Some(rx) = &self.png_export {
+            match rx.try_recv() {
+                Ok(Ok(p)) => {
+                    self.png_export = None;
+                    self.info(format!("exported {p}"));
+                }
+                Ok(Err(e)) => {
+                    self.png_export = None;
+                    self.error(format!("could not export PNG: {e}"));
+                }
+                Err(_) => ctx.request_repaint(),
+            }
+        }
+    }
+
+    /// Writes the domain view of the scene as SVG (the composition workspace's left half).
+    fn export_svg(&mut self, path: PathBuf) -> bool {
+        let svg = super::domain::domain_svg(&self.doc, &self.composer, 800.0);
+        match write_atomic(&path, svg.as_bytes()) {
+            Ok(()) => {
+                self.info(format!("exported {}", path.display()));
+                true
+            }
+            Err(e) => {
+                self.error(format!("could not export: {e}"));
+                false
+            }
+        }
+    }
+
+    /// The file dialog window.
+    pub(super) fn file_dialog_window(&mut self, ctx: &egui::Context) {
+        let Some(mut dlg) = self.file_dialog.take() else {
+            return;
+        };
+        let mut open = true;
+        let mut action: Option<PathBuf> = None;
+        egui::Window::new(dlg.kind.title())
+            .collapsible(false)
+            .resizable(false)
+            .open(&mut open)
+            .show(ctx, |ui| {
+                let label = ui.label("Path:");
+                let field = ui.add(
+                    egui::TextEdit::singleline(&mut dlg.path)
+                        .desired_width(420.0)
+                        .hint_text(format!("/path/to/file.{}", dlg.kind.extension())),
+                );
+                let field = field.labelled_by(label.id);
+                if field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
+                    action = Some(PathBuf::from(dlg.path.trim()));
+                }
+                if let Some(note) = &dlg.note {
+                    ui.colored_label(ui.visuals().warn_fg_color, note);
+                }
+                ui.horizontal(|ui| {
+                    let ok = match dlg.kind {
+                        FileDialogKind::Open => "Open",
+                        FileDialogKind::SaveAs => "Save",
+                        _ => "Export",
+                    };
+                    if ui.button(ok).clicked() {
+                        action = Some(PathBuf::from(dlg.path.trim()));
+                    }
+                    if system_dialog_available() && ui.button("Browse…").clicked() {
+                        match pick_with_system_dialog(dlg.kind, dlg.path.trim()) {
+                            Some(p) => action = Some(p),
+                            None => {
+                                dlg.note = Some(
+                                    "The system dialog returned no file (cancelled, or no \
+                                     portal answered): type a path instead."
+                                        .into(),
+                                )
+                            }
+                        }
+                    }
+                });
+            });
+        let done = match action {
+            Some(p) => {
+                dlg.path = p.display().to_string();
+                self.file_action(dlg.kind, p)
+            }
+            None => false,
+        };
+        if open && !done {
+            self.file_dialog = Some(dlg);
+        }
+    }
+}
+
+/// Periodic autosave to a recovery file, removed on a clean exit; a recovery file present at
+/// start-up means the last session did not exit cleanly, and is offered to the user.
+#[derive(Debug)]
+pub struct Autosave {
+    /// The recovery file.
+    pub path: PathBuf,
+    /// How often a changed document is written.
+    pub interval: Duration,
+    last: Instant,
+    last_written: Option<Document>,
+}
+
+impl Autosave {
+    /// Autosave to `path` every `interval`.
+    pub fn new(path: PathBuf, interval: Duration) -> Self {
+        Autosave {
+            path,
+            interval,
+            last: Instant::now(),
+            last_written: None,
+        }
+    }
+
+    /// `$XDG_STATE_HOME/blossom/recovery.json` (default `~/.local/state`), else the temp dir;
+    /// every 20 s.
+    pub fn default_location() -> Self {
+        let base = std::env::var_os("XDG_STATE_HOME")
+            .map(PathBuf::from)
+            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/state")))
+            .unwrap_or_else(std::env::temp_dir);
+        Autosave::new(base.join("blossom/recovery.json"), Duration::from_secs(20))
+    }
+
+    /// The recovery document left by an unclean exit, if any.
+    pub fn find_recovery(&self) -> Option<(PathBuf, Document)> {
+        let doc = Document::load(&self.path).ok()?;
+        Some((self.path.clone(), doc))
+    }
+
+    /// Writes the recovery file if the interval has passed and the (unsaved) document changed;
+    /// removes it when the document has no unsaved changes.
+    pub fn tick(&mut self, doc: &Document, dirty: bool) -> Result<(), String> {
+        if self.last.elapsed() < self.interval {
+            return Ok(());
+        }
+        self.last = Instant::now();
+        self.write_now(doc, dirty)
+    }
+
+    /// [`Autosave::tick`] without waiting for the interval.
+    pub fn write_now(&mut self, doc: &Document, dirty: bool) -> Result<(), String> {
+        if !dirty {
+            if self.last_written.take().is_some() {
+                self.remove();
+            }
+            return Ok(());
+        }
+        if self.last_written.as_ref() == Some(doc) {
+            return Ok(());
+        }
+        if let Some(dir) = self.path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        doc.save(&self.path).map_err(|e| e.to_string())?;
+        self.last_written = Some(doc.clone());
+        Ok(())
+    }
+
+    /// Removes the recovery file (clean exit, or the user declined it).
+    pub fn remove(&self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}

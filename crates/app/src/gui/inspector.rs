@@ -1,0 +1,538 @@
+//! The inspector (left panel): the surface (degree elevation, rational toggle), the domain
+//! curves, exact numeric editing of the selected control point, free-form deformation
+//! options, and the teaching view of Lasser's construction (Figs. 2c–2f) with an animated de
+//! Casteljau evaluation of the composed curve.
+
+use super::view3d::Projector;
+use super::{EditorApp, Selection};
+use crate::document::{CurveNet, Surface, Workspace};
+use crate::format::{Num, ObjectJson, TensorJson};
+use blossom::Hom;
+use blossom::compose::{InnerMap, Teaching, teaching};
+use blossom::curve::BezierCurve;
+use blossom::glam::DVec3;
+use blossom::tensor::TensorMap;
+use eframe::egui::{self, Color32, Stroke};
+
+/// The teaching view of the active curve's composition.
+#[derive(Debug, Clone)]
+pub struct TeachingState {
+    /// The stage shown (0 = the surface net, last = single points, Fig. 2e).
+    pub stage: usize,
+    /// Show the final convex combinations (Fig. 2f) for the composed point `combination`.
+    pub combination: usize,
+    /// de Casteljau parameter on the composed curve.
+    pub t: f64,
+    /// Animate t.
+    pub play: bool,
+    key: Option<(crate::document::SurfaceNet, CurveNet)>,
+    data: Option<Result<Teaching<DVec3>, String>>,
+}
+
+impl Default for TeachingState {
+    fn default() -> Self {
+        TeachingState {
+            stage: 1,
+            combination: 0,
+            t: 0.5,
+            play: false,
+            key: None,
+            data: None,
+        }
+    }
+}
+
+impl EditorApp {
+    pub(super) fn inspector(&mut self, ui: &mut egui::Ui) {
+        let before = self.doc.clone();
+        ui.heading("Scene");
+        ui.horizontal(|ui| {
+            let label = ui.label("Title");
+            ui.text_edit_singleline(&mut self.doc.title)
+                .labelled_by(label.id);
+        });
+        ui.horizontal(|ui| {
+            ui.selectable_value(
+                &mut self.doc.view.workspace,
+                Workspace::Composition,
+                "Composition",
+            );
+            ui.selectable_value(&mut self.doc.view.workspace, Workspace::Ffd, "FFD");
+        });
+        ui.separator();
+        if self.doc.view.workspace == Workspace::Ffd {
+            self.ffd_inspector(ui);
+        } else {
+            self.surface_inspector(ui);
+            ui.separator();
+            self.curves_inspector(ui);
+            ui.separator();
+            self.point_inspector(ui);
+            ui.separator();
+            self.teaching_inspector(ui);
+        }
+        // Inspector edits: one undo step per completed interaction (the pending snapshot is
+        // committed when the pointer is released and no field has keyboard focus).
+        if self.doc != before && !self.history.in_progress() && self.history.last() != Some(&before)
+        {
+            let view_only = {
+                let mut a = before.clone();
+                a.view = self.doc.view.clone();
+                a == self.doc
+            };
+            if !view_only {
+                self.history.begin(&before);
+            }
+        }
+    }
+
+    fn surface_inspector(&mut self, ui: &mut egui::Ui) {
+        ui.strong("Surface");
+        let Some(net) = self.doc.surface_net(0) else {
+            ui.label("no Bézier surface in this scene");
+            return;
+        };
+        ui.label(format!(
+            "degree ({}, {}), {} control points, {}",
+            net.degree.0,
+            net.degree.1,
+            net.points.len(),
+            if net.weights.is_some() {
+                "rational"
+            } else {
+                "polynomial"
+            }
+        ));
+        ui.horizontal(|ui| {
+            for (dir, name) in [(0, "Elevate u"), (1, "Elevate v")] {
+                if ui
+                    .button(name)
+                    .on_hover_text("exact degree elevation: the surface does not change")
+                    .clicked()
+                {
+                    self.elevate_surface(dir);
+                }
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("New flat net");
+            let id = egui::Id::unique("blossom_flat_degree");
+            let mut deg: (usize, usize) = ui.data(|d| d.get_temp(id)).unwrap_or((3, 3));
+            ui.add(egui::DragValue::new(&mut deg.0).range(1..=12).prefix("l "));
+            ui.add(egui::DragValue::new(&mut deg.1).range(1..=12).prefix("m "));
+            ui.data_mut(|d| d.insert_temp(id, deg));
+            if ui.button("Replace").clicked() {
+                let before = self.doc.clone();
+                self.doc.surfaces[0] = flat_surface(deg.0, deg.1, self.doc.surfaces[0].color);
+                self.selection = None;
+                self.record(before);
+            }
+        });
+        let mut rational = net.weights.is_some();
+        if ui
+            .checkbox(&mut rational, "Rational (weights)")
+            .on_hover_text("turning weights on starts with all weights 1 (the same surface)")
+            .changed()
+        {
+            let before = self.doc.clone();
+            if let Some(Surface {
+                object: ObjectJson::Tensor(t),
+                ..
+            }) = self.doc.surfaces.get_mut(0)
+            {
+                t.weights = rational.then(|| vec![Num::Float(1.0); t.points.len()]);
+            }
+            self.record(before);
+        }
+    }
+
+    fn elevate_surface(&mut self, dir: usize) {
+        let Some(net) = self.doc.surface_net(0) else {
+            return;
+        };
+        let Ok(map) = super::compute::surface_map(&net) else {
+            return;
+        };
+        let elevated = match &map {
+            TensorMap::Polynomial(n) => n.elevate(dir, 1).map(TensorMap::from),
+            TensorMap::Rational(r) => r.elevate(dir, 1).map(TensorMap::from),
+        };
+        match elevated {
+            Ok(m) => {
+                let before = self.doc.clone();
+                let dim = net.dim;
+                let points = m
+                    .points()
+                    .iter()
+                    .map(|p| p.to_array().into_iter().take(dim).map(Num::Float).collect())
+                    .collect();
+                self.doc.surfaces[0].object = ObjectJson::Tensor(TensorJson {
+                    degree: m.degree().to_vec(),
+                    points,
+                    weights: m.weights().map(|w| w.into_iter().map(Num::Float).collect()),
+                });
+                self.selection = None;
+                self.record(before);
+            }
+            Err(e) => self.error(format!("cannot elevate: {e}")),
+        }
+    }
+
+    fn curves_inspector(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.strong("Domain curves");
+            if ui
+                .button("New curve")
+                .on_hover_text("the next click in the domain starts a new curve")
+                .clicked()
+            {
+                self.new_curve_pending = true;
+            }
+        });
+        let mut delete = None;
+        for i in 0..self.doc.curves.len() {
+            let net = self.doc.curve_net(i);
+            ui.horizontal(|ui| {
+                let c = &mut self.doc.curves[i];
+                let mut rgb = c.color.unwrap_or(super::domain::PALETTE[i % 6]);
+                if ui.color_edit_button_srgb(&mut rgb).changed() {
+                    c.color = Some(rgb);
+                }
+                let deg = net.as_ref().map_or(0, CurveNet::degree);
+                let composed = match self.composer.curves.get(i) {
+                    Some(Ok(k)) => format!(", composed {}", k.degree),
+                    _ => String::new(),
+                };
+                let text = format!("{} (degree {deg}{composed})", c.name);
+                if ui
+                    .selectable_label(self.active_curve == Some(i), text)
+                    .clicked()
+                {
+                    self.active_curve = Some(i);
+                    self.new_curve_pending = false;
+                }
+                if ui
+                    .small_button("delete")
+                    .on_hover_text("delete this curve")
+                    .clicked()
+                {
+                    delete = Some(i);
+                }
+            });
+        }
+        if let Some(i) = delete {
+            let before = self.doc.clone();
+            self.doc.curves.remove(i);
+            self.selection = None;
+            self.active_curve = self.doc.curves.len().checked_sub(1);
+            self.record(before);
+        }
+        if let Some(i) = self.active_curve
+            && let Some(net) = self.doc.curve_net(i)
+        {
+            let mut rational = net.weights.is_some();
+            if ui
+                .checkbox(&mut rational, "Rational curve (weights)")
+                .changed()
+            {
+                let before = self.doc.clone();
+                let mut n = net.clone();
+                n.weights = rational.then(|| vec![1.0; n.points.len()]);
+                self.doc.set_curve_net(i, &n);
+                self.record(before);
+            }
+            if let Some(Ok(k)) = self.composer.curves.get(i) {
+                ui.label(format!(
+                    "composed: degree {} = (l+m)·N, {} points\nmax |C(t) − F(K(t))| = {:.2e}\ncompose time {:.3} ms",
+                    k.degree,
+                    k.points.len(),
+                    k.deviation,
+                    k.compose_ms
+                ));
+            } else if let Some(Err(e)) = self.composer.curves.get(i) {
+                ui.colored_label(ui.visuals().error_fg_color, e);
+            }
+        }
+    }
+
+    fn point_inspector(&mut self, ui: &mut egui::Ui) {
+        ui.strong("Selected point");
+        match self.selection {
+            Some(Selection::CurvePoint { curve, point }) => {
+                let Some(mut net) = self.doc.curve_net(curve) else {
+                    return;
+                };
+                ui.label(format!("{} · k{point}", self.doc.curves[curve].name));
+                let mut changed = false;
+                let p = &mut net.points[point];
+                ui.horizontal(|ui| {
+                    changed |= ui
+                        .add(
+                            egui::DragValue::new(&mut p.x)
+                                .speed(0.002)
+                                .range(0.0..=1.0)
+                                .prefix("u "),
+                        )
+                        .changed();
+                    changed |= ui
+                        .add(
+                            egui::DragValue::new(&mut p.y)
+                                .speed(0.002)
+                                .range(0.0..=1.0)
+                                .prefix("v "),
+                        )
+                        .changed();
+                });
+                if let Some(w) = &mut net.weights {
+                    changed |= ui
+                        .add(
+                            egui::DragValue::new(&mut w[point])
+                                .speed(0.01)
+                                .range(0.01..=100.0)
+                                .prefix("weight "),
+                        )
+                        .changed();
+                }
+                if changed {
+                    self.doc.set_curve_net(curve, &net);
+                }
+                if ui.button("Delete point").clicked() {
+                    self.delete_selected();
+                }
+            }
+            Some(Selection::SurfacePoint { surface, point }) => {
+                let Some(net) = self.doc.surface_net(surface) else {
+                    return;
+                };
+                let m = net.degree.1 + 1;
+                ui.label(format!("surface · b{}{}", point / m, point % m));
+                let mut p = net.points[point];
+                let mut changed = false;
+                ui.horizontal(|ui| {
+                    for (v, name) in [(&mut p.x, "x "), (&mut p.y, "y "), (&mut p.z, "z ")] {
+                        changed |= ui
+                            .add(egui::DragValue::new(v).speed(0.005).prefix(name))
+                            .changed();
+                    }
+                });
+                if changed {
+                    self.doc.set_surface_point(surface, point, p);
+                }
+                if let Some(mut w) = net.weights.clone()
+                    && ui
+                        .add(
+                            egui::DragValue::new(&mut w[point])
+                                .speed(0.01)
+                                .range(0.01..=100.0)
+                                .prefix("weight "),
+                        )
+                        .changed()
+                    && let Some(Surface {
+                        object: ObjectJson::Tensor(t),
+                        ..
+                    }) = self.doc.surfaces.get_mut(surface)
+                {
+                    t.weights = Some(w.into_iter().map(Num::Float).collect());
+                }
+            }
+            None => {
+                ui.label("click a control point (domain or 3-D view)");
+            }
+        }
+    }
+
+    fn ffd_inspector(&mut self, ui: &mut egui::Ui) {
+        ui.strong("Free-form deformation");
+        if self.doc.volumes.is_empty() {
+            ui.label("this scene has no lattice: open File > Examples");
+            return;
+        }
+        ui.checkbox(&mut self.show_approx_ffd, "Show the approximate FFD")
+            .on_hover_text("moves only the control points of the embedded surfaces");
+        for (i, v) in self.doc.volumes.iter().enumerate() {
+            if let Some(d) = self.composer.deformed.get(i) {
+                let lat = match &v.lattice {
+                    ObjectJson::Tensor(t) => format!("{:?}", t.degree),
+                    _ => "?".into(),
+                };
+                ui.label(format!(
+                    "{}: lattice degree {lat}, {} embedded patch(es)",
+                    v.name,
+                    v.embedded.len()
+                ));
+                if let Some(e) = &d.error {
+                    ui.colored_label(ui.visuals().error_fg_color, e);
+                }
+                if let Some(&(a, b)) = d.degrees.first() {
+                    ui.label(format!("exact deformed degree ({a}, {b})"));
+                }
+                ui.label(format!(
+                    "compose {:.2} ms · approximate FFD error {:.3e}",
+                    d.compose_ms, d.approx_error
+                ));
+            }
+        }
+    }
+
+    fn teaching_inspector(&mut self, ui: &mut egui::Ui) {
+        let mut on = self.teaching.is_some();
+        ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c–2f)");
+        if !on {
+            self.teaching = None;
+            return;
+        }
+        let st = self.teaching.get_or_insert_with(TeachingState::default);
+        let key = self.active_curve.and_then(|i| {
+            Some((
+                self.doc.surface_net(self.doc.curves.get(i)?.surface)?,
+                self.doc.curve_net(i)?,
+            ))
+        });
+        if st.key != key {
+            st.data = key.as_ref().map(|(s, c)| {
+                let outer = super::compute::surface_map(s)?;
+                let inner: InnerMap = super::compute::curve_inner(c)?;
+                teaching(&outer, &inner).map_err(|e| e.to_string())
+            });
+            st.key = key;
+        }
+        match &st.data {
+            None => {
+                ui.label("select a domain curve");
+            }
+            Some(Err(e)) => {
+                ui.colored_label(ui.visuals().error_fg_color, e);
+            }
+            Some(Ok(t)) => {
+                let last = t.stages.len().saturating_sub(1);
+                st.stage = st.stage.min(last);
+                ui.add(egui::Slider::new(&mut st.stage, 0..=last).text("stage"));
+                let stage = &t.stages[st.stage];
+                ui.label(format!(
+                    "α = {:?}: {} auxiliary net(s) of degree ({}, {})",
+                    stage.alpha,
+                    stage.nets.len(),
+                    stage.nets.first().map_or(0, |n| n.net.degree()[0]),
+                    stage.nets.first().map_or(0, |n| n.net.degree()[1]),
+                ));
+                egui::ScrollArea::vertical()
+                    .max_height(120.0)
+                    .id_salt("aux")
+                    .show(ui, |ui| {
+                        for n in stage.nets.iter().take(200) {
+                            ui.monospace(format!("{} ×{}", n.label, n.multiplicity));
+                        }
+                    });
+                let nc = t.combinations.len().saturating_sub(1);
+                st.combination = st.combination.min(nc);
+                ui.add(egui::Slider::new(&mut st.combination, 0..=nc).text("B_R"));
+                if let Some(c) = t.combinations.get(st.combination) {
+                    let terms: Vec<String> = c
+                        .terms
+                        .iter()
+                        .take(8)
+                        .map(|(k, w)| format!("{w:.4}·{}", t.stages[last].nets[*k].label))
+                        .collect();
+                    ui.label(format!(
+                        "B_{:?} = {}{}",
+                        c.index,
+                        terms.join(" + "),
+                        if c.terms.len() > 8 { " + …" } else { "" }
+                    ));
+                }
+                ui.separator();
+                ui.horizontal(|ui| {
+                    ui.add(egui::Slider::new(&mut st.t, 0.0..=1.0).text("t"));
+                    ui.checkbox(&mut st.play, "animate");
+                });
+                if st.play {
+                    let dt = ui.input(|i| i.stable_dt).min(0.1) as f64;
+                    st.t = (st.t + dt * 0.2) % 1.0;
+                    ui.ctx().request_repaint();
+                }
+            }
+        }
+    }
+
+    /// Draws the teaching view's auxiliary points, the selected convex combination and the de
+    /// Casteljau construction of the composed curve in the 3-D view.
+    pub(super) fn teaching_overlay(&self, painter: &egui::Painter, proj: &Projector) {
+        let Some(st) = &self.teaching else { return };
+        let Some(Ok(t)) = &st.data else { return };
+        let font = egui::FontId::monospace(10.0);
+        let stage = &t.stages[st.stage.min(t.stages.len() - 1)];
+        let col = Color32::from_rgb(120, 230, 200);
+        let labels = stage.nets.len() <= 40 && self.doc.view.show_labels;
+        for n in &stage.nets {
+            let pts = n.net.points();
+            for p in pts {
+                if let Some((q, _)) = proj.project(*p) {
+                    painter.circle_filled(q, 2.5, col);
+                }
+            }
+            if labels && let Some((q, _)) = pts.first().and_then(|p| proj.project(*p)) {
+                painter.text(q, egui::Align2::LEFT_BOTTOM, &n.label, font.clone(), col);
+            }
+        }
+        // Fig. 2f: B_R as a convex combination of final-stage points.
+        let last = &t.stages[t.stages.len() - 1];
+        if let Some(c) = t.combinations.get(st.combination) {
+            let r = t.result.points();
+            if let Some((b, _)) = r.get(st.combination).and_then(|p| proj.project(*p)) {
+                for (k, _) in &c.terms {
+                    if let Some((q, _)) = last.nets[*k]
+                        .net
+                        .points()
+                        .first()
+                        .and_then(|p| proj.project(*p))
+                    {
+                        painter.line_segment([q, b], Stroke::new(0.8, col.gamma_multiply(0.6)));
+                    }
+                }
+                painter.circle_stroke(b, 6.0, Stroke::new(2.0, Color32::WHITE));
+            }
+        }
+        // de Casteljau on the composed curve (homogeneous for rational results).
+        let pts = t.result.points();
+        let ws = t.result.weights().unwrap_or_else(|| vec![1.0; pts.len()]);
+        let hom: Vec<Hom<DVec3>> = pts.iter().zip(&ws).map(|(p, w)| Hom::new(*p, *w)).collect();
+        let levels = BezierCurve::from_points_unchecked(hom).de_casteljau_levels(st.t);
+        let n = levels.len().max(1) as f32;
+        for (k, level) in levels.iter().enumerate() {
+            let line: Vec<egui::Pos2> = level
+                .iter()
+                .filter_map(|h| proj.project(h.project()).map(|x| x.0))
+                .collect();
+            let c = Color32::from_rgb(255, (120.0 + 120.0 * k as f32 / n) as u8, 60)
+                .gamma_multiply(0.7);
+            if line.len() > 1 {
+                painter.add(egui::Shape::line(line, Stroke::new(0.8, c)));
+            } else if let Some(&q) = line.first() {
+                painter.circle_filled(q, 5.0, Color32::from_rgb(255, 240, 80));
+            }
+        }
+    }
+}
+
+/// A flat (z = 0) net of degree (l, m) over the unit square.
+pub fn flat_surface(l: usize, m: usize, color: Option<crate::document::Rgb>) -> Surface {
+    let mut points = Vec::new();
+    for i in 0..=l {
+        for j in 0..=m {
+            points.push(vec![
+                Num::Float(i as f64 / l as f64),
+                Num::Float(j as f64 / m as f64),
+                Num::Float(0.0),
+            ]);
+        }
+    }
+    Surface {
+        name: "surface".into(),
+        object: ObjectJson::Tensor(TensorJson {
+            degree: vec![l, m],
+            points,
+            weights: None,
+        }),
+        color,
+    }
+}
