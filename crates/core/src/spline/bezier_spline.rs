@@ -302,20 +302,25 @@ impl<P: Point> BezierSpline<P> {
         let mut points = Vec::with_capacity(npts);
         for i in 0..npts {
             let args = &knots[i + 1..=i + n];
-            // The pieces over the nonempty spans k ∈ [i, i+n].
+            // Candidates: the pieces inside the support [t_i, t_{i+n+1}] of N_i; the one that
+            // needs the least extrapolation (distance of the arguments outside its interval,
+            // in units of its length) gives the value.
+            let (sa, sb) = (knots[i], knots[i + n + 1]);
             let mut best: Option<(f64, P)> = None;
             let mut vals: Vec<P> = Vec::new();
-            let mid = 0.5 * (args[0] + args[n - 1]);
-            for k in i..=i + n {
-                if k + 1 >= knots.len() || knots[k + 1] <= knots[k] {
+            for piece in 0..l {
+                let (a, b) = (self.breaks[piece], self.breaks[piece + 1]);
+                if a < sa || b > sb {
                     continue;
                 }
-                let piece = self.piece_index(0.5 * (knots[k] + knots[k + 1]));
                 let v = self.piece_blossom(piece, args);
-                let c = 0.5 * (knots[k] + knots[k + 1]);
-                let dist = (c - mid).abs() / (self.breaks[piece + 1] - self.breaks[piece]);
-                if best.as_ref().is_none_or(|(d, _)| dist < *d) {
-                    best = Some((dist, v));
+                let reach = args
+                    .iter()
+                    .map(|&x| (a - x).max(x - b).max(0.0))
+                    .fold(0.0, f64::max)
+                    / (b - a);
+                if best.as_ref().is_none_or(|(d, _)| reach < *d) {
+                    best = Some((reach, v));
                 }
                 vals.push(v);
             }

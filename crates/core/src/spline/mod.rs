@@ -4,6 +4,7 @@
 
 pub mod bezier_spline;
 pub mod bspline;
+pub mod compose;
 pub mod roots;
 
 pub use bezier_spline::BezierSpline;

@@ -1,0 +1,869 @@
+//! Composition of splines (Lasser 1991, §V: Theorem 5 for Bézier splines, Theorem 6 for
+//! B-splines), built on the Bézier composition engine [`crate::compose`].
+//!
+//! **Inner spline curve, outer Bézier net (Theorem 5).** F∘K is composed piece by piece
+//! (Theorem 1/3 per piece, [`crate::compose::product::product_net`]); every piece has degree
+//! N·D with D = Σ_d l_d the sum of the outer degrees (N(l+m) for a surface).
+//!
+//! **Outer B-spline (Theorem 6).** The inner curve is split wherever it meets a knot line
+//! u_d = ξ of the outer spline: the roots of the Bernstein polynomial u_d(t) − ξ (for a
+//! rational inner curve its numerator U_d(t) − ξ W(t)) are isolated with [`super::roots`].
+//! Each sub-piece lies in one cell of the outer spline, i.e. in one Bézier patch, and is
+//! composed with that patch after the affine change to the cell's local coordinates.
+//!
+//! **Continuity bookkeeping.** The pieces are reassembled into a B-spline of degree N·D whose
+//! knot at each breakpoint has multiplicity N·D − e, e being the continuity that is
+//! *guaranteed*:
+//!
+//! * at an inner knot of continuity C^a whose image lies inside one outer cell: e = a;
+//! * at a crossing of the knot line u_d = ξ, where the outer spline is C^b: the two outer
+//!   pieces differ by (u_d − ξ)^{b+1}·G, so the two composed pieces differ by
+//!   (u_d(t) − ξ)^{b+1}·G(K(t)); if u_d(t) − ξ has a root of odd multiplicity k there, that
+//!   vanishes to order k(b+1) and e = k(b+1) − 1 (e = b for a transversal crossing — the
+//!   statement of the issue); through a corner of the knot grid, the minimum over the
+//!   directions crossed;
+//! * at an inner knot on a knot line: e = min(a, k(b+1) − 1) — Lasser's e = min{a, b}
+//!   (Theorem 6) is the transversal case;
+//! * a tangential touch (even k), or a split whose two sides lie in the same cell, is no
+//!   breakpoint at all (one polynomial on both sides).
+//!
+//! Then the surplus multiplicity is removed: each breakpoint's knot is removed
+//! ([`super::bspline::BSplineCurve::remove_knot`], Tiller) as often as the residual stays
+//! below `tol · max|b|`. Non-generic data (an outer knot that is actually smoother than its
+//! multiplicity says, an inner curve with a collinear joint, …) thus come out minimal; the
+//! continuity reported per breakpoint is the one attained, and the one guaranteed by the
+//! rules above is reported beside it. The redundant C⁰ form (multiplicity N·D everywhere) is
+//! what one gets by composing piece by piece and concatenating; Blossom never returns it.
+//!
+//! **Leaving the domain.** Without `clip`, an inner curve that leaves the outer domain is an
+//! error naming the parameter interval and the coordinate. With `clip` it is cut where it
+//! crosses the domain boundary (root isolation again); each connected part inside is
+//! composed separately, so the result is a list of splines.
+//!
+//! **Inner surfaces** (and any J ≥ 1 inner parameters), [`compose_tensor_spline`]: each Bézier
+//! cell of the inner TP B-spline is composed with the outer Bézier patch that contains its
+//! image, and the cells are reassembled into a TP B-spline of degree D·(N_1, …, N_J) — exact
+//! whenever every inner cell's image lies in a single outer cell (always for an outer Bézier
+//! net: Theorem 5 for surfaces). A TP surface cell whose image crosses an outer knot line is
+//! refused with an error naming the cell and the knot line: the crossing is a general curve in
+//! the cell's parameter domain, along which a TP surface cannot be split exactly (it would
+//! need trimming). Insert inner knots along the crossing parameter lines (when the crossing
+//! *is* a parameter line) to make every cell fit. The continuity across an inner knot line is
+//! that of the inner spline (no crossing inside any cell means the outer polynomial is the
+//! same on both sides), again minimised by knot removal.
+//!
+//! Rational cases: an inner curve with weights ([`Hom`] points) needs the outer spline in
+//! homogeneous form (`T = Hom<P>`); a rational outer spline with a polynomial inner curve may
+//! use either. Tolerances for rational results are in homogeneous space.
+
+use crate::bernstein::check_degree;
+use crate::compose::{InnerMap, Method, direct::direct_net, product::product_net};
+use crate::curve::BezierCurve;
+use crate::point::{Hom, Point};
+use crate::spline::bezier_spline::BezierSpline;
+use crate::spline::bspline::{BSplineCurve, BSplineTensor};
+use crate::spline::roots::roots_in;
+use crate::tensor::TensorNet;
+use crate::{Error, Result};
+use glam::{DVec2, DVec3, DVec4};
+
+/// Points that may be Euclidean or homogeneous: what the composition needs to know about the
+/// inner control points (their coordinates in the outer parameter space and their weights) and
+/// about the outer ones (whether they are homogeneous).
+pub trait MaybeHom: Point {
+    /// Whether the point is in homogeneous form ([`Hom`]).
+    const HOMOGENEOUS: bool;
+    /// The weight (1 for a Euclidean point).
+    fn weight(&self) -> f64;
+    /// The homogeneous coordinate w·x_k (x_k for a Euclidean point).
+    fn hom_coord(&self, k: usize) -> f64;
+    /// The Euclidean coordinate x_k.
+    fn euclid_coord(&self, k: usize) -> f64 {
+        self.hom_coord(k) / self.weight()
+    }
+    /// The number of Euclidean coordinates.
+    fn euclid_dim() -> usize;
+}
+
+macro_rules! euclid {
+    ($t:ty) => {
+        impl MaybeHom for $t {
+            const HOMOGENEOUS: bool = false;
+            fn weight(&self) -> f64 {
+                1.0
+            }
+            fn hom_coord(&self, k: usize) -> f64 {
+                self.coord(k)
+            }
+            fn euclid_dim() -> usize {
+                <$t as Point>::DIM
+            }
+        }
+    };
+}
+euclid!(f64);
+euclid!(DVec2);
+euclid!(DVec3);
+euclid!(DVec4);
+
+impl<P: Point> MaybeHom for Hom<P> {
+    const HOMOGENEOUS: bool = true;
+    fn weight(&self) -> f64 {
+        self.w
+    }
+    fn hom_coord(&self, k: usize) -> f64 {
+        self.wp.coord(k)
+    }
+    fn euclid_dim() -> usize {
+        P::DIM
+    }
+}
+
+/// Options of the spline composition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SplineComposeOptions {
+    /// Cut an inner curve that leaves the outer domain at the boundary (default: error).
+    pub clip: bool,
+    /// Relative tolerance of the surplus-knot removal (× max |b| of the composed points).
+    pub tol: f64,
+    /// The Bézier composition algorithm used per piece.
+    pub method: Method,
+}
+
+impl Default for SplineComposeOptions {
+    fn default() -> Self {
+        SplineComposeOptions {
+            clip: false,
+            tol: 1e-9,
+            method: Method::Product,
+        }
+    }
+}
+
+/// One outer knot line met by the inner curve at a breakpoint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing {
+    /// The outer parameter direction d of the knot line u_d = ξ.
+    pub direction: usize,
+    /// The knot ξ.
+    pub knot: f64,
+    /// The multiplicity k of the root of u_d(t) − ξ (1: transversal).
+    pub root_multiplicity: usize,
+    /// The outer spline's continuity b across that knot line (nominal, p_d − μ).
+    pub outer_continuity: usize,
+}
+
+/// A breakpoint of a composed spline curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Breakpoint {
+    /// The inner (and composed) curve parameter.
+    pub t: f64,
+    /// The continuity attained (= degree − multiplicity of the knot in the result).
+    pub continuity: usize,
+    /// The continuity guaranteed by the rules of the module doc (≤ `continuity`).
+    pub guaranteed: usize,
+    /// The knot's multiplicity in the result.
+    pub multiplicity: usize,
+    /// The inner curve's continuity, when t is an inner knot.
+    pub inner_continuity: Option<usize>,
+    /// The outer knot lines crossed at t.
+    pub crossings: Vec<Crossing>,
+    /// The inner curve's point K(t) in the outer parameter space.
+    pub param: Vec<f64>,
+}
+
+/// A composed spline curve (one connected part of the inner curve).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComposedSpline<T> {
+    /// The minimal B-spline (clamped), degree N·D.
+    pub spline: BSplineCurve<T>,
+    /// The composed Bézier pieces before reassembly, with the guaranteed continuities.
+    pub pieces: BezierSpline<T>,
+    /// The breakpoints that remain knots of `spline` (multiplicity ≥ 1), in order.
+    pub breakpoints: Vec<Breakpoint>,
+    /// The outer cell (per-direction indices) each piece of `pieces` lies in.
+    pub cells: Vec<Vec<usize>>,
+    /// The largest join defect of `pieces` at the guaranteed order, relative to max |b|
+    /// (rounding-level unless the guarantee is wrong: a self-check).
+    pub max_join_defect: f64,
+}
+
+/// A Bézier net as a B-spline with clamped knots over [0, 1]^K (no interior knots).
+pub fn bezier_as_bspline<T: Point>(net: &TensorNet<T>) -> Result<BSplineTensor<T>> {
+    let knots = net
+        .degree()
+        .iter()
+        .map(|&p| {
+            let mut k = vec![0.0; p + 1];
+            k.extend(vec![1.0; p + 1]);
+            k
+        })
+        .collect();
+    BSplineTensor::new(net.degree().to_vec(), knots, net.points().to_vec())
+}
+
+/// A Bézier curve as a one-piece Bézier spline over [0, 1].
+pub fn bezier_curve_as_spline<Q: Point>(c: &BezierCurve<Q>) -> BezierSpline<Q> {
+    BezierSpline::new(
+        c.degree(),
+        vec![0.0, 1.0],
+        vec![c.points().to_vec()],
+        vec![],
+    )
+    .expect("one valid piece")
+}
+
+#[derive(Debug, Clone)]
+struct Event {
+    s: f64,
+    dir: usize,
+    value: f64,
+    mult: usize,
+    interior: bool,
+}
+
+/// A kept or dropped sub-piece of an inner piece.
+struct Sub {
+    piece: usize,
+    s0: f64,
+    s1: f64,
+    t0: f64,
+    t1: f64,
+    inside: bool,
+    cell: Vec<usize>,
+}
+
+/// F∘K for an outer K-parameter TP B-spline F (`T` its points, homogeneous for rational) and
+/// an inner spline curve K given as a Bézier spline (e.g. [`BSplineCurve::to_bezier`]) whose
+/// points' first K Euclidean coordinates are outer parameters. Returns one composed spline per
+/// connected part of the curve inside the domain (always exactly one without `clip`). See the
+/// module doc for the rules; errors name the problem (leaving the domain, degree too large,
+/// rational inner curve with a Euclidean outer spline, …).
+pub fn compose_spline_curve<T: MaybeHom, Q: MaybeHom>(
+    outer: &BSplineTensor<T>,
+    inner: &BezierSpline<Q>,
+    opts: &SplineComposeOptions,
+) -> Result<Vec<ComposedSpline<T>>> {
+    let k = outer.params();
+    if Q::euclid_dim() < k {
+        return Err(Error::Shape(format!(
+            "the inner curve's points have {} coordinates, the outer spline has {k} parameters",
+            Q::euclid_dim()
+        )));
+    }
+    if Q::HOMOGENEOUS && !T::HOMOGENEOUS {
+        return Err(Error::Invalid(
+            "a rational inner curve needs the outer spline in homogeneous form".into(),
+        ));
+    }
+    let n = inner.degree();
+    let dsum: usize = outer.degrees().iter().sum();
+    let deg = n * dsum;
+    check_degree("composed degree", deg)?;
+    if deg == 0 {
+        return Err(Error::Invalid(
+            "the composed curve would have degree 0 (constant inner curve)".into(),
+        ));
+    }
+    let cells = outer.to_bezier_cells();
+    let dom = outer.domain();
+    let nets: Vec<TensorNet<T>> = cells
+        .cells
+        .iter()
+        .map(|c| TensorNet::new(cells.degrees.clone(), c.clone()))
+        .collect::<Result<_>>()?;
+
+    // 1. Events (knot-line and boundary crossings) per inner piece.
+    const MERGE: f64 = 1e-12;
+    let mut subs: Vec<Sub> = Vec::new();
+    let mut events_at: Vec<Vec<Event>> = Vec::new(); // per split point between subs
+    let mut end_events: Vec<(Vec<Event>, Vec<Event>)> = Vec::new(); // per piece: at s=0, s=1
+    for (j, pts) in inner.pieces().iter().enumerate() {
+        let mut ev: Vec<Event> = Vec::new();
+        for d in 0..k {
+            let xs: Vec<f64> = pts.iter().map(|p| p.euclid_coord(d)).collect();
+            let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let b = &cells.breaks[d];
+            for (bi, &xi) in b.iter().enumerate() {
+                let slack = 1e-12 * (b[b.len() - 1] - b[0]);
+                if xi < lo - slack || xi > hi + slack {
+                    continue;
+                }
+                let coeffs: Vec<f64> = pts
+                    .iter()
+                    .map(|p| p.hom_coord(d) - xi * p.weight())
+                    .collect();
+                match roots_in(&coeffs, 0.0, 1.0) {
+                    Ok(rs) => {
+                        for r in rs {
+                            ev.push(Event {
+                                s: r.t,
+                                dir: d,
+                                value: xi,
+                                mult: r.multiplicity,
+                                interior: bi > 0 && bi + 1 < b.len(),
+                            });
+                        }
+                    }
+                    // The piece runs along the line u_d = ξ: no split needed.
+                    Err(Error::Degenerate(_)) => {}
+                    Err(e) => return Err(e),
+                }
+            }
+        }
+        ev.sort_by(|a, b| a.s.total_cmp(&b.s));
+        let (mut at0, mut at1) = (Vec::new(), Vec::new());
+        let mut splits: Vec<(f64, Vec<Event>)> = Vec::new();
+        for e in ev {
+            if e.s <= MERGE {
+                at0.push(e);
+            } else if e.s >= 1.0 - MERGE {
+                at1.push(e);
+            } else {
+                match splits.last_mut() {
+                    Some((s, v)) if e.s - *s <= MERGE => v.push(e),
+                    _ => splits.push((e.s, vec![e])),
+                }
+            }
+        }
+        end_events.push((at0, at1));
+        let (x0, x1) = (inner.breaks()[j], inner.breaks()[j + 1]);
+        let mut bounds = vec![0.0];
+        bounds.extend(splits.iter().map(|(s, _)| *s));
+        bounds.push(1.0);
+        for w in bounds.windows(2) {
+            let m = 0.5 * (w[0] + w[1]);
+            let p = BezierCurve::from_points_unchecked(pts.clone()).eval(m);
+            let x: Vec<f64> = (0..k).map(|d| p.euclid_coord(d)).collect();
+            let mut inside = true;
+            for d in 0..k {
+                let (a, b) = dom[d];
+                let slack = 1e-12 * (b - a);
+                if x[d] < a - slack || x[d] > b + slack {
+                    if !opts.clip {
+                        let (ta, tb) = (x0 + (x1 - x0) * w[0], x0 + (x1 - x0) * w[1]);
+                        return Err(Error::OutOfDomain(format!(
+                            "the inner curve leaves the outer domain for t in ({ta}, {tb}):                              at t = {} its coordinate {d} is {}, outside [{a}, {b}]                              (use the clip option to cut it at the boundary)",
+                            x0 + (x1 - x0) * m,
+                            x[d]
+                        )));
+                    }
+                    inside = false;
+                }
+            }
+            subs.push(Sub {
+                piece: j,
+                s0: w[0],
+                s1: w[1],
+                t0: x0 + (x1 - x0) * w[0],
+                t1: x0 + (x1 - x0) * w[1],
+                inside,
+                cell: cells.locate(&x),
+            });
+        }
+        for (_, v) in splits {
+            events_at.push(v);
+        }
+        // Placeholder for the joint to the next piece (filled from end_events later).
+        events_at.push(Vec::new());
+    }
+    // events_at[i] is the joint between subs[i] and subs[i+1] (the last entry is unused).
+
+    // 2. Compose every kept sub-piece with its cell's patch.
+    let mut composed: Vec<Option<Vec<T>>> = Vec::with_capacity(subs.len());
+    for sb in &subs {
+        if !sb.inside {
+            composed.push(None);
+            continue;
+        }
+        let seg = BezierCurve::from_points_unchecked(inner.pieces()[sb.piece].clone())
+            .segment(sb.s0, sb.s1);
+        let net = &nets[cells.index(&sb.cell)];
+        let coords: Vec<Vec<f64>> = (0..k)
+            .map(|d| {
+                let b = &cells.breaks[d];
+                let (lo, hi) = (b[sb.cell[d]], b[sb.cell[d] + 1]);
+                seg.points()
+                    .iter()
+                    .map(|p| (p.euclid_coord(d) - lo) / (hi - lo))
+                    .collect()
+            })
+            .collect();
+        let weights = Q::HOMOGENEOUS.then(|| seg.points().iter().map(|p| p.weight()).collect());
+        let map = InnerMap::new(vec![n], coords, weights)?;
+        let res = match opts.method {
+            Method::Product => product_net(net, &map)?,
+            Method::Direct => direct_net(net, &map)?,
+        };
+        composed.push(Some(res.into_points()));
+    }
+
+    // 3. Group consecutive kept subs into parts; guaranteed continuity at each joint.
+    let mut parts = Vec::new();
+    let mut i = 0;
+    while i < subs.len() {
+        if !subs[i].inside {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i + 1 < subs.len() && subs[i + 1].inside {
+            i += 1;
+        }
+        let end = i; // inclusive
+        i += 1;
+        let mut breaks = vec![subs[start].t0];
+        let mut pieces = Vec::new();
+        let mut guaranteed = Vec::new();
+        let mut joints = Vec::new();
+        for q in start..=end {
+            breaks.push(subs[q].t1);
+            pieces.push(composed[q].clone().unwrap_or_default());
+            if q < end {
+                let (a, b) = (&subs[q], &subs[q + 1]);
+                let (inner_c, evs): (Option<usize>, Vec<Event>) = if a.piece != b.piece {
+                    let mut v = end_events[a.piece].1.clone();
+                    v.extend(end_events[b.piece].0.clone());
+                    (Some(inner.continuity()[a.piece]), v)
+                } else {
+                    (None, events_at[q].clone())
+                };
+                let mut crossings: Vec<Crossing> = Vec::new();
+                for e in evs.iter().filter(|e| e.interior) {
+                    let bi = cells.breaks[e.dir].iter().position(|&x| x == e.value);
+                    let bcont = bi.map_or(0, |bi| cells.continuity[e.dir][bi - 1]);
+                    // Same direction and knot seen from both sides of an inner knot: keep the
+                    // smaller root multiplicity (conservative).
+                    if let Some(c) = crossings
+                        .iter_mut()
+                        .find(|c| c.direction == e.dir && c.knot == e.value)
+                    {
+                        c.root_multiplicity = c.root_multiplicity.min(e.mult);
+                    } else {
+                        crossings.push(Crossing {
+                            direction: e.dir,
+                            knot: e.value,
+                            root_multiplicity: e.mult,
+                            outer_continuity: bcont,
+                        });
+                    }
+                }
+                let e = if a.cell == b.cell {
+                    inner_c.unwrap_or(deg)
+                } else {
+                    let mut e = inner_c.unwrap_or(deg);
+                    let mut crossed = false;
+                    for c in &crossings {
+                        if a.cell[c.direction] != b.cell[c.direction] {
+                            crossed = true;
+                            let kb = c.root_multiplicity * (c.outer_continuity + 1);
+                            e = e.min(kb.saturating_sub(1));
+                        }
+                    }
+                    if !crossed {
+                        // Cells differ without a detected crossing (rounding at a corner):
+                        // be safe.
+                        e = e.min(
+                            cells
+                                .continuity
+                                .iter()
+                                .flatten()
+                                .copied()
+                                .min()
+                                .unwrap_or(0),
+                        );
+                    }
+                    e
+                };
+                guaranteed.push(e.min(deg));
+                let t = subs[q].t1;
+                let pt =
+                    BezierCurve::from_points_unchecked(inner.pieces()[a.piece].clone()).eval(a.s1);
+                joints.push(Breakpoint {
+                    t,
+                    continuity: 0,
+                    guaranteed: e.min(deg),
+                    multiplicity: 0,
+                    inner_continuity: inner_c,
+                    crossings: crossings
+                        .into_iter()
+                        .filter(|c| a.cell[c.direction] != b.cell[c.direction])
+                        .collect(),
+                    param: (0..k).map(|d| pt.euclid_coord(d)).collect(),
+                });
+            }
+        }
+        let cells_of: Vec<Vec<usize>> = (start..=end).map(|q| subs[q].cell.clone()).collect();
+        parts.push(assemble(
+            deg, breaks, pieces, guaranteed, joints, cells_of, opts.tol,
+        )?);
+    }
+    if parts.is_empty() {
+        return Err(Error::OutOfDomain(
+            "the inner curve lies entirely outside the outer domain".into(),
+        ));
+    }
+    Ok(parts)
+}
+
+/// Reassembles composed pieces: B-spline with multiplicities deg − guaranteed, then knot
+/// removal to `tol` (relative).
+fn assemble<T: Point>(
+    deg: usize,
+    breaks: Vec<f64>,
+    pieces: Vec<Vec<T>>,
+    guaranteed: Vec<usize>,
+    mut joints: Vec<Breakpoint>,
+    cells: Vec<Vec<usize>>,
+    tol: f64,
+) -> Result<ComposedSpline<T>> {
+    let bz = BezierSpline::new(deg, breaks, pieces, guaranteed.clone())?;
+    let scale = bz.scale();
+    let mut max_defect: f64 = 0.0;
+    for (q, &e) in guaranteed.iter().enumerate() {
+        let d = bz.join_defects(q + 1);
+        max_defect = max_defect.max(d[e.min(deg)] / scale);
+    }
+    let mut spline = bz.to_bspline_tol(f64::INFINITY)?;
+    for (q, jt) in joints.iter_mut().enumerate() {
+        let mult = deg - guaranteed[q];
+        let mut removed = 0;
+        if mult > 0 {
+            let (s2, r) = spline.remove_knot(jt.t, mult, tol * scale)?;
+            spline = s2;
+            removed = r;
+        }
+        jt.multiplicity = mult - removed;
+        jt.continuity = deg - jt.multiplicity;
+    }
+    joints.retain(|j| j.multiplicity > 0);
+    Ok(ComposedSpline {
+        spline,
+        pieces: bz,
+        breakpoints: joints,
+        cells,
+        max_join_defect: max_defect,
+    })
+}
+
+/// [`compose_spline_curve`] with the inner curve as a B-spline (Bézier extraction first).
+pub fn compose_bspline_curve<T: MaybeHom, Q: MaybeHom>(
+    outer: &BSplineTensor<T>,
+    inner: &BSplineCurve<Q>,
+    opts: &SplineComposeOptions,
+) -> Result<Vec<ComposedSpline<T>>> {
+    compose_spline_curve(outer, &inner.to_bezier(), opts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A generic bicubic × biquadratic outer B-spline surface in R³ with knots
+    /// u: 0.3 (C²), 0.6 (double: C¹); v: 0.5 (C¹).
+    fn outer() -> BSplineTensor<DVec3> {
+        let ku = vec![0.0, 0.0, 0.0, 0.0, 0.3, 0.6, 0.6, 1.0, 1.0, 1.0, 1.0];
+        let kv = vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0];
+        let (nu, nv) = (7, 4);
+        let pts = (0..nu * nv)
+            .map(|g| {
+                let (i, j) = (g / nv, g % nv);
+                let z = ((g * 37 % 11) as f64 - 5.0) * 0.1 + 0.3 * (i as f64 * j as f64).sin();
+                DVec3::new(i as f64 / 6.0, j as f64 / 3.0, z)
+            })
+            .collect();
+        BSplineTensor::new(vec![3, 2], vec![ku, kv], pts).unwrap()
+    }
+
+    fn inner() -> BSplineCurve<DVec2> {
+        let pts = [
+            (0.05, 0.1),
+            (0.4, 0.9),
+            (0.5, 0.15),
+            (0.8, 0.6),
+            (0.95, 0.9),
+        ]
+        .map(|(x, y)| DVec2::new(x, y))
+        .to_vec();
+        BSplineCurve::new(3, vec![0.0, 0.0, 0.0, 0.0, 0.45, 1.0, 1.0, 1.0, 1.0], pts).unwrap()
+    }
+
+    fn f_of_k(o: &BSplineTensor<DVec3>, c: &BSplineCurve<DVec2>, t: f64) -> DVec3 {
+        let p = c.eval(t);
+        o.eval(&[p.x, p.y]).unwrap()
+    }
+
+    /// Checks derivative agreement at every breakpoint: orders 0..=e agree to rounding and,
+    /// where `generic`, order e+1 does not; multiplicity = degree − e.
+    fn check_breakpoints(r: &ComposedSpline<DVec3>, generic: bool) {
+        let deg = r.spline.degree();
+        let bz = r.spline.to_bezier();
+        for bp in &r.breakpoints {
+            assert_eq!(r.spline.multiplicity(bp.t), bp.multiplicity, "{bp:?}");
+            assert_eq!(bp.multiplicity, deg - bp.continuity);
+            let k = bz.breaks().iter().position(|&x| x == bp.t).unwrap();
+            for q in 0..=bp.continuity + 1 {
+                let (a, b) = bz.one_sided_derivatives(k, q);
+                let size = a.length().max(b.length()).max(1.0);
+                let diff = (a - b).length() / size;
+                if q <= bp.continuity {
+                    assert!(diff < 1e-8, "order {q} at {bp:?}: {diff}");
+                } else if generic {
+                    assert!(diff > 1e-6, "order {q} should jump at {bp:?}: {diff}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bspline_curve_on_bspline_surface() {
+        let (o, c) = (outer(), inner());
+        let parts = compose_bspline_curve(&o, &c, &SplineComposeOptions::default()).unwrap();
+        assert_eq!(parts.len(), 1);
+        let r = &parts[0];
+        assert_eq!(r.spline.degree(), 3 * (3 + 2));
+        assert!(r.max_join_defect < 1e-12, "{}", r.max_join_defect);
+        // Pointwise, including right at and next to the breakpoints.
+        let mut ts: Vec<f64> = (0..=200).map(|i| i as f64 / 200.0).collect();
+        for bp in &r.breakpoints {
+            ts.extend([bp.t, bp.t - 1e-9, bp.t + 1e-9]);
+        }
+        for &t in &ts {
+            let d = (r.spline.eval(t) - f_of_k(&o, &c, t)).length();
+            assert!(d < 1e-12, "t = {t}: {d}");
+        }
+        // Expected continuities: u = 0.3 → 2, u = 0.6 → 1, v = 0.5 → 1, the inner knot → 2.
+        let mut seen = (false, false, false, false);
+        for bp in &r.breakpoints {
+            assert_eq!(bp.continuity, bp.guaranteed, "{bp:?}");
+            let p = c.eval(bp.t);
+            if let Some(a) = bp.inner_continuity {
+                assert_eq!(a, 2);
+                assert_eq!(bp.t, 0.45);
+                assert_eq!(bp.continuity, 2);
+                seen.3 = true;
+                continue;
+            }
+            assert_eq!(bp.crossings.len(), 1, "{bp:?}");
+            let x = bp.crossings[0];
+            let coord = if x.direction == 0 { p.x } else { p.y };
+            assert!((coord - x.knot).abs() < 1e-14, "{bp:?}");
+            match (x.direction, x.knot) {
+                (0, 0.3) => {
+                    assert_eq!(bp.continuity, 2);
+                    seen.0 = true
+                }
+                (0, 0.6) => {
+                    assert_eq!(bp.continuity, 1);
+                    seen.1 = true
+                }
+                (1, 0.5) => {
+                    assert_eq!(bp.continuity, 1);
+                    seen.2 = true
+                }
+                _ => panic!("unexpected crossing {bp:?}"),
+            }
+        }
+        assert_eq!(seen, (true, true, true, true), "{:?}", r.breakpoints);
+        check_breakpoints(r, true);
+        // The direct (Corollary) path per piece agrees.
+        let opts = SplineComposeOptions {
+            method: Method::Direct,
+            ..Default::default()
+        };
+        let small = BSplineCurve::new(
+            1,
+            vec![0.0, 0.0, 0.5, 1.0, 1.0],
+            vec![
+                DVec2::new(0.1, 0.2),
+                DVec2::new(0.5, 0.7),
+                DVec2::new(0.9, 0.3),
+            ],
+        )
+        .unwrap();
+        let a = compose_bspline_curve(&o, &small, &opts).unwrap();
+        let b = compose_bspline_curve(&o, &small, &SplineComposeOptions::default()).unwrap();
+        assert_eq!(a[0].spline.knots(), b[0].spline.knots());
+        for (p, q) in a[0].spline.points().iter().zip(b[0].spline.points()) {
+            assert!((*p - *q).length() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn redundant_outer_knot_is_removed() {
+        // Inserting a knot changes nothing; the composition must come out the same, with no
+        // breakpoint at the crossing of the inserted knot line (peers would return C⁰ there).
+        let (o, c) = (outer(), inner());
+        let o2 = o
+            .insert_knot(0, 0.8, 1)
+            .unwrap()
+            .insert_knot(1, 0.25, 2)
+            .unwrap();
+        let opts = SplineComposeOptions::default();
+        let r1 = &compose_bspline_curve(&o, &c, &opts).unwrap()[0];
+        let r2 = &compose_bspline_curve(&o2, &c, &opts).unwrap()[0];
+        assert!(r2.pieces.pieces().len() > r1.pieces.pieces().len());
+        let t1: Vec<f64> = r1.breakpoints.iter().map(|b| b.t).collect();
+        let t2: Vec<f64> = r2.breakpoints.iter().map(|b| b.t).collect();
+        assert_eq!(t1.len(), t2.len(), "{t1:?} vs {t2:?}");
+        for (a, b) in t1.iter().zip(&t2) {
+            assert!((a - b).abs() < 1e-14);
+        }
+        assert_eq!(r1.spline.points().len(), r2.spline.points().len());
+        for (p, q) in r1.spline.points().iter().zip(r2.spline.points()) {
+            assert!((*p - *q).length() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn irrational_crossing() {
+        // u(t) = 1/2 + (t² − 3t + 1)/2 (Bernstein (1, 1/4, 0)), v(t) = t; the outer spline
+        // has the knot u = 1/2, met at t = (3 − √5)/2.
+        let ku = vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0];
+        let kv = vec![0.0, 0.0, 1.0, 1.0];
+        let pts: Vec<DVec3> = (0..8)
+            .map(|g| DVec3::new((g / 2) as f64, (g % 2) as f64, ((g * 5 % 7) as f64).cos()))
+            .collect();
+        let o = BSplineTensor::new(vec![2, 1], vec![ku, kv], pts).unwrap();
+        let k = BezierCurve::new(vec![
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.25, 0.5),
+            DVec2::new(0.0, 1.0),
+        ])
+        .unwrap();
+        let r =
+            &compose_spline_curve(&o, &bezier_curve_as_spline(&k), &Default::default()).unwrap()[0];
+        assert_eq!(r.breakpoints.len(), 1);
+        let exact = (3.0 - 5f64.sqrt()) / 2.0;
+        assert!((r.breakpoints[0].t - exact).abs() < 1e-14);
+        assert_eq!(r.breakpoints[0].continuity, 1); // a simple knot of a quadratic: C¹
+        check_breakpoints(r, true);
+        for i in 0..=50 {
+            let t = i as f64 / 50.0;
+            let p = k.eval(t);
+            assert!((r.spline.eval(t) - o.eval(&[p.x, p.y]).unwrap()).length() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn corner_tangency_and_inner_knot_on_a_knot_line() {
+        let o = outer();
+        // Through the corner (0.3, 0.5) at t = 0.5: e = min(2, 1) = 1, two crossings.
+        let line = BezierCurve::new(vec![DVec2::new(0.1, 0.2), DVec2::new(0.5, 0.8)]).unwrap();
+        let r = &compose_spline_curve(&o, &bezier_curve_as_spline(&line), &Default::default())
+            .unwrap()[0];
+        assert_eq!(r.breakpoints.len(), 1, "{:?}", r.breakpoints);
+        assert!((r.breakpoints[0].t - 0.5).abs() < 1e-14);
+        assert_eq!(r.breakpoints[0].crossings.len(), 2);
+        assert_eq!(r.breakpoints[0].continuity, 1);
+        check_breakpoints(r, true);
+        // Touching u = 0.3 from above at t = 1/2: no breakpoint at all.
+        let touch = BezierCurve::new(vec![
+            DVec2::new(0.55, 0.1),
+            DVec2::new(0.05, 0.25),
+            DVec2::new(0.55, 0.4),
+        ])
+        .unwrap();
+        let r = &compose_spline_curve(&o, &bezier_curve_as_spline(&touch), &Default::default())
+            .unwrap()[0];
+        assert!(r.breakpoints.is_empty(), "{:?}", r.breakpoints);
+        assert_eq!(r.spline.knots().len(), 2 * (r.spline.degree() + 1));
+        for i in 0..=40 {
+            let t = i as f64 / 40.0;
+            let p = touch.eval(t);
+            assert!((r.spline.eval(t) - o.eval(&[p.x, p.y]).unwrap()).length() < 1e-12);
+        }
+        // A linear inner spline whose knot lies on u = 0.6 (a C¹ knot line): e = min(a, b) = 0
+        // since a = 0 here; with a C¹ inner knot... a quadratic with its knot on the line.
+        let quad = BSplineCurve::new(
+            2,
+            vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0],
+            vec![
+                DVec2::new(0.4, 0.1),
+                DVec2::new(0.5, 0.2),
+                DVec2::new(0.7, 0.4),
+                DVec2::new(0.9, 0.45),
+            ],
+        )
+        .unwrap();
+        assert!((quad.eval(0.5).x - 0.6).abs() < 1e-15);
+        let r = &compose_bspline_curve(&o, &quad, &Default::default()).unwrap()[0];
+        let bp = r.breakpoints.iter().find(|b| b.t == 0.5).unwrap();
+        assert_eq!(bp.inner_continuity, Some(1));
+        assert_eq!(bp.crossings.len(), 1);
+        assert_eq!(bp.continuity, 1); // min(a = 1, b = 1)
+        check_breakpoints(r, true);
+    }
+
+    #[test]
+    fn leaving_the_domain_errors_or_clips() {
+        let o = outer();
+        let out_and_back = BezierCurve::new(vec![
+            DVec2::new(0.5, 0.2),
+            DVec2::new(1.6, 0.5),
+            DVec2::new(0.5, 0.8),
+        ])
+        .unwrap();
+        let s = bezier_curve_as_spline(&out_and_back);
+        let e = compose_spline_curve(&o, &s, &Default::default()).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("leaves the outer domain") && msg.contains("coordinate 0"),
+            "{msg}"
+        );
+        let opts = SplineComposeOptions {
+            clip: true,
+            ..Default::default()
+        };
+        let parts = compose_spline_curve(&o, &s, &opts).unwrap();
+        assert_eq!(parts.len(), 2);
+        // u(t) = 0.5 + 1.1·2t(1−t)... = 1 at 2.2 t(1−t) = 0.5: t = (1 ∓ √(1 − 2/2.2))/2.
+        let r = (1.0 - 2.0 / 2.2f64).sqrt();
+        let (ta, tb) = ((1.0 - r) / 2.0, (1.0 + r) / 2.0);
+        assert!((parts[0].spline.domain().1 - ta).abs() < 1e-14);
+        assert!((parts[1].spline.domain().0 - tb).abs() < 1e-14);
+        for (part, t) in [(&parts[0], ta), (&parts[1], tb)] {
+            let p = out_and_back.eval(t);
+            assert!((p.x - 1.0).abs() < 1e-13);
+            assert!((part.spline.eval(t) - o.eval(&[1.0, p.y]).unwrap()).length() < 1e-12);
+        }
+        let far = BezierCurve::new(vec![DVec2::new(2.0, 2.0), DVec2::new(3.0, 2.0)]).unwrap();
+        assert!(compose_spline_curve(&o, &bezier_curve_as_spline(&far), &opts).is_err());
+    }
+
+    #[test]
+    fn rational_outer_and_inner() {
+        let o = outer();
+        let ws: Vec<f64> = (0..o.points().len())
+            .map(|g| 0.5 + (g % 3) as f64 * 0.4)
+            .collect();
+        let oh = BSplineTensor::new(
+            o.degrees().to_vec(),
+            o.knots().to_vec(),
+            crate::spline::bspline::to_homogeneous(o.points(), &ws).unwrap(),
+        )
+        .unwrap();
+        let c = inner();
+        let ch = BSplineCurve::rational(
+            3,
+            c.knots().to_vec(),
+            c.points(),
+            &[1.0, 2.0, 0.7, 1.3, 1.0],
+        )
+        .unwrap();
+        let r = &compose_bspline_curve(&oh, &ch, &Default::default()).unwrap()[0];
+        for i in 0..=100 {
+            let t = i as f64 / 100.0;
+            let p = ch.eval_projected(t);
+            let want = oh.eval(&[p.x, p.y]).unwrap().project();
+            assert!(
+                (r.spline.eval(t).project() - want).length() < 1e-11,
+                "t = {t}"
+            );
+        }
+        assert!(!r.breakpoints.is_empty());
+        // A rational inner curve into a Euclidean outer spline is refused.
+        assert!(compose_bspline_curve(&o, &ch, &Default::default()).is_err());
+    }
+}
