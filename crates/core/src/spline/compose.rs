@@ -40,7 +40,7 @@
 //! crosses the domain boundary (root isolation again); each connected part inside is
 //! composed separately, so the result is a list of splines.
 //!
-//! **Inner surfaces** (and any J ≥ 1 inner parameters), [`compose_tensor_spline`]: each Bézier
+//! **Inner surfaces** (and any J ≥ 1 inner parameters), `compose_tensor_spline`: each Bézier
 //! cell of the inner TP B-spline is composed with the outer Bézier patch that contains its
 //! image, and the cells are reassembled into a TP B-spline of degree D·(N_1, …, N_J) — exact
 //! whenever every inner cell's image lies in a single outer cell (always for an outer Bézier
