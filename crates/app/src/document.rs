@@ -218,7 +218,7 @@ impl Default for Camera {
         Camera {
             yaw: -0.6,
             pitch: 0.55,
-            distance: 2.6,
+            distance: 2.5,
             target: [0.5, 0.5, 0.2],
         }
     }
@@ -242,6 +242,31 @@ pub struct ViewSettings {
     pub theme: Theme,
     /// The 3-D camera.
     pub camera: Camera,
+    /// The teaching view of the active curve's composition, when shown.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub teaching: Option<TeachingView>,
+}
+
+/// What the teaching view shows (Lasser's construction, Figs. 2c–2f).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TeachingView {
+    /// The stage: 0 = the surface net, 1 = Fig. 2c/2d, last = single points (Fig. 2e).
+    pub stage: usize,
+    /// The composed control point B_R whose convex combination is shown (Fig. 2f).
+    pub combination: usize,
+    /// The parameter of the de Casteljau construction drawn on the composed curve.
+    pub t: f64,
+}
+
+impl Default for TeachingView {
+    fn default() -> Self {
+        TeachingView {
+            stage: 1,
+            combination: 0,
+            t: 0.5,
+        }
+    }
 }
 
 impl Default for ViewSettings {
@@ -254,6 +279,7 @@ impl Default for ViewSettings {
             show_grid: true,
             theme: Theme::Dark,
             camera: Camera::default(),
+            teaching: None,
         }
     }
 }

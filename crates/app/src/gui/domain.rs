@@ -35,7 +35,7 @@ pub struct DomainMap {
 impl DomainMap {
     /// The largest square inside `rect` with a margin.
     pub fn fit(rect: Rect) -> Self {
-        let side = (rect.width().min(rect.height()) - 40.0).max(10.0);
+        let side = (rect.width().min(rect.height()) - 60.0).max(10.0);
         DomainMap {
             square: Rect::from_center_size(rect.center(), egui::vec2(side, side)),
         }
@@ -294,6 +294,46 @@ impl EditorApp {
             font.clone(),
             text,
         );
+        // Teaching view (Lasser Fig. 2a): the parameter lines u = u_I, v = v_I through the
+        // active curve's control points k_I = (u_I, v_I) and their intersections (u_I, v_J),
+        // the arguments of the auxiliary blossom values.
+        if self.doc.view.teaching.is_some()
+            && let Some(Some(n)) = self.active_curve.and_then(|i| nets.get(i))
+        {
+            let col = Color32::from_rgb(120, 230, 200);
+            let dash = Stroke::new(1.0, col.gamma_multiply(0.7));
+            for (k, p) in n.points.iter().enumerate() {
+                let a = map.to_screen(DVec2::new(p.x, 0.0));
+                let b = map.to_screen(DVec2::new(p.x, 1.0));
+                painter.extend(egui::Shape::dashed_line(&[a, b], dash, 4.0, 4.0));
+                let c = map.to_screen(DVec2::new(0.0, p.y));
+                let d = map.to_screen(DVec2::new(1.0, p.y));
+                painter.extend(egui::Shape::dashed_line(&[c, d], dash, 4.0, 4.0));
+                painter.text(
+                    a + egui::vec2(0.0, 16.0),
+                    egui::Align2::CENTER_TOP,
+                    format!("u{k}"),
+                    font.clone(),
+                    col,
+                );
+                painter.text(
+                    c - egui::vec2(4.0, 0.0),
+                    egui::Align2::RIGHT_CENTER,
+                    format!("v{k}"),
+                    font.clone(),
+                    col,
+                );
+                for q in &n.points {
+                    let x = map.to_screen(DVec2::new(p.x, q.y));
+                    painter.rect_stroke(
+                        Rect::from_center_size(x, egui::vec2(6.0, 6.0)),
+                        0.0,
+                        Stroke::new(1.0, col),
+                        egui::StrokeKind::Middle,
+                    );
+                }
+            }
+        }
         for (i, n) in nets.iter().enumerate() {
             let Some(n) = n else { continue };
             let col = curve_color(&self.doc.curves[i], i);

@@ -5,7 +5,7 @@
 
 use super::view3d::Projector;
 use super::{EditorApp, Selection};
-use crate::document::{CurveNet, Surface, Workspace};
+use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
 use blossom::Hom;
 use blossom::compose::{InnerMap, Teaching, teaching};
@@ -14,32 +14,13 @@ use blossom::glam::DVec3;
 use blossom::tensor::TensorMap;
 use eframe::egui::{self, Color32, Stroke};
 
-/// The teaching view of the active curve's composition.
-#[derive(Debug, Clone)]
+/// Cached data of the teaching view (its settings live in the document's view settings).
+#[derive(Debug, Clone, Default)]
 pub struct TeachingState {
-    /// The stage shown (0 = the surface net, last = single points, Fig. 2e).
-    pub stage: usize,
-    /// Show the final convex combinations (Fig. 2f) for the composed point `combination`.
-    pub combination: usize,
-    /// de Casteljau parameter on the composed curve.
-    pub t: f64,
-    /// Animate t.
+    /// Animate the de Casteljau parameter.
     pub play: bool,
     key: Option<(crate::document::SurfaceNet, CurveNet)>,
     data: Option<Result<Teaching<DVec3>, String>>,
-}
-
-impl Default for TeachingState {
-    fn default() -> Self {
-        TeachingState {
-            stage: 1,
-            combination: 0,
-            t: 0.5,
-            play: false,
-            key: None,
-            data: None,
-        }
-    }
 }
 
 impl EditorApp {
@@ -356,7 +337,7 @@ impl EditorApp {
                     _ => "?".into(),
                 };
                 ui.label(format!(
-                    "{}: lattice degree {lat}, {} embedded patch(es)",
+                    "{}: degree {lat}, {} embedded patch(es)",
                     v.name,
                     v.embedded.len()
                 ));
@@ -375,20 +356,26 @@ impl EditorApp {
     }
 
     fn teaching_inspector(&mut self, ui: &mut egui::Ui) {
-        let mut on = self.teaching.is_some();
-        ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c–2f)");
+        let mut on = self.doc.view.teaching.is_some();
+        ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c-2f)");
         if !on {
+            self.doc.view.teaching = None;
             self.teaching = None;
             return;
         }
-        let st = self.teaching.get_or_insert_with(TeachingState::default);
         let key = self.active_curve.and_then(|i| {
             Some((
                 self.doc.surface_net(self.doc.curves.get(i)?.surface)?,
                 self.doc.curve_net(i)?,
             ))
         });
-        if st.key != key {
+        let view = self
+            .doc
+            .view
+            .teaching
+            .get_or_insert_with(TeachingView::default);
+        let st = self.teaching.get_or_insert_with(TeachingState::default);
+        if st.key != key || st.data.is_none() {
             st.data = key.as_ref().map(|(s, c)| {
                 let outer = super::compute::surface_map(s)?;
                 let inner: InnerMap = super::compute::curve_inner(c)?;
@@ -405,11 +392,11 @@ impl EditorApp {
             }
             Some(Ok(t)) => {
                 let last = t.stages.len().saturating_sub(1);
-                st.stage = st.stage.min(last);
-                ui.add(egui::Slider::new(&mut st.stage, 0..=last).text("stage"));
-                let stage = &t.stages[st.stage];
+                view.stage = view.stage.min(last);
+                ui.add(egui::Slider::new(&mut view.stage, 0..=last).text("stage"));
+                let stage = &t.stages[view.stage];
                 ui.label(format!(
-                    "α = {:?}: {} auxiliary net(s) of degree ({}, {})",
+                    "alpha = {:?}: {} auxiliary net(s) of degree ({}, {})",
                     stage.alpha,
                     stage.nets.len(),
                     stage.nets.first().map_or(0, |n| n.net.degree()[0]),
@@ -420,13 +407,13 @@ impl EditorApp {
                     .id_salt("aux")
                     .show(ui, |ui| {
                         for n in stage.nets.iter().take(200) {
-                            ui.monospace(format!("{} ×{}", n.label, n.multiplicity));
+                            ui.monospace(format!("{} x{}", n.label, n.multiplicity));
                         }
                     });
                 let nc = t.combinations.len().saturating_sub(1);
-                st.combination = st.combination.min(nc);
-                ui.add(egui::Slider::new(&mut st.combination, 0..=nc).text("B_R"));
-                if let Some(c) = t.combinations.get(st.combination) {
+                view.combination = view.combination.min(nc);
+                ui.add(egui::Slider::new(&mut view.combination, 0..=nc).text("B_R"));
+                if let Some(c) = t.combinations.get(view.combination) {
                     let terms: Vec<String> = c
                         .terms
                         .iter()
@@ -437,17 +424,17 @@ impl EditorApp {
                         "B_{:?} = {}{}",
                         c.index,
                         terms.join(" + "),
-                        if c.terms.len() > 8 { " + …" } else { "" }
+                        if c.terms.len() > 8 { " + ..." } else { "" }
                     ));
                 }
                 ui.separator();
                 ui.horizontal(|ui| {
-                    ui.add(egui::Slider::new(&mut st.t, 0.0..=1.0).text("t"));
+                    ui.add(egui::Slider::new(&mut view.t, 0.0..=1.0).text("t"));
                     ui.checkbox(&mut st.play, "animate");
                 });
                 if st.play {
                     let dt = ui.input(|i| i.stable_dt).min(0.1) as f64;
-                    st.t = (st.t + dt * 0.2) % 1.0;
+                    view.t = (view.t + dt * 0.2) % 1.0;
                     ui.ctx().request_repaint();
                 }
             }
@@ -457,10 +444,12 @@ impl EditorApp {
     /// Draws the teaching view's auxiliary points, the selected convex combination and the de
     /// Casteljau construction of the composed curve in the 3-D view.
     pub(super) fn teaching_overlay(&self, painter: &egui::Painter, proj: &Projector) {
-        let Some(st) = &self.teaching else { return };
+        let (Some(st), Some(view)) = (&self.teaching, &self.doc.view.teaching) else {
+            return;
+        };
         let Some(Ok(t)) = &st.data else { return };
         let font = egui::FontId::monospace(10.0);
-        let stage = &t.stages[st.stage.min(t.stages.len() - 1)];
+        let stage = &t.stages[view.stage.min(t.stages.len() - 1)];
         let col = Color32::from_rgb(120, 230, 200);
         let labels = stage.nets.len() <= 40 && self.doc.view.show_labels;
         for n in &stage.nets {
@@ -476,9 +465,9 @@ impl EditorApp {
         }
         // Fig. 2f: B_R as a convex combination of final-stage points.
         let last = &t.stages[t.stages.len() - 1];
-        if let Some(c) = t.combinations.get(st.combination) {
+        if let Some(c) = t.combinations.get(view.combination) {
             let r = t.result.points();
-            if let Some((b, _)) = r.get(st.combination).and_then(|p| proj.project(*p)) {
+            if let Some((b, _)) = r.get(view.combination).and_then(|p| proj.project(*p)) {
                 for (k, _) in &c.terms {
                     if let Some((q, _)) = last.nets[*k]
                         .net
@@ -496,7 +485,7 @@ impl EditorApp {
         let pts = t.result.points();
         let ws = t.result.weights().unwrap_or_else(|| vec![1.0; pts.len()]);
         let hom: Vec<Hom<DVec3>> = pts.iter().zip(&ws).map(|(p, w)| Hom::new(*p, *w)).collect();
-        let levels = BezierCurve::from_points_unchecked(hom).de_casteljau_levels(st.t);
+        let levels = BezierCurve::from_points_unchecked(hom).de_casteljau_levels(view.t);
         let n = levels.len().max(1) as f32;
         for (k, level) in levels.iter().enumerate() {
             let line: Vec<egui::Pos2> = level

@@ -215,6 +215,20 @@ impl EditorApp {
                 ));
                 ui.separator();
             }
+            if doc.view.workspace == Workspace::Ffd {
+                for d in &self.composer.deformed {
+                    if let Some(&(a, b)) = d.degrees.first() {
+                        ui.label(format!(
+                            "FFD: {} patch(es) -> exact degree ({a}, {b}), compose {:.2} ms, \
+                             approximate-FFD error {:.2e}",
+                            d.exact.len(),
+                            d.compose_ms,
+                            d.approx_error
+                        ));
+                        ui.separator();
+                    }
+                }
+            }
             ui.label(format!("{} curve(s)", doc.curves.len()));
             if let Some(i) = self.active_curve
                 && let (Some(c), Some(r)) = (doc.curve_net(i), self.composer.curves.get(i))
