@@ -46,7 +46,9 @@ pub const MAX_POINTS: usize = 1 << 24;
 pub fn net_size(degree: &[usize]) -> Result<usize> {
     let mut n: usize = 1;
     for (d, &deg) in degree.iter().enumerate() {
-        check_degree(&format!("degree in direction {d}"), deg)?;
+        if deg > bernstein::MAX_DEGREE {
+            check_degree(&format!("degree in direction {d}"), deg)?;
+        }
         n = n
             .checked_mul(deg + 1)
             .filter(|&n| n <= MAX_POINTS)
@@ -472,29 +474,23 @@ fn check_finite_args(dir: usize, a: &[f64]) -> Result<()> {
 /// coefficients in the *scaled* Bernstein basis Π_d u_d^{i_d} (1 − u_d)^{n_d − i_d}, in which
 /// products of polynomials are plain convolutions.
 pub(crate) fn scale_binomials<P: Point>(degree: &[usize], values: &mut [P], inverse: bool) {
-    let rows: Vec<Vec<f64>> = degree
-        .iter()
-        .map(|&n| {
-            (0..=n)
-                .map(|i| {
-                    let c = binomial(n, i);
-                    if inverse { 1.0 / c } else { c }
-                })
-                .collect()
-        })
-        .collect();
-    let mut idx = vec![0usize; degree.len()];
-    for v in values.iter_mut() {
-        let f: f64 = idx.iter().zip(&rows).map(|(&i, r)| r[i]).product();
-        *v = *v * f;
-        for d in (0..degree.len()).rev() {
-            idx[d] += 1;
-            if idx[d] <= degree[d] {
-                break;
-            }
-            idx[d] = 0;
-        }
+    let f = binomial_weights(degree);
+    for (v, &c) in values.iter_mut().zip(&f) {
+        *v = *v * if inverse { 1.0 / c } else { c };
     }
+}
+
+/// Π_d C(n_d, i_d) for every multi-index of a net of degree `degree`, row-major.
+pub(crate) fn binomial_weights(degree: &[usize]) -> Vec<f64> {
+    let mut f = vec![1.0];
+    for &n in degree {
+        let row: Vec<f64> = (0..=n).map(|i| binomial(n, i)).collect();
+        f = f
+            .iter()
+            .flat_map(|&a| row.iter().map(move |&b| a * b))
+            .collect();
+    }
+    f
 }
 
 /// Flat offsets Σ_d i_d·stride_d of every multi-index of a net of degree `deg`, with the
@@ -533,13 +529,41 @@ pub(crate) fn convolve_acc<P: Point>(
     db: &[usize],
     out: &mut [P],
 ) {
-    let dout: Vec<usize> = da.iter().zip(db).map(|(x, y)| x + y).collect();
     if da.is_empty() {
         for (o, &p) in out.iter_mut().zip(b) {
             *o = *o + p * a[0];
         }
         return;
     }
+    // Fast paths without index tables for one and two parameters.
+    if da.len() == 1 {
+        for (i, &x) in a.iter().enumerate() {
+            if x != 0.0 {
+                for (o, &p) in out[i..i + b.len()].iter_mut().zip(b) {
+                    *o = *o + p * x;
+                }
+            }
+        }
+        return;
+    }
+    if da.len() == 2 {
+        let (ra, rb) = (da[1] + 1, db[1] + 1);
+        let ro = ra + rb - 1;
+        for (ia, &x) in a.iter().enumerate() {
+            if x == 0.0 {
+                continue;
+            }
+            let (i0, i1) = (ia / ra, ia % ra);
+            for (j0, src) in b.chunks_exact(rb).enumerate() {
+                let base = (i0 + j0) * ro + i1;
+                for (o, &p) in out[base..base + rb].iter_mut().zip(src) {
+                    *o = *o + p * x;
+                }
+            }
+        }
+        return;
+    }
+    let dout: Vec<usize> = da.iter().zip(db).map(|(x, y)| x + y).collect();
     let oa = offsets_into(da, &dout);
     // Rows of b along the last direction are contiguous in b and in out.
     let k = db.len() - 1;

@@ -49,14 +49,18 @@
 //! # Accuracy
 //!
 //! For an inner map inside the outer domain (all u_G ∈ [0, 1]) every coefficient of U^i and
-//! (W − U)^k is non-negative and each composed control point is a sum of non-negative
-//! multiples of outer control points, so the rounding error of a composed point is at most
-//! about (number of multiply-adds on its path)·ε relative to max |b| — it grows roughly linearly
-//! with the composed degree (Σ l_d)·N, never exponentially. The tricubic ∘ bicubic case
-//! (degree (27, 27)) is checked in the tests to stay below 1e-12 relative (observed ≈ 1e-15).
-//! For inner control points *outside* the domain, 1 − u has mixed signs and the sums cancel:
-//! the error then grows like max(|u|, |1 − u|)^{Σ l} relative to the result, as for any
-//! Bernstein evaluation outside [0, 1] (test `accuracy_outside_the_domain` shows the growth).
+//! (W − U)^k is non-negative, so each composed control point is a sum of non-negative
+//! multiples of outer control points: no cancellation, and the rounding error of a composed
+//! point is bounded by (number of multiply-adds on its path)·ε relative to max |b|. It grows
+//! about linearly with the composed degree D = (Σ l_d)·N, never exponentially. Measured
+//! (composed net evaluated against outer(inner(t)), error / max |b|): curves of degree D = 18,
+//! 50, 200, 800 give 0.9e-15, 2.3e-15, 8.7e-15, 2.8e-14 (≈ 0.2·D·ε); the tricubic ∘ bicubic
+//! case, degree (27, 27), gives 1.5e-15 (polynomial) and 0.7e-15 (rational), and the test
+//! `tricubic_of_bicubic_is_accurate_to_1e12` holds it below 1e-12. For inner control points
+//! *outside* the domain, 1 − u has mixed signs and terms cancel; the composed map itself then
+//! grows like max(|u|, |1 − u|)^{Σ l}, and the error stays a few ε relative to the size of the
+//! composed values (measured 2–4e-15 for degree 18–200 with control points in [−1, 2]²), though
+//! not relative to max |b|.
 //!
 //! # Triangles
 //!

@@ -29,7 +29,7 @@
 use super::InnerMap;
 use crate::bernstein::{binomial, check_degree};
 use crate::point::Point;
-use crate::tensor::{TensorNet, convolve_acc, net_size, scale_binomials};
+use crate::tensor::{TensorNet, binomial_weights, convolve_acc, net_size};
 use crate::{Error, Result};
 
 /// Scaled-basis coefficients of U_d (numerator of coordinate d) and of W − U_d.
@@ -41,17 +41,15 @@ struct HomInner {
 
 fn hom_inner(inner: &InnerMap) -> HomInner {
     let n = inner.len();
-    let w: Vec<f64> = (0..n).map(|g| inner.weight(g)).collect();
+    // β_g·C(N, g): the weight and the scaled-basis factor of inner control point g.
+    let bw = binomial_weights(inner.degree());
+    let w: Vec<f64> = (0..n).map(|g| inner.weight(g) * bw[g]).collect();
     let mut u = Vec::with_capacity(inner.dim());
     let mut s = Vec::with_capacity(inner.dim());
     for d in 0..inner.dim() {
         let c = inner.coord(d);
-        let mut ud: Vec<f64> = c.iter().zip(&w).map(|(x, w)| x * w).collect();
-        let mut sd: Vec<f64> = c.iter().zip(&w).map(|(x, w)| w - x * w).collect();
-        scale_binomials(inner.degree(), &mut ud, false);
-        scale_binomials(inner.degree(), &mut sd, false);
-        u.push(ud);
-        s.push(sd);
+        u.push(c.iter().zip(&w).map(|(x, w)| x * w).collect());
+        s.push(c.iter().zip(&w).map(|(x, w)| w - x * w).collect());
     }
     HomInner {
         degree: inner.degree().to_vec(),
@@ -72,16 +70,22 @@ pub(crate) fn len_of(deg: &[usize]) -> usize {
     deg.iter().map(|d| d + 1).product()
 }
 
-/// Powers p^0, …, p^k of scaled coefficients `p` of degree `n` (p^i has degree i·n).
-pub(crate) fn powers_of(p: &[f64], n: &[usize], k: usize) -> Vec<Vec<f64>> {
-    let mut out = vec![vec![1.0]];
+/// Powers p^0, …, p^k of scaled coefficients `p` of degree `degs[1]`, where `degs[i]` is the
+/// degree of p^i (i times the degree of p).
+pub(crate) fn powers_of(p: &[f64], degs: &[Vec<usize>], k: usize) -> Vec<Vec<f64>> {
+    let mut out = Vec::with_capacity(k + 1);
+    out.push(vec![1.0]);
     for i in 1..=k {
-        let prev_deg = times_deg(n, i - 1);
-        let mut next = vec![0.0; len_of(&times_deg(n, i))];
-        convolve_acc(p, n, &out[i - 1], &prev_deg, &mut next);
+        let mut next = vec![0.0; len_of(&degs[i])];
+        convolve_acc(p, &degs[1], &out[i - 1], &degs[i - 1], &mut next);
         out.push(next);
     }
     out
+}
+
+/// The degrees i·N for i = 0, …, k.
+pub(crate) fn multiples(n: &[usize], k: usize) -> Vec<Vec<usize>> {
+    (0..=k).map(|i| times_deg(n, i)).collect()
 }
 
 /// The composed degree (Σ_d l_d)·N_j per inner direction j, checked against the limits.
@@ -92,7 +96,9 @@ pub(crate) fn composed_degree(
     let r: usize = outer_degree.iter().sum();
     let deg: Vec<usize> = inner_degree.iter().map(|&n| r.saturating_mul(n)).collect();
     for (j, &d) in deg.iter().enumerate() {
-        check_degree(&format!("composed degree in inner direction {j}"), d)?;
+        if d > crate::bernstein::MAX_DEGREE {
+            check_degree(&format!("composed degree in inner direction {j}"), d)?;
+        }
     }
     net_size(&deg)?;
     Ok(deg)
@@ -125,59 +131,104 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
         let p = outer.points()[0];
         return TensorNet::new(deg_out.clone(), vec![p; len_of(&deg_out)]);
     }
-    // Step 1: A_{d,i} = C(l_d,i) U_d^i (W−U_d)^{l_d−i}, degree l_d·N (scaled basis).
-    let basis: Vec<Vec<Vec<f64>>> = (0..k)
-        .map(|d| {
-            let up = powers_of(&h.u[d], n, l[d]);
-            let sp = powers_of(&h.s[d], n, l[d]);
-            let deg_a = times_deg(n, l[d]);
-            (0..=l[d])
-                .map(|i| {
-                    let mut a = vec![0.0; len_of(&deg_a)];
-                    convolve_acc(
-                        &up[i],
-                        &times_deg(n, i),
-                        &sp[l[d] - i],
-                        &times_deg(n, l[d] - i),
-                        &mut a,
-                    );
-                    let c = binomial(l[d], i);
-                    a.iter_mut().for_each(|x| *x *= c);
-                    a
-                })
-                .collect()
-        })
-        .collect();
-    // Step 2: the last direction, by scaling (the control points are constants).
+    // Flat buffers throughout: the small cases are dominated by allocation otherwise.
+    let lmax = l.iter().copied().max().unwrap_or(0);
+    let degs = multiples(n, lmax);
+    let lens: Vec<usize> = degs.iter().map(|d| len_of(d)).collect();
+    // offs[i] = start of p^i in a buffer holding p^0, …, p^lmax.
+    let mut offs = vec![0usize; lmax + 2];
+    for i in 0..=lmax {
+        offs[i + 1] = offs[i] + lens[i];
+    }
+    // Step 1: A_{d,i} = C(l_d,i) U_d^i (W−U_d)^{l_d−i}, degree l_d·N (scaled basis), stored
+    // as basis[d][i·lens[l_d] ..].
+    let mut up = vec![0.0; offs[lmax + 1]];
+    let mut sp = vec![0.0; offs[lmax + 1]];
+    let fill_powers = |p: &[f64], buf: &mut [f64], upto: usize| {
+        buf[..offs[upto + 1]].iter_mut().for_each(|x| *x = 0.0);
+        buf[0] = 1.0;
+        for i in 1..=upto {
+            let (prev, next) = buf.split_at_mut(offs[i]);
+            convolve_acc(
+                p,
+                &degs[1],
+                &prev[offs[i - 1]..],
+                &degs[i - 1],
+                &mut next[..lens[i]],
+            );
+        }
+    };
+    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(k);
+    for d in 0..k {
+        let ld = l[d];
+        fill_powers(&h.u[d], &mut up, ld);
+        fill_powers(&h.s[d], &mut sp, ld);
+        let la = lens[ld];
+        let mut a = vec![0.0; (ld + 1) * la];
+        for (i, ai) in a.chunks_exact_mut(la).enumerate() {
+            convolve_acc(
+                &up[offs[i]..offs[i + 1]],
+                &degs[i],
+                &sp[offs[ld - i]..offs[ld - i + 1]],
+                &degs[ld - i],
+                ai,
+            );
+            let c = binomial(ld, i);
+            ai.iter_mut().for_each(|x| *x *= c);
+        }
+        basis.push(a);
+    }
+    // The outer points are split into coordinate arrays (structure of arrays: coordinate c of
+    // polynomial p at cur[(c·prefix + p)·sz ..]), so that every convolution below is a plain
+    // f64 loop the compiler can vectorise.
+    let dim = T::DIM;
     let pts = outer.points();
+    // Step 2: the last direction, by scaling (the control points are constants).
     let last = k - 1;
     let len_last = l[last] + 1;
-    let mut cur_deg = times_deg(n, l[last]);
-    let mut sz = len_of(&cur_deg);
+    let mut cur_deg = degs[l[last]].clone();
+    let mut sz = lens[l[last]];
     let mut prefix = pts.len() / len_last;
-    let mut cur = vec![T::zero(); prefix * sz];
+    let mut cur = vec![0.0; dim * prefix * sz];
     for p in 0..prefix {
-        let dst = &mut cur[p * sz..(p + 1) * sz];
         for i in 0..len_last {
             let b = pts[p * len_last + i];
-            for (o, &a) in dst.iter_mut().zip(&basis[last][i]) {
-                *o = *o + b * a;
+            let a = &basis[last][i * sz..(i + 1) * sz];
+            for c in 0..dim {
+                let x = b.coord(c);
+                if x == 0.0 {
+                    continue;
+                }
+                let dst = &mut cur[(c * prefix + p) * sz..(c * prefix + p + 1) * sz];
+                for (o, &ai) in dst.iter_mut().zip(a) {
+                    *o += x * ai;
+                }
             }
         }
     }
     // Step 3: the remaining directions, by convolution.
     for d in (0..last).rev() {
         let len_d = l[d] + 1;
-        let deg_a = times_deg(n, l[d]);
-        let new_deg = add_deg(&cur_deg, &deg_a);
+        let deg_a = &degs[l[d]];
+        let la = lens[l[d]];
+        let new_deg = add_deg(&cur_deg, deg_a);
         let new_sz = len_of(&new_deg);
         let new_prefix = prefix / len_d;
-        let mut next = vec![T::zero(); new_prefix * new_sz];
-        for q in 0..new_prefix {
-            let dst = &mut next[q * new_sz..(q + 1) * new_sz];
-            for i in 0..len_d {
-                let src = &cur[(q * len_d + i) * sz..(q * len_d + i + 1) * sz];
-                convolve_acc(&basis[d][i], &deg_a, src, &cur_deg, dst);
+        let mut next = vec![0.0; dim * new_prefix * new_sz];
+        for c in 0..dim {
+            for q in 0..new_prefix {
+                let o = (c * new_prefix + q) * new_sz;
+                let dst = &mut next[o..o + new_sz];
+                for i in 0..len_d {
+                    let s0 = (c * prefix + q * len_d + i) * sz;
+                    convolve_acc(
+                        &basis[d][i * la..(i + 1) * la],
+                        deg_a,
+                        &cur[s0..s0 + sz],
+                        &cur_deg,
+                        dst,
+                    );
+                }
             }
         }
         cur = next;
@@ -185,7 +236,18 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
         sz = new_sz;
         prefix = new_prefix;
     }
+    debug_assert_eq!(prefix, 1);
     debug_assert_eq!(cur_deg, deg_out);
-    scale_binomials(&cur_deg, &mut cur, true);
-    Ok(TensorNet::from_parts(cur_deg, cur))
+    let inv = binomial_weights(&cur_deg);
+    let mut coords = vec![0.0; dim];
+    let out: Vec<T> = (0..sz)
+        .map(|f| {
+            let s = 1.0 / inv[f];
+            for (c, x) in coords.iter_mut().enumerate() {
+                *x = cur[c * sz + f] * s;
+            }
+            T::from_coords(&coords)
+        })
+        .collect();
+    Ok(TensorNet::from_parts(cur_deg, out))
 }

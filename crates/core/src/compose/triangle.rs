@@ -23,7 +23,7 @@
 //! barycentric coordinates (u, v, w) directly.
 
 use super::direct::{DIRECT_TERM_LIMIT, multisets_of, orderings_of};
-use super::product::{add_deg, len_of, powers_of, times_deg};
+use super::product::{add_deg, len_of, multiples, powers_of, times_deg};
 use super::{InnerMap, Method};
 use crate::bernstein::{binomial, check_degree};
 use crate::point::{Hom, Point};
@@ -208,7 +208,8 @@ fn product_tri<T: Point>(outer: &TrianglePatch<T>, bary: &InnerMap) -> Result<Te
             v
         })
         .collect();
-    let pw: Vec<Vec<Vec<f64>>> = lam.iter().map(|l| powers_of(l, &nd, n)).collect();
+    let degs = multiples(&nd, n);
+    let pw: Vec<Vec<Vec<f64>>> = lam.iter().map(|l| powers_of(l, &degs, n)).collect();
     let mut out = vec![T::zero(); len_of(&deg)];
     let pts = outer.points();
     for k in 0..=n {

@@ -1,0 +1,272 @@
+//! Speed of exact composition (issue 3): `product` against `direct` and against merely
+//! *sampling* outer(inner(·)) at the result's (degree + 1)^J grid points — what any fit-based
+//! method must at least pay. All three are measured in the same run and the ratios printed.
+//!
+//! Run briefly: `cargo bench -p blossom --bench compose` (each measurement takes about
+//! `BENCH_MS` milliseconds, default 150; set the environment variable to change it).
+
+use blossom::compose::{InnerMap, Method, compose_with, direct::DIRECT_TERM_LIMIT};
+use blossom::glam::{DVec2, DVec3};
+use blossom::point::Hom;
+use blossom::tensor::{TensorMap, TensorNet};
+use blossom::{Point, Result};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Time per call in nanoseconds: the minimum over short batches (about 0.5 ms each) until the
+/// budget is spent. The machine is shared by several processes; the minimum is the batch that
+/// ran undisturbed, which makes ratios measured in the same run meaningful.
+fn time_ns(mut f: impl FnMut()) -> f64 {
+    let budget = Duration::from_millis(
+        std::env::var("BENCH_MS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(150),
+    );
+    let t0 = Instant::now();
+    f();
+    let one = t0.elapsed().as_nanos().max(1) as f64;
+    let batch = ((5e5 / one) as usize).clamp(1, 1_000_000);
+    let mut best = f64::INFINITY;
+    let start = Instant::now();
+    let mut runs = 0;
+    while start.elapsed() < budget || runs < 5 {
+        let t = Instant::now();
+        for _ in 0..batch {
+            f();
+        }
+        best = best.min(t.elapsed().as_nanos() as f64 / batch as f64);
+        runs += 1;
+    }
+    best
+}
+
+fn fmt_ns(ns: f64) -> String {
+    if ns < 1e3 {
+        format!("{ns:.0} ns")
+    } else if ns < 1e6 {
+        format!("{:.1} µs", ns / 1e3)
+    } else {
+        format!("{:.2} ms", ns / 1e6)
+    }
+}
+
+fn outer_net(degree: &[usize], rational: bool) -> TensorMap<DVec3> {
+    let n: usize = degree.iter().map(|d| d + 1).product();
+    let pts: Vec<DVec3> = (0..n)
+        .map(|f| {
+            let x = f as f64;
+            DVec3::new(
+                (x * 0.37).sin() * 3.0,
+                (x * 0.71).cos() * 2.0,
+                (x * 0.13).sin(),
+            )
+        })
+        .collect();
+    let w = rational.then(|| (0..n).map(|f| 1.0 + 0.5 * (f as f64 * 0.9).sin()).collect());
+    TensorMap::new(degree.to_vec(), pts, w).unwrap()
+}
+
+fn inner_net<Q: Point>(degree: &[usize], rational: bool) -> TensorMap<Q> {
+    let n: usize = degree.iter().map(|d| d + 1).product();
+    let pts: Vec<Q> = (0..n)
+        .map(|f| {
+            let c: Vec<f64> = (0..Q::DIM)
+                .map(|d| 0.5 + 0.4 * ((f * (d + 2)) as f64 * 0.61 + d as f64).sin())
+                .collect();
+            Q::from_coords(&c)
+        })
+        .collect();
+    let w = rational.then(|| (0..n).map(|f| 1.0 + 0.3 * (f as f64 * 1.3).cos()).collect());
+    TensorMap::new(degree.to_vec(), pts, w).unwrap()
+}
+
+/// The sampling baseline: outer(inner(t)) at every point of the (D+1)^J grid, with the
+/// fastest evaluator of the library (explicit Bernstein sums on the homogeneous nets).
+fn sample<Q: Point>(
+    outer: &TensorNet<Hom<DVec3>>,
+    inner: &TensorNet<Hom<Q>>,
+    deg: &[usize],
+) -> Result<DVec3> {
+    let mut acc = DVec3::ZERO;
+    let grid = TensorNet::new(
+        deg.to_vec(),
+        vec![0.0f64; deg.iter().map(|d| d + 1).product()],
+    )?;
+    let mut t = vec![0.0; deg.len()];
+    let mut u = vec![0.0; Q::DIM];
+    for f in 0..grid.points().len() {
+        for (tj, (ij, dj)) in t.iter_mut().zip(grid.multi_index(f).iter().zip(deg)) {
+            *tj = *ij as f64 / (*dj).max(1) as f64;
+        }
+        let k = inner.eval_basis(&t)?.project();
+        for (d, ud) in u.iter_mut().enumerate() {
+            *ud = k.coord(d);
+        }
+        acc += outer.eval_basis(&u)?.project();
+    }
+    Ok(acc)
+}
+
+struct Row {
+    name: String,
+    degree: Vec<usize>,
+    product: f64,
+    direct: Option<f64>,
+    sampling: f64,
+}
+
+fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool, ri: bool) -> Row {
+    let outer = outer_net(outer_deg, ro);
+    let inner_map = inner_net::<Q>(inner_deg, ri);
+    let inner = InnerMap::from_map(&inner_map);
+    let result = compose_with(&outer, &inner, Method::Product).unwrap();
+    let degree = result.degree().to_vec();
+    let product = time_ns(|| {
+        black_box(compose_with(black_box(&outer), black_box(&inner), Method::Product).unwrap());
+    });
+    let g: f64 = inner_deg.iter().map(|d| (d + 1) as f64).product();
+    let terms: f64 = outer_deg
+        .iter()
+        .map(|&l| {
+            (1..=l)
+                .map(|i| (g + i as f64 - 1.0) / i as f64)
+                .product::<f64>()
+        })
+        .product();
+    let direct = (terms <= DIRECT_TERM_LIMIT as f64).then(|| {
+        time_ns(|| {
+            black_box(compose_with(black_box(&outer), black_box(&inner), Method::Direct).unwrap());
+        })
+    });
+    let ho = outer.homogeneous();
+    let hi = inner_map.homogeneous();
+    let sampling = time_ns(|| {
+        black_box(sample(black_box(&ho), black_box(&hi), &degree).unwrap());
+    });
+    Row {
+        name: name.to_string(),
+        degree,
+        product,
+        direct,
+        sampling,
+    }
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; any other argument filters the cases by name.
+    let filter: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let want = |n: &str| filter.is_empty() || filter.iter().any(|f| n.contains(f.as_str()));
+    type Case = (&'static str, fn() -> Row);
+    let cases: Vec<Case> = vec![
+        ("cubic curve into bicubic surface", || {
+            case::<DVec2>(
+                "cubic curve into bicubic surface",
+                &[3, 3],
+                &[3],
+                false,
+                false,
+            )
+        }),
+        ("N=5 curve into (5,5) surface", || {
+            case::<DVec2>("N=5 curve into (5,5) surface", &[5, 5], &[5], false, false)
+        }),
+        ("bicubic surface into tricubic volume", || {
+            case::<DVec3>(
+                "bicubic surface into tricubic volume",
+                &[3, 3, 3],
+                &[3, 3],
+                false,
+                false,
+            )
+        }),
+        ("biquadratic surface into triquadratic volume", || {
+            case::<DVec3>(
+                "biquadratic surface into triquadratic volume",
+                &[2, 2, 2],
+                &[2, 2],
+                false,
+                false,
+            )
+        }),
+        ("rational cubic curve into rational bicubic surface", || {
+            case::<DVec2>(
+                "rational cubic curve into rational bicubic surface",
+                &[3, 3],
+                &[3],
+                true,
+                true,
+            )
+        }),
+        ("rational N=5 curve into rational (5,5) surface", || {
+            case::<DVec2>(
+                "rational N=5 curve into rational (5,5) surface",
+                &[5, 5],
+                &[5],
+                true,
+                true,
+            )
+        }),
+        (
+            "rational bicubic surface into rational tricubic volume",
+            || {
+                case::<DVec3>(
+                    "rational bicubic surface into rational tricubic volume",
+                    &[3, 3, 3],
+                    &[3, 3],
+                    true,
+                    true,
+                )
+            },
+        ),
+        (
+            "polynomial cubic curve into rational bicubic surface",
+            || {
+                case::<DVec2>(
+                    "polynomial cubic curve into rational bicubic surface",
+                    &[3, 3],
+                    &[3],
+                    true,
+                    false,
+                )
+            },
+        ),
+        (
+            "rational cubic curve into polynomial bicubic surface",
+            || {
+                case::<DVec2>(
+                    "rational cubic curve into polynomial bicubic surface",
+                    &[3, 3],
+                    &[3],
+                    false,
+                    true,
+                )
+            },
+        ),
+    ];
+    println!(
+        "{:<56} {:>10} {:>11} {:>11} {:>11} {:>15} {:>15}",
+        "case", "degree", "product", "direct", "sampling", "product/sampl.", "direct/product"
+    );
+    for (name, run) in cases {
+        if !want(name) {
+            continue;
+        }
+        let r = run();
+        let deg = format!("{:?}", r.degree);
+        println!(
+            "{:<56} {:>10} {:>11} {:>11} {:>11} {:>15} {:>15}",
+            r.name,
+            deg,
+            fmt_ns(r.product),
+            r.direct.map_or("(refused)".to_string(), fmt_ns),
+            fmt_ns(r.sampling),
+            format!("{:.2}x", r.product / r.sampling),
+            r.direct
+                .map_or("-".to_string(), |d| format!("{:.0}x", d / r.product)),
+        );
+    }
+}
