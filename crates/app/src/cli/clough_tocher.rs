@@ -1,11 +1,481 @@
-//! `blossom clough_tocher` (DESIGN.md §6).
+//! `blossom clough-tocher FILE` (DESIGN.md §6, **fixed**): Clough–Tocher interpolation over a
+//! triangulation (Farin 1980 §IV).
+//!
+//! ```text
+//! {"points": [[x,y],...], "values": [...]?, "gradients": [[gx,gy],...]?,
+//!  "triangles": [[a,b,c],...]?, "scheme": "c1"|"c2",
+//!  "edge": "data"|"normal-linear"|"centroid-linear"?, "edge_gradients": {"a-b": [gx,gy], ...}?,
+//!  "source": {"terms": [[c,i,j],...]} | "franke"?, "query": [[x,y],...],
+//!  "gradient_method": "global"|"local"?, "patches": bool?}
+//!   -> {"values": [v|null,...], "gradients": [[gx,gy]|null,...], "scheme", "edge"?,
+//!       "triangles": [[a,b,c],...], "vertex_gradients": [[gx,gy],...],
+//!       "gradient_estimate"?, "patches"?, "timing"?}
+//! ```
+//!
+//! Without `"triangles"` the points are Delaunay-triangulated. With `"source"` every datum
+//! (values, vertex derivatives, edge data) is taken exactly from Σ c·xⁱyʲ or Franke's
+//! function. Otherwise `"values"` are required; C¹ vertex gradients are `"gradients"` or, when
+//! absent, estimated by the global minimum-energy method (`"gradient_method": "local"`: the
+//! local least-squares plane); C² vertex 3-jets are estimated by local cubic least-squares
+//! fits (given gradients replace the fitted ones) and the edge data from them. `"edge"`
+//! defaults to `"data"` when edge data are available (`"edge_gradients"` or `"source"`), else
+//! to `"centroid-linear"`. `"patches": true` adds, per triangle, its three subtriangle
+//! patches as triangle objects with domains. Query points outside the triangulation give
+//! `null`.
 
-use super::CliError;
-use serde_json::Value;
+use super::{CliError, timed, with_timing};
+use crate::format::{FormatError, Num, nums_f64, rows_f64};
+use blossom::glam::DVec2;
+use blossom::triangle::clough_tocher::c1::EdgeRule;
+use blossom::triangle::clough_tocher::{CloughTocher, Scheme};
+use blossom::triangle::mesh::Triangulation;
+use blossom::triangle::scattered::{
+    Jet, Source, local_gradients, local_jets, min_energy_gradients,
+};
+use serde::Deserialize;
+use serde_json::{Map, Value, json};
+use std::collections::HashMap;
+
+fn input_err(msg: impl Into<String>) -> CliError {
+    CliError::Input(FormatError(msg.into()))
+}
+
+#[derive(Debug, Deserialize)]
+struct Input {
+    points: Vec<Vec<Num>>,
+    #[serde(default)]
+    values: Option<Vec<Num>>,
+    #[serde(default)]
+    gradients: Option<Vec<Vec<Num>>>,
+    #[serde(default)]
+    triangles: Option<Vec<[usize; 3]>>,
+    scheme: String,
+    #[serde(default)]
+    edge: Option<String>,
+    #[serde(default)]
+    edge_gradients: Option<HashMap<String, Vec<Num>>>,
+    #[serde(default)]
+    source: Option<Value>,
+    query: Vec<Vec<Num>>,
+    #[serde(default)]
+    gradient_method: Option<String>,
+    #[serde(default)]
+    patches: Option<bool>,
+}
+
+fn vec2s(what: &str, rows: &[Vec<Num>]) -> Result<Vec<DVec2>, CliError> {
+    Ok(rows_f64(what, rows, Some(2))?
+        .into_iter()
+        .map(|r| DVec2::new(r[0], r[1]))
+        .collect())
+}
+
+/// Parses `"source"`: `"franke"` or `{"terms": [[c, i, j], ...]}`.
+pub fn parse_source(v: &Value) -> Result<Source, CliError> {
+    match v {
+        Value::String(s) if s == "franke" => Ok(Source::Franke),
+        Value::Object(o) => {
+            let terms = o
+                .get("terms")
+                .and_then(Value::as_array)
+                .ok_or_else(|| input_err("source: expected {\"terms\": [[c, i, j], ...]}"))?;
+            let mut out = Vec::with_capacity(terms.len());
+            for (k, t) in terms.iter().enumerate() {
+                let bad = || input_err(format!("source.terms[{k}]: expected [c, i, j]"));
+                let a = t.as_array().filter(|a| a.len() == 3).ok_or_else(bad)?;
+                let c: Num = serde_json::from_value(a[0].clone()).map_err(|_| bad())?;
+                let c = c.to_f64();
+                let i = a[1].as_u64().ok_or_else(bad)?;
+                let j = a[2].as_u64().ok_or_else(bad)?;
+                if !c.is_finite() || i > 64 || j > 64 {
+                    return Err(input_err(format!(
+                        "source.terms[{k}]: coefficient must be finite and exponents at most 64"
+                    )));
+                }
+                out.push((c, i as u32, j as u32));
+            }
+            Ok(Source::Polynomial(out))
+        }
+        other => Err(input_err(format!(
+            "source must be \"franke\" or {{\"terms\": [[c, i, j], ...]}}, got {other}"
+        ))),
+    }
+}
+
+/// Parses an edge key "a-b" into (min, max).
+fn edge_key(k: &str) -> Result<(usize, usize), CliError> {
+    let bad = || input_err(format!("edge_gradients: key \"{k}\" is not \"a-b\""));
+    let (a, b) = k.split_once('-').ok_or_else(bad)?;
+    let a: usize = a.trim().parse().map_err(|_| bad())?;
+    let b: usize = b.trim().parse().map_err(|_| bad())?;
+    Ok((a.min(b), a.max(b)))
+}
+
+fn adjacency(tri: &Triangulation) -> Vec<Vec<usize>> {
+    let mut adj = vec![Vec::new(); tri.points().len()];
+    for e in tri.edges() {
+        adj[e.a].push(e.b);
+        adj[e.b].push(e.a);
+    }
+    adj
+}
 
 /// Runs the subcommand on the JSON input `text`.
-pub fn run(_text: &str, _repeat: Option<u32>) -> Result<Value, CliError> {
-    Err(CliError::Input(crate::format::FormatError(
-        "`clough_tocher` is not implemented yet".into(),
-    )))
+pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
+    let input: Input = crate::format::parse(text)?;
+    let points = vec2s("points", &input.points)?;
+    let query = vec2s("query", &input.query)?;
+    let scheme_c2 = match input.scheme.as_str() {
+        "c1" => false,
+        "c2" => true,
+        s => {
+            return Err(input_err(format!("scheme \"{s}\" (use \"c1\" or \"c2\")")));
+        }
+    };
+    let source = input.source.as_ref().map(parse_source).transpose()?;
+    let values = match (&input.values, &source) {
+        (Some(v), _) => {
+            let v = nums_f64("values", v)?;
+            if v.len() != points.len() {
+                return Err(input_err(format!(
+                    "values: expected {} entries (one per point), got {}",
+                    points.len(),
+                    v.len()
+                )));
+            }
+            Some(v)
+        }
+        (None, Some(_)) => None,
+        (None, None) => {
+            return Err(input_err(
+                "missing field \"values\" (or give a \"source\" to interpolate)",
+            ));
+        }
+    };
+    let gradients = input
+        .gradients
+        .as_ref()
+        .map(|g| vec2s("gradients", g))
+        .transpose()?;
+    if let Some(g) = &gradients
+        && g.len() != points.len()
+    {
+        return Err(input_err(format!(
+            "gradients: expected {} entries (one per point), got {}",
+            points.len(),
+            g.len()
+        )));
+    }
+    let edge_grads = match &input.edge_gradients {
+        None => None,
+        Some(m) => {
+            let mut out = HashMap::new();
+            for (k, v) in m {
+                let key = edge_key(k)?;
+                let g = rows_f64(&format!("edge_gradients[\"{k}\"]"), &[v.clone()], Some(2))?;
+                out.insert(key, DVec2::new(g[0][0], g[0][1]));
+            }
+            Some(out)
+        }
+    };
+    let rule = match input.edge.as_deref() {
+        Some(s) => EdgeRule::parse(s).map_err(|e| input_err(format!("edge: {e}")))?,
+        None if edge_grads.is_some() || source.is_some() => EdgeRule::Data,
+        None => EdgeRule::CentroidLinear,
+    };
+    let local = match input.gradient_method.as_deref() {
+        None | Some("global") => false,
+        Some("local") => true,
+        Some(s) => {
+            return Err(input_err(format!(
+                "gradient_method \"{s}\" (use \"global\" or \"local\")"
+            )));
+        }
+    };
+    for (t, tr) in input.triangles.iter().flatten().enumerate() {
+        if let Some(&v) = tr.iter().find(|&&v| v >= points.len()) {
+            return Err(input_err(format!(
+                "triangles[{t}] names point {v}, but there are {} points",
+                points.len()
+            )));
+        }
+    }
+
+    let compute = || -> Result<Value, CliError> {
+        let tri = match &input.triangles {
+            Some(t) => Triangulation::new(points.clone(), t.clone())?,
+            None => Triangulation::delaunay(points.clone())?,
+        };
+        let mut extra = Map::new();
+        let ct = if let Some(src) = &source {
+            let scheme = if scheme_c2 {
+                Scheme::C2
+            } else {
+                Scheme::C1(rule)
+            };
+            CloughTocher::from_source(&tri, src, scheme)?
+        } else {
+            let vals = values.as_ref().expect("checked above");
+            if scheme_c2 {
+                let adj = adjacency(&tri);
+                let mut jets = local_jets(&points, vals, &adj, 3)?;
+                if let Some(g) = &gradients {
+                    for (j, gr) in jets.iter_mut().zip(g) {
+                        let mut d = j.partials().to_vec();
+                        d[1] = gr.x;
+                        d[2] = gr.y;
+                        *j = Jet::new(3, d)?;
+                    }
+                }
+                extra.insert(
+                    "jet_estimate".into(),
+                    json!({"method": "local cubic least squares"}),
+                );
+                let second = CloughTocher::edge_second_from_jets(&tri, &jets)?;
+                CloughTocher::c2(&tri, &jets, &second)?
+            } else {
+                let grads = match &gradients {
+                    Some(g) => g.clone(),
+                    None if local => {
+                        extra.insert("gradient_estimate".into(), json!({"method": "local"}));
+                        local_gradients(&points, vals, &adjacency(&tri))?
+                    }
+                    None => {
+                        let edges: Vec<[usize; 2]> =
+                            tri.edges().iter().map(|e| [e.a, e.b]).collect();
+                        let g = min_energy_gradients(&points, vals, &edges)?;
+                        extra.insert(
+                            "gradient_estimate".into(),
+                            json!({"method": "global", "iterations": g.iterations,
+                                   "relative_residual": g.residual}),
+                        );
+                        g.gradients
+                    }
+                };
+                let jets: Vec<Jet> = vals
+                    .iter()
+                    .zip(&grads)
+                    .map(|(v, g)| Jet::linear(*v, *g))
+                    .collect();
+                let eg = match (&edge_grads, rule) {
+                    (Some(m), EdgeRule::Data) => {
+                        let mut out = Vec::with_capacity(tri.edges().len());
+                        for e in tri.edges() {
+                            out.push(*m.get(&(e.a, e.b)).ok_or_else(|| {
+                                input_err(format!(
+                                    "edge_gradients lacks the edge \"{}-{}\" of the triangulation",
+                                    e.a, e.b
+                                ))
+                            })?);
+                        }
+                        for k in m.keys() {
+                            if !tri.edges().iter().any(|e| (e.a, e.b) == *k) {
+                                return Err(input_err(format!(
+                                    "edge_gradients: \"{}-{}\" is not an edge of the triangulation",
+                                    k.0, k.1
+                                )));
+                            }
+                        }
+                        Some(out)
+                    }
+                    (None, EdgeRule::Data) => {
+                        return Err(input_err(
+                            "edge \"data\" needs \"edge_gradients\" (or a \"source\")",
+                        ));
+                    }
+                    _ => None,
+                };
+                CloughTocher::c1(&tri, &jets, rule, eg.as_deref())?
+            }
+        };
+        let mut vals_out = Vec::with_capacity(query.len());
+        let mut grads_out = Vec::with_capacity(query.len());
+        for q in &query {
+            match ct.eval(*q) {
+                Some((v, g)) => {
+                    vals_out.push(json!(v));
+                    grads_out.push(json!([g.x, g.y]));
+                }
+                None => {
+                    vals_out.push(Value::Null);
+                    grads_out.push(Value::Null);
+                }
+            }
+        }
+        let mut out = Map::new();
+        out.insert("values".into(), Value::Array(vals_out));
+        out.insert("gradients".into(), Value::Array(grads_out));
+        out.insert("scheme".into(), json!(if scheme_c2 { "c2" } else { "c1" }));
+        if !scheme_c2 {
+            out.insert("edge".into(), json!(rule.name()));
+        }
+        out.insert("triangles".into(), json!(ct.triangles()));
+        out.insert(
+            "vertex_gradients".into(),
+            json!(
+                ct.jets()
+                    .iter()
+                    .map(|j| [j.gradient().x, j.gradient().y])
+                    .collect::<Vec<_>>()
+            ),
+        );
+        if input.patches == Some(true) {
+            let mut all = Vec::with_capacity(ct.triangles().len());
+            for t in 0..ct.triangles().len() {
+                let ps = ct.patches(t)?;
+                all.push(Value::Array(
+                    ps.iter()
+                        .map(|p| {
+                            let d = p.domain().expect("patches have domains").vertices();
+                            json!({"type": "triangle", "degree": p.degree(),
+                                   "domain": d.map(|v| [v.x, v.y]),
+                                   "points": p.points()})
+                        })
+                        .collect(),
+                ));
+            }
+            out.insert("patches".into(), Value::Array(all));
+        }
+        out.extend(extra);
+        Ok(Value::Object(out))
+    };
+    let (out, timing) = timed(repeat, compute)?;
+    Ok(with_timing(out, timing))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run_json(v: Value) -> Result<Value, CliError> {
+        run(&v.to_string(), None)
+    }
+
+    fn square_points() -> Vec<[f64; 2]> {
+        vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [0.4, 0.55],
+            [0.7, 0.3],
+            [0.25, 0.2],
+        ]
+    }
+
+    #[test]
+    fn cubic_source_is_reproduced_and_outside_is_null() {
+        // f = x³ − 2xy² + y
+        let out = run_json(json!({
+            "points": square_points(), "scheme": "c1",
+            "source": {"terms": [[1, 3, 0], [-2, 1, 2], [1, 0, 1]]},
+            "query": [[0.3, 0.6], [0.9, 0.1], [1.5, 0.5]]
+        }))
+        .unwrap();
+        let f = |x: f64, y: f64| x.powi(3) - 2.0 * x * y * y + y;
+        let v = out["values"].as_array().unwrap();
+        assert!((v[0].as_f64().unwrap() - f(0.3, 0.6)).abs() < 1e-12);
+        assert!((v[1].as_f64().unwrap() - f(0.9, 0.1)).abs() < 1e-12);
+        assert!(v[2].is_null());
+        assert!(out["gradients"][2].is_null());
+        let g = &out["gradients"][0];
+        assert!((g[0].as_f64().unwrap() - (3.0 * 0.09 - 2.0 * 0.36)).abs() < 1e-10);
+        assert_eq!(out["edge"], "data");
+    }
+
+    #[test]
+    fn c2_sextic_source_and_patches() {
+        let out = run_json(json!({
+            "points": square_points(), "scheme": "c2",
+            "source": {"terms": [[1, 6, 0], [-1, 2, 4], ["1/2", 0, 3]]},
+            "query": [[0.3, 0.6]], "patches": true
+        }))
+        .unwrap();
+        let f = |x: f64, y: f64| x.powi(6) - x * x * y.powi(4) + 0.5 * y.powi(3);
+        assert!((out["values"][0].as_f64().unwrap() - f(0.3, 0.6)).abs() < 1e-12);
+        let patches = out["patches"].as_array().unwrap();
+        assert_eq!(patches.len(), out["triangles"].as_array().unwrap().len());
+        assert_eq!(patches[0][0]["degree"], 6);
+        assert_eq!(patches[0][0]["points"].as_array().unwrap().len(), 28);
+    }
+
+    #[test]
+    fn values_with_estimated_gradients_and_given_edge_data() {
+        // Linear data: the global estimate is exact, so any rule reproduces it.
+        let pts = square_points();
+        let vals: Vec<f64> = pts.iter().map(|p| 1.0 + 2.0 * p[0] - p[1]).collect();
+        for edge in ["normal-linear", "centroid-linear"] {
+            let out = run_json(json!({
+                "points": pts, "values": vals, "scheme": "c1", "edge": edge,
+                "query": [[0.5, 0.5]]
+            }))
+            .unwrap();
+            assert!((out["values"][0].as_f64().unwrap() - 1.5).abs() < 1e-12);
+            assert_eq!(out["gradient_estimate"]["method"], "global");
+        }
+        // Given triangles and edge gradients (data rule).
+        let tris = [[0, 1, 2], [0, 2, 3]];
+        let out = run_json(json!({
+            "points": [[0, 0], [1, 0], [1, 1], [0, 1]], "values": [0, 1, 2, 1],
+            "gradients": [[1, 1], [1, 1], [1, 1], [1, 1]], "triangles": tris,
+            "edge_gradients": {"0-1": [1, 1], "1-2": [1, 1], "0-2": [1, 1], "2-3": [1, 1],
+                               "0-3": [1, 1]},
+            "scheme": "c1", "query": [[0.2, 0.7]], "repeat": 1
+        }))
+        .unwrap();
+        assert!((out["values"][0].as_f64().unwrap() - 0.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let msg = |v: Value| run_json(v).unwrap_err().to_string();
+        let pts = square_points();
+        assert!(msg(json!({"points": pts, "scheme": "c1", "query": []})).contains("values"));
+        assert!(
+            msg(json!({"points": pts, "scheme": "c3", "values": [0,0,0,0,0,0,0], "query": []}))
+                .contains("scheme")
+        );
+        assert!(
+            msg(json!({"points": pts, "scheme": "c1", "values": [0, 1], "query": []}))
+                .contains("values")
+        );
+        assert!(
+            msg(
+                json!({"points": pts, "scheme": "c1", "values": [0,0,0,0,0,0,0],
+                       "edge": "data", "query": []})
+            )
+            .contains("edge_gradients")
+        );
+        assert!(
+            msg(
+                json!({"points": [[0,0],[1,0],[0,1]], "values": [0,0,0], "scheme": "c1",
+                       "gradients": [[0,0],[0,0],[0,0]],
+                       "edge_gradients": {"0-1": [0,0], "1-2": [0,0]}, "query": []})
+            )
+            .contains("0-2")
+        );
+        assert!(
+            msg(json!({"points": pts, "scheme": "c1", "source": "frank", "query": []}))
+                .contains("source")
+        );
+        assert!(
+            msg(
+                json!({"points": pts, "scheme": "c1", "values": [0,0,0,0,0,0,0],
+                       "triangles": [[0, 1, 9]], "query": []})
+            )
+            .contains("triangles[0]")
+        );
+    }
+
+    #[test]
+    fn repeat_adds_timing() {
+        let out = run(
+            &json!({"points": square_points(), "scheme": "c1", "source": "franke",
+                    "query": [[0.5, 0.5]]})
+            .to_string(),
+            Some(3),
+        )
+        .unwrap();
+        assert_eq!(out["timing"]["runs"], 3);
+    }
 }

@@ -29,9 +29,11 @@
 //! curve; this does not maintain C³ at the vertices, but retains C²"):
 //!
 //! * Each vertex has a 3-jet c (value, gradient, Hessian, four third derivatives).
-//! * The middle ordinate of each boundary sextic is the mean of the two vertices'
-//!   predictions: b_{3,3,0} = (b_{3,3,0}[c_a] + b_{3,3,0}[c_b])/2. Let δ be the change this
-//!   makes at vertex a.
+//! * The middle ordinate of each boundary sextic is a mean of the two vertices' predictions,
+//!   b_{3,3,0} = (κ_b·b_{3,3,0}[c_a] + κ_a·b_{3,3,0}[c_b])/(κ_a + κ_b), weighted by the
+//!   conditioning κ of the correction form X below at each end (|X(ê)| for X scaled to
+//!   largest coefficient 1); an end where X nearly vanishes on the edge (a sliver
+//!   neighbour) keeps its own prediction. Let δ be the change this makes at vertex a.
 //! * The rest of the ring at P on the edge's side (b_{3,2,1}, b_{3,1,2}) comes from c + δ·X,
 //!   where the cubic form X at P (in x − P) is chosen so that the distance-3 ring stays C²
 //!   across P's interior edges on *both* sides of the boundary edge: with m_e, m_{e'}, ℓ_L,
@@ -41,7 +43,8 @@
 //!   4-dimensional space): Σ x_i·(form_i)³ = 0, and X = x_2 m_{e'}³ + x_3 ℓ_L³ ≡
 //!   −(x_4 m_{e''}³ + x_5 ℓ_{L'}³) modulo m_e³, normalised so that δX changes b_{3,3,0} by δ.
 //!   Both triangles at the edge compute the same X modulo m_e³, which is all the rows 0–2
-//!   see. On a boundary edge (no neighbour) X = ℓ_L³. With this, the ring at P in this
+//!   see. On a boundary edge (no neighbour) X = m_{e'}³ (any element of span(m_{e'}³, ℓ_L³)
+//!   would do; this one is the better conditioned). With this, the ring at P in this
 //!   triangle is c + δ_e X_e + μ m_e³ on one side of PC and c + δ_{e'} X_{e'} + μ' m_{e'}³ on
 //!   the other, and these differ by a multiple of ℓ_L³: C² across PC, C² (not C³) at P.
 //!   b_{3,0,3} then follows from the C¹ condition and the C² condition holds by itself
@@ -159,45 +162,57 @@ fn add_jets(a: &Jet, b: &Jet, t: f64) -> Jet {
 }
 
 /// The cubic form X of the module documentation for vertex p of the edge towards q, with
-/// this triangle's third vertex r, centroid c, and the neighbour's third vertex n (if any);
-/// not yet normalised.
-fn ring_form(p: DVec2, q: DVec2, r: DVec2, c: DVec2, n: Option<DVec2>) -> Result<[f64; 4]> {
-    let l_l = cube_of_line(c - p);
-    let Some(n) = n else {
-        return Ok(l_l);
-    };
-    let cn = (p + q + n) / 3.0;
-    let cols = [
-        cube_of_line(q - p),
-        cube_of_line(r - p),
-        l_l,
-        cube_of_line(n - p),
-        cube_of_line(cn - p),
-    ];
-    // Null vector by signed 4×4 minors.
-    let mut x = [0.0; 5];
-    for (omit, xi) in x.iter_mut().enumerate() {
-        let mut m = Matrix4::zeros();
-        let mut col = 0;
-        for (i, c) in cols.iter().enumerate() {
-            if i == omit {
-                continue;
+/// this triangle's third vertex r and the neighbour's third vertex n (if any), scaled to
+/// largest coefficient 1, and its conditioning κ = |X(ê)| (ê the unit edge direction): the
+/// ring correction is δ·X/X(e). The two triangles at the edge order the two sides the same
+/// way (by their third vertices), so they compute the same X.
+fn ring_form(p: DVec2, q: DVec2, r: DVec2, n: Option<DVec2>) -> Result<([f64; 4], f64)> {
+    let side = |x: DVec2| (cube_of_line(x - p), cube_of_line((p + q + x) / 3.0 - p));
+    let x_form = match n {
+        // No neighbour: any X in span(m_{e'}³, ℓ_L³) will do; m_{e'}³ is the better
+        // conditioned (the triangle's angle at P is larger than the angle between e and PC).
+        None => side(r).0,
+        Some(n) => {
+            let (first, second) = if (r.x, r.y) <= (n.x, n.y) {
+                (side(r), side(n))
+            } else {
+                (side(n), side(r))
+            };
+            let cols = [cube_of_line(q - p), first.0, first.1, second.0, second.1];
+            // Null vector by signed 4×4 minors.
+            let mut x = [0.0; 5];
+            for (omit, xi) in x.iter_mut().enumerate() {
+                let mut m = Matrix4::zeros();
+                let mut col = 0;
+                for (i, c) in cols.iter().enumerate() {
+                    if i == omit {
+                        continue;
+                    }
+                    for row in 0..4 {
+                        m[(row, col)] = c[row];
+                    }
+                    col += 1;
+                }
+                let sign = if omit % 2 == 0 { 1.0 } else { -1.0 };
+                *xi = sign * m.determinant();
             }
-            for row in 0..4 {
-                m[(row, col)] = c[row];
-            }
-            col += 1;
+            [0, 1, 2, 3].map(|i| x[1] * cols[1][i] + x[2] * cols[2][i])
         }
-        let sign = if omit % 2 == 0 { 1.0 } else { -1.0 };
-        *xi = sign * m.determinant();
-    }
-    let big = x.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    };
+    let big = x_form.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     if big <= 0.0 || !big.is_finite() {
         return Err(Error::Degenerate(format!(
             "the lines at vertex {p} are not distinct (repeated edge directions)"
         )));
     }
-    Ok([0, 1, 2, 3].map(|i| (x[1] * cols[1][i] + x[2] * cols[2][i]) / big))
+    let x_form = x_form.map(|c| c / big);
+    let e = (q - p).normalize();
+    let kappa = (x_form[0] * e.x * e.x * e.x
+        + x_form[1] * e.x * e.x * e.y
+        + x_form[2] * e.x * e.y * e.y
+        + x_form[3] * e.y * e.y * e.y)
+        .abs();
+    Ok((x_form, kappa))
 }
 
 /// The constant completion of steps 2–3 (see the module documentation).
@@ -420,21 +435,29 @@ impl C2Split {
                     )?;
                 }
             }
-            // (V3'): the rings at distance 3.
+            // (V3'): the rings at distance 3. The middle ordinate of the boundary sextic is
+            // the κ-weighted mean of the two ends' predictions (the plain mean when both are
+            // equally well conditioned; an end whose correction form is nearly degenerate keeps
+            // its own prediction).
             let pred_p = jet_ordinate(jp, q - p, c - p, n, 3, 0);
             let pred_q = jet_ordinate(jq, p - q, c - q, n, 3, 0);
-            let mid = 0.5 * (pred_p + pred_q);
-            for (jet, a, b, pred) in [(jp, p, q, pred_p), (jq, q, p, pred_q)] {
-                let raw = cubic_jet(ring_form(a, b, r, c, e.neighbour)?);
+            let (form_p, kappa_p) = ring_form(p, q, r, e.neighbour)?;
+            let (form_q, kappa_q) = ring_form(q, p, r, e.neighbour)?;
+            if kappa_p + kappa_q <= 0.0 || !(kappa_p + kappa_q).is_finite() {
+                return Err(Error::Degenerate(format!(
+                    "the ring corrections at both ends of edge {s} ({p}, {q}) vanish on the edge"
+                )));
+            }
+            let mid = (kappa_q * pred_p + kappa_p * pred_q) / (kappa_p + kappa_q);
+            for (jet, a, b, pred, form) in [(jp, p, q, pred_p, form_p), (jq, q, p, pred_q, form_q)]
+            {
+                let raw = cubic_jet(form);
                 let unit = jet_ordinate(&raw, b - a, c - a, n, 3, 0);
-                let size = raw.partials().iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                let len3 = (b - a).length().powi(3);
-                if unit.abs() <= 1e-12 * size * len3 || !unit.is_finite() {
-                    return Err(Error::Degenerate(format!(
-                        "the ring correction at vertex {a} of edge {s} vanishes on the edge"
-                    )));
-                }
-                let g = add_jets(jet, &raw, (mid - pred) / unit);
+                let g = if mid == pred {
+                    jet.clone()
+                } else {
+                    add_jets(jet, &raw, (mid - pred) / unit)
+                };
                 for (jj, kk) in [(3, 0), (2, 1), (1, 2)] {
                     let x = jet_ordinate(&g, b - a, c - a, n, jj, kk);
                     // Multi-index in T_s: from P_s it is (3, jj, kk); from P_{s+1} (jj, 3, kk).

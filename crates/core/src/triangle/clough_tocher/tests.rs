@@ -303,6 +303,25 @@ fn c2_has_sextic_precision_and_is_c2_everywhere() {
     let (ev, eg) = max_error(&ct, &s, 8);
     println!("C² scheme, sextic data: max value error {ev:.2e}, gradient error {eg:.2e}");
     assert!(ev < 1e-10 && eg < 1e-9, "{ev} {eg}");
+    // A larger Delaunay triangulation of random points has slivers along the hull, where
+    // the ring correction of the (V3') reading is nearly degenerate at one end.
+    let big = Triangulation::delaunay(scattered(400, 77)).unwrap();
+    let ctb = CloughTocher::from_source(&big, &s, Scheme::C2).unwrap();
+    let (ev, eg) = max_error(&ctb, &s, 9);
+    println!(
+        "C² scheme, sextic data, 400 points: max value error {ev:.2e}, gradient error {eg:.2e}"
+    );
+    assert!(ev < 1e-9 && eg < 1e-7, "{ev} {eg}");
+    let ctb = CloughTocher::from_source(&big, &Source::Franke, Scheme::C2).unwrap();
+    let j = ctb.edge_jumps(2, 2).unwrap();
+    println!(
+        "C² scheme, Franke, 400 points: largest jumps across triangulation edges by order 0..2: {:?}",
+        j.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>()
+    );
+    assert!(
+        j[0] < 1e-11 && j[1] < 1e-8 && j[2] < 1e-5 * (1.0 + j[1]),
+        "{j:?}"
+    );
     // C² across all triangulation edges, for Franke's function (not C³).
     let ct = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C2).unwrap();
     let j = ct.edge_jumps(3, 4).unwrap();

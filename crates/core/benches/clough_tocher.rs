@@ -1,0 +1,157 @@
+//! Clough–Tocher over 10,000 scattered points, 100,000 queries (Farin §IV).
+//!
+//! Baseline, measured in the same run: piecewise-linear interpolation on the same
+//! triangulation with the same point locator. Criterion times one pass over all queries;
+//! afterwards a table (std::time::Instant, best of 5 passes) prints ns per query and the
+//! ratios to the baseline, and the set-up times.
+
+use blossom::glam::DVec2;
+use blossom::triangle::clough_tocher::c1::EdgeRule;
+use blossom::triangle::clough_tocher::{CloughTocher, Scheme};
+use blossom::triangle::mesh::Triangulation;
+use blossom::triangle::scattered::{Jet, Source, local_jets, min_energy_gradients};
+use criterion::Criterion;
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+fn points(n: usize, seed: u64) -> Vec<DVec2> {
+    let mut s = seed;
+    let mut next = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut v = vec![DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+    while v.len() < n {
+        v.push(DVec2::new(next(), next()));
+    }
+    v
+}
+
+struct Setup {
+    values: Vec<f64>,
+    c1: CloughTocher,
+    c2: CloughTocher,
+    queries: Vec<DVec2>,
+    times: Vec<(&'static str, Duration)>,
+}
+
+fn setup() -> Setup {
+    let pts = points(10_000, 1);
+    let queries = points(100_000, 2);
+    let f = Source::Franke;
+    let values: Vec<f64> = pts.iter().map(|p| f.value(*p)).collect();
+    let mut times = Vec::new();
+    let t0 = Instant::now();
+    let tri = Triangulation::delaunay(pts.clone()).unwrap();
+    times.push(("Delaunay triangulation (spade)", t0.elapsed()));
+    let t0 = Instant::now();
+    let edges: Vec<[usize; 2]> = tri.edges().iter().map(|e| [e.a, e.b]).collect();
+    let g = min_energy_gradients(&pts, &values, &edges).unwrap();
+    times.push(("global minimum-energy gradients", t0.elapsed()));
+    let jets: Vec<Jet> = values
+        .iter()
+        .zip(&g.gradients)
+        .map(|(v, g)| Jet::linear(*v, *g))
+        .collect();
+    let t0 = Instant::now();
+    let c1 = CloughTocher::c1(&tri, &jets, EdgeRule::CentroidLinear, None).unwrap();
+    times.push(("C¹ construction (centroid-linear) + locator", t0.elapsed()));
+    let t0 = Instant::now();
+    let mut adj = vec![Vec::new(); pts.len()];
+    for e in tri.edges() {
+        adj[e.a].push(e.b);
+        adj[e.b].push(e.a);
+    }
+    let jets3 = local_jets(&pts, &values, &adj, 3).unwrap();
+    times.push(("local cubic 3-jet estimates", t0.elapsed()));
+    let t0 = Instant::now();
+    let second = CloughTocher::edge_second_from_jets(&tri, &jets3).unwrap();
+    let c2 = CloughTocher::c2(&tri, &jets3, &second).unwrap();
+    times.push(("C² construction + locator", t0.elapsed()));
+    Setup {
+        values,
+        c1,
+        c2,
+        queries,
+        times,
+    }
+}
+
+fn linear_pass(s: &Setup) -> f64 {
+    let tris = s.c1.triangles();
+    let mut acc = 0.0;
+    for q in &s.queries {
+        if let Some((t, l)) = s.c1.locate(*q) {
+            let [a, b, c] = tris[t];
+            acc += l.x * s.values[a] + l.y * s.values[b] + l.z * s.values[c];
+        }
+    }
+    acc
+}
+
+fn ct_pass(ct: &CloughTocher, q: &[DVec2]) -> f64 {
+    let mut acc = 0.0;
+    for p in q {
+        if let Some((v, g)) = ct.eval(*p) {
+            acc += v + g.x;
+        }
+    }
+    acc
+}
+
+fn best_ns_per_query(s: &Setup, f: impl Fn() -> f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        black_box(f());
+        best = best.min(t0.elapsed().as_nanos() as f64 / s.queries.len() as f64);
+    }
+    best
+}
+
+fn main() {
+    let s = setup();
+    let mut c = Criterion::default()
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_secs(1))
+        .configure_from_args();
+    let mut g = c.benchmark_group("clough_tocher_100k_queries");
+    g.bench_function("linear_baseline", |b| b.iter(|| black_box(linear_pass(&s))));
+    g.bench_function("c1_value_gradient", |b| {
+        b.iter(|| black_box(ct_pass(&s.c1, &s.queries)))
+    });
+    g.bench_function("c2_value_gradient", |b| {
+        b.iter(|| black_box(ct_pass(&s.c2, &s.queries)))
+    });
+    g.finish();
+    c.final_summary();
+
+    let lin = best_ns_per_query(&s, || linear_pass(&s));
+    let c1 = best_ns_per_query(&s, || ct_pass(&s.c1, &s.queries));
+    let c2 = best_ns_per_query(&s, || ct_pass(&s.c2, &s.queries));
+    println!(
+        "\nClough–Tocher, 10,000 scattered points (Franke), 100,000 queries (best of 5 passes)"
+    );
+    println!("{:<52} {:>12}", "set-up step", "time");
+    for (name, t) in &s.times {
+        println!("{name:<52} {:>9.1} ms", t.as_secs_f64() * 1e3);
+    }
+    println!("{:<52} {:>12} {:>10}", "evaluation", "ns/query", "ratio");
+    println!(
+        "{:<52} {lin:>12.1} {:>10.2}",
+        "baseline: piecewise linear (same locator)", 1.0
+    );
+    println!(
+        "{:<52} {c1:>12.1} {:>10.2}",
+        "C¹ Clough–Tocher value + gradient",
+        c1 / lin
+    );
+    println!(
+        "{:<52} {c2:>12.1} {:>10.2}",
+        "C² Clough–Tocher value + gradient",
+        c2 / lin
+    );
+}
