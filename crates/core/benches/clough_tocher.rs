@@ -6,8 +6,8 @@
 //! ratios to the baseline, and the set-up times.
 
 use blossom::glam::DVec2;
+use blossom::triangle::clough_tocher::CloughTocher;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
-use blossom::triangle::clough_tocher::{CloughTocher, Scheme};
 use blossom::triangle::mesh::Triangulation;
 use blossom::triangle::scattered::{Jet, Source, local_jets, min_energy_gradients};
 use criterion::Criterion;
@@ -101,14 +101,34 @@ fn ct_pass(ct: &CloughTocher, q: &[DVec2]) -> f64 {
     acc
 }
 
-fn best_ns_per_query(s: &Setup, f: impl Fn() -> f64) -> f64 {
+/// CPU time (user + system) of this thread in seconds, from /proc (Linux; `None` elsewhere).
+/// On a shared, loaded machine the CPU time of a pass is a steadier measure than wall time.
+fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // Fields 14 and 15 of stat (utime, stime) are 11 and 12 after the command name.
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// (best wall-clock ns per query over 5 passes, CPU ns per query over 20 passes).
+fn ns_per_query(s: &Setup, f: impl Fn() -> f64) -> (f64, Option<f64>) {
+    let q = s.queries.len() as f64;
     let mut best = f64::INFINITY;
     for _ in 0..5 {
         let t0 = Instant::now();
         black_box(f());
-        best = best.min(t0.elapsed().as_nanos() as f64 / s.queries.len() as f64);
+        best = best.min(t0.elapsed().as_nanos() as f64 / q);
     }
-    best
+    let c0 = thread_cpu_seconds();
+    for _ in 0..20 {
+        black_box(f());
+    }
+    let cpu = c0
+        .zip(thread_cpu_seconds())
+        .map(|(a, b)| (b - a) * 1e9 / (20.0 * q));
+    (best, cpu)
 }
 
 fn main() {
@@ -129,29 +149,35 @@ fn main() {
     g.finish();
     c.final_summary();
 
-    let lin = best_ns_per_query(&s, || linear_pass(&s));
-    let c1 = best_ns_per_query(&s, || ct_pass(&s.c1, &s.queries));
-    let c2 = best_ns_per_query(&s, || ct_pass(&s.c2, &s.queries));
-    println!(
-        "\nClough–Tocher, 10,000 scattered points (Franke), 100,000 queries (best of 5 passes)"
-    );
-    println!("{:<52} {:>12}", "set-up step", "time");
+    let lin = ns_per_query(&s, || linear_pass(&s));
+    let c1 = ns_per_query(&s, || ct_pass(&s.c1, &s.queries));
+    let c2 = ns_per_query(&s, || ct_pass(&s.c2, &s.queries));
+    let cpu = |x: Option<f64>| x.map_or("n/a".to_string(), |v| format!("{v:.1}"));
+    let ratio = |x: Option<f64>| {
+        x.zip(lin.1)
+            .map_or("n/a".to_string(), |(a, b)| format!("{:.2}", a / b))
+    };
+    println!("\nClough–Tocher, 10,000 scattered points (Franke), 100,000 random queries");
+    println!("{:<48} {:>12}", "set-up step (wall clock)", "time");
     for (name, t) in &s.times {
-        println!("{name:<52} {:>9.1} ms", t.as_secs_f64() * 1e3);
+        println!("{name:<48} {:>9.1} ms", t.as_secs_f64() * 1e3);
     }
-    println!("{:<52} {:>12} {:>10}", "evaluation", "ns/query", "ratio");
     println!(
-        "{:<52} {lin:>12.1} {:>10.2}",
-        "baseline: piecewise linear (same locator)", 1.0
+        "{:<48} {:>12} {:>8} {:>12} {:>8}",
+        "evaluation", "wall ns/q", "ratio", "CPU ns/q", "ratio"
     );
-    println!(
-        "{:<52} {c1:>12.1} {:>10.2}",
-        "C¹ Clough–Tocher value + gradient",
-        c1 / lin
-    );
-    println!(
-        "{:<52} {c2:>12.1} {:>10.2}",
-        "C² Clough–Tocher value + gradient",
-        c2 / lin
-    );
+    for (name, x) in [
+        ("baseline: piecewise linear (same locator)", lin),
+        ("C¹ Clough–Tocher value + gradient", c1),
+        ("C² Clough–Tocher value + gradient", c2),
+    ] {
+        println!(
+            "{name:<48} {:>12.1} {:>8.2} {:>12} {:>8}",
+            x.0,
+            x.0 / lin.0,
+            cpu(x.1),
+            ratio(x.1)
+        );
+    }
+    println!("(wall: best of 5 passes; CPU: thread CPU time over 20 passes, 10 ms ticks)");
 }

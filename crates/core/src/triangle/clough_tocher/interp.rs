@@ -12,7 +12,7 @@ use super::c2::{C2Data, C2Edge, C2Split};
 use super::{centroid, check_triangle};
 use crate::triangle::mesh::Triangulation;
 use crate::triangle::scattered::{Jet, Source};
-use crate::triangle::{Domain, TrianglePatch, casteljau_step, ordinate_count};
+use crate::triangle::{Domain, TrianglePatch, ordinate_count};
 use crate::{Error, Result};
 use glam::{DVec2, DVec3};
 use std::collections::HashMap;
@@ -57,10 +57,11 @@ impl Grid {
             }
         }
         let size = (hi - lo).max(DVec2::splat(1e-300));
-        let cells = (tris.len() as f64).max(1.0);
+        // About four cells per triangle: two or three candidates per cell on average.
+        let cells = (4.0 * tris.len() as f64).max(1.0);
         let aspect = size.x / size.y;
-        let nx = ((cells * aspect).sqrt().ceil() as usize).clamp(1, 4096);
-        let ny = ((cells / nx as f64).ceil() as usize).clamp(1, 4096);
+        let nx = ((cells * aspect).sqrt().ceil() as usize).clamp(1, 8192);
+        let ny = ((cells / nx as f64).ceil() as usize).clamp(1, 8192);
         let inv = DVec2::new(nx as f64 / size.x, ny as f64 / size.y);
         let cell = |p: DVec2| {
             let c = ((p - lo) * inv).floor();
@@ -443,16 +444,18 @@ impl CloughTocher {
     /// Value and gradient in triangle t at macro barycentric coordinates l.
     #[inline]
     pub fn eval_in(&self, t: usize, l: DVec3) -> (f64, DVec2) {
-        let n = self.degree;
-        let m = ordinate_count(n);
         let (s, u) = sub_barycentric(l);
-        let base = (3 * t + s) * m;
-        let mut buf = [0.0f64; 28];
-        buf[..m].copy_from_slice(&self.ords[base..base + m]);
-        for deg in (2..=n).rev() {
-            casteljau_step(&mut buf[..], deg, u);
-        }
-        let value = u.x * buf[0] + u.y * buf[1] + u.z * buf[2];
+        let lin = match self.degree {
+            3 => {
+                let base = (3 * t + s) * 10;
+                to_linear::<3, 10>(&self.ords[base..base + 10], u)
+            }
+            _ => {
+                let base = (3 * t + s) * 28;
+                to_linear::<6, 28>(&self.ords[base..base + 28], u)
+            }
+        };
+        let value = u.x * lin[0] + u.y * lin[1] + u.z * lin[2];
         let b = &self.bary[t];
         let gl = [
             DVec2::new(b[0], b[1]),
@@ -463,7 +466,7 @@ impl CloughTocher {
         let ga = gl[s] - gl[o];
         let gb = gl[(s + 1) % 3] - gl[o];
         let gc = gl[o] * 3.0;
-        let grad = (ga * buf[0] + gb * buf[1] + gc * buf[2]) * n as f64;
+        let grad = (ga * lin[0] + gb * lin[1] + gc * lin[2]) * self.degree as f64;
         (value, grad)
     }
 
@@ -596,6 +599,33 @@ impl CloughTocher {
         }
         Ok(jumps)
     }
+}
+
+/// n − 1 de Casteljau steps (Farin eq. (33)) on a degree-N net of M = (N+1)(N+2)/2 ordinates
+/// in the fixed order, with sizes known at compile time: the degree-1 net
+/// (b_{100}, b_{010}, b_{001}) at u.
+#[inline(always)]
+fn to_linear<const N: usize, const M: usize>(net: &[f64], u: DVec3) -> [f64; 3] {
+    let mut b = [0.0f64; M];
+    b.copy_from_slice(&net[..M]);
+    let (x, y, z) = (u.x, u.y, u.z);
+    let mut m = N;
+    while m > 1 {
+        // Row k of a degree-m net starts at k(m+1) − k(k−1)/2; the write position never
+        // passes the positions still to be read.
+        let mut out = 0;
+        let mut s = 0;
+        for k in 0..m {
+            let s1 = s + (m + 1 - k);
+            for j in 0..m - k {
+                b[out] = b[s + j] * x + b[s + j + 1] * y + b[s1 + j] * z;
+                out += 1;
+            }
+            s = s1;
+        }
+        m -= 1;
+    }
+    [b[0], b[1], b[2]]
 }
 
 fn check_jets(n: usize, jets: &[Jet], order: usize) -> Result<()> {
