@@ -172,7 +172,11 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
             let mut out = HashMap::new();
             for (k, v) in m {
                 let key = edge_key(k)?;
-                let g = rows_f64(&format!("edge_gradients[\"{k}\"]"), &[v.clone()], Some(2))?;
+                let g = rows_f64(
+                    &format!("edge_gradients[\"{k}\"]"),
+                    std::slice::from_ref(v),
+                    Some(2),
+                )?;
                 out.insert(key, DVec2::new(g[0][0], g[0][1]));
             }
             Some(out)
