@@ -15,6 +15,15 @@
 //! g are the six ordinates of row k = 3 off the interior edges, the x the three edge
 //! ordinates next to the centroid and the three b_{1,1,4}.
 //!
+//! With these labels (E1 = P0C, E2 = P1C, E3 = P2C; x1, x3, x5 on E1, E2, E3 next to C;
+//! x2, x4, x6 the b_{1,1,4} of T_0, T_1, T_2; s1, s2, s3 the b_{2,0,4} on E1, E2, E3; g1, g2
+//! the b_{2,1,3}, b_{1,2,3} of T_0, g3, g4 of T_1, g5, g6 of T_2) the construction satisfies
+//! (41'), (42') on every interior edge and the system (46) — except that (46)'s fifth row,
+//! printed `−3x3 + 3x4 = g3 + g4 − g1 − g2`, must read `−3x2 + 3x4 = g3 + g4 − g1 − g2`
+//! (the C² condition across E2 between T_0 and T_1, like the sixth row for E3; as printed it
+//! fails, checked in the tests; the corrected 6×6 system is nonsingular). The seed's
+//! solution of (46) is lost; here steps 2–3 are solved together as one constant linear map.
+//!
 //! Step 1 must fill the three rows k = 0, 1, 2 along each boundary edge (45 ordinates) and
 //! the interior-edge ordinates b_{3,0,3} at distance 3 from the vertices (3 more; Farin's
 //! a_15 in (41')). Rows 0–2 carry the 2-jet of f along the edge, so two neighbours computing

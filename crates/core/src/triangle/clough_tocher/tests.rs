@@ -409,3 +409,146 @@ fn c2_with_estimated_jets_reproduces_cubics() {
     println!("C² with estimated 3-jets, cubic data: value error {ev:.2e}, gradient {eg:.2e}");
     assert!(ev < 1e-8 && eg < 1e-7);
 }
+
+#[test]
+fn c2_construction_satisfies_farins_step_equations() {
+    // Labels (this reading): E1 = P0C, E2 = P1C, E3 = P2C; T_s = (P_s, P_{s+1}, C).
+    // x1, x3, x5: edge ordinates next to C on E1, E2, E3; x2, x4, x6: b_{114} of T_0, T_1,
+    // T_2; s1, s2, s3: b_{204} of T_0, T_1, T_2 (on E1, E2, E3); s4: the centroid; g1, g2 =
+    // b_{213}, b_{123} of T_0, g3, g4 of T_1, g5, g6 of T_2.
+    let tri = Triangulation::delaunay(scattered(12, 31)).unwrap();
+    let ct = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C2).unwrap();
+    let mut worst_41 = 0.0f64;
+    let mut worst_42 = 0.0f64;
+    for t in 0..ct.triangles().len() {
+        let split = ct.c2_split(t).unwrap();
+        let p = split.patches();
+        let b = |s: usize, ijk: [usize; 3]| p[s].ordinate(ijk).unwrap();
+        let scale = p
+            .iter()
+            .flat_map(|q| q.points().iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        // Step 2, per interior edge P_sC (between T_{s−1} and T_s):
+        // (41') 3·s = a15 + g + g':  3·b_{204}(T_s) = b_{303}(T_s) + b_{213}(T_s) + b_{123}(T_{s−1});
+        // (42') a + a − 3g = a + a − 3g': row 1 (k = 2, 3) and row 2 (k = 2) on both sides.
+        for s in 0..3 {
+            let r = (s + 2) % 3;
+            let e41 = 3.0 * b(s, [2, 0, 4]) - b(s, [3, 0, 3]) - b(s, [2, 1, 3]) - b(r, [1, 2, 3]);
+            let lhs = b(s, [3, 1, 2]) - 3.0 * b(s, [2, 1, 3]) + b(s, [2, 2, 2]);
+            let rhs = b(r, [1, 3, 2]) - 3.0 * b(r, [1, 2, 3]) + b(r, [2, 2, 2]);
+            worst_41 = worst_41.max(e41.abs() / scale);
+            worst_42 = worst_42.max((lhs - rhs).abs() / scale);
+        }
+        // Step 3, system (46).
+        let x = [
+            b(0, [1, 0, 5]),
+            b(0, [1, 1, 4]),
+            b(1, [1, 0, 5]),
+            b(1, [1, 1, 4]),
+            b(2, [1, 0, 5]),
+            b(2, [1, 1, 4]),
+        ];
+        let sv = [
+            b(0, [2, 0, 4]),
+            b(1, [2, 0, 4]),
+            b(2, [2, 0, 4]),
+            b(0, [0, 0, 6]),
+        ];
+        let g = [
+            b(0, [2, 1, 3]),
+            b(0, [1, 2, 3]),
+            b(1, [2, 1, 3]),
+            b(1, [1, 2, 3]),
+            b(2, [2, 1, 3]),
+            b(2, [1, 2, 3]),
+        ];
+        let rhs = [
+            -sv[0],
+            -sv[1],
+            -sv[2],
+            3.0 * sv[3],
+            g[2] + g[3] - g[0] - g[1],
+            g[4] + g[5] - g[2] - g[3],
+        ];
+        let printed: [[f64; 6]; 6] = [
+            [-3.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            [0.0, 1.0, -3.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0, -3.0, 1.0],
+            [1.0, 0.0, 1.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, -3.0, 3.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, -3.0, 0.0, 3.0],
+        ];
+        let mut corrected = printed;
+        corrected[4] = [0.0, -3.0, 0.0, 3.0, 0.0, 0.0];
+        let residual = |m: &[[f64; 6]; 6], row: usize| {
+            (m[row].iter().zip(&x).map(|(a, b)| a * b).sum::<f64>() - rhs[row]).abs() / scale
+        };
+        for row in 0..6 {
+            assert!(residual(&corrected, row) < 1e-12, "(46) row {row}");
+        }
+        if t == 0 {
+            println!(
+                "(46) as printed, row 5 (−3x3 + 3x4 = g3 + g4 − g1 − g2): relative residual {:.2e}; \
+                 with −3x2 + 3x4 it is {:.2e}",
+                residual(&printed, 4),
+                residual(&corrected, 4)
+            );
+            assert!(residual(&printed, 4) > 1e-6);
+            // The corrected system is nonsingular: its solution is the construction's x.
+            let m = nalgebra::Matrix6::from_fn(|i, j| corrected[i][j]);
+            let sol = m
+                .lu()
+                .solve(&nalgebra::Vector6::from_row_slice(&rhs))
+                .unwrap();
+            for i in 0..6 {
+                assert!((sol[i] - x[i]).abs() < 1e-10 * scale);
+            }
+        }
+    }
+    println!("step 2: largest relative residual of (41') {worst_41:.2e}, of (42') {worst_42:.2e}");
+    assert!(worst_41 < 1e-12 && worst_42 < 1e-12);
+}
+
+#[test]
+fn c2_is_invariant_under_scaling_of_the_plane() {
+    // The same data on a triangulation shrunk by 1e-4: values agree at the images of the
+    // query points (Bézier constructions are affine invariant; no absolute thresholds).
+    let pts = scattered(30, 13);
+    let small: Vec<DVec2> = pts
+        .iter()
+        .map(|p| *p * 1e-4 + DVec2::new(5.0, -3.0))
+        .collect();
+    let s = sextic();
+    let f_small = |q: DVec2| (q - DVec2::new(5.0, -3.0)) * 1e4;
+    let a =
+        CloughTocher::from_source(&Triangulation::delaunay(pts).unwrap(), &s, Scheme::C2).unwrap();
+    let tri_small = Triangulation::delaunay(small.clone()).unwrap();
+    // Jets of f(T⁻¹x): partials scale by 1e4 per order.
+    let jets: Vec<_> = small
+        .iter()
+        .map(|q| {
+            crate::triangle::scattered::Jet::from_fn(3, |i, j| {
+                s.partial(f_small(*q), i, j) * 1e4f64.powi((i + j) as i32)
+            })
+        })
+        .collect();
+    let second: Vec<f64> = tri_small
+        .edges()
+        .iter()
+        .map(|e| {
+            let (p, q) = (small[e.a], small[e.b]);
+            let n = (q - p).perp().normalize();
+            let m = f_small((p + q) * 0.5);
+            let h = [s.partial(m, 2, 0), s.partial(m, 1, 1), s.partial(m, 0, 2)];
+            1e8 * (h[0] * n.x * n.x + 2.0 * h[1] * n.x * n.y + h[2] * n.y * n.y)
+        })
+        .collect();
+    let b = CloughTocher::c2(&tri_small, &jets, &second).unwrap();
+    let mut r = Rng(17);
+    for _ in 0..50 {
+        let q = r.point();
+        let va = a.value(q).unwrap();
+        let vb = b.value(q * 1e-4 + DVec2::new(5.0, -3.0)).unwrap();
+        assert!((va - vb).abs() < 1e-8 * (1.0 + va.abs()), "{va} vs {vb}");
+    }
+}
