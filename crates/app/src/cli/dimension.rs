@@ -1,11 +1,177 @@
-//! `blossom dimension` (DESIGN.md §6).
+//! `blossom dimension` (DESIGN.md §6): the dimension of C^r splines of degree n over a
+//! triangulation, by exact rank (`blossom::triangle::dimension`), beside Farin's counts and
+//! Schumaker's lower bound.
+//!
+//! Input `{"points": [[x, y], ...], "triangles": [[a, b, c], ...], "degree": n,
+//! "smoothness": r}`. Every coordinate is taken exactly: a JSON number is the binary float it
+//! denotes, a string ("12/5", "2.4") the rational it spells. Output `{"dimension": d,
+//! "farin": f?, "lower_bound": b, ...}`: `farin` is Theorem 11 (simply connected) or
+//! Corollary 12 (one hole) with the proven ρ(n, r) (null when neither applies);
+//! `farin_printed` the same with our reading of the printed Theorem 6; `lower_bound` is
+//! Schumaker's bound (null for a triangulation that is not simply connected, where it does
+//! not hold); `notes` lists every disagreement with the exact dimension.
 
-use super::CliError;
-use serde_json::Value;
+use super::{CliError, timed, with_timing};
+use crate::format::{FormatError, Num, parse};
+use blossom::triangle::dimension::{DimensionReport, SplineSpace};
+use blossom::triangle::mesh::Triangulation;
+use serde::Deserialize;
+use serde_json::{Value, json};
+
+#[derive(Debug, Deserialize)]
+struct Input {
+    points: Vec<Vec<Num>>,
+    triangles: Vec<[usize; 3]>,
+    degree: usize,
+    smoothness: usize,
+}
 
 /// Runs the subcommand on the JSON input `text`.
-pub fn run(_text: &str, _repeat: Option<u32>) -> Result<Value, CliError> {
-    Err(CliError::Input(crate::format::FormatError(
-        "`dimension` is not implemented yet".into(),
-    )))
+pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
+    let input: Input = parse(text)?;
+    let mut pts = Vec::with_capacity(input.points.len());
+    for (i, p) in input.points.iter().enumerate() {
+        if p.len() != 2 {
+            return Err(FormatError(format!(
+                "points[{i}] has {} coordinates, expected 2",
+                p.len()
+            ))
+            .into());
+        }
+        let x = p[0].to_rational();
+        let y = p[1].to_rational();
+        match (x, y) {
+            (Some(x), Some(y)) => pts.push([x, y]),
+            _ => {
+                return Err(
+                    FormatError(format!("points[{i}] contains a non-finite number")).into(),
+                );
+            }
+        }
+    }
+    let mesh = Triangulation::new_exact(pts, input.triangles.clone())?;
+    let space = SplineSpace::new(mesh, input.degree, input.smoothness)?;
+    let (rep, timing) = timed(repeat, || Ok::<_, CliError>(space.report()))?;
+    Ok(with_timing(report_json(&space, &rep), timing))
+}
+
+fn report_json(space: &SplineSpace, rep: &DimensionReport) -> Value {
+    let d = rep.dimension() as i64;
+    let t = &rep.topology;
+    let mut notes: Vec<String> = Vec::new();
+    match rep.farin {
+        Some(f) if f != d => notes.push(format!(
+            "Farin's {} gives {f}, the exact dimension is {d}",
+            rep.farin_formula
+        )),
+        None => notes.push(format!(
+            "Farin's formulas do not apply ({})",
+            rep.farin_formula
+        )),
+        _ => {}
+    }
+    if let (Some(fp), Some(f)) = (rep.farin_printed, rep.farin)
+        && fp != f
+    {
+        notes.push(format!(
+            "with the printed Theorem 6 (ρ = {:?}) Farin's formula gives {fp} (proven ρ = {})",
+            rep.rho_printed, rep.rho
+        ));
+    }
+    if !t.excluded_vertices.is_empty() {
+        notes.push(format!(
+            "vertices {:?} have a star that is a convex quadrilateral with both diagonals, \
+             which Theorem 11 excludes",
+            t.excluded_vertices
+        ));
+    }
+    match rep.lower_bound {
+        Some(b) if b != d => notes.push(format!(
+            "Schumaker's lower bound {b} is below the exact dimension {d}"
+        )),
+        None => notes.push(
+            "Schumaker's lower bound is given for simply connected triangulations only".into(),
+        ),
+        _ => {}
+    }
+    let abs = space.abscissae();
+    json!({
+        "dimension": d,
+        "farin": rep.farin,
+        "farin_formula": rep.farin_formula,
+        "farin_printed": rep.farin_printed,
+        "lower_bound": rep.lower_bound,
+        "rho": rep.rho,
+        "rho_printed": rep.rho_printed,
+        "ordinates": rep.analysis.ordinates,
+        "conditions": rep.analysis.conditions,
+        "rank": rep.analysis.rank,
+        "triangles": t.triangles,
+        "interior_vertices": t.interior_vertices.len(),
+        "boundary_vertices": t.boundary_vertices,
+        "interior_edges": t.interior_edges,
+        "slopes": t.interior_vertices.iter().zip(&t.slopes)
+            .map(|(v, s)| json!({"vertex": v, "slopes": s})).collect::<Vec<_>>(),
+        "determining_set": rep.analysis.determining_set.iter()
+            .map(|&id| [abs[id].x, abs[id].y]).collect::<Vec<_>>(),
+        "notes": notes,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clough_tocher_cell() {
+        let text = r#"{"points": [[0,0],[1,0],[0,1],["1/3","1/3"]],
+                       "triangles": [[0,1,3],[1,2,3],[2,0,3]], "degree": 6, "smoothness": 2}"#;
+        let v = run(text, None).unwrap();
+        assert_eq!(v["dimension"], 37);
+        assert_eq!(v["farin"], 37);
+        assert_eq!(v["lower_bound"], 37);
+        assert_eq!(v["determining_set"].as_array().unwrap().len(), 37);
+        let v = run(text, Some(2)).unwrap();
+        assert_eq!(v["timing"]["runs"], 2);
+    }
+
+    #[test]
+    fn morgan_scott_needs_exact_input() {
+        let tris = "[[0,1,5],[1,2,3],[2,0,4],[0,5,4],[1,3,5],[2,4,3],[3,4,5]]";
+        let exact = format!(
+            r#"{{"points": [[0,0],[6,0],[0,6],["5/2","5/2"],[1,"5/2"],["5/2",1]],
+                "triangles": {tris}, "degree": 2, "smoothness": 1}}"#
+        );
+        let v = run(&exact, None).unwrap();
+        assert_eq!(v["dimension"], 7);
+        assert_eq!(v["farin"], 6);
+        assert!(!v["notes"].as_array().unwrap().is_empty());
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        let bad = |t: &str| run(t, None).unwrap_err().to_string();
+        let e = bad(
+            r#"{"points": [[0,0],[1,0],[0,1]], "triangles": [[0,1,7]], "degree": 2, "smoothness": 1}"#,
+        );
+        assert!(e.contains("index 7"), "{e}");
+        let e = bad(
+            r#"{"points": [[0,0],[1,1],[2,2]], "triangles": [[0,1,2]], "degree": 2, "smoothness": 1}"#,
+        );
+        assert!(e.contains("zero area"), "{e}");
+        let e = bad(
+            r#"{"points": [[0,0],[1,0],[0,1],[1,1]], "triangles": [[0,1,2],[0,1,3]], "degree": 2, "smoothness": 1}"#,
+        );
+        assert!(e.contains("overlap"), "{e}");
+        let e = bad(
+            r#"{"points": [[0,0],[1,0],[0,1]], "triangles": [[0,1,2]], "degree": 2, "smoothness": 3}"#,
+        );
+        assert!(e.contains("exceeds"), "{e}");
+        let e = bad(r#"{"points": [[0,0],[1,0],[0,1]], "triangles": [[0,1,2]], "degree": 2}"#);
+        assert!(e.contains("smoothness"), "{e}");
+        let e = bad(
+            r#"{"points": [[0,0,1],[1,0],[0,1]], "triangles": [[0,1,2]], "degree": 2, "smoothness": 1}"#,
+        );
+        assert!(e.contains("points[0]"), "{e}");
+    }
 }

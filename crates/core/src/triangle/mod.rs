@@ -38,6 +38,10 @@
 //! Barycentric coordinates and directions are [`DVec3`] `(u, v, w)` ([`Bary`]).
 
 pub mod clough_tocher;
+pub mod continuity;
+pub mod dimension;
+pub mod exact;
+pub mod join;
 pub mod mesh;
 pub mod scattered;
 

@@ -1,0 +1,491 @@
+//! Dimension tests: exact rank against Farin's anchors, the closed form, the lower bound, and
+//! the configurations where Farin's Theorem 11 fails.
+
+use super::*;
+use crate::triangle::continuity::check_continuity;
+use crate::triangle::{Bary, Domain};
+use glam::DVec3;
+use num_traits::Zero;
+
+fn q(a: i64, b: i64) -> BigRational {
+    BigRational::new(a.into(), b.into())
+}
+
+fn exact_mesh(pts: &[(i64, i64, i64)], tris: Vec<[usize; 3]>) -> Triangulation {
+    // (x, y, denominator)
+    Triangulation::new_exact(
+        pts.iter().map(|&(x, y, d)| [q(x, d), q(y, d)]).collect(),
+        tris,
+    )
+    .unwrap()
+}
+
+fn dim(mesh: &Triangulation, n: usize, r: usize) -> usize {
+    SplineSpace::new(mesh.clone(), n, r)
+        .unwrap()
+        .analyze()
+        .dimension
+}
+
+#[test]
+fn farin_anchors_by_exact_rank() {
+    let ct = clough_tocher_split();
+    assert_eq!(dim(&ct, 3, 1), 12, "dim τ_3^1");
+    assert_eq!(dim(&ct, 6, 2), 37, "dim τ_6^2");
+    // Example 5 / eq. (44): ρ(3,1) = 12 − 10 = 2.
+    assert_eq!(rho(3, 1), 2);
+    assert_eq!(rho_printed(3, 1), Some(2));
+    assert_eq!(rho_printed(6, 2), Some(9));
+    assert_eq!(dim_clough_tocher(6, 2), 37);
+}
+
+#[test]
+fn theorem7_by_exact_rank() {
+    let ct = clough_tocher_split();
+    // n = 1 is outside Theorem 6's range 1 ≤ r: τ_1^0 (piecewise linear, 4 vertices) has
+    // dimension 4, τ_1^1 = P_1 has 3.
+    assert_eq!(dim(&ct, 1, 0), 4);
+    assert_eq!(dim(&ct, 1, 1), 3);
+    for n in 2..=6 {
+        let full = (n + 1) * (n + 2) / 2;
+        assert_eq!(dim(&ct, n, n - 1), full, "τ_{n}^{}", n - 1);
+        assert_eq!(dim(&ct, n, n), full);
+        assert_eq!(rho(n, n - 1), 0);
+        assert_eq!(rho_printed(n, n - 1), Some(0));
+    }
+}
+
+/// The closed form, proven by exact rank for every n ≤ 10 and r ≤ n (about half a second in
+/// a debug build, so it always runs).
+#[test]
+fn closed_form_on_clough_tocher_up_to_10() {
+    let table = ct_table(10);
+    assert_eq!(table.len(), 65);
+    for row in table {
+        assert_eq!(row.exact as i64, row.closed_form, "n={} r={}", row.n, row.r);
+    }
+}
+
+#[test]
+#[ignore = "exploration: prints the tables quoted in the report"]
+fn print_tables() {
+    for row in ct_table(10) {
+        if row.printed.is_some() && row.printed != Some(row.closed_form) {
+            println!(
+                "CT n={} r={} exact={} printed={:?}",
+                row.n, row.r, row.exact, row.printed
+            );
+        }
+    }
+    let m = random_mesh();
+    for n in 1..=7 {
+        for r in 1..n {
+            let rep = SplineSpace::new(m.clone(), n, r).unwrap().report();
+            if Some(rep.dimension() as i64) != rep.farin
+                || rep.lower_bound != Some(rep.dimension() as i64)
+            {
+                println!(
+                    "grid n={n} r={r} exact={} farin={:?} printed={:?} lb={:?} slopes={:?}",
+                    rep.dimension(),
+                    rep.farin,
+                    rep.farin_printed,
+                    rep.lower_bound,
+                    rep.topology.slopes
+                );
+            }
+        }
+    }
+    let ms = morgan_scott(true);
+    let ring = Triangulation::new_exact(
+        (0..6).map(|v| ms.exact_point(v)).collect(),
+        ms.triangles()[..6].to_vec(),
+    )
+    .unwrap();
+    for n in 1..=6 {
+        for r in 0..n {
+            let rep = SplineSpace::new(ring.clone(), n, r).unwrap().report();
+            println!(
+                "trihole n={n} r={r} exact={} farin={:?} ({}) printed={:?} lb={:?}",
+                rep.dimension(),
+                rep.farin,
+                rep.farin_formula,
+                rep.farin_printed,
+                rep.lower_bound
+            );
+        }
+    }
+    // An annulus: a square with a square hole.
+    let m = exact_mesh(
+        &[
+            (0, 0, 1),
+            (6, 0, 1),
+            (6, 6, 1),
+            (0, 6, 1),
+            (2, 2, 1),
+            (4, 2, 1),
+            (4, 4, 1),
+            (2, 4, 1),
+        ],
+        vec![
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 6],
+            [1, 6, 5],
+            [2, 3, 7],
+            [2, 7, 6],
+            [3, 0, 4],
+            [3, 4, 7],
+        ],
+    );
+    for n in 1..=6 {
+        for r in 0..n {
+            let rep = SplineSpace::new(m.clone(), n, r).unwrap().report();
+            println!(
+                "annulus n={n} r={r} exact={} farin={:?} ({}) printed={:?} lb={:?}",
+                rep.dimension(),
+                rep.farin,
+                rep.farin_formula,
+                rep.farin_printed,
+                rep.lower_bound
+            );
+        }
+    }
+}
+
+#[test]
+fn printed_reading_disagreements_are_where_expected() {
+    // The printed reading agrees for r ≤ 2 and fails e.g. at (5,3), (6,3), (7,3).
+    for row in ct_table(7) {
+        if row.r >= 1 && row.r <= 2 {
+            assert_eq!(
+                row.printed,
+                Some(row.closed_form),
+                "n={} r={}",
+                row.n,
+                row.r
+            );
+        }
+    }
+    assert_eq!(rho(5, 3), 0);
+    assert_eq!(rho_printed(5, 3), Some(1));
+    assert_eq!(rho(6, 3), 2);
+    assert_eq!(rho_printed(6, 3), Some(3));
+    assert_eq!(rho(7, 3), 6);
+    assert_eq!(rho_printed(7, 3), Some(7));
+    // For 2r + 1 ≤ n the closed form is (n−2r)(n−r) + ⌊r²/4⌋.
+    for n in 1..20 {
+        for r in 0..=(n - 1) / 2 {
+            let e = ((n - 2 * r) * (n - r) + r * r / 4) as i64;
+            assert_eq!(rho(n, r), e, "n={n} r={r}");
+        }
+    }
+}
+
+#[test]
+fn corollary8_derivatives_of_order_r_plus_1_are_continuous_at_the_centroid() {
+    let ct = clough_tocher_split();
+    for (n, r) in [(3, 1), (4, 1), (5, 2), (6, 2)] {
+        let sp = SplineSpace::new(ct.clone(), n, r).unwrap();
+        let a = sp.analyze();
+        let vals: Vec<BigRational> = (0..a.dimension)
+            .map(|i| q(((i * 7919) % 13) as i64 - 6, 1 + (i % 3) as i64))
+            .collect();
+        let x: Vec<f64> = a
+            .spline_from_free(&vals)
+            .unwrap()
+            .iter()
+            .map(crate::triangle::mesh::rational_f64)
+            .collect();
+        let patches = sp.patches(&x).unwrap();
+        let centre = glam::DVec2::splat(1.0 / 3.0);
+        // All mixed derivatives ∂^{a+b}/∂x^a∂y^b, a + b = r + 1, at the centroid.
+        for ord in 0..=r + 1 {
+            for ax in 0..=ord {
+                let vals: Vec<f64> = patches
+                    .iter()
+                    .map(|p| {
+                        let d = p.domain().unwrap();
+                        let mut dirs = vec![d.direction(glam::DVec2::X); ax];
+                        dirs.extend(vec![d.direction(glam::DVec2::Y); ord - ax]);
+                        p.mixed_derivative(d.barycentric(centre), &dirs)
+                    })
+                    .collect();
+                let scale = vals.iter().map(|v| v.abs()).fold(1.0, f64::max);
+                for v in &vals {
+                    assert!(
+                        (v - vals[0]).abs() < 1e-8 * scale,
+                        "n={n} r={r} ord={ord}: {vals:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// A convex quadrilateral with its diagonals: vertex 4 is the diagonals' intersection.
+fn star_of_four() -> Triangulation {
+    // Diagonals (0,0)-(4,4) and (4,0)-(0,4) meet at (2,2); a non-square quadrilateral:
+    // vertices (0,0), (6,0), (4,4)… use the lines y = x and y = 6 − 2x: they meet at (2,2).
+    exact_mesh(
+        &[(0, 0, 1), (3, 0, 1), (3, 3, 1), (1, 4, 1), (2, 2, 1)],
+        vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]],
+    )
+}
+
+#[test]
+fn star_of_four_with_both_diagonals_exceeds_theorem11() {
+    let m = star_of_four();
+    let t = Topology::of(&m);
+    assert_eq!(t.excluded_vertices, vec![4], "{t:?}");
+    assert_eq!(t.slopes, vec![2]);
+    for (n, r) in [(2, 1), (3, 1), (4, 1), (4, 2), (5, 2)] {
+        let rep = SplineSpace::new(m.clone(), n, r).unwrap().report();
+        let farin = rep.farin.unwrap();
+        assert!(
+            rep.dimension() as i64 > farin,
+            "n={n} r={r}: exact {} vs Theorem 11 {farin}",
+            rep.dimension()
+        );
+        // Cells: the lower bound is exact.
+        assert_eq!(Some(rep.dimension() as i64), rep.lower_bound, "n={n} r={r}");
+    }
+    assert_eq!(dim(&m, 2, 1), 8);
+}
+
+#[test]
+fn star_of_five_overcounted_by_theorem11_for_r2() {
+    // A convex pentagon around (0,0) with five distinct edge slopes.
+    let m = exact_mesh(
+        &[
+            (0, 0, 1),
+            (5, 0, 1),
+            (2, 4, 1),
+            (-3, 3, 1),
+            (-4, -2, 1),
+            (1, -5, 1),
+        ],
+        vec![[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5], [0, 5, 1]],
+    );
+    let rep = SplineSpace::new(m.clone(), 5, 2).unwrap().report();
+    assert_eq!(rep.topology.slopes, vec![5]);
+    assert_eq!(rep.dimension(), 36);
+    assert_eq!(rep.farin, Some(37));
+    assert_eq!(rep.lower_bound, Some(36));
+    // For r = 1 Theorem 11 holds there (σ = 0 for any e ≥ 3).
+    let rep = SplineSpace::new(m, 4, 1).unwrap().report();
+    assert_eq!(Some(rep.dimension() as i64), rep.farin);
+}
+
+fn morgan_scott(perturb: bool) -> Triangulation {
+    // Outer (0,0), (6,0), (0,6); inner w_i = g + (m_i − g)/2 with g = (2,2) the centroid and
+    // m_i the midpoint of the edge opposite v_i: the lines v_i w_i meet at g (symmetric case).
+    let w3 = (5, 2, 2);
+    let w1 = if perturb { (51, 50, 20) } else { (5, 5, 2) };
+    exact_mesh(
+        &[(0, 0, 1), (6, 0, 1), (0, 6, 1), w1, (2, 5, 2), w3],
+        vec![
+            [0, 1, 5],
+            [1, 2, 3],
+            [2, 0, 4],
+            [0, 5, 4],
+            [1, 3, 5],
+            [2, 4, 3],
+            [3, 4, 5],
+        ],
+    )
+}
+
+#[test]
+fn morgan_scott_special_position() {
+    let sym = morgan_scott(false);
+    let generic = morgan_scott(true);
+    let rs = SplineSpace::new(sym, 2, 1).unwrap().report();
+    let rg = SplineSpace::new(generic, 2, 1).unwrap().report();
+    assert_eq!(rs.farin, Some(6));
+    assert_eq!(rs.lower_bound, Some(6));
+    assert_eq!(rs.dimension(), 7, "symmetric Morgan–Scott");
+    assert_eq!(rg.dimension(), 6, "perturbed Morgan–Scott");
+}
+
+#[test]
+fn lower_bound_never_exceeds_the_exact_dimension() {
+    let ms = morgan_scott(true);
+    let meshes = [clough_tocher_split(), star_of_four(), ms];
+    for m in &meshes {
+        for n in 1..=5 {
+            for r in 0..=n.min(3) {
+                let rep = SplineSpace::new(m.clone(), n, r).unwrap().report();
+                assert!(
+                    rep.lower_bound.unwrap() <= rep.dimension() as i64,
+                    "n={n} r={r}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn c0_dimension_is_the_ordinate_count_and_theorem11_counts_for_r0() {
+    let m = morgan_scott(true);
+    for n in 1..=4 {
+        let sp = SplineSpace::new(m.clone(), n, 0).unwrap();
+        let t = Topology::of(&m);
+        let expect =
+            t.vertices + t.edges * (n - 1) + t.triangles * (n - 1) * n.saturating_sub(2) / 2;
+        assert_eq!(sp.ordinate_count(), expect);
+        assert_eq!(sp.analyze().dimension, expect);
+    }
+}
+
+fn random_mesh() -> Triangulation {
+    // A jittered 4×3 grid with rational coordinates, Delaunay-triangulated.
+    let mut pts = Vec::new();
+    for i in 0..4i64 {
+        for j in 0..3i64 {
+            let jx = ((i * 7 + j * 3) % 5) - 2;
+            let jy = ((i * 3 + j * 5) % 7) - 3;
+            pts.push((10 * i + jx, 10 * j + jy, 10));
+        }
+    }
+    let f: Vec<glam::DVec2> = pts
+        .iter()
+        .map(|&(x, y, d)| glam::DVec2::new(x as f64 / d as f64, y as f64 / d as f64))
+        .collect();
+    let tris = crate::triangle::mesh::delaunay_triangles(&f).unwrap();
+    exact_mesh(&pts, tris)
+}
+
+#[test]
+fn determining_set_determines_a_cr_spline() {
+    let m = random_mesh();
+    for (n, r) in [(3, 1), (5, 2)] {
+        let sp = SplineSpace::new(m.clone(), n, r).unwrap();
+        let a = sp.analyze();
+        assert_eq!(a.determining_set.len(), a.dimension);
+        // The first triangle's ordinates are all free.
+        for id in sp.triangle_ordinates(0) {
+            assert!(a.determining_set.contains(id));
+        }
+        let vals: Vec<BigRational> = (0..a.dimension)
+            .map(|i| q(((i * 31) % 11) as i64 - 5, 3))
+            .collect();
+        let x = a.spline_from_free(&vals).unwrap();
+        for (k, &id) in a.determining_set.iter().enumerate() {
+            assert_eq!(x[id], vals[k]);
+        }
+        // Exactly in the kernel.
+        for row in sp.conditions_exact() {
+            let s: BigRational = row.iter().map(|(id, c)| c * &x[*id]).sum();
+            assert!(s.is_zero());
+        }
+        // And C^r across every interior edge by the independent checker.
+        let xf: Vec<f64> = x.iter().map(crate::triangle::mesh::rational_f64).collect();
+        let patches = sp.patches(&xf).unwrap();
+        for e in m.edges() {
+            if let Some(rt) = e.right {
+                let rep = check_continuity(&patches[e.left], &patches[rt], 1e-7).unwrap();
+                assert!(rep.order.unwrap_or(0) >= r, "n={n} r={r}: {rep:?}");
+            }
+        }
+        assert_eq!(
+            Some(a.dimension as i64),
+            SplineSpace::new(m.clone(), n, r)
+                .unwrap()
+                .report()
+                .lower_bound
+        );
+    }
+}
+
+#[test]
+fn projector_matches_exact_dimension_and_is_least_change() {
+    let m = random_mesh();
+    let sp = SplineSpace::new(m.clone(), 4, 1).unwrap();
+    let a = sp.analyze();
+    let p = sp.projector();
+    assert_eq!(p.dimension(), a.dimension);
+    let nn = sp.ordinate_count();
+    let x: Vec<f64> = (0..nn)
+        .map(|i| ((i * 37) % 17) as f64 * 0.1 - 0.8)
+        .collect();
+    let y = p.project(&x).unwrap();
+    let conds = sp.conditions_f64();
+    let res = |v: &[f64]| {
+        conds
+            .iter()
+            .map(|row| row.iter().map(|(id, c)| c * v[*id]).sum::<f64>().abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(res(&y) < 1e-10, "{}", res(&y));
+    // Idempotent.
+    let yy = p.project(&y).unwrap();
+    assert!(y.iter().zip(&yy).all(|(a, b)| (a - b).abs() < 1e-12));
+    // Least change: x − y is orthogonal to every element of the space (exact basis vectors).
+    for k in 0..a.dimension.min(8) {
+        let mut v = vec![BigRational::zero(); a.dimension];
+        v[k] = q(1, 1);
+        let s: Vec<f64> = a
+            .spline_from_free(&v)
+            .unwrap()
+            .iter()
+            .map(crate::triangle::mesh::rational_f64)
+            .collect();
+        let dot: f64 = x
+            .iter()
+            .zip(&y)
+            .zip(&s)
+            .map(|((a, b), c)| (a - b) * c)
+            .sum();
+        assert!(dot.abs() < 1e-9, "{dot}");
+    }
+    // Keeping a dragged ordinate fixed.
+    let f = sp.triangle_ordinates(3)[7];
+    let z = p.project_fixed(&x, &[f]).unwrap();
+    assert!((z[f] - x[f]).abs() < 1e-12);
+    assert!(res(&z) < 1e-10);
+    assert!(p.project_fixed(&x, &[nn]).is_err());
+    assert!(p.project(&x[1..]).is_err());
+}
+
+#[test]
+fn global_polynomials_lie_in_every_space() {
+    // A cubic over a large triangle, restricted to each mesh triangle, is C^∞ across edges.
+    let m = random_mesh();
+    let big = Domain::new(
+        glam::DVec2::new(-10.0, -10.0),
+        glam::DVec2::new(20.0, -10.0),
+        glam::DVec2::new(0.0, 20.0),
+    )
+    .unwrap();
+    let vals: Vec<f64> = (0..10).map(|i| ((i * 13) % 7) as f64 - 3.0).collect();
+    let g = TrianglePatch::with_domain(3, vals, big).unwrap();
+    let patches: Vec<TrianglePatch<f64>> = m
+        .triangles()
+        .iter()
+        .map(|t| {
+            let b: Vec<Bary> = t.iter().map(|&v| big.barycentric(m.points()[v])).collect();
+            g.reparametrize(b[0], b[1], b[2])
+        })
+        .collect();
+    let sp = SplineSpace::new(m.clone(), 3, 3).unwrap();
+    let x = sp.gather(&patches).unwrap();
+    for row in sp.conditions_f64() {
+        let s: f64 = row.iter().map(|(id, c)| c * x[*id]).sum();
+        assert!(s.abs() < 1e-9, "{s}");
+    }
+    let y = sp.projector().project(&x).unwrap();
+    assert!(x.iter().zip(&y).all(|(a, b)| (a - b).abs() < 1e-9));
+    // Point-valued ordinates project coordinate by coordinate.
+    let pts: Vec<DVec3> = x.iter().map(|&v| DVec3::new(v, 2.0 * v, -v)).collect();
+    let py = sp.projector().project(&pts).unwrap();
+    assert!((py[5] - pts[5]).length() < 1e-9);
+}
+
+#[test]
+fn bad_spaces_are_errors() {
+    let m = clough_tocher_split();
+    assert!(SplineSpace::new(m.clone(), 2, 3).is_err());
+    assert!(SplineSpace::new(m.clone(), 0, 0).is_err());
+    let sp = SplineSpace::new(m, 2, 1).unwrap();
+    assert!(sp.patches(&[0.0; 3]).is_err());
+}
