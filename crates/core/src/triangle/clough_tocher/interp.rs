@@ -378,11 +378,10 @@ impl CloughTocher {
             .map(|t| {
                 let [p0, p1, p2] = t.map(|i| pts[i]);
                 let a = (p1 - p0).perp_dot(p2 - p0);
-                // λ0 = (p1 − p)×(p2 − p)/a, linear in p.
-                let g0 = (p1 - p2).perp() / a; // ∇λ0 = perp(p2 − p1)·(−1)/a
-                let g1 = (p2 - p0).perp() / a;
-                let g0 = -g0;
-                let g1 = -g1;
+                // λ0 = (p1 − p)×(p2 − p)/a and λ1 = (p − p0)×(p2 − p0)/a are affine in p, with
+                // gradients perp(p2 − p1)/a and −perp(p2 − p0)/a (perp(v) = (−v_y, v_x)).
+                let g0 = (p2 - p1).perp() / a;
+                let g1 = -(p2 - p0).perp() / a;
                 let c0 = 1.0 - g0.dot(p0);
                 let c1 = -g1.dot(p0);
                 [g0.x, g0.y, c0, g1.x, g1.y, c1]
