@@ -312,20 +312,58 @@ pub struct SurfaceNet {
     pub dim: usize,
 }
 
-/// A Bézier domain curve read from a document, in `f64`.
+/// A domain curve read from a document, in `f64`: a (rational) Bézier curve, or a (rational)
+/// B-spline curve when `spline` is set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveNet {
     /// Control points in the parameter domain.
     pub points: Vec<DVec2>,
     /// Weights (rational curves only).
     pub weights: Option<Vec<f64>>,
+    /// For a B-spline curve: its degree p and full knot vector (points + p + 1 knots).
+    pub spline: Option<(usize, Vec<f64>)>,
 }
 
 impl CurveNet {
-    /// The degree N (number of points − 1).
-    pub fn degree(&self) -> usize {
-        self.points.len().saturating_sub(1)
+    /// A Bézier curve.
+    pub fn bezier(points: Vec<DVec2>, weights: Option<Vec<f64>>) -> Self {
+        CurveNet {
+            points,
+            weights,
+            spline: None,
+        }
     }
+
+    /// The degree: N = number of points − 1 for a Bézier curve, p for a B-spline.
+    pub fn degree(&self) -> usize {
+        match &self.spline {
+            Some((p, _)) => *p,
+            None => self.points.len().saturating_sub(1),
+        }
+    }
+
+    /// For a B-spline whose knot vector no longer fits the number of points (after adding or
+    /// deleting one): clamped uniform knots on \[0, 1\], the degree lowered to points − 1 if
+    /// needed.
+    pub fn fit_knots(&mut self) {
+        let n = self.points.len();
+        if let Some((p, knots)) = &mut self.spline
+            && knots.len() != n + *p + 1
+        {
+            *p = (*p).min(n.saturating_sub(1));
+            *knots = uniform_clamped_knots(*p, n);
+        }
+    }
+}
+
+/// The clamped uniform knot vector on \[0, 1\] for `n` control points of degree `p`
+/// (p + 1 zeros, n − p − 1 equally spaced interior knots, p + 1 ones).
+pub fn uniform_clamped_knots(p: usize, n: usize) -> Vec<f64> {
+    let inner = n.saturating_sub(p + 1);
+    let mut k = vec![0.0; p + 1];
+    k.extend((1..=inner).map(|i| i as f64 / (inner + 1) as f64));
+    k.extend(vec![1.0; p + 1]);
+    k
 }
 
 fn num(x: f64) -> Num {
@@ -529,46 +567,65 @@ impl Document {
         true
     }
 
-    /// The Bézier domain curve `i` in `f64`; `None` if it is not a `tensor` object.
+    /// Domain curve `i` in `f64` (a one-parameter `tensor` or `bspline` object).
     pub fn curve_net(&self, i: usize) -> Option<CurveNet> {
-        let ObjectJson::Tensor(t) = &self.curves.get(i)?.object else {
-            return None;
+        let (points, weights, spline) = match &self.curves.get(i)?.object {
+            ObjectJson::Tensor(t) => (&t.points, &t.weights, None),
+            ObjectJson::Bspline(b) => {
+                let knots = nums_f64("knots", b.knots.first()?).ok()?;
+                (&b.points, &b.weights, Some((*b.degree.first()?, knots)))
+            }
+            ObjectJson::Triangle(_) => return None,
         };
-        let rows = rows_f64("points", &t.points, Some(2)).ok()?;
-        let weights = match &t.weights {
+        let rows = rows_f64("points", points, Some(2)).ok()?;
+        let weights = match weights {
             Some(w) => Some(nums_f64("weights", w).ok()?),
             None => None,
         };
         Some(CurveNet {
             points: rows.iter().map(|r| DVec2::new(r[0], r[1])).collect(),
             weights,
+            spline,
         })
     }
 
-    /// Replaces Bézier domain curve `i` by `net` (degree = number of points − 1).
+    /// Replaces domain curve `i` by `net` (a B-spline's knots are refitted if the number of
+    /// points changed, see [`CurveNet::fit_knots`]).
     pub fn set_curve_net(&mut self, i: usize, net: &CurveNet) -> bool {
         let Some(c) = self.curves.get_mut(i) else {
             return false;
         };
-        c.object = curve_object(net);
+        let mut net = net.clone();
+        net.fit_knots();
+        c.object = curve_object(&net);
         true
     }
 }
 
-/// A one-parameter `tensor` object holding a Bézier domain curve.
+/// The `tensor` (Bézier) or `bspline` object of a domain curve.
 pub fn curve_object(net: &CurveNet) -> ObjectJson {
-    ObjectJson::Tensor(TensorJson {
-        degree: vec![net.degree()],
-        points: net
-            .points
-            .iter()
-            .map(|p| vec![num(p.x), num(p.y)])
-            .collect(),
-        weights: net
-            .weights
-            .as_ref()
-            .map(|w| w.iter().copied().map(num).collect()),
-    })
+    let points = net
+        .points
+        .iter()
+        .map(|p| vec![num(p.x), num(p.y)])
+        .collect();
+    let weights = net
+        .weights
+        .as_ref()
+        .map(|w| w.iter().copied().map(num).collect());
+    match &net.spline {
+        None => ObjectJson::Tensor(TensorJson {
+            degree: vec![net.degree()],
+            points,
+            weights,
+        }),
+        Some((p, knots)) => ObjectJson::Bspline(BsplineJson {
+            degree: vec![*p],
+            knots: vec![knots.iter().copied().map(num).collect()],
+            points,
+            weights,
+        }),
+    }
 }
 
 fn check_tensor(
@@ -778,6 +835,21 @@ mod tests {
         d.validate().unwrap();
         assert!(!d.set_curve_net(9, &c));
         assert!(!d.set_surface_point(0, 99, DVec3::ZERO));
+        // A B-spline curve: adding a point refits clamped uniform knots.
+        c.spline = Some((2, uniform_clamped_knots(2, 5)));
+        assert_eq!(
+            c.spline.as_ref().unwrap().1,
+            [0.0, 0.0, 0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0, 1.0, 1.0]
+        );
+        assert!(d.set_curve_net(0, &c));
+        d.validate().unwrap();
+        c.points.push(DVec2::new(0.5, 0.5));
+        d.set_curve_net(0, &c);
+        let back = d.curve_net(0).unwrap();
+        assert_eq!(back.degree(), 2);
+        assert_eq!(back.spline.unwrap().1.len(), 6 + 3);
+        assert!(matches!(d.curves[0].object, ObjectJson::Bspline(_)));
+        d.validate().unwrap();
     }
 
     #[test]

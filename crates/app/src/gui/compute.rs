@@ -9,8 +9,11 @@
 use crate::document::{CurveNet, Document, SurfaceNet};
 use crate::format::{ObjectJson, nums_f64, rows_f64};
 use blossom::compose::{InnerMap, compose};
-use blossom::glam::DVec3;
+use blossom::glam::{DVec2, DVec3};
+use blossom::spline::compose::{MaybeHom, bezier_as_bspline};
+use blossom::spline::{BSplineCurve, BSplineTensor, SplineComposeOptions, compose_bspline_curve};
 use blossom::tensor::TensorMap;
+use blossom::tensor::TensorNet;
 use std::time::Instant;
 
 /// Parameter samples used to measure the deviation |C(t) − F(K(t))| and to draw curves.
@@ -34,6 +37,24 @@ pub struct ComposedCurve {
     pub deviation: f64,
     /// Wall time of the composition, ms.
     pub compose_ms: f64,
+    /// For a B-spline domain curve: the knots of the composed B-spline (Lasser §V, Theorem
+    /// 6) with the continuity attained there.
+    pub breakpoints: Vec<BreakMark>,
+}
+
+/// A knot of a composed spline curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BreakMark {
+    /// The curve parameter.
+    pub t: f64,
+    /// K(t) in the domain.
+    pub param: DVec2,
+    /// C(t) on the surface.
+    pub point: DVec3,
+    /// The continuity C^e attained there.
+    pub continuity: usize,
+    /// Whether t is a knot of the domain curve (else a knot-line crossing).
+    pub inner_knot: bool,
 }
 
 /// A tessellated surface: a (g+1)×(g+1) grid of points and normals, row-major in u.
@@ -90,6 +111,9 @@ pub fn surface_map(s: &SurfaceNet) -> Result<TensorMap<DVec3>, String> {
 
 /// The domain curve as a `blossom` inner map (K = 2).
 pub fn curve_inner(c: &CurveNet) -> Result<InnerMap, String> {
+    if c.spline.is_some() {
+        return Err("the teaching view shows Bézier curves (Lasser Theorem 1)".into());
+    }
     if c.points.is_empty() {
         return Err("the curve has no control points".into());
     }
@@ -104,8 +128,106 @@ pub fn curve_inner(c: &CurveNet) -> Result<InnerMap, String> {
     .map_err(|e| e.to_string())
 }
 
-/// Composes curve `c` into surface `s` and measures it.
+fn euclid3<T: MaybeHom>(p: &T) -> DVec3 {
+    DVec3::new(p.euclid_coord(0), p.euclid_coord(1), p.euclid_coord(2))
+}
+
+/// The spline path (Lasser §V): F as a B-spline (a Bézier net is one with clamped knots),
+/// K a B-spline curve; the result is the minimal B-spline with its breakpoints.
+fn compose_spline_generic<T: MaybeHom, Q: MaybeHom>(
+    outer: &BSplineTensor<T>,
+    inner: &BSplineCurve<Q>,
+    f: &TensorMap<DVec3>,
+    k: &dyn Fn(f64) -> DVec2,
+) -> Result<ComposedCurve, String> {
+    let t0 = Instant::now();
+    let parts = compose_bspline_curve(outer, inner, &SplineComposeOptions::default())
+        .map_err(|e| e.to_string())?;
+    let compose_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let part = parts
+        .into_iter()
+        .next()
+        .ok_or_else(|| "the curve lies outside the domain".to_string())?;
+    let sp = &part.spline;
+    let (a, b) = sp.domain();
+    let mut samples = Vec::with_capacity(CURVE_SAMPLES + 1);
+    let mut deviation: f64 = 0.0;
+    for i in 0..=CURVE_SAMPLES {
+        let t = a + (b - a) * i as f64 / CURVE_SAMPLES as f64;
+        let p = euclid3(&sp.eval(t));
+        let uv = k(t);
+        let q = f.eval(&[uv.x, uv.y]).map_err(|e| e.to_string())?;
+        deviation = deviation.max((p - q).length());
+        samples.push(p);
+    }
+    let breakpoints = part
+        .breakpoints
+        .iter()
+        .map(|bp| BreakMark {
+            t: bp.t,
+            param: DVec2::new(bp.param[0], bp.param[1]),
+            point: euclid3(&sp.eval(bp.t)),
+            continuity: bp.continuity,
+            inner_knot: bp.inner_continuity.is_some(),
+        })
+        .collect();
+    let rational = T::HOMOGENEOUS;
+    Ok(ComposedCurve {
+        degree: sp.degree(),
+        points: sp.points().iter().map(euclid3).collect(),
+        weights: rational.then(|| sp.points().iter().map(MaybeHom::weight).collect()),
+        samples,
+        deviation,
+        compose_ms,
+        breakpoints,
+    })
+}
+
+/// Composes a B-spline domain curve into a Bézier surface (spline composition).
+fn compose_spline_curve(
+    s: &SurfaceNet,
+    c: &CurveNet,
+    p: usize,
+    knots: &[f64],
+) -> Result<ComposedCurve, String> {
+    let f = surface_map(s)?;
+    let err = |e: blossom::Error| e.to_string();
+    let rational = s.weights.is_some() || c.weights.is_some();
+    let k_eval: Box<dyn Fn(f64) -> DVec2> = match &c.weights {
+        Some(w) => {
+            let kc = BSplineCurve::rational(p, knots.to_vec(), &c.points, w).map_err(err)?;
+            Box::new(move |t| kc.eval_projected(t))
+        }
+        None => {
+            let kc = BSplineCurve::new(p, knots.to_vec(), c.points.clone()).map_err(err)?;
+            Box::new(move |t| kc.eval(t))
+        }
+    };
+    if !rational {
+        let net = TensorNet::new(vec![s.degree.0, s.degree.1], s.points.clone()).map_err(err)?;
+        let outer = bezier_as_bspline(&net).map_err(err)?;
+        let inner = BSplineCurve::new(p, knots.to_vec(), c.points.clone()).map_err(err)?;
+        return compose_spline_generic(&outer, &inner, &f, &*k_eval);
+    }
+    let outer = bezier_as_bspline(&f.homogeneous()).map_err(err)?;
+    match &c.weights {
+        Some(w) => {
+            let inner = BSplineCurve::rational(p, knots.to_vec(), &c.points, w).map_err(err)?;
+            compose_spline_generic(&outer, &inner, &f, &*k_eval)
+        }
+        None => {
+            let inner = BSplineCurve::new(p, knots.to_vec(), c.points.clone()).map_err(err)?;
+            compose_spline_generic(&outer, &inner, &f, &*k_eval)
+        }
+    }
+}
+
+/// Composes curve `c` into surface `s` and measures it: Lasser's Theorem 1/3 for a Bézier
+/// curve ([`compose`]), the spline composition of §V for a B-spline curve.
 pub fn compose_curve(s: &SurfaceNet, c: &CurveNet) -> Result<ComposedCurve, String> {
+    if let Some((p, knots)) = &c.spline {
+        return compose_spline_curve(s, c, *p, knots);
+    }
     let outer = surface_map(s)?;
     let inner = curve_inner(c)?;
     let t0 = Instant::now();
@@ -130,6 +252,7 @@ pub fn compose_curve(s: &SurfaceNet, c: &CurveNet) -> Result<ComposedCurve, Stri
         samples,
         deviation,
         compose_ms,
+        breakpoints: Vec::new(),
     })
 }
 
@@ -263,10 +386,9 @@ impl Composer {
             if self.curve_keys[i] != key || key.is_none() {
                 self.curves[i] = match &key {
                     Some((s, c)) => compose_curve(s, c),
-                    None => Err(
-                        "only Bézier (tensor) surfaces and curves are composed in the editor"
-                            .to_string(),
-                    ),
+                    None => {
+                        Err("the editor composes curves on Bézier (tensor) surfaces".to_string())
+                    }
                 };
                 self.curve_keys[i] = key;
             }
@@ -305,5 +427,43 @@ mod tests {
         let k0 = doc.curve_net(0).unwrap().points[0];
         assert!((k.points[0] - f.eval(&[k0.x, k0.y]).unwrap()).length() < 1e-14);
         assert_eq!(c.meshes[0].points.len(), (SURFACE_GRID + 1).pow(2));
+    }
+
+    #[test]
+    fn bspline_domain_curves_compose_by_the_spline_path() {
+        let doc = Document::default_scene();
+        let s = doc.surface_net(0).unwrap();
+        let pts = vec![
+            DVec2::new(0.1, 0.1),
+            DVec2::new(0.2, 0.8),
+            DVec2::new(0.5, 0.3),
+            DVec2::new(0.8, 0.9),
+            DVec2::new(0.9, 0.2),
+        ];
+        // Cubic with one interior knot at 1/2: two pieces, C² at the knot.
+        let c = CurveNet {
+            points: pts.clone(),
+            weights: None,
+            spline: Some((3, crate::document::uniform_clamped_knots(3, 5))),
+        };
+        let k = compose_curve(&s, &c).unwrap();
+        assert_eq!(k.degree, 18, "(3 + 3)·3");
+        assert!(k.deviation < 1e-12, "{}", k.deviation);
+        // The domain curve's interior knot stays a breakpoint of the composed spline.
+        let inner: Vec<&BreakMark> = k.breakpoints.iter().filter(|b| b.inner_knot).collect();
+        assert_eq!(inner.len(), 1);
+        assert!((inner[0].t - 0.5).abs() < 1e-12);
+        // Rational: weights on the curve and on the surface.
+        let rc = CurveNet {
+            weights: Some(vec![1.0, 2.0, 0.5, 1.0, 1.5]),
+            ..c.clone()
+        };
+        let k = compose_curve(&s, &rc).unwrap();
+        assert!(k.deviation < 1e-12, "{}", k.deviation);
+        let mut rs = s.clone();
+        rs.weights = Some((0..16).map(|i| 1.0 + 0.1 * i as f64).collect());
+        let k = compose_curve(&rs, &rc).unwrap();
+        assert!(k.deviation < 1e-12, "{}", k.deviation);
+        assert!(k.weights.is_some());
     }
 }

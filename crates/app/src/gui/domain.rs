@@ -7,6 +7,7 @@ use super::{Composer, EditorApp, Selection};
 use crate::document::{CurveNet, Document, DomainCurve, Rgb, curve_object};
 use blossom::curve::{BezierCurve, RationalCurve};
 use blossom::glam::DVec2;
+use blossom::spline::BSplineCurve;
 use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
 
 /// Palette for new curves.
@@ -73,6 +74,15 @@ pub fn curve_polyline(net: &CurveNet, samples: usize) -> Vec<DVec2> {
         return Vec::new();
     }
     let ts = (0..=samples).map(|k| k as f64 / samples as f64);
+    if let Some((p, knots)) = &net.spline {
+        let curve = match &net.weights {
+            Some(w) => BSplineCurve::rational(*p, knots.clone(), &net.points, w)
+                .map(|c| ts.map(|t| c.eval_projected(t)).collect()),
+            None => BSplineCurve::new(*p, knots.clone(), net.points.clone())
+                .map(|c| ts.map(|t| c.eval(t)).collect()),
+        };
+        return curve.unwrap_or_else(|_| net.points.clone());
+    }
     match &net.weights {
         Some(w) => match RationalCurve::new(net.points.clone(), w.clone()) {
             Ok(c) => ts.map(|t| c.eval(t)).collect(),
@@ -100,10 +110,7 @@ impl EditorApp {
         self.doc.curves.push(DomainCurve {
             name: format!("curve {}", i + 1),
             surface,
-            object: curve_object(&CurveNet {
-                points: vec![p],
-                weights: None,
-            }),
+            object: curve_object(&CurveNet::bezier(vec![p], None)),
             color: Some(PALETTE[i % PALETTE.len()]),
         });
         self.active_curve = Some(i);
@@ -353,6 +360,21 @@ impl EditorApp {
                 curve,
                 Stroke::new(if active { 3.0 } else { 2.0 }, col),
             ));
+            if let Some(Ok(k)) = self.composer.curves.get(i) {
+                for b in &k.breakpoints {
+                    let q = map.to_screen(b.param);
+                    painter.circle_stroke(q, 3.5, Stroke::new(1.5, text));
+                    if self.doc.view.show_labels || active {
+                        painter.text(
+                            q + egui::vec2(5.0, 5.0),
+                            egui::Align2::LEFT_TOP,
+                            format!("C{}", b.continuity),
+                            font.clone(),
+                            text,
+                        );
+                    }
+                }
+            }
             for (k, &p) in n.points.iter().enumerate() {
                 let q = map.to_screen(p);
                 let selected = self.selection == Some(Selection::CurvePoint { curve: i, point: k });

@@ -211,6 +211,44 @@ impl EditorApp {
         if let Some(i) = self.active_curve
             && let Some(net) = self.doc.curve_net(i)
         {
+            ui.horizontal(|ui| {
+                let mut spline = net.spline.is_some();
+                let before = self.doc.clone();
+                let mut n = net.clone();
+                ui.label("Kind");
+                let bez = ui.radio_value(&mut spline, false, "Bézier");
+                let bsp = ui
+                    .radio_value(&mut spline, true, "B-spline")
+                    .on_hover_text("clamped uniform knots; composed by Lasser's §V");
+                if bez.changed() || bsp.changed() {
+                    n.spline = spline.then(|| {
+                        let p = 3.min(n.points.len().saturating_sub(1));
+                        (p, crate::document::uniform_clamped_knots(p, n.points.len()))
+                    });
+                    self.doc.set_curve_net(i, &n);
+                    self.record(before.clone());
+                }
+                if let Some((p, _)) = &net.spline {
+                    let mut deg = *p;
+                    let max = net.points.len().saturating_sub(1).max(1);
+                    if ui
+                        .add(
+                            egui::DragValue::new(&mut deg)
+                                .range(1..=max)
+                                .prefix("degree "),
+                        )
+                        .changed()
+                    {
+                        let mut n = net.clone();
+                        n.spline = Some((
+                            deg,
+                            crate::document::uniform_clamped_knots(deg, n.points.len()),
+                        ));
+                        self.doc.set_curve_net(i, &n);
+                    }
+                }
+            });
+            let net = self.doc.curve_net(i).unwrap_or(net);
             let mut rational = net.weights.is_some();
             if ui
                 .checkbox(&mut rational, "Rational curve (weights)")
@@ -221,6 +259,16 @@ impl EditorApp {
                 n.weights = rational.then(|| vec![1.0; n.points.len()]);
                 self.doc.set_curve_net(i, &n);
                 self.record(before);
+            }
+            if let Some(Ok(k)) = self.composer.curves.get(i)
+                && !k.breakpoints.is_empty()
+            {
+                let marks: Vec<String> = k
+                    .breakpoints
+                    .iter()
+                    .map(|b| format!("t={:.3}: C{}", b.t, b.continuity))
+                    .collect();
+                ui.label(format!("composed B-spline knots: {}", marks.join(", ")));
             }
             if let Some(Ok(k)) = self.composer.curves.get(i) {
                 ui.label(format!(

@@ -349,6 +349,18 @@ impl EditorApp {
                         3.0
                     };
                     painter.add(egui::Shape::line(line, Stroke::new(w, col)));
+                    for b in &k.breakpoints {
+                        if let Some((q, _)) = proj.project(b.point) {
+                            painter.circle_stroke(q, 4.0, Stroke::new(1.5, visuals.text_color()));
+                            painter.text(
+                                q + egui::vec2(6.0, 4.0),
+                                egui::Align2::LEFT_TOP,
+                                format!("C{}", b.continuity),
+                                egui::FontId::proportional(11.0),
+                                visuals.text_color(),
+                            );
+                        }
+                    }
                     if self.doc.view.show_composed_nets {
                         let poly: Vec<Pos2> = k
                             .points
