@@ -54,8 +54,9 @@ fn frame(
     t: &mut Times,
 ) {
     let t0 = Instant::now();
-    let out = ctx.run_ui(input(events, n), |ui| app.show(ui));
+    let mut out = ctx.run_ui(input(events, n), |ui| app.show(ui));
     let t1 = Instant::now();
+    out.textures_delta.clear(); // no renderer: nothing uploads the font atlas
     let prims = ctx.tessellate(out.shapes, out.pixels_per_point);
     let t2 = Instant::now();
     std::hint::black_box(prims);
@@ -74,7 +75,8 @@ fn new_app(doc: Document) -> (egui::Context, EditorApp) {
     app.set_document(doc, None);
     // Warm up: fonts, layout caches, first composition.
     for n in 0..5 {
-        let _ = ctx.run_ui(input(vec![], n), |ui| app.show(ui));
+        let mut out = ctx.run_ui(input(vec![], n), |ui| app.show(ui));
+        out.textures_delta.clear();
     }
     (ctx, app)
 }

@@ -8,6 +8,8 @@
 
 use crate::document::{CurveNet, Document, SurfaceNet};
 use crate::format::{ObjectJson, nums_f64, rows_f64};
+use blossom::Hom;
+use blossom::bernstein::bernstein_all;
 use blossom::compose::{InnerMap, compose};
 use blossom::glam::{DVec2, DVec3};
 use blossom::spline::compose::{MaybeHom, bezier_as_bspline};
@@ -256,15 +258,51 @@ pub fn compose_curve(s: &SurfaceNet, c: &CurveNet) -> Result<ComposedCurve, Stri
     })
 }
 
-/// Tessellates a two-parameter map on a (g+1)² grid.
+/// Tessellates a two-parameter map on a (g+1)² grid: the Bernstein values of each grid
+/// parameter are computed once (`bernstein_all`, Farin eq. (10)) and the net is contracted one
+/// direction at a time on the homogeneous points — O(g·(l+1)(m+1) + g²(l+1)) per patch instead
+/// of a de Casteljau evaluation per grid point.
 pub fn tessellate(map: &TensorMap<DVec3>, g: usize) -> Mesh {
     let n = g + 1;
+    let hom = map.homogeneous();
+    let (l, m) = match hom.degree() {
+        [l, m] => (*l, *m),
+        _ => return Mesh::default(),
+    };
+    let pts = hom.points();
+    let basis = |deg: usize| -> Vec<Vec<f64>> {
+        (0..n)
+            .map(|i| bernstein_all(deg, i as f64 / g as f64))
+            .collect()
+    };
+    let (bu, bv) = (basis(l), basis(m));
+    // q[a][j] = Σ_b B_b^m(v_j) · P_{a,b}
+    let zero = Hom {
+        wp: DVec3::ZERO,
+        w: 0.0,
+    };
+    let mut q = vec![zero; (l + 1) * n];
+    for a in 0..=l {
+        for (j, bj) in bv.iter().enumerate() {
+            let mut acc = zero;
+            for (b, &w) in bj.iter().enumerate() {
+                let p = pts[a * (m + 1) + b];
+                acc.wp += p.wp * w;
+                acc.w += p.w * w;
+            }
+            q[a * n + j] = acc;
+        }
+    }
     let mut points = Vec::with_capacity(n * n);
-    for i in 0..n {
+    for bi in &bu {
         for j in 0..n {
-            let u = i as f64 / g as f64;
-            let v = j as f64 / g as f64;
-            points.push(map.eval(&[u, v]).unwrap_or(DVec3::ZERO));
+            let mut acc = zero;
+            for (a, &w) in bi.iter().enumerate() {
+                let p = q[a * n + j];
+                acc.wp += p.wp * w;
+                acc.w += p.w * w;
+            }
+            points.push(acc.project());
         }
     }
     let normals = grid_normals(&points, n);
@@ -427,6 +465,26 @@ mod tests {
         let k0 = doc.curve_net(0).unwrap().points[0];
         assert!((k.points[0] - f.eval(&[k0.x, k0.y]).unwrap()).length() < 1e-14);
         assert_eq!(c.meshes[0].points.len(), (SURFACE_GRID + 1).pow(2));
+    }
+
+    #[test]
+    fn tessellation_matches_pointwise_evaluation() {
+        // Rational bicubic × biquadratic net: grid points against TensorMap::eval (de Casteljau).
+        let pts: Vec<DVec3> = (0..12)
+            .map(|k| DVec3::new((k / 3) as f64, (k % 3) as f64, ((k * 7) % 5) as f64 * 0.3))
+            .collect();
+        let w: Vec<f64> = (0..12).map(|k| 1.0 + 0.2 * (k % 4) as f64).collect();
+        let map = TensorMap::new(vec![3, 2], pts, Some(w)).unwrap();
+        let g = 7;
+        let mesh = tessellate(&map, g);
+        for i in 0..=g {
+            for j in 0..=g {
+                let e = map
+                    .eval(&[i as f64 / g as f64, j as f64 / g as f64])
+                    .unwrap();
+                assert!((mesh.points[i * (g + 1) + j] - e).length() < 1e-12);
+            }
+        }
     }
 
     #[test]
