@@ -12,7 +12,7 @@ use blossom::triangle::mesh::{Triangulation, delaunay_triangles};
 use num_rational::BigRational;
 use std::time::Instant;
 
-fn mesh_50(float_coords: bool) -> Triangulation {
+fn mesh(triangles: usize, float_coords: bool) -> Triangulation {
     let mut seed = 0x2545_f491_4f6c_dd1du64;
     let mut next = || {
         seed ^= seed << 13;
@@ -34,7 +34,7 @@ fn mesh_50(float_coords: bool) -> Triangulation {
         let Ok(t) = delaunay_triangles(&f) else {
             continue;
         };
-        if t.len() == 50 {
+        if t.len() == triangles {
             return if float_coords {
                 // Perturb by a non-dyadic amount: the floats are long binary fractions.
                 let g: Vec<DVec2> = f
@@ -55,7 +55,7 @@ fn mesh_50(float_coords: bool) -> Triangulation {
                 Triangulation::new_exact(e, t).expect("valid")
             };
         }
-        if t.len() > 50 {
+        if t.len() > triangles {
             pts.pop();
         }
     }
@@ -78,8 +78,8 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(3);
-    let small = SplineSpace::new(mesh_50(false), 6, 2).expect("valid space");
-    let float = SplineSpace::new(mesh_50(true), 6, 2).expect("valid space");
+    let small = SplineSpace::new(mesh(50, false), 6, 2).expect("valid space");
+    let float = SplineSpace::new(mesh(50, true), 6, 2).expect("valid space");
     let (t_svd, p) = median(runs, || {
         Projector::from_rows(&small.conditions_f64(), small.ordinate_count(), 1e-9)
     });
@@ -114,4 +114,21 @@ fn main() {
         b.dimension,
         t_float / t_svd
     );
+    // The editor's case: a few hundred ordinates; build the projector once, then one
+    // projection per mouse move with the dragged ordinate kept fixed.
+    for (tris, n, r) in [(20, 5, 1), (50, 6, 2)] {
+        let sp = SplineSpace::new(mesh(tris, false), n, r).expect("valid space");
+        let (t_build, pr) = median(runs, || sp.projector());
+        let x: Vec<f64> = (0..sp.ordinate_count())
+            .map(|i| (i as f64 * 0.37).sin())
+            .collect();
+        let (t_step, _) = median(runs.max(5), || pr.project_fixed(&x, &[7]).expect("valid"));
+        println!(
+            "editor S_{n}^{r} on {tris} triangles ({} ordinates): projector build {:.1} ms, \
+             drag step {:.3} ms",
+            sp.ordinate_count(),
+            t_build * 1e3,
+            t_step * 1e3
+        );
+    }
 }

@@ -36,6 +36,31 @@
 //!   triangle.
 //!
 //! Barycentric coordinates and directions are [`DVec3`] `(u, v, w)` ([`Bary`]).
+//!
+//! # The API the editor's triangles workspace calls
+//!
+//! * One patch: [`TrianglePatch::with_domain`] (ordinates in the fixed order, a [`Domain`]);
+//!   [`TrianglePatch::abscissae`] gives where each ordinate sits in the plane (the Bézier net's
+//!   abscissae, to draw and pick); [`TrianglePatch::eval`] / [`TrianglePatch::eval_at`] for
+//!   the surface, [`TrianglePatch::de_casteljau_levels`] for the animated construction
+//!   (Fig. 5), [`TrianglePatch::gradient`] and [`TrianglePatch::derivative`] for tangent planes,
+//!   [`TrianglePatch::boundary_curve`], [`TrianglePatch::subdivide`] /
+//!   [`TrianglePatch::subdivide_edge`], [`TrianglePatch::elevate`].
+//! * A neighbour: [`join::join_at`]`(patch, p4, r, FreeOrdinates::Extension)` returns the
+//!   neighbour over (P1, P2, P4) and the `determined` flags (rows k ≤ r; draw them locked);
+//!   `FreeOrdinates::Values` fills the free ones with the user's values.
+//!   [`continuity::check_continuity`] reports the jumps of the cross-boundary derivatives of
+//!   each order and the order attained (for a status line).
+//! * A spline over a triangulation: [`mesh::Triangulation::new`] (validated; typed errors) or
+//!   [`mesh::Triangulation::delaunay`]; [`dimension::SplineSpace::new`]`(mesh, n, r)`;
+//!   global ordinates `x` with positions [`dimension::SplineSpace::abscissae`];
+//!   [`dimension::SplineSpace::patches`]`(&x)` for drawing, and while the user drags ordinate
+//!   `id`: build `let p = space.projector()` once, then per mouse move
+//!   `x = p.project_fixed(&x, &[id])?` (the nearest C^r spline that keeps the dragged value;
+//!   a fraction of a millisecond for hundreds of ordinates — see `benches/dimension.rs`).
+//!   [`dimension::SplineSpace::report`] gives the exact dimension beside Farin's and
+//!   Schumaker's counts, and `analysis.determining_set` the ordinates that may be chosen
+//!   freely.
 
 pub mod clough_tocher;
 pub mod continuity;

@@ -276,6 +276,56 @@ fn star_of_five_overcounted_by_theorem11_for_r2() {
     assert_eq!(Some(rep.dimension() as i64), rep.farin);
 }
 
+/// A square with a square hole: eight triangles, no interior vertex, b = 8.
+fn annulus() -> Triangulation {
+    exact_mesh(
+        &[
+            (0, 0, 1),
+            (6, 0, 1),
+            (6, 6, 1),
+            (0, 6, 1),
+            (2, 2, 1),
+            (4, 2, 1),
+            (4, 4, 1),
+            (2, 4, 1),
+        ],
+        vec![
+            [0, 1, 5],
+            [0, 5, 4],
+            [1, 2, 6],
+            [1, 6, 5],
+            [2, 3, 7],
+            [2, 7, 6],
+            [3, 0, 4],
+            [3, 4, 7],
+        ],
+    )
+}
+
+#[test]
+fn corollary12_overcounts_on_a_ring_and_the_lower_bound_is_withheld() {
+    // The exact dimensions of the ring (computed by exact rank and, for r = 0, equal to the
+    // C⁰ ordinate count V + E(n−1) + T(n−1)(n−2)/2 = 8 + 16·3 + 8·3 = 80 at n = 4).
+    let m = annulus();
+    let t = Topology::of(&m);
+    assert!(t.one_hole() && !t.simply_connected());
+    for (n, r, exact, cor12) in [
+        (4, 0, 80, 81),
+        (4, 1, 48, 51),
+        (4, 2, 24, 31),
+        (5, 3, 27, 36),
+    ] {
+        let rep = SplineSpace::new(m.clone(), n, r).unwrap().report();
+        assert_eq!(rep.farin_formula, "corollary 12");
+        assert_eq!(rep.dimension(), exact, "n={n} r={r}");
+        assert_eq!(rep.farin, Some(cor12), "n={n} r={r}");
+        assert_eq!(rep.lower_bound, None);
+    }
+    // Schumaker's formula itself would exceed the truth here (11 > 8 at n = 1, r = 0).
+    assert_eq!(schumaker_lower_bound(&m, 1, 0), 11);
+    assert_eq!(dim(&m, 1, 0), 8);
+}
+
 fn morgan_scott(perturb: bool) -> Triangulation {
     // Outer (0,0), (6,0), (0,6); inner w_i = g + (m_i − g)/2 with g = (2,2) the centroid and
     // m_i the midpoint of the edge opposite v_i: the lines v_i w_i meet at g (symmetric case).
