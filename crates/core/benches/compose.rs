@@ -2,9 +2,15 @@
 //! *sampling* outer(inner(·)) at the result's (degree + 1)^J grid points — what any fit-based
 //! method must at least pay. All three are measured in the same run and the ratios printed.
 //!
+//! Two sampling baselines are timed: the library's evaluator ([`TensorNet::eval_basis`] on the
+//! homogeneous nets, which allocates a little per point) and an allocation-free evaluator
+//! written here — the strict lower bound.
+//!
 //! Run briefly: `cargo bench -p blossom --bench compose` (each measurement takes about
-//! `BENCH_MS` milliseconds, default 150; set the environment variable to change it).
+//! `BENCH_MS` milliseconds, default 150; set the environment variable to change it). A case
+//! name (or part of it) as argument runs only the matching cases.
 
+use blossom::bernstein::bernstein_all_into;
 use blossom::compose::{InnerMap, Method, compose_with, direct::DIRECT_TERM_LIMIT};
 use blossom::glam::{DVec2, DVec3};
 use blossom::point::Hom;
@@ -108,12 +114,84 @@ fn sample<Q: Point>(
     Ok(acc)
 }
 
+/// An allocation-free evaluator of a homogeneous tensor net (explicit Bernstein sums into
+/// reused buffers): the strict sampling baseline.
+struct FastEval<T> {
+    degree: Vec<usize>,
+    basis: Vec<Vec<f64>>,
+    scratch: Vec<T>,
+}
+
+impl<T: Point> FastEval<T> {
+    fn new(net: &TensorNet<T>) -> Self {
+        FastEval {
+            degree: net.degree().to_vec(),
+            basis: net.degree().iter().map(|&n| vec![0.0; n + 1]).collect(),
+            scratch: vec![T::zero(); net.points().len()],
+        }
+    }
+
+    fn eval(&mut self, pts: &[T], u: &[f64]) -> T {
+        for (b, &t) in self.basis.iter_mut().zip(u) {
+            bernstein_all_into(t, b);
+        }
+        let k = self.degree.len();
+        let mut len = pts.len();
+        let last = &self.basis[k - 1];
+        for (r, row) in pts.chunks_exact(last.len()).enumerate() {
+            self.scratch[r] = row
+                .iter()
+                .zip(last)
+                .fold(T::zero(), |a, (&p, &w)| a + p * w);
+        }
+        len /= last.len();
+        for d in (0..k - 1).rev() {
+            let b = &self.basis[d];
+            for q in 0..len / b.len() {
+                let v =
+                    (0..b.len()).fold(T::zero(), |a, i| a + self.scratch[q * b.len() + i] * b[i]);
+                self.scratch[q] = v;
+            }
+            len /= b.len();
+        }
+        self.scratch[0]
+    }
+}
+
+/// The strict sampling baseline: the same grid with [`FastEval`] (no allocation per point).
+fn sample_fast<Q: Point>(
+    outer: &TensorNet<Hom<DVec3>>,
+    fo: &mut FastEval<Hom<DVec3>>,
+    inner: &TensorNet<Hom<Q>>,
+    fi: &mut FastEval<Hom<Q>>,
+    deg: &[usize],
+    t: &mut [f64],
+    u: &mut [f64],
+) -> DVec3 {
+    let mut acc = DVec3::ZERO;
+    let total: usize = deg.iter().map(|d| d + 1).product();
+    for f in 0..total {
+        let mut g = f;
+        for j in (0..deg.len()).rev() {
+            t[j] = (g % (deg[j] + 1)) as f64 / deg[j].max(1) as f64;
+            g /= deg[j] + 1;
+        }
+        let k = fi.eval(inner.points(), t).project();
+        for (d, ud) in u.iter_mut().enumerate() {
+            *ud = k.coord(d);
+        }
+        acc += fo.eval(outer.points(), u).project();
+    }
+    acc
+}
+
 struct Row {
     name: String,
     degree: Vec<usize>,
     product: f64,
     direct: Option<f64>,
     sampling: f64,
+    sampling_fast: f64,
 }
 
 fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool, ri: bool) -> Row {
@@ -144,12 +222,26 @@ fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool
     let sampling = time_ns(|| {
         black_box(sample(black_box(&ho), black_box(&hi), &degree).unwrap());
     });
+    let (mut fo, mut fi) = (FastEval::new(&ho), FastEval::new(&hi));
+    let (mut t, mut u) = (vec![0.0; degree.len()], vec![0.0; Q::DIM]);
+    let sampling_fast = time_ns(|| {
+        black_box(sample_fast(
+            black_box(&ho),
+            &mut fo,
+            black_box(&hi),
+            &mut fi,
+            &degree,
+            &mut t,
+            &mut u,
+        ));
+    });
     Row {
         name: name.to_string(),
         degree,
         product,
         direct,
         sampling,
+        sampling_fast,
     }
 }
 
@@ -248,8 +340,16 @@ fn main() {
         ),
     ];
     println!(
-        "{:<56} {:>10} {:>11} {:>11} {:>11} {:>15} {:>15}",
-        "case", "degree", "product", "direct", "sampling", "product/sampl.", "direct/product"
+        "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}",
+        "case",
+        "degree",
+        "product",
+        "direct",
+        "sampling",
+        "samp.fast",
+        "prod/smp",
+        "prod/fast",
+        "dir/prod"
     );
     for (name, run) in cases {
         if !want(name) {
@@ -258,15 +358,21 @@ fn main() {
         let r = run();
         let deg = format!("{:?}", r.degree);
         println!(
-            "{:<56} {:>10} {:>11} {:>11} {:>11} {:>15} {:>15}",
+            "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}",
             r.name,
             deg,
             fmt_ns(r.product),
             r.direct.map_or("(refused)".to_string(), fmt_ns),
             fmt_ns(r.sampling),
+            fmt_ns(r.sampling_fast),
             format!("{:.2}x", r.product / r.sampling),
+            format!("{:.2}x", r.product / r.sampling_fast),
             r.direct
                 .map_or("-".to_string(), |d| format!("{:.0}x", d / r.product)),
         );
     }
+    println!(
+        "sampling: outer(inner(t)) at the (degree+1)^J grid with TensorNet::eval_basis; samp.fast: \
+         the same with an allocation-free evaluator. Times are minima over 0.5 ms batches."
+    );
 }

@@ -191,6 +191,14 @@ fn compose_dim<P: Point>(
         }
         ObjectJson::Bspline(_) => return Err(input_err("outer: unexpected bspline object")),
     };
+    if let Some(w) = result.weights()
+        && let Some(i) = w.iter().position(|x| *x == 0.0 || !x.is_finite())
+    {
+        return Err(CliError::Math(blossom::Error::Weight(format!(
+            "composed weight {i} is {}: that control point lies at infinity (does the inner map leave the outer domain?)",
+            w[i]
+        ))));
+    }
     let method_name = match method {
         Method::Product => "product",
         Method::Direct => "direct",
@@ -356,6 +364,12 @@ mod tests {
             assert!(!e.contains('\n'), "{e}");
             assert!(e.contains(needle), "{text}: {e}");
         }
+        // A rational outer map whose denominator vanishes on the inner map's image: with
+        // weights (1, 3) it is (1 − u) + 3u = 0 at u = −1/2, where the constant inner map sits.
+        let text = r#"{"outer":{"type":"tensor","degree":[1],"points":[[0],[1]],"weights":[1,3]},
+                       "inner":{"type":"tensor","degree":[0],"points":[[-0.5]]}}"#;
+        let e = run(text, None).unwrap_err().to_string();
+        assert!(e.contains("infinity"), "{e}");
         // NaN cannot be written in JSON; a huge exact string overflows to infinity.
         let text = format!(
             r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[1],"points":[[0,0],["1e400",1]]}}}}"#

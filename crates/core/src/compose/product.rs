@@ -20,10 +20,14 @@
 //! 1. powers U_d^i and (W − U_d)^k (k, i ≤ l_d) by repeated convolution, and the scalar
 //!    polynomials A_{d,i} = C(l_d, i) U_d^i (W − U_d)^{l_d−i} of degree l_d·N;
 //! 2. direction K: every fiber b_{…,0..l_K} becomes Σ_i b_{…,i} A_{K,i} (no convolution);
-//! 3. direction d < K: every fiber of polynomials P_{…,i} becomes Σ_i P_{…,i} ∗ A_{d,i}.
+//! 3. direction d < K: every fiber of polynomials P_{…,i} becomes Σ_i P_{…,i} ∗ A_{d,i} —
+//!    either by these l_d + 1 products, or by de Casteljau's algorithm run on the polynomials
+//!    P_i with the degree-N "parameters" (W − U_d, U_d) (each step S ∗ P_i + U ∗ P_{i+1}),
+//!    whichever needs fewer multiply-adds (de Casteljau wins for surfaces into volumes, where
+//!    the P_i are large and U_d is small).
 //!
-//! Cost: with J inner parameters of degree N and outer degrees l_d, step 3 costs about
-//! (l_d + 1)·|deg P|·|l_d N| point multiply-adds (|D| = Π_j (D_j + 1)), i.e. it grows
+//! Cost: with J inner parameters of degree N and outer degrees l_d, step 3 costs at most
+//! (l_d + 1)·|deg P|·|l_d N| multiply-adds per coordinate (|D| = Π_j (D_j + 1)), i.e. it grows
 //! polynomially, against the exponential term count of [`super::direct`].
 
 use super::InnerMap;
@@ -133,7 +137,7 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
     }
     // Flat buffers throughout: the small cases are dominated by allocation otherwise.
     let lmax = l.iter().copied().max().unwrap_or(0);
-    let degs = multiples(n, lmax);
+    let degs = multiples(n, lmax.max(1));
     let lens: Vec<usize> = degs.iter().map(|d| len_of(d)).collect();
     // offs[i] = start of p^i in a buffer holding p^0, …, p^lmax.
     let mut offs = vec![0usize; lmax + 2];
@@ -215,19 +219,70 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
         let new_sz = len_of(&new_deg);
         let new_prefix = prefix / len_d;
         let mut next = vec![0.0; dim * new_prefix * new_sz];
-        for c in 0..dim {
-            for q in 0..new_prefix {
-                let o = (c * new_prefix + q) * new_sz;
-                let dst = &mut next[o..o + new_sz];
-                for i in 0..len_d {
-                    let s0 = (c * prefix + q * len_d + i) * sz;
-                    convolve_acc(
-                        &basis[d][i * la..(i + 1) * la],
-                        deg_a,
-                        &cur[s0..s0 + sz],
-                        &cur_deg,
-                        dst,
-                    );
+        // Two ways to form Σ_i A_{d,i} ∗ P_i, chosen by their multiply-add counts: with the
+        // basis polynomials (l + 1 products of |P|·|l N|), or by de Casteljau's algorithm on
+        // the polynomials P_i with the degree-N "parameters" (W − U_d, U_d): level r has
+        // l − r + 1 steps S ∗ P_i + U ∗ P_{i+1} at degree deg P + (r − 1)N. The second is
+        // cheaper once P is large (surfaces into volumes), the first for curves.
+        let nlen = lens[1];
+        let cost_basis = len_d * sz * la;
+        let cost_casteljau: usize = (1..len_d)
+            .map(|r| (len_d - r) * 2 * len_of(&add_deg(&cur_deg, &degs[r - 1])) * nlen)
+            .sum();
+        if cost_casteljau < cost_basis {
+            let full = new_sz;
+            let mut a = vec![0.0; len_d * full];
+            let mut b = vec![0.0; len_d * full];
+            let lvl_degs: Vec<Vec<usize>> =
+                (0..len_d).map(|r| add_deg(&cur_deg, &degs[r])).collect();
+            for c in 0..dim {
+                for q in 0..new_prefix {
+                    for i in 0..len_d {
+                        let s0 = (c * prefix + q * len_d + i) * sz;
+                        a[i * full..i * full + sz].copy_from_slice(&cur[s0..s0 + sz]);
+                    }
+                    for r in 1..len_d {
+                        let (dprev, dnew) = (&lvl_degs[r - 1], &lvl_degs[r]);
+                        let (lp, ln) = (len_of(dprev), len_of(dnew));
+                        for i in 0..len_d - r {
+                            let dst = &mut b[i * full..i * full + ln];
+                            dst.iter_mut().for_each(|x| *x = 0.0);
+                            convolve_acc(
+                                &h.s[d],
+                                &degs[1],
+                                &a[i * full..i * full + lp],
+                                dprev,
+                                dst,
+                            );
+                            convolve_acc(
+                                &h.u[d],
+                                &degs[1],
+                                &a[(i + 1) * full..(i + 1) * full + lp],
+                                dprev,
+                                dst,
+                            );
+                        }
+                        std::mem::swap(&mut a, &mut b);
+                    }
+                    let o = (c * new_prefix + q) * new_sz;
+                    next[o..o + new_sz].copy_from_slice(&a[..new_sz]);
+                }
+            }
+        } else {
+            for c in 0..dim {
+                for q in 0..new_prefix {
+                    let o = (c * new_prefix + q) * new_sz;
+                    let dst = &mut next[o..o + new_sz];
+                    for i in 0..len_d {
+                        let s0 = (c * prefix + q * len_d + i) * sz;
+                        convolve_acc(
+                            &basis[d][i * la..(i + 1) * la],
+                            deg_a,
+                            &cur[s0..s0 + sz],
+                            &cur_deg,
+                            dst,
+                        );
+                    }
                 }
             }
         }

@@ -500,3 +500,44 @@ mod triangle_outer {
         ));
     }
 }
+
+#[test]
+fn teaching_combinations_reproduce_rational_results() {
+    // Rational biquadratic outer, rational quadratic inner: the convex weights of every B_R
+    // (normalised B_R(N, I)·ω / Ω_R) combine the projected auxiliary points into B_R.
+    let f = surface(2, 1, wavy);
+    let w: Vec<f64> = (0..6).map(|i| 1.0 + 0.3 * i as f64).collect();
+    let outer = TensorMap::new(vec![2, 1], f.points().to_vec(), Some(w)).unwrap();
+    let inner = InnerMap::new(
+        vec![2],
+        vec![vec![0.1, 0.8, 0.4], vec![0.2, 0.3, 0.9]],
+        Some(vec![1.0, 2.0, 0.5]),
+    )
+    .unwrap();
+    let t = teaching(&outer, &inner).unwrap();
+    let c = compose(&outer, &inner).unwrap();
+    assert_eq!(t.result.degree(), [6]);
+    let last = t.stages.last().unwrap();
+    assert!(last.nets.iter().all(|a| a.weights.is_some()));
+    let pts = c.points();
+    for (r, comb) in t.combinations.iter().enumerate() {
+        let s: f64 = comb.terms.iter().map(|x| x.1).sum();
+        assert!((s - 1.0).abs() < 1e-14);
+        assert!(comb.terms.iter().all(|x| x.1 >= 0.0));
+        let b = comb.terms.iter().fold(DVec3::ZERO, |acc, &(a, w)| {
+            acc + last.nets[a].net.points()[0] * w
+        });
+        assert!((b - pts[r]).length() < 1e-13, "{b} vs {}", pts[r]);
+    }
+    // Surface-into-volume labels name the inner control points by their multi-index.
+    let vol = TensorMap::Polynomial(
+        TensorNet::new(
+            vec![1, 1, 1],
+            (0..8).map(|f| DVec3::splat(f as f64)).collect(),
+        )
+        .unwrap(),
+    );
+    let s = InnerMap::new(vec![1, 1], vec![vec![0.5; 4]; 3], None).unwrap();
+    let t = teaching(&vol, &s).unwrap();
+    assert_eq!(t.stages[1].nets[0].label, "b(u[0,0],v[0,0],w[0,0])");
+}
