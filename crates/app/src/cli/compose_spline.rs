@@ -15,6 +15,12 @@
 //!  "pieces": L, "parts"?: [{"result": …, "breakpoints": …}, …]}
 //! ```
 //!
+//! An inner object with two or more parameters (a surface into a volume, …) gives instead
+//! `{"result": <bspline with one degree and knot vector per inner direction>,
+//! "knot_lines": [[{"t", "continuity", "guaranteed", "multiplicity"}, …] per direction],
+//! "cells": [[outer cell indices] per inner cell]}`; every inner cell must lie in one outer
+//! cell (see `blossom::spline::compose::compose_tensor_spline`).
+//!
 //! `"parts"` appears with `"clip": true` when the inner curve leaves and re-enters the domain
 //! (then `"result"` is the first part). See `blossom::spline::compose` for the mathematics.
 
@@ -22,7 +28,8 @@ use super::{CliError, timed, with_timing};
 use crate::format::{BsplineJson, FormatError, ObjectJson, TensorJson, nums_f64, rows_f64};
 use blossom::glam::DVec4;
 use blossom::spline::compose::{
-    ComposedSpline, MaybeHom, SplineComposeOptions, bezier_as_bspline, compose_spline_curve,
+    ComposedSpline, ComposedTensor, MaybeHom, SplineComposeOptions, bezier_as_bspline,
+    compose_spline_curve, compose_tensor_spline,
 };
 use blossom::spline::{BSplineCurve, BSplineTensor, BezierSpline};
 use blossom::tensor::TensorNet;
@@ -169,6 +176,38 @@ fn part_json<T: MaybeHom>(c: &ComposedSpline<T>, dim: usize) -> Value {
     json!({"result": result, "breakpoints": bps, "pieces": c.pieces.pieces().len()})
 }
 
+fn tensor_json<T: MaybeHom>(c: &ComposedTensor<T>, dim: usize) -> Value {
+    let s = &c.spline;
+    let points: Vec<Vec<f64>> = s
+        .points()
+        .iter()
+        .map(|p| (0..dim).map(|k| p.euclid_coord(k)).collect())
+        .collect();
+    let mut result = json!({
+        "type": "bspline",
+        "degree": s.degrees(),
+        "knots": s.knots(),
+        "points": points,
+    });
+    if T::HOMOGENEOUS {
+        let w: Vec<f64> = s.points().iter().map(|p| p.weight()).collect();
+        result["weights"] = json!(w);
+    }
+    let lines: Vec<Vec<Value>> = c
+        .knot_lines
+        .iter()
+        .map(|dir| {
+            dir.iter()
+                .map(|l| {
+                    json!({"t": l.t, "continuity": l.continuity, "guaranteed": l.guaranteed,
+                           "multiplicity": l.multiplicity})
+                })
+                .collect()
+        })
+        .collect();
+    json!({"result": result, "knot_lines": lines, "cells": c.cells})
+}
+
 fn output<T: MaybeHom>(parts: &[ComposedSpline<T>], dim: usize) -> Value {
     let mut out = part_json(&parts[0], dim);
     if parts.len() > 1 {
@@ -216,6 +255,9 @@ pub fn run(input: &Value, repeat: Option<u32>) -> Result<Value, CliError> {
     }
     let rational = outer.weights.is_some() || inner.weights.is_some();
     let dim = outer.dim;
+    if inner.degree.len() >= 2 {
+        return run_tensor(&outer, &inner, &opts, rational, repeat);
+    }
     let out = if !rational {
         let o = outer_spline(&outer, outer.points.clone())?;
         let i = inner_spline(&inner, inner.points.clone())?;
@@ -234,6 +276,38 @@ pub fn run(input: &Value, repeat: Option<u32>) -> Result<Value, CliError> {
         }
     };
     Ok(out)
+}
+
+fn inner_tensor<Q: Point>(p: &Parsed, pts: Vec<Q>) -> Result<BSplineTensor<Q>, CliError> {
+    outer_spline(p, pts)
+}
+
+/// Inner surfaces (and more parameters): `"result"` is the composed TP B-spline and
+/// `"knot_lines"` lists, per inner direction, the knot lines with their continuity.
+fn run_tensor(
+    outer: &Parsed,
+    inner: &Parsed,
+    opts: &SplineComposeOptions,
+    rational: bool,
+    repeat: Option<u32>,
+) -> Result<Value, CliError> {
+    let dim = outer.dim;
+    if !rational {
+        let o = outer_spline(outer, outer.points.clone())?;
+        let i = inner_tensor(inner, inner.points.clone())?;
+        let (r, timing) = timed(repeat, || compose_tensor_spline(&o, &i, opts))?;
+        return Ok(with_timing(tensor_json(&r, dim), timing));
+    }
+    let o = outer_spline(outer, homogeneous(outer, "outer")?)?;
+    if inner.weights.is_some() {
+        let i = inner_tensor(inner, homogeneous(inner, "inner")?)?;
+        let (r, timing) = timed(repeat, || compose_tensor_spline(&o, &i, opts))?;
+        Ok(with_timing(tensor_json(&r, dim), timing))
+    } else {
+        let i = inner_tensor(inner, inner.points.clone())?;
+        let (r, timing) = timed(repeat, || compose_tensor_spline(&o, &i, opts))?;
+        Ok(with_timing(tensor_json(&r, dim), timing))
+    }
 }
 
 #[cfg(test)]
@@ -285,6 +359,13 @@ mod tests {
         .unwrap();
         let kn = out["result"]["knots"][0].as_array().unwrap();
         assert!((kn.last().unwrap().as_f64().unwrap() - 0.5).abs() < 1e-14);
+        // A surface into a surface: the bilinear inner surface with its knot on u = 0.5 fits
+        // the outer cells.
+        let surf = json!({"type": "bspline", "degree": [1, 1], "knots": [[0, 0, 0.5, 1, 1], [0, 0, 1, 1]],
+                          "points": [[0,0.1],[0,0.9],[0.5,0.2],[0.5,0.8],[1,0],[1,1]]});
+        let out = run(&json!({"outer": outer_bs, "inner": surf}), None).unwrap();
+        assert_eq!(out["result"]["degree"], json!([2, 2]));
+        assert_eq!(out["knot_lines"][0][0]["continuity"], 0);
         assert!(run(&json!({"outer": outer_bs, "inner": outer_bs}), None).is_err());
         assert!(run(&json!({"outer": outer_bs}), None).is_err());
         let bad = json!({"type": "bspline", "degree": [1], "knots": [[0, 1, 1]],

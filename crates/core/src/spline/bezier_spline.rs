@@ -6,12 +6,11 @@
 //! interior breakpoint x_k a continuity C^{c_k} is *stated*; [`BezierSpline::measured_continuity`]
 //! says what the points actually give.
 //!
-//! **Joins by blossoming.** Two pieces A (over [a, x]) and B (over [x, b]) join C^r at x iff
-//! their blossoms agree whenever at least n − r arguments equal x, i.e. iff the last r + 1
-//! Bézier points of A equal the last r + 1 Bézier points of B's polynomial written over [a, x]
-//! (its own continuation, obtained with [`crate::curve::BezierCurve::segment`]). To stay
-//! stable the longer piece is continued onto the shorter one's interval (a contraction of the
-//! parameter, never an amplification).
+//! **Joins.** Two pieces A (over [a, x]) and B (over [x, b]) join C^r at x iff their
+//! derivatives of orders 0..=r agree at x (Farin eqs. (16)–(19); equivalently their blossoms
+//! agree whenever n − r arguments equal x). The defects are measured on the end differences
+//! Δ^q of each piece's own points, scaled to the longer piece
+//! ([`BezierSpline::join_defects`]): no extrapolation of either polynomial.
 //!
 //! **Conversion to a B-spline** (both ways, see also
 //! [`super::bspline::BSplineCurve::to_bezier`]): with knot multiplicity n − c_k at x_k and n + 1
@@ -201,34 +200,44 @@ impl<P: Point> BezierSpline<P> {
         )
     }
 
-    /// The Bézier points of piece `from`'s polynomial written over piece `onto`'s interval.
-    fn continued(&self, from: usize, onto: usize) -> Vec<P> {
-        let (a, b) = (self.breaks[from], self.breaks[from + 1]);
-        let s0 = (self.breaks[onto] - a) / (b - a);
-        let s1 = (self.breaks[onto + 1] - a) / (b - a);
-        self.piece(from).segment(s0, s1).into_points()
-    }
-
-    /// The join defects at interior breakpoint x_k: entry r is the largest distance between
-    /// the Bézier points that C^r at x_k forces to agree (0 for an exact C^r join), using the
-    /// continuation of the longer piece onto the shorter one.
+    /// The join defects at interior breakpoint x_k (1 ≤ k ≤ L − 1): entry r is
+    /// max_{q ≤ r} δ_q / 2^q, where δ_q is the jump of the q-th derivative at x_k in the units
+    /// of a Bézier point of the *longer* adjacent piece (length H):
+    /// δ_q = |X_L^{(q)}(x_k) − X_R^{(q)}(x_k)| · H^q · (n−q)!/n!
+    /// = |(H/h_L)^q Δ^q b^L_{n−q} − (H/h_R)^q Δ^q b^R_0|,
+    /// i.e. how far the longer piece's points would have to move to make the join C^q — a
+    /// bound on the geometric change of removing the knot once more (normalising to the
+    /// shorter piece instead would hide jumps next to a very short piece, whose high
+    /// derivatives its points do not determine well). A C^r join has entries 0..=r equal to
+    /// 0; in floating point Δ^q carries rounding of about 2^q ε max|b|, hence the
+    /// normalisation by 2^q (so that one tolerance fits every order).
     pub fn join_defects(&self, k: usize) -> Vec<f64> {
-        let n = self.degree;
-        let (l, r) = (k - 1, k);
         let hl = self.breaks[k] - self.breaks[k - 1];
         let hr = self.breaks[k + 1] - self.breaks[k];
-        // Compare, over the shorter piece's interval, its own points with the continuation.
-        let (own, cont, own_is_left) = if hl >= hr {
-            (self.pieces[r].clone(), self.continued(l, r), false)
-        } else {
-            (self.pieces[l].clone(), self.continued(r, l), true)
-        };
+        self.defects_in_units(k, hl.max(hr))
+    }
+
+    /// [`Self::join_defects`] in the units of the *shorter* piece (H replaced by
+    /// min(h_L, h_R)): both factors (h/h_·)^q ≤ 1, so an exact C^r join shows rounding-level
+    /// entries 0..=r however unequal the pieces are — the right self-check of a join that is
+    /// known to be C^r, but not a bound on the effect of removing a knot.
+    pub fn join_defects_local(&self, k: usize) -> Vec<f64> {
+        let hl = self.breaks[k] - self.breaks[k - 1];
+        let hr = self.breaks[k + 1] - self.breaks[k];
+        self.defects_in_units(k, hl.min(hr))
+    }
+
+    fn defects_in_units(&self, k: usize, h: f64) -> Vec<f64> {
+        let n = self.degree;
+        let hl = self.breaks[k] - self.breaks[k - 1];
+        let hr = self.breaks[k + 1] - self.breaks[k];
+        let (left, right) = (&self.pieces[k - 1], &self.pieces[k]);
         let mut defects = Vec::with_capacity(n + 1);
         let mut worst: f64 = 0.0;
         for q in 0..=n {
-            // C^q involves the q+1 points nearest the joint.
-            let i = if own_is_left { n - q } else { q };
-            worst = worst.max((own[i] - cont[i]).norm());
+            let dl = forward_differences(&left[n - q..], q)[0] * (h / hl).powi(q as i32);
+            let dr = forward_differences(&right[..=q], q)[0] * (h / hr).powi(q as i32);
+            worst = worst.max((dl - dr).norm() / 2f64.powi(q as i32));
             defects.push(worst);
         }
         defects

@@ -897,6 +897,88 @@ impl<P: Point> BSplineTensor<P> {
         }
     }
 
+    /// The inverse of [`Self::to_bezier_cells`]: the clamped TP B-spline whose Bézier cells
+    /// are `cells`, with knot multiplicity p_d − c at each interior break of direction d (c
+    /// from `cells.continuity`, trusted as stated). Control points come from blossoms of the
+    /// cell pieces (see [`BezierSpline::to_bspline`]).
+    pub fn from_bezier_cells(cells: &BezierCells<P>) -> Result<BSplineTensor<P>> {
+        let k = cells.degrees.len();
+        if cells.breaks.len() != k || cells.continuity.len() != k {
+            return Err(Error::Shape(
+                "Bézier cells: one break list per direction".into(),
+            ));
+        }
+        let shape = cells.shape();
+        let local: Vec<usize> = cells.degrees.iter().map(|p| p + 1).collect();
+        let nloc: usize = local.iter().product();
+        if cells.cells.len() != shape.iter().product::<usize>()
+            || cells.cells.iter().any(|c| c.len() != nloc)
+        {
+            return Err(Error::Shape(
+                "Bézier cells: wrong number of cells or points".into(),
+            ));
+        }
+        // The full piece-major net: direction d has shape[d]·(p_d+1) entries.
+        let mut dims: Vec<usize> = shape.iter().zip(&local).map(|(s, l)| s * l).collect();
+        let mut pts = vec![P::zero(); dims.iter().product()];
+        for (c, cell) in cells.cells.iter().enumerate() {
+            let mut rem = c;
+            let mut ci = vec![0usize; k];
+            for d in (0..k).rev() {
+                ci[d] = rem % shape[d];
+                rem /= shape[d];
+            }
+            for (l, p) in cell.iter().enumerate() {
+                let mut rem = l;
+                let mut li = vec![0usize; k];
+                for d in (0..k).rev() {
+                    li[d] = rem % local[d];
+                    rem /= local[d];
+                }
+                let mut flat = 0usize;
+                for d in 0..k {
+                    flat = flat * dims[d] + ci[d] * local[d] + li[d];
+                }
+                pts[flat] = *p;
+            }
+        }
+        let mut knots = Vec::with_capacity(k);
+        for d in 0..k {
+            let p = cells.degrees[d];
+            let mut kn: Option<Vec<f64>> = None;
+            let mut err = None;
+            let (next, m) = map_columns(&pts, &dims, d, |col| {
+                let pieces: Vec<Vec<P>> = col.chunks(p + 1).map(<[P]>::to_vec).collect();
+                let r = BezierSpline::new(
+                    p,
+                    cells.breaks[d].clone(),
+                    pieces,
+                    cells.continuity[d].clone(),
+                )
+                .and_then(|s| s.to_bspline_tol(f64::INFINITY));
+                match r {
+                    Ok(b) => {
+                        if kn.is_none() {
+                            kn = Some(b.knots().to_vec());
+                        }
+                        b.points().to_vec()
+                    }
+                    Err(e) => {
+                        err = Some(e);
+                        Vec::new()
+                    }
+                }
+            });
+            if let Some(e) = err {
+                return Err(e);
+            }
+            pts = next;
+            dims[d] = m;
+            knots.push(kn.unwrap_or_default());
+        }
+        BSplineTensor::new(cells.degrees.clone(), knots, pts)
+    }
+
     /// Nominal continuity per distinct interior knot of direction d, with the continuity
     /// measured across that knot line (the smallest over all columns; `tol` relative).
     pub fn knot_continuity(&self, d: usize, tol: f64) -> Result<Vec<KnotContinuity>> {
@@ -1198,6 +1280,12 @@ mod tests {
                 .collect();
             let val = crate::curve::de_casteljau(&rows, lu);
             assert!((val - reference(u, v)).length() < 1e-12);
+        }
+        // Back from the cells: the same B-spline (knots clamped already).
+        let back = BSplineTensor::from_bezier_cells(&cells).unwrap();
+        assert_eq!(back.knots(), s.knots());
+        for (a, b) in back.points().iter().zip(s.points()) {
+            assert!((*a - *b).length() < 1e-12);
         }
         // Partial derivatives against finite differences.
         let (u, v) = (0.3, 0.9);

@@ -27,9 +27,15 @@
 //! * a tangential touch (even k), or a split whose two sides lie in the same cell, is no
 //!   breakpoint at all (one polynomial on both sides).
 //!
-//! Then the surplus multiplicity is removed: each breakpoint's knot is removed
-//! ([`super::bspline::BSplineCurve::remove_knot`], Tiller) as often as the residual stays
-//! below `tol · max|b|`. Non-generic data (an outer knot that is actually smoother than its
+//! Then the surplus multiplicity is removed: a breakpoint's multiplicity drops by one for
+//! each further order r whose join defect (the distance between the Bézier points that C^r
+//! forces to agree, [`BezierSpline::join_defects`] — exactly the residual of removing the knot
+//! once more, computed stably by continuing the longer piece onto the shorter) stays below
+//! `tol · max|b|`, and the minimal B-spline is built directly from blossoms
+//! ([`BezierSpline::to_bspline`]). (Repeated Tiller removal,
+//! [`super::bspline::BSplineCurve::remove_knot`], gives the same knots in exact arithmetic
+//! but amplifies rounding by 1/α per step next to short pieces; at degree 15 it failed to
+//! remove a truly redundant knot at tolerance 1e-12, which is why it is not used here.) Non-generic data (an outer knot that is actually smoother than its
 //! multiplicity says, an inner curve with a collinear joint, …) thus come out minimal; the
 //! continuity reported per breakpoint is the one attained, and the one guaranteed by the
 //! rules above is reported beside it. The redundant C⁰ form (multiplicity N·D everywhere) is
@@ -40,7 +46,7 @@
 //! crosses the domain boundary (root isolation again); each connected part inside is
 //! composed separately, so the result is a list of splines.
 //!
-//! **Inner surfaces** (and any J ≥ 1 inner parameters), `compose_tensor_spline`: each Bézier
+//! **Inner surfaces** (and any J ≥ 1 inner parameters), [`compose_tensor_spline`]: each Bézier
 //! cell of the inner TP B-spline is composed with the outer Bézier patch that contains its
 //! image, and the cells are reassembled into a TP B-spline of degree D·(N_1, …, N_J) — exact
 //! whenever every inner cell's image lies in a single outer cell (always for an outer Bézier
@@ -61,7 +67,7 @@ use crate::compose::{InnerMap, Method, direct::direct_net, product::product_net}
 use crate::curve::BezierCurve;
 use crate::point::{Hom, Point};
 use crate::spline::bezier_spline::BezierSpline;
-use crate::spline::bspline::{BSplineCurve, BSplineTensor};
+use crate::spline::bspline::{BSplineCurve, BSplineTensor, BezierCells};
 use crate::spline::roots::roots_in;
 use crate::tensor::TensorNet;
 use crate::{Error, Result};
@@ -124,7 +130,13 @@ impl<P: Point> MaybeHom for Hom<P> {
 pub struct SplineComposeOptions {
     /// Cut an inner curve that leaves the outer domain at the boundary (default: error).
     pub clip: bool,
-    /// Relative tolerance of the surplus-knot removal (× max |b| of the composed points).
+    /// Relative tolerance of the surplus-knot removal (× max |b| of the composed points;
+    /// default 1e-10): a knot is reduced only while the join defect in the units of the
+    /// longer adjacent piece ([`BezierSpline::join_defects`]) stays below it, so the minimal
+    /// spline deviates from the exact composition by about that much at most. Next to a piece
+    /// much shorter than its neighbour a truly redundant knot may stay (the short piece's high
+    /// derivatives are not determined to the tolerance): exact, but not minimal; raise `tol`
+    /// to remove it.
     pub tol: f64,
     /// The Bézier composition algorithm used per piece.
     pub method: Method,
@@ -134,7 +146,7 @@ impl Default for SplineComposeOptions {
     fn default() -> Self {
         SplineComposeOptions {
             clip: false,
-            tol: 1e-9,
+            tol: 1e-10,
             method: Method::Product,
         }
     }
@@ -522,20 +534,23 @@ fn assemble<T: Point>(
     let scale = bz.scale();
     let mut max_defect: f64 = 0.0;
     for (q, &e) in guaranteed.iter().enumerate() {
-        let d = bz.join_defects(q + 1);
+        let d = bz.join_defects_local(q + 1);
         max_defect = max_defect.max(d[e.min(deg)] / scale);
     }
-    let mut spline = bz.to_bspline_tol(f64::INFINITY)?;
+    // Surplus: the continuity the pieces actually have (blossom join defects ≤ tol·max|b|,
+    // the stable form of the knot-removal test), never below the guaranteed one.
+    let measured = bz.measured_continuity(tol);
+    let attained: Vec<usize> = guaranteed
+        .iter()
+        .zip(&measured)
+        .map(|(&g, &m)| g.max(m))
+        .collect();
+    let mut minimal = bz.clone();
+    minimal.set_continuity(attained.clone())?;
+    let spline = minimal.to_bspline_tol(f64::INFINITY)?;
     for (q, jt) in joints.iter_mut().enumerate() {
-        let mult = deg - guaranteed[q];
-        let mut removed = 0;
-        if mult > 0 {
-            let (s2, r) = spline.remove_knot(jt.t, mult, tol * scale)?;
-            spline = s2;
-            removed = r;
-        }
-        jt.multiplicity = mult - removed;
-        jt.continuity = deg - jt.multiplicity;
+        jt.continuity = attained[q];
+        jt.multiplicity = deg - attained[q];
     }
     joints.retain(|j| j.multiplicity > 0);
     Ok(ComposedSpline {
@@ -554,6 +569,204 @@ pub fn compose_bspline_curve<T: MaybeHom, Q: MaybeHom>(
     opts: &SplineComposeOptions,
 ) -> Result<Vec<ComposedSpline<T>>> {
     compose_spline_curve(outer, &inner.to_bezier(), opts)
+}
+
+/// The continuity bookkeeping of one interior knot line of a composed TP spline.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnotLine {
+    /// The inner parameter value.
+    pub t: f64,
+    /// The continuity attained across the line (degree − multiplicity).
+    pub continuity: usize,
+    /// The continuity guaranteed (min(a, b) where the line's image runs along an outer
+    /// knot line, a otherwise).
+    pub guaranteed: usize,
+    /// The knot's multiplicity in the result.
+    pub multiplicity: usize,
+}
+
+/// A composed tensor-product spline (inner surface, volume, …).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComposedTensor<T> {
+    /// The minimal TP B-spline, degree D·(N_1, …, N_J).
+    pub spline: BSplineTensor<T>,
+    /// Per inner direction, the interior knot lines that remain (multiplicity ≥ 1).
+    pub knot_lines: Vec<Vec<KnotLine>>,
+    /// Per inner cell (row-major), the outer cell it lies in.
+    pub cells: Vec<Vec<usize>>,
+}
+
+/// F∘K for an outer K-parameter TP B-spline F and an inner J-parameter TP B-spline K (the
+/// first K Euclidean coordinates of its points are outer parameters): each inner Bézier cell
+/// is composed with the outer Bézier patch containing it (Theorem 5 per cell; Theorem 2/4 for
+/// a surface into a volume), and the cells are reassembled into a TP B-spline of degree
+/// D·(N_1, …, N_J), then minimised by knot removal (`opts.tol`).
+///
+/// Supported: every inner cell's control net lies in one closed outer cell (always true for
+/// an outer Bézier net) and in the outer domain. Refused, with an error naming the inner cell
+/// and the outer knot line: a cell whose control net straddles a knot line (its image would
+/// have to be split along a curve, which a TP spline cannot represent; insert inner knots
+/// where the crossing is a parameter line) or leaves the domain (`opts.clip` is not
+/// available for surfaces). The test is on the control net (convex hull), so it is
+/// conservative: a cell whose net straddles a line its surface does not cross is refused too
+/// (refine the inner spline).
+pub fn compose_tensor_spline<T: MaybeHom, Q: MaybeHom>(
+    outer: &BSplineTensor<T>,
+    inner: &BSplineTensor<Q>,
+    opts: &SplineComposeOptions,
+) -> Result<ComposedTensor<T>> {
+    let k = outer.params();
+    let j = inner.params();
+    if Q::euclid_dim() < k {
+        return Err(Error::Shape(format!(
+            "the inner points have {} coordinates, the outer spline has {k} parameters",
+            Q::euclid_dim()
+        )));
+    }
+    if Q::HOMOGENEOUS && !T::HOMOGENEOUS {
+        return Err(Error::Invalid(
+            "a rational inner map needs the outer spline in homogeneous form".into(),
+        ));
+    }
+    let dsum: usize = outer.degrees().iter().sum();
+    let degrees: Vec<usize> = inner.degrees().iter().map(|n| n * dsum).collect();
+    for &d in &degrees {
+        check_degree("composed degree", d)?;
+    }
+    let ocells = outer.to_bezier_cells();
+    let nets: Vec<TensorNet<T>> = ocells
+        .cells
+        .iter()
+        .map(|c| TensorNet::new(ocells.degrees.clone(), c.clone()))
+        .collect::<Result<_>>()?;
+    let dom = outer.domain();
+    let icells = inner.to_bezier_cells();
+    let ishape = icells.shape();
+    let mut out_cells = Vec::with_capacity(icells.cells.len());
+    let mut located = Vec::with_capacity(icells.cells.len());
+    for (ci, cell) in icells.cells.iter().enumerate() {
+        let idx = {
+            let mut rem = ci;
+            let mut v = vec![0usize; j];
+            for d in (0..j).rev() {
+                v[d] = rem % ishape[d];
+                rem /= ishape[d];
+            }
+            v
+        };
+        let mut centre = Vec::with_capacity(k);
+        for d in 0..k {
+            let xs: Vec<f64> = cell.iter().map(|p| p.euclid_coord(d)).collect();
+            let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (a, b) = dom[d];
+            let slack = 1e-12 * (b - a);
+            if lo < a - slack || hi > b + slack {
+                return Err(Error::OutOfDomain(format!(
+                    "inner cell {idx:?}: its control net reaches coordinate {d} = {} outside                      the outer domain [{a}, {b}]",
+                    if lo < a - slack { lo } else { hi }
+                )));
+            }
+            let br = &ocells.breaks[d];
+            if let Some(&xi) = br[1..br.len() - 1]
+                .iter()
+                .find(|&&xi| lo < xi - slack && hi > xi + slack)
+            {
+                return Err(Error::Invalid(format!(
+                    "inner cell {idx:?} straddles the outer knot line u_{d} = {xi} (its control                      net spans [{lo}, {hi}]); a tensor-product cell cannot be split along a                      general curve — insert inner knots so that every cell lies in one outer cell"
+                )));
+            }
+            centre.push(0.5 * (lo + hi));
+        }
+        let oc = ocells.locate(&centre);
+        let net = &nets[ocells.index(&oc)];
+        let coords: Vec<Vec<f64>> = (0..k)
+            .map(|d| {
+                let b = &ocells.breaks[d];
+                let (lo, hi) = (b[oc[d]], b[oc[d] + 1]);
+                cell.iter()
+                    .map(|p| (p.euclid_coord(d) - lo) / (hi - lo))
+                    .collect()
+            })
+            .collect();
+        let weights = Q::HOMOGENEOUS.then(|| cell.iter().map(|p| p.weight()).collect());
+        let map = InnerMap::new(icells.degrees.clone(), coords, weights)?;
+        let res = match opts.method {
+            Method::Product => product_net(net, &map)?,
+            Method::Direct => direct_net(net, &map)?,
+        };
+        out_cells.push(res.into_points());
+        located.push(oc);
+    }
+    // Guaranteed continuity across each inner knot line: a, or min(a, b) where two
+    // neighbouring cells lie in different outer cells.
+    let mut guaranteed: Vec<Vec<usize>> = icells.continuity.clone();
+    for (ci, oc) in located.iter().enumerate() {
+        let mut rem = ci;
+        let mut idx = vec![0usize; j];
+        for d in (0..j).rev() {
+            idx[d] = rem % ishape[d];
+            rem /= ishape[d];
+        }
+        for d in 0..j {
+            if idx[d] + 1 < ishape[d] {
+                let mut nb = idx.clone();
+                nb[d] += 1;
+                let oc2 = &located[icells.index(&nb)];
+                for od in 0..k {
+                    if oc[od] != oc2[od] {
+                        let lo = oc[od].min(oc2[od]);
+                        let hi = oc[od].max(oc2[od]);
+                        let b = ocells.continuity[od][lo..hi]
+                            .iter()
+                            .copied()
+                            .min()
+                            .unwrap_or(0);
+                        guaranteed[d][idx[d]] = guaranteed[d][idx[d]].min(b);
+                    }
+                }
+            }
+        }
+    }
+    let composed = BezierCells {
+        degrees: degrees.clone(),
+        breaks: icells.breaks.clone(),
+        continuity: guaranteed.clone(),
+        cells: out_cells,
+    };
+    let mut spline = BSplineTensor::from_bezier_cells(&composed)?;
+    let scale = spline.points().iter().map(|p| p.norm()).fold(1.0, f64::max);
+    let mut knot_lines = Vec::with_capacity(j);
+    for d in 0..j {
+        let mut lines = Vec::new();
+        for (q, &x) in icells.breaks[d][1..icells.breaks[d].len() - 1]
+            .iter()
+            .enumerate()
+        {
+            let g = guaranteed[d][q];
+            let mult = degrees[d] - g;
+            let mut removed = 0;
+            if mult > 0 {
+                let (s2, r) = spline.remove_knot(d, x, mult, opts.tol * scale)?;
+                spline = s2;
+                removed = r;
+            }
+            if mult > removed {
+                lines.push(KnotLine {
+                    t: x,
+                    continuity: degrees[d] - (mult - removed),
+                    guaranteed: g,
+                    multiplicity: mult - removed,
+                });
+            }
+        }
+        knot_lines.push(lines);
+    }
+    Ok(ComposedTensor {
+        spline,
+        knot_lines,
+        cells: located,
+    })
 }
 
 #[cfg(test)]
@@ -603,14 +816,21 @@ mod tests {
             assert_eq!(r.spline.multiplicity(bp.t), bp.multiplicity, "{bp:?}");
             assert_eq!(bp.multiplicity, deg - bp.continuity);
             let k = bz.breaks().iter().position(|&x| x == bp.t).unwrap();
+            // Derivatives of order q from a piece of length h carry rounding ~ ε·max|b|·(n/h)^q.
+            let h = (bz.breaks()[k] - bz.breaks()[k - 1]).min(bz.breaks()[k + 1] - bz.breaks()[k]);
+            let scale = bz.scale();
             for q in 0..=bp.continuity + 1 {
                 let (a, b) = bz.one_sided_derivatives(k, q);
                 let size = a.length().max(b.length()).max(1.0);
-                let diff = (a - b).length() / size;
+                let diff = (a - b).length();
                 if q <= bp.continuity {
-                    assert!(diff < 1e-8, "order {q} at {bp:?}: {diff}");
+                    let allowed = 1e-13 * scale * (deg as f64 / h).powi(q as i32);
+                    assert!(diff <= allowed, "order {q} at {bp:?}: {diff} > {allowed}");
                 } else if generic {
-                    assert!(diff > 1e-6, "order {q} should jump at {bp:?}: {diff}");
+                    assert!(
+                        diff / size > 1e-6,
+                        "order {q} should jump at {bp:?}: {diff}"
+                    );
                 }
             }
         }
@@ -700,7 +920,12 @@ mod tests {
             .unwrap()
             .insert_knot(1, 0.25, 2)
             .unwrap();
-        let opts = SplineComposeOptions::default();
+        // The first crossing of u = 0.8 leaves a piece 2.5 times shorter than its neighbour:
+        // degree-15 rounding there needs a tolerance above the default to certify removal.
+        let opts = SplineComposeOptions {
+            tol: 1e-9,
+            ..Default::default()
+        };
         let r1 = &compose_bspline_curve(&o, &c, &opts).unwrap()[0];
         let r2 = &compose_bspline_curve(&o2, &c, &opts).unwrap()[0];
         assert!(r2.pieces.pieces().len() > r1.pieces.pieces().len());
@@ -865,5 +1090,226 @@ mod tests {
         assert!(!r.breakpoints.is_empty());
         // A rational inner curve into a Euclidean outer spline is refused.
         assert!(compose_bspline_curve(&o, &ch, &Default::default()).is_err());
+    }
+
+    /// A separable inner surface [0,1]² → [0,1]² whose cells fit the outer cells of
+    /// `outer_q` (knots u = 0.3, v = 0.5).
+    fn aligned_inner() -> BSplineTensor<DVec2> {
+        let xs = [0.0, 0.12, 0.72, 1.0]; // joint 0.7·0.12 + 0.3·0.72 = 0.3
+        let ys = [0.0, 0.2, 0.8, 1.0]; // joint 0.5
+        let pts = (0..16).map(|g| DVec2::new(xs[g / 4], ys[g % 4])).collect();
+        BSplineTensor::new(
+            vec![2, 2],
+            vec![
+                vec![0.0, 0.0, 0.0, 0.3, 1.0, 1.0, 1.0],
+                vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0],
+            ],
+            pts,
+        )
+        .unwrap()
+    }
+
+    fn outer_q() -> BSplineTensor<DVec3> {
+        let pts = (0..16)
+            .map(|g| {
+                let (i, j) = (g / 4, g % 4);
+                DVec3::new(i as f64, j as f64, ((g * 7 % 5) as f64 - 2.0) * 0.3)
+            })
+            .collect();
+        BSplineTensor::new(
+            vec![2, 2],
+            vec![
+                vec![0.0, 0.0, 0.0, 0.3, 1.0, 1.0, 1.0],
+                vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0],
+            ],
+            pts,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn surface_into_bspline_surface_with_aligned_cells() {
+        let (o, inn) = (outer_q(), aligned_inner());
+        let r = compose_tensor_spline(&o, &inn, &Default::default()).unwrap();
+        assert_eq!(r.spline.degrees(), &[8, 8]);
+        for a in 0..=10 {
+            for b in 0..=10 {
+                let (s, t) = (a as f64 / 10.0, b as f64 / 10.0);
+                let p = inn.eval(&[s, t]).unwrap();
+                let want = o.eval(&[p.x, p.y]).unwrap();
+                let got = r.spline.eval(&[s, t]).unwrap();
+                assert!((got - want).length() < 1e-12, "({s}, {t})");
+            }
+        }
+        // Across s = 0.3 and t = 0.5: e = min(a, b) = 1, multiplicity 7; measured agrees.
+        for d in 0..2 {
+            assert_eq!(r.knot_lines[d].len(), 1);
+            let kl = r.knot_lines[d][0];
+            assert_eq!((kl.continuity, kl.guaranteed, kl.multiplicity), (1, 1, 7));
+            let kc = r.spline.knot_continuity(d, 1e-9).unwrap();
+            assert_eq!(kc[0].measured, 1);
+        }
+        // Cross-boundary derivatives: order 1 agrees, order 2 jumps.
+        let h = 1e-7;
+        for &t in &[0.2, 0.7] {
+            let left = r.spline.partial_at(&[0.3 - h, t], &[1, 0]).unwrap();
+            let right = r.spline.partial_at(&[0.3 + h, t], &[1, 0]).unwrap();
+            assert!((left - right).length() < 1e-4);
+            let l2 = r.spline.partial_at(&[0.3 - h, t], &[2, 0]).unwrap();
+            let r2 = r.spline.partial_at(&[0.3 + h, t], &[2, 0]).unwrap();
+            assert!((l2 - r2).length() > 1e-3);
+        }
+    }
+
+    #[test]
+    fn surface_into_bezier_volume_and_refusals() {
+        // Theorem 5 for surfaces: an inner B-spline surface in a Bézier volume of degree
+        // (1, 2, 1): degree 4·(2, 2), continuity across the inner knot lines = the inner one.
+        let vol_pts: Vec<DVec3> = (0..12)
+            .map(|g| {
+                let (i, j, k) = (g / 6, (g / 2) % 3, g % 2);
+                DVec3::new(
+                    i as f64,
+                    j as f64 + 0.2 * k as f64,
+                    k as f64 + 0.1 * (g % 5) as f64,
+                )
+            })
+            .collect();
+        let vol = bezier_as_bspline(&TensorNet::new(vec![1, 2, 1], vol_pts).unwrap()).unwrap();
+        let base = aligned_inner();
+        let inn = BSplineTensor::new(
+            base.degrees().to_vec(),
+            base.knots().to_vec(),
+            base.points()
+                .iter()
+                .enumerate()
+                .map(|(g, p)| DVec3::new(p.x, p.y, 0.2 + 0.05 * (g % 7) as f64))
+                .collect(),
+        )
+        .unwrap();
+        let r = compose_tensor_spline(&vol, &inn, &Default::default()).unwrap();
+        assert_eq!(r.spline.degrees(), &[8, 8]);
+        for a in 0..=8 {
+            for b in 0..=8 {
+                let x = [a as f64 / 8.0, b as f64 / 8.0];
+                let p = inn.eval(&x).unwrap();
+                let want = vol.eval(&[p.x, p.y, p.z]).unwrap();
+                assert!((r.spline.eval(&x).unwrap() - want).length() < 1e-12);
+            }
+        }
+        for d in 0..2 {
+            assert_eq!(r.knot_lines[d][0].continuity, 1);
+        }
+        // A cell straddling an outer knot line, and a net outside the domain, are refused.
+        let o = outer_q();
+        let bad = bezier_as_bspline(
+            &TensorNet::new(
+                vec![1, 1],
+                vec![
+                    DVec2::new(0.1, 0.1),
+                    DVec2::new(0.1, 0.4),
+                    DVec2::new(0.6, 0.1),
+                    DVec2::new(0.6, 0.4),
+                ],
+            )
+            .unwrap(),
+        )
+        .unwrap();
+        let e = compose_tensor_spline(&o, &bad, &Default::default()).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("straddles the outer knot line u_0 = 0.3"),
+            "{e}"
+        );
+        let out = bezier_as_bspline(
+            &TensorNet::new(vec![1], vec![DVec2::new(0.1, 0.1), DVec2::new(0.2, 1.5)]).unwrap(),
+        )
+        .unwrap();
+        let e = compose_tensor_spline(&o, &out, &Default::default()).unwrap_err();
+        assert!(matches!(e, Error::OutOfDomain(_)), "{e}");
+    }
+
+    #[test]
+    fn short_piece_next_to_an_inner_knot() {
+        // Regression (found by the property test): a crossing of v = 0.5 only 1.6e-4 before
+        // an inner C² knot. The short piece's defects are tiny in its own units, but removing
+        // the inner knot would move the long neighbour by ~1e-10; it must stay.
+        let o = outer();
+        let ys = [
+            0.02,
+            0.28665538869728596,
+            0.5328678562870495,
+            0.6792208240625786,
+            0.02,
+            0.02,
+        ];
+        let pts: Vec<DVec2> = ys.iter().map(|&y| DVec2::new(0.02, y)).collect();
+        let mid = 0.3613153505939375;
+        let k1 = mid / 2.0 + (1.0 - mid) / 3.0;
+        let k2 = mid + (1.0 - mid) * 2.0 / 3.0;
+        let kn = vec![0.0, 0.0, 0.0, 0.0, k1, k2, 1.0, 1.0, 1.0, 1.0];
+        let c = BSplineCurve::new(3, kn, pts).unwrap();
+        let r = &compose_bspline_curve(&o, &c, &Default::default()).unwrap()[0];
+        let bp = r.breakpoints.iter().find(|b| b.t == k1).unwrap();
+        assert_eq!(bp.continuity, 2);
+        assert!(
+            r.breakpoints
+                .iter()
+                .any(|b| (b.t - k1).abs() < 2e-4 && b.t != k1)
+        );
+        for i in 0..=300 {
+            let t = i as f64 / 300.0;
+            assert!(
+                (r.spline.eval(t) - f_of_k(&o, &c, t)).length() < 1e-12,
+                "t = {t}"
+            );
+        }
+        check_breakpoints(r, false);
+    }
+
+    mod random {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            #![proptest_config(ProptestConfig::with_cases(12))]
+            #[test]
+            fn random_inner_curves(
+                p in 1usize..4,
+                pts in proptest::collection::vec((0.02f64..0.98, 0.02f64..0.98), 6),
+                mid in 0.2f64..0.8,
+            ) {
+                let o = outer();
+                let pts: Vec<DVec2> = pts.into_iter().map(|(x, y)| DVec2::new(x, y)).collect();
+                let n = pts.len();
+                let mut kn = vec![0.0; p + 1];
+                for i in 1..n - p {
+                    kn.push(mid * i as f64 / (n - p - 1) as f64 + (1.0 - mid) * (i as f64 / (n - p) as f64));
+                }
+                kn.extend(vec![1.0; p + 1]);
+                let c = BSplineCurve::new(p, kn, pts).unwrap();
+                let r = &compose_bspline_curve(&o, &c, &Default::default()).unwrap()[0];
+                prop_assert!(r.max_join_defect < 1e-10);
+                for i in 0..=60 {
+                    let t = i as f64 / 60.0;
+                    // The composed pieces are exact; the minimal spline is within the removal
+                    // tolerance (1e-10 × max|b|, times a small constant).
+                    let want = f_of_k(&o, &c, t);
+                    prop_assert!((r.pieces.eval(t) - want).length() < 1e-12);
+                    let d = (r.spline.eval(t) - want).length();
+                    prop_assert!(d < 1e-9 * r.pieces.scale(), "t = {t}: {d}, {:?}", r.breakpoints);
+                }
+                for bp in &r.breakpoints {
+                    prop_assert!(bp.continuity >= bp.guaranteed);
+                    prop_assert_eq!(r.spline.multiplicity(bp.t), bp.multiplicity);
+                    for x in &bp.crossings {
+                        let q = c.eval(bp.t);
+                        let coord = if x.direction == 0 { q.x } else { q.y };
+                        prop_assert!((coord - x.knot).abs() < 1e-13);
+                    }
+                }
+                check_breakpoints(r, false);
+            }
+        }
     }
 }

@@ -46,6 +46,13 @@
 //!   parameter interval and the coordinate; offer the `clip` option), degree too large, a
 //!   rational inner curve with a Euclidean outer map.
 //!
+//! [`compose::compose_tensor_spline`] is the same for inner tensor-product splines (surfaces
+//! into volumes or surfaces, any J): it returns a [`compose::ComposedTensor`] with the minimal
+//! composed [`BSplineTensor`] (`spline`), per inner direction the remaining `knot_lines`
+//! (`t`, `continuity`, `guaranteed`, `multiplicity`) and per inner cell the outer cell it lies
+//! in. Supported: every inner cell's control net inside one outer cell (always for a Bézier
+//! outer net); a straddling cell is an error naming the cell and the knot line.
+//!
 //! Root isolation for interactive picking (e.g. where a drawn curve meets a knot line) is
 //! [`roots::roots_in`] on the Bernstein coefficients u_d − ξ of a piece.
 
@@ -57,6 +64,6 @@ pub mod roots;
 pub use bezier_spline::BezierSpline;
 pub use bspline::{BSplineCurve, BSplineTensor, BezierCells, KnotContinuity};
 pub use compose::{
-    Breakpoint, ComposedSpline, Crossing, SplineComposeOptions, compose_bspline_curve,
-    compose_spline_curve,
+    Breakpoint, ComposedSpline, ComposedTensor, Crossing, KnotLine, SplineComposeOptions,
+    compose_bspline_curve, compose_spline_curve, compose_tensor_spline,
 };
