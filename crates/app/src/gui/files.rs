@@ -347,3 +347,41 @@ impl Autosave {
         let _ = std::fs::remove_file(&self.path);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn autosave_writes_offers_and_removes_the_recovery_file() {
+        let dir = std::env::temp_dir().join(format!("blossom-autosave-{}", std::process::id()));
+        let path = dir.join("state/recovery.json");
+        let mut a = Autosave::new(path.clone(), Duration::from_secs(3600));
+        let mut doc = Document::default_scene();
+        // Nothing unsaved: nothing written.
+        a.write_now(&doc, false).unwrap();
+        assert!(a.find_recovery().is_none());
+        // Unsaved changes: written (creating the directory), and found on the next start.
+        doc.title = "edited".into();
+        a.write_now(&doc, true).unwrap();
+        let (p, found) = a.find_recovery().unwrap();
+        assert_eq!((p, found), (path.clone(), doc.clone()));
+        // The interval has not passed: tick writes nothing new.
+        doc.title = "edited again".into();
+        a.tick(&doc, true).unwrap();
+        assert_eq!(a.find_recovery().unwrap().1.title, "edited");
+        // Saved (not dirty): the recovery file goes away.
+        a.write_now(&doc, false).unwrap();
+        assert!(!path.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn examples_are_documents() {
+        let list = examples();
+        assert!(list.iter().any(|(_, p)| p.ends_with("default.json")));
+        for (_, p) in list {
+            Document::load(&p).unwrap();
+        }
+    }
+}
