@@ -448,13 +448,25 @@ impl Document {
                 ObjectJson::Bspline(b) => check_bspline(&what, b, 2, &[2, 3])?,
                 ObjectJson::Triangle(t) => {
                     let n = t.degree;
-                    let count = (n + 1) * (n + 2) / 2;
+                    // Checked: a huge degree must be an error, not an overflow.
+                    let count = n
+                        .checked_add(1)
+                        .and_then(|a| a.checked_mul(n.checked_add(2)?))
+                        .map(|c| c / 2)
+                        .filter(|&c| c <= 1 << 20);
+                    let Some(count) = count else {
+                        return Err(err(format!("{what}.degree {n} is too large")));
+                    };
                     if t.points.len() != count {
                         return Err(err(format!(
                             "{what}.points has {} ordinates, a degree-{n} triangle needs {count}",
                             t.points.len()
                         )));
                     }
+                    let rows: Vec<Vec<Num>> = t.points.iter().map(|o| o.coords()).collect();
+                    let dim = rows.first().map_or(1, Vec::len);
+                    rows_f64(&format!("{what}.points"), &rows, Some(dim))?;
+                    check_weights(&what, t.weights.as_deref(), count)?;
                 }
             }
         }
