@@ -6,6 +6,7 @@
 //!   composition, continuity bookkeeping, minimal reassembly;
 //! * `pieces only`: the per-piece Bézier compositions alone, with the split points known in
 //!   advance (what a peer returning the redundant C⁰ form at least pays);
+//! * `extraction`: the Bézier extraction of the outer spline alone (part of `full`);
 //! * `sampling`: evaluating outer(inner(t)) by de Boor at (degree + 1) points per piece (what a
 //!   fit-based method must at least pay).
 //!
@@ -98,8 +99,16 @@ fn inner(pieces: usize) -> BSplineCurve<DVec2> {
 fn main() {
     println!("spline composition (cubic curve on a bicubic B-spline surface, degree 18)");
     println!(
-        "{:>6} {:>7} {:>6} {:>12} {:>14} {:>12} {:>10} {:>10}",
-        "cells", "pieces", "bps", "full", "pieces only", "sampling", "full/pcs", "full/smp"
+        "{:>6} {:>7} {:>6} {:>12} {:>14} {:>12} {:>12} {:>10} {:>10}",
+        "cells",
+        "pieces",
+        "bps",
+        "full",
+        "pieces only",
+        "extraction",
+        "sampling",
+        "full/pcs",
+        "full/smp"
     );
     for (cells, pieces) in [(2, 2), (4, 4), (8, 8)] {
         let o = outer(cells);
@@ -147,6 +156,9 @@ fn main() {
                 black_box(product_net(&nets[ocells.index(cell)], &map).unwrap());
             }
         });
+        let extract = time_ns(|| {
+            black_box(o.to_bezier_cells());
+        });
         let deg = part.spline.degree();
         let samples = subs.len() * (deg + 1);
         let sampling = time_ns(|| {
@@ -157,12 +169,13 @@ fn main() {
             }
         });
         println!(
-            "{:>6} {:>7} {:>6} {:>12} {:>14} {:>12} {:>10.2} {:>10.2}",
+            "{:>6} {:>7} {:>6} {:>12} {:>14} {:>12} {:>12} {:>10.2} {:>10.2}",
             format!("{cells}x{cells}"),
             subs.len(),
             part.breakpoints.len(),
             fmt_ns(full),
             fmt_ns(pieces_only),
+            fmt_ns(extract),
             fmt_ns(sampling),
             full / pieces_only,
             full / sampling

@@ -315,24 +315,30 @@ impl<P: Point> BezierSpline<P> {
             // needs the least extrapolation (distance of the arguments outside its interval,
             // in units of its length) gives the value.
             let (sa, sb) = (knots[i], knots[i + n + 1]);
-            let mut best: Option<(f64, P)> = None;
-            let mut vals: Vec<P> = Vec::new();
-            for piece in 0..l {
+            let mut best: Option<(f64, usize)> = None;
+            let first = self.breaks[..l].partition_point(|&x| x < sa);
+            let mut cands = Vec::new();
+            for piece in first..l {
                 let (a, b) = (self.breaks[piece], self.breaks[piece + 1]);
-                if a < sa || b > sb {
-                    continue;
+                if b > sb {
+                    break;
                 }
-                let v = self.piece_blossom(piece, args);
                 let reach = args
                     .iter()
                     .map(|&x| (a - x).max(x - b).max(0.0))
                     .fold(0.0, f64::max)
                     / (b - a);
-                if best.as_ref().is_none_or(|(d, _)| reach < *d) {
-                    best = Some((reach, v));
+                if best.is_none_or(|(d, _)| reach < d) {
+                    best = Some((reach, piece));
                 }
-                vals.push(v);
+                cands.push(piece);
             }
+            let best = best.map(|(d, piece)| (d, self.piece_blossom(piece, args)));
+            let vals: Vec<P> = if eps.is_finite() {
+                cands.iter().map(|&c| self.piece_blossom(c, args)).collect()
+            } else {
+                Vec::new()
+            };
             let (_, v) = best.ok_or_else(|| {
                 Error::Invalid(format!(
                     "B-spline control point {i} influences no knot span"
