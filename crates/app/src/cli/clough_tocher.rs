@@ -6,7 +6,9 @@
 //!  "triangles": [[a,b,c],...]?, "scheme": "c1"|"c2",
 //!  "edge": "data"|"normal-linear"|"centroid-linear"?, "edge_gradients": {"a-b": [gx,gy], ...}?,
 //!  "source": {"terms": [[c,i,j],...]} | "franke"?, "query": [[x,y],...],
-//!  "gradient_method": "global"|"local"?, "patches": bool?}
+//!  "gradient_method": "global"|"local"?, "patches": bool?,
+//!  "jets": [[f, fx, fy, fxx, fxy, fyy, fxxx, fxxy, fxyy, fyyy], ...]?,
+//!  "edge_second": {"a-b": d, ...}?}
 //!   -> {"values": [v|null,...], "gradients": [[gx,gy]|null,...], "scheme", "edge"?,
 //!       "triangles": [[a,b,c],...], "vertex_gradients": [[gx,gy],...],
 //!       "gradient_estimate"?, "patches"?, "timing"?}
@@ -17,7 +19,10 @@
 //! function. Otherwise `"values"` are required; C¹ vertex gradients are `"gradients"` or, when
 //! absent, estimated by the global minimum-energy method (`"gradient_method": "local"`: the
 //! local least-squares plane); C² vertex 3-jets are estimated by local cubic least-squares
-//! fits (given gradients replace the fitted ones) and the edge data from them. `"edge"`
+//! fits (given gradients replace the fitted ones) and the edge data from them, unless given:
+//! `"jets"` (C² vertex data up to third order, one row of 10 partials per point; the values
+//! are then optional) and `"edge_second"` (per edge "a-b", the second derivative across the
+//! edge at its midpoint along the unit normal, the C² edge datum (E2)). `"edge"`
 //! defaults to `"data"` when edge data are available (`"edge_gradients"` or `"source"`), else
 //! to `"centroid-linear"`. `"patches": true` adds, per triangle, its three subtriangle
 //! patches as triangle objects with domains. Query points outside the triangulation give
@@ -61,6 +66,10 @@ struct Input {
     gradient_method: Option<String>,
     #[serde(default)]
     patches: Option<bool>,
+    #[serde(default)]
+    jets: Option<Vec<Vec<Num>>>,
+    #[serde(default)]
+    edge_second: Option<HashMap<String, Num>>,
 }
 
 fn vec2s(what: &str, rows: &[Vec<Num>]) -> Result<Vec<DVec2>, CliError> {
@@ -133,6 +142,29 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
         }
     };
     let source = input.source.as_ref().map(parse_source).transpose()?;
+    let given_jets = match &input.jets {
+        None => None,
+        Some(rows) => {
+            if !scheme_c2 {
+                return Err(input_err(
+                    "jets: vertex 3-jets are used by scheme \"c2\" only",
+                ));
+            }
+            let rows = rows_f64("jets", rows, Some(10))?;
+            if rows.len() != points.len() {
+                return Err(input_err(format!(
+                    "jets: expected {} rows (one per point), got {}",
+                    points.len(),
+                    rows.len()
+                )));
+            }
+            Some(
+                rows.into_iter()
+                    .map(|r| Jet::new(3, r))
+                    .collect::<Result<Vec<_>, _>>()?,
+            )
+        }
+    };
     let values = match (&input.values, &source) {
         (Some(v), _) => {
             let v = nums_f64("values", v)?;
@@ -146,6 +178,7 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
             Some(v)
         }
         (None, Some(_)) => None,
+        (None, None) if given_jets.is_some() => None,
         (None, None) => {
             return Err(input_err(
                 "missing field \"values\" (or give a \"source\" to interpolate)",
@@ -219,25 +252,55 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
             };
             CloughTocher::from_source(&tri, src, scheme)?
         } else {
-            let vals = values.as_ref().expect("checked above");
             if scheme_c2 {
-                let adj = adjacency(&tri);
-                let mut jets = local_jets(&points, vals, &adj, 3)?;
-                if let Some(g) = &gradients {
-                    for (j, gr) in jets.iter_mut().zip(g) {
-                        let mut d = j.partials().to_vec();
-                        d[1] = gr.x;
-                        d[2] = gr.y;
-                        *j = Jet::new(3, d)?;
+                let jets = match (&given_jets, &values) {
+                    (Some(j), _) => j.clone(),
+                    (None, Some(vals)) => {
+                        let mut jets = local_jets(&points, vals, &adjacency(&tri), 3)?;
+                        if let Some(g) = &gradients {
+                            for (j, gr) in jets.iter_mut().zip(g) {
+                                let mut d = j.partials().to_vec();
+                                d[1] = gr.x;
+                                d[2] = gr.y;
+                                *j = Jet::new(3, d)?;
+                            }
+                        }
+                        extra.insert(
+                            "jet_estimate".into(),
+                            json!({"method": "local cubic least squares"}),
+                        );
+                        jets
                     }
-                }
-                extra.insert(
-                    "jet_estimate".into(),
-                    json!({"method": "local cubic least squares"}),
-                );
-                let second = CloughTocher::edge_second_from_jets(&tri, &jets)?;
+                    (None, None) => unreachable!("values or jets checked above"),
+                };
+                let second = match &input.edge_second {
+                    None => CloughTocher::edge_second_from_jets(&tri, &jets)?,
+                    Some(m) => {
+                        let mut by_edge = HashMap::new();
+                        for (k, v) in m {
+                            let x = v.to_f64();
+                            if !x.is_finite() {
+                                return Err(input_err(format!(
+                                    "edge_second[\"{k}\"] is not a finite number"
+                                )));
+                            }
+                            by_edge.insert(edge_key(k)?, x);
+                        }
+                        let mut out = Vec::with_capacity(tri.edges().len());
+                        for e in tri.edges() {
+                            out.push(*by_edge.get(&(e.a, e.b)).ok_or_else(|| {
+                                input_err(format!(
+                                    "edge_second lacks the edge \"{}-{}\" of the triangulation",
+                                    e.a, e.b
+                                ))
+                            })?);
+                        }
+                        out
+                    }
+                };
                 CloughTocher::c2(&tri, &jets, &second)?
             } else {
+                let vals = values.as_ref().expect("checked above");
                 let grads = match &gradients {
                     Some(g) => g.clone(),
                     None if local => {
@@ -428,6 +491,56 @@ mod tests {
         }))
         .unwrap();
         assert!((out["values"][0].as_f64().unwrap() - 0.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn c2_with_given_jets_and_edge_data() {
+        // f = x²y − y³ + x: exact 3-jets and second normal derivatives at edge midpoints.
+        let pts: Vec<[f64; 2]> = vec![[0.0, 0.0], [1.0, 0.0], [0.3, 0.9], [1.1, 1.0]];
+        let jet = |x: f64, y: f64| {
+            vec![
+                x * x * y - y.powi(3) + x,
+                2.0 * x * y + 1.0,
+                x * x - 3.0 * y * y,
+                2.0 * y,
+                2.0 * x,
+                -6.0 * y,
+                0.0,
+                2.0,
+                0.0,
+                -6.0,
+            ]
+        };
+        let jets: Vec<Vec<f64>> = pts.iter().map(|p| jet(p[0], p[1])).collect();
+        let tris = vec![[0usize, 1, 2], [1, 3, 2]];
+        let mut second = Map::new();
+        for (a, b) in [(0, 1), (1, 2), (0, 2), (1, 3), (2, 3)] {
+            let (p, q) = (pts[a], pts[b]);
+            let (mx, my) = ((p[0] + q[0]) / 2.0, (p[1] + q[1]) / 2.0);
+            let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+            let l = (dx * dx + dy * dy).sqrt();
+            let (nx, ny) = (-dy / l, dx / l);
+            let h = [2.0 * my, 2.0 * mx, -6.0 * my];
+            second.insert(
+                format!("{a}-{b}"),
+                json!(h[0] * nx * nx + 2.0 * h[1] * nx * ny + h[2] * ny * ny),
+            );
+        }
+        let out = run_json(json!({
+            "points": pts, "jets": jets, "triangles": tris, "edge_second": second,
+            "scheme": "c2", "query": [[0.5, 0.4], [0.8, 0.7]]
+        }))
+        .unwrap();
+        for (k, (x, y)) in [(0.5, 0.4), (0.8, 0.7)].into_iter().enumerate() {
+            let v = out["values"][k].as_f64().unwrap();
+            assert!((v - (x * x * y - y * y * y + x)).abs() < 1e-12, "{v}");
+        }
+        let e = run_json(json!({
+            "points": pts, "jets": jets, "triangles": tris, "edge_second": {"0-1": 0},
+            "scheme": "c2", "query": []
+        }))
+        .unwrap_err();
+        assert!(e.to_string().contains("edge_second lacks"), "{e}");
     }
 
     #[test]
