@@ -199,6 +199,20 @@ fn compose_dim<P: Point>(
             w[i]
         ))));
     }
+    // Huge (finite) input can overflow f64 in the products; refuse rather than print `null`.
+    let bad_point = result
+        .points()
+        .iter()
+        .position(|p| p.coords().iter().any(|x| !x.is_finite()));
+    let bad_weight = result
+        .weights()
+        .and_then(|w| w.iter().position(|x| !x.is_finite()));
+    if let Some(k) = bad_point.or(bad_weight) {
+        return Err(input_err(format!(
+            "the composed map overflows: result control point {k} is not finite \
+             (scale the input's coordinates or weights down)"
+        )));
+    }
     let method_name = match method {
         Method::Product => "product",
         Method::Direct => "direct",
