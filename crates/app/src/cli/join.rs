@@ -91,6 +91,18 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
         )))),
     })?;
     let (points, weights, determined, u0, free) = out;
+    // Huge (finite) ordinates can overflow f64 in the join; refuse rather than print `null`.
+    let bad_point = points.iter().position(|c| c.iter().any(|x| !x.is_finite()));
+    let bad_weight = weights
+        .as_ref()
+        .and_then(|w| w.iter().position(|x| !x.is_finite()));
+    if let Some(k) = bad_point.or(bad_weight) {
+        return Err(FormatError(format!(
+            "the join overflows: neighbour ordinate {k} is not finite \
+             (scale the patch's ordinates or weights down)"
+        ))
+        .into());
+    }
     let points: Vec<OrdinateJson> = points
         .into_iter()
         .map(|c| {
