@@ -9,3 +9,4 @@ pub mod document;
 pub mod format;
 pub mod gui;
 pub mod history;
+pub mod render;

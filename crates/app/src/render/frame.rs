@@ -1,0 +1,383 @@
+//! The display list projected to pixels: the common input of the raster and SVG back ends.
+//!
+//! [`Frame::build`] lays out the title band (top) and caption band (bottom), maps the view
+//! onto the remaining drawing area, projects every item, shades and depth-sorts triangles,
+//! and lays out text as outlines. Both back ends then only paint [`Prim`]s in order, which is
+//! what makes the PNG and the SVG of a scene the same picture.
+
+use super::camera::Projector;
+use super::display_list::{Color, DisplayList, Item, Shading, View};
+use super::text::{self, PathCmd};
+use blossom::glam::{DVec2, DVec3};
+
+/// Title text height in pixels.
+pub const TITLE_SIZE: f32 = 16.0;
+/// Caption text height in pixels.
+pub const CAPTION_SIZE: f32 = 12.0;
+/// Margin around the drawing area and the text bands, in pixels.
+pub const MARGIN: f32 = 8.0;
+
+/// Options of a rendering.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Draw the list's title and caption (when it has them).
+    pub titles: bool,
+}
+
+impl RenderOptions {
+    /// `width` × `height` with titles.
+    pub fn new(width: u32, height: u32) -> Self {
+        RenderOptions {
+            width,
+            height,
+            titles: true,
+        }
+    }
+}
+
+/// A primitive in pixel coordinates (y down).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Prim {
+    /// A filled triangle (already shaded).
+    Triangle {
+        /// Its corners.
+        p: [DVec2; 3],
+        /// Its colour.
+        color: Color,
+    },
+    /// A stroked polyline with round joins and caps.
+    Polyline {
+        /// Its vertices (at least two).
+        points: Vec<DVec2>,
+        /// Stroke width.
+        width: f32,
+        /// Stroke colour.
+        color: Color,
+        /// Closed?
+        closed: bool,
+        /// Dashed?
+        dashed: bool,
+    },
+    /// A filled disc with an outline.
+    Disc {
+        /// Centre.
+        centre: DVec2,
+        /// Radius.
+        radius: f32,
+        /// Fill colour.
+        fill: Color,
+        /// Outline colour (1 px).
+        outline: Color,
+    },
+    /// Text as filled outlines.
+    Text {
+        /// The outline path.
+        path: Vec<PathCmd>,
+        /// Fill colour.
+        color: Color,
+    },
+}
+
+/// A projected picture: size, background, and primitives in painting order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Background colour.
+    pub background: Color,
+    /// Primitives, back to front.
+    pub prims: Vec<Prim>,
+}
+
+/// How the view maps world points into the drawing area.
+enum Mapper {
+    Plane {
+        centre_world: DVec2,
+        centre_px: DVec2,
+        scale: f64,
+    },
+    Camera(Projector),
+}
+
+impl Mapper {
+    /// Pixel position and depth, `None` if not visible (behind the camera, not finite).
+    fn map(&self, p: DVec3) -> Option<(DVec2, f64)> {
+        let r = match self {
+            Mapper::Plane {
+                centre_world,
+                centre_px,
+                scale,
+            } => {
+                let d = (p.truncate() - *centre_world) * *scale;
+                Some((*centre_px + DVec2::new(d.x, -d.y), 0.0))
+            }
+            Mapper::Camera(proj) => proj.project(p),
+        };
+        r.filter(|(q, d)| q.is_finite() && d.is_finite())
+    }
+}
+
+impl Frame {
+    /// Projects `list` for an image of the size in `opts`.
+    pub fn build(list: &DisplayList, opts: &RenderOptions) -> Frame {
+        let (w, h) = (opts.width as f32, opts.height as f32);
+        let mut prims = Vec::new();
+        let mut text_prims = Vec::new();
+
+        // Text bands.
+        let mut top = MARGIN;
+        let mut bottom = h - MARGIN;
+        if opts.titles {
+            if let Some(title) = list.title.as_deref().filter(|t| !t.is_empty()) {
+                let baseline = top + text::ascent(TITLE_SIZE);
+                text_prims.push(Prim::Text {
+                    path: text::layout(title, TITLE_SIZE, MARGIN, baseline, 0.0),
+                    color: Color::INK,
+                });
+                top += TITLE_SIZE * 1.35;
+            }
+            if let Some(caption) = list.caption.as_deref().filter(|t| !t.is_empty()) {
+                let lines = text::wrap(caption, CAPTION_SIZE, w - 2.0 * MARGIN);
+                let line_h = CAPTION_SIZE * 1.3;
+                let first = bottom - line_h * lines.len() as f32;
+                for (i, line) in lines.iter().enumerate() {
+                    let baseline = first + line_h * i as f32 + text::ascent(CAPTION_SIZE);
+                    text_prims.push(Prim::Text {
+                        path: text::layout(line, CAPTION_SIZE, MARGIN, baseline, 0.0),
+                        color: Color::rgb(70, 70, 85),
+                    });
+                }
+                bottom = first - MARGIN * 0.5;
+            }
+        }
+        let origin = DVec2::new(MARGIN as f64, top as f64);
+        let size = DVec2::new(
+            (w - 2.0 * MARGIN).max(1.0) as f64,
+            (bottom - top).max(1.0) as f64,
+        );
+
+        let mapper = match &list.view {
+            View::Plane { min, max } => {
+                let extent = (*max - *min).abs().max(DVec2::splat(1e-12));
+                let scale = (size.x / extent.x).min(size.y / extent.y);
+                Mapper::Plane {
+                    centre_world: (*min + *max) * 0.5,
+                    centre_px: origin + size * 0.5,
+                    scale: if scale.is_finite() { scale } else { 1.0 },
+                }
+            }
+            View::Camera(cam) => Mapper::Camera(Projector::new(cam, origin, size)),
+        };
+
+        // Triangles first, depth-sorted (far first) in 3D; the sort is stable, so 2D meshes
+        // keep list order.
+        let mut tris: Vec<(f64, Prim)> = Vec::new();
+        for item in &list.items {
+            if let Item::Mesh {
+                positions,
+                triangles,
+                color,
+                shading,
+            } = item
+            {
+                for t in triangles {
+                    let Some(v) = t
+                        .iter()
+                        .map(|&i| positions.get(i as usize).copied())
+                        .collect::<Option<Vec<DVec3>>>()
+                    else {
+                        continue;
+                    };
+                    let Some(m) = v
+                        .iter()
+                        .map(|&p| mapper.map(p))
+                        .collect::<Option<Vec<(DVec2, f64)>>>()
+                    else {
+                        continue;
+                    };
+                    let shade = match (&mapper, shading) {
+                        (Mapper::Camera(proj), Shading::Lambert) => proj.lambert(
+                            proj.to_camera(v[0]),
+                            proj.to_camera(v[1]),
+                            proj.to_camera(v[2]),
+                        ),
+                        _ => 1.0,
+                    };
+                    let depth = (m[0].1 + m[1].1 + m[2].1) / 3.0;
+                    tris.push((
+                        depth,
+                        Prim::Triangle {
+                            p: [m[0].0, m[1].0, m[2].0],
+                            color: color.scaled(shade),
+                        },
+                    ));
+                }
+            }
+        }
+        tris.sort_by(|a, b| b.0.total_cmp(&a.0));
+        prims.extend(tris.into_iter().map(|(_, p)| p));
+
+        // Curves and points in list order; labels collected for the end.
+        let mut labels = Vec::new();
+        for item in &list.items {
+            match item {
+                Item::Polyline {
+                    points,
+                    width,
+                    color,
+                    closed,
+                    dashed,
+                } => {
+                    // Cut the polyline where it leaves the visible half-space.
+                    let mut run: Vec<DVec2> = Vec::new();
+                    let all_visible = points.iter().all(|&p| mapper.map(p).is_some());
+                    let mut flush = |run: &mut Vec<DVec2>, closed: bool| {
+                        if run.len() >= 2 {
+                            prims.push(Prim::Polyline {
+                                points: std::mem::take(run),
+                                width: *width,
+                                color: *color,
+                                closed,
+                                dashed: *dashed,
+                            });
+                        }
+                        run.clear();
+                    };
+                    for &p in points {
+                        match mapper.map(p) {
+                            Some((q, _)) => run.push(q),
+                            None => flush(&mut run, false),
+                        }
+                    }
+                    flush(&mut run, *closed && all_visible);
+                }
+                Item::Point { pos, radius, color } => {
+                    if let Some((c, _)) = mapper.map(*pos) {
+                        prims.push(Prim::Disc {
+                            centre: c,
+                            radius: *radius,
+                            fill: *color,
+                            outline: Color::rgb(25, 25, 35),
+                        });
+                    }
+                }
+                Item::Label {
+                    pos,
+                    text: t,
+                    size,
+                    color,
+                    placement,
+                } => {
+                    if let Some((c, _)) = mapper.map(*pos) {
+                        let (x, y) = (
+                            c.x as f32 + placement.offset.0,
+                            c.y as f32 + placement.offset.1,
+                        );
+                        labels.push(Prim::Text {
+                            path: text::layout(t, *size, x, y, placement.align),
+                            color: *color,
+                        });
+                    }
+                }
+                Item::Mesh { .. } => {}
+            }
+        }
+        prims.extend(labels);
+        prims.extend(text_prims);
+        Frame {
+            width: opts.width,
+            height: opts.height,
+            background: list.background,
+            prims,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::camera::Camera;
+
+    #[test]
+    fn plane_view_keeps_aspect_and_centres() {
+        let mut list = DisplayList::plane(DVec2::ZERO, DVec2::new(2.0, 1.0));
+        list.point(DVec2::new(0.0, 0.0), 2.0, Color::BLUE);
+        list.point(DVec2::new(2.0, 1.0), 2.0, Color::BLUE);
+        let f = Frame::build(&list, &RenderOptions::new(216, 216));
+        let c: Vec<DVec2> = f
+            .prims
+            .iter()
+            .map(|p| match p {
+                Prim::Disc { centre, .. } => *centre,
+                _ => unreachable!(),
+            })
+            .collect();
+        // Area 200×200 at (8, 8): scale 100 px/unit, the 2×1 box centred vertically.
+        assert!((c[0] - DVec2::new(8.0, 158.0)).length() < 1e-9, "{}", c[0]);
+        assert!((c[1] - DVec2::new(208.0, 58.0)).length() < 1e-9, "{}", c[1]);
+    }
+
+    #[test]
+    fn triangles_are_sorted_far_to_near_and_lines_come_after() {
+        let cam = Camera::orbit(DVec3::ZERO, 10.0, 0.0, 0.0, 40.0); // eye on +x
+        let mut list = DisplayList::with_camera(cam);
+        let tri = |x: f64| {
+            vec![
+                DVec3::new(x, -1.0, -1.0),
+                DVec3::new(x, 1.0, -1.0),
+                DVec3::new(x, 0.0, 1.0),
+            ]
+        };
+        list.polyline(&[DVec3::ZERO, DVec3::Z], 1.0, Color::BLACK);
+        list.mesh(tri(2.0), vec![[0, 1, 2]], Color::ROSE, Shading::Flat); // near
+        list.mesh(tri(-2.0), vec![[0, 1, 2]], Color::BLUE, Shading::Flat); // far
+        let f = Frame::build(&list, &RenderOptions::new(100, 100));
+        let kinds: Vec<String> = f
+            .prims
+            .iter()
+            .map(|p| match p {
+                Prim::Triangle { color, .. } => color.hex(),
+                Prim::Polyline { .. } => "line".into(),
+                _ => "other".into(),
+            })
+            .collect();
+        assert_eq!(kinds, [Color::BLUE.hex(), Color::ROSE.hex(), "line".into()]);
+    }
+
+    #[test]
+    fn polylines_are_cut_behind_the_camera_and_bad_indices_skipped() {
+        let cam = Camera::orbit(DVec3::ZERO, 5.0, 0.0, 0.0, 40.0); // eye at (5, 0, 0)
+        let mut list = DisplayList::with_camera(cam);
+        let pts = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(10.0, 1.0, 0.0), // behind the eye
+            DVec3::new(0.0, 2.0, 0.0),
+            DVec3::new(0.0, 3.0, 0.0),
+        ];
+        list.polyline(&pts, 1.0, Color::BLACK);
+        list.mesh(
+            vec![DVec3::ZERO],
+            vec![[0, 1, 2]],
+            Color::ROSE,
+            Shading::Flat,
+        );
+        list.point(DVec3::new(f64::NAN, 0.0, 0.0), 3.0, Color::BLUE);
+        let f = Frame::build(&list, &RenderOptions::new(100, 100));
+        let runs: Vec<usize> = f
+            .prims
+            .iter()
+            .map(|p| match p {
+                Prim::Polyline { points, .. } => points.len(),
+                _ => panic!("unexpected {p:?}"),
+            })
+            .collect();
+        assert_eq!(runs, [2, 2]);
+    }
+}

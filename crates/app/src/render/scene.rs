@@ -1,0 +1,785 @@
+//! Display lists of documents: what `blossom render SCENE` draws.
+//!
+//! [`display_list_from_document`] turns a [`Document`] into a [`DisplayList`] using the
+//! mathematics of `blossom` only — nothing is sampled and fitted:
+//!
+//! * a composed curve F∘K (Lasser 1991, Theorems 1/3) is computed exactly by
+//!   [`blossom::compose::compose`] (tensor surfaces) or [`blossom::compose::compose_triangle`]
+//!   (Bézier triangles, Lasser's Remark 1) and drawn through points of that exact composed net;
+//!   with `show_composed_nets` its control polygon (degree (l+m)N) is drawn too;
+//! * a free-form deformation (Theorems 2/4) is the exact composed surface lattice ∘ embedded;
+//! * surfaces are tessellated by evaluating their own nets (`TensorMap::eval`, de Boor for
+//!   B-splines, de Casteljau for triangles).
+//!
+//! In the automatic view a 3D scene shows the parameter domain of its surface as a plane
+//! below it (with the domain curves), so that the inner curve and its image appear in one
+//! picture (Lasser's Fig. 1); a planar scene ("2D solid") shows the domain beside the image.
+//! The camera looks from the document's yaw and pitch and is fitted to the geometry (the
+//! document's distance and target are for the interactive view). Pictures always use the
+//! light theme.
+//!
+//! A scene file is a document ([`crate::document`]) with an optional `"caption"` saying which
+//! theorem it illustrates; [`Scene::from_json`] reads both.
+
+use super::camera::Camera;
+use super::display_list::{Color, DisplayList, LabelPlacement, Shading, View, segments_for_degree};
+use crate::document::Document;
+use crate::format::{BsplineJson, ObjectJson, TensorJson, TriangleJson, nums_f64, rows_f64};
+use blossom::compose::{InnerMap, Method, TriangleMap, compose, compose_triangle};
+use blossom::glam::{DVec2, DVec3};
+use blossom::spline::BSplineTensor;
+use blossom::tensor::TensorMap;
+use blossom::triangle::Domain;
+use blossom::{Hom, Point};
+
+/// A scene that cannot be drawn; the message names the object.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct SceneError(pub String);
+
+fn err(what: &str, e: impl std::fmt::Display) -> SceneError {
+    SceneError(format!("{what}: {e}"))
+}
+
+/// Which picture of a document to draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SceneView {
+    /// The surfaces with their composed curves, and the parameter domain below (3D) or beside
+    /// (2D) when there is one surface with domain curves.
+    #[default]
+    Auto,
+    /// Only the surfaces, composed curves, volumes and triangulations.
+    Surface,
+    /// Only the parameter domain of the first surface with its domain curves (2D).
+    Domain,
+}
+
+/// Options of [`display_list_from_document`]; `None` takes the document's own setting.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SceneOptions {
+    /// Which picture.
+    pub view: SceneView,
+    /// Draw control nets of surfaces, lattices and domain curves.
+    pub nets: Option<bool>,
+    /// Draw control polygons of composed curves.
+    pub composed_nets: Option<bool>,
+    /// Label control points.
+    pub labels: Option<bool>,
+}
+
+/// A scene file: a document and its caption.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// The document.
+    pub document: Document,
+    /// What the scene illustrates (the `"caption"` field; not part of the document model).
+    pub caption: Option<String>,
+}
+
+impl Scene {
+    /// Parses a scene file (a document with an optional `"caption"` string).
+    pub fn from_json(text: &str) -> Result<Scene, SceneError> {
+        let document = Document::from_json(text).map_err(|e| SceneError(e.to_string()))?;
+        let caption = serde_json::from_str::<serde_json::Value>(text)
+            .ok()
+            .and_then(|v| v.get("caption")?.as_str().map(str::to_string))
+            .filter(|c| !c.is_empty());
+        Ok(Scene { document, caption })
+    }
+
+    /// The display list of the scene (title and caption included).
+    pub fn display_list(&self, opts: &SceneOptions) -> Result<DisplayList, SceneError> {
+        let mut l = display_list_from_document(&self.document, opts)?;
+        l.caption = self.caption.clone();
+        Ok(l)
+    }
+}
+
+/// Surface tessellation: grid cells per direction.
+pub const SURFACE_GRID: usize = 32;
+/// Triangle tessellation: subdivisions per edge.
+pub const TRIANGLE_GRID: usize = 24;
+/// Isoparametric lines per direction.
+pub const ISOLINES: usize = 8;
+
+const PALETTE: [Color; 5] = [
+    Color::ROSE,
+    Color::GREEN,
+    Color::ORANGE,
+    Color::rgb(130, 70, 190),
+    Color::rgb(20, 140, 160),
+];
+
+fn rgb(c: Option<[u8; 3]>, fallback: Color) -> Color {
+    c.map_or(fallback, |[r, g, b]| Color::rgb(r, g, b))
+}
+
+fn pad3(r: &[f64]) -> DVec3 {
+    DVec3::new(
+        r.first().copied().unwrap_or(0.0),
+        r.get(1).copied().unwrap_or(0.0),
+        r.get(2).copied().unwrap_or(0.0),
+    )
+}
+
+fn weights(what: &str, w: &Option<Vec<crate::format::Num>>) -> Result<Option<Vec<f64>>, SceneError> {
+    w.as_ref()
+        .map(|w| nums_f64(&format!("{what}.weights"), w))
+        .transpose()
+        .map_err(|e| SceneError(e.0))
+}
+
+/// A `tensor` object as a map into R³ (2D points get z = 0) and its number of coordinates.
+fn tensor3(what: &str, t: &TensorJson) -> Result<(TensorMap<DVec3>, usize), SceneError> {
+    let rows = rows_f64(&format!("{what}.points"), &t.points, None).map_err(|e| SceneError(e.0))?;
+    let dim = rows.first().map_or(3, Vec::len);
+    let pts = rows.iter().map(|r| pad3(r)).collect();
+    let map = TensorMap::new(t.degree.clone(), pts, weights(what, &t.weights)?)
+        .map_err(|e| err(what, e))?;
+    Ok((map, dim))
+}
+
+/// A planar `tensor` curve (a domain curve).
+fn tensor2(what: &str, t: &TensorJson) -> Result<TensorMap<DVec2>, SceneError> {
+    let rows =
+        rows_f64(&format!("{what}.points"), &t.points, Some(2)).map_err(|e| SceneError(e.0))?;
+    let pts = rows.iter().map(|r| DVec2::new(r[0], r[1])).collect();
+    TensorMap::new(t.degree.clone(), pts, weights(what, &t.weights)?).map_err(|e| err(what, e))
+}
+
+/// A B-spline, rational ones in homogeneous form.
+enum Spline<P> {
+    Poly(BSplineTensor<P>),
+    Rational(BSplineTensor<Hom<P>>),
+}
+
+impl<P: Point> Spline<P> {
+    fn eval(&self, x: &[f64]) -> Option<P> {
+        match self {
+            Spline::Poly(s) => s.eval(x).ok(),
+            Spline::Rational(s) => s.eval(x).ok().filter(|h| h.w != 0.0).map(|h| h.project()),
+        }
+    }
+    fn domain(&self) -> Vec<(f64, f64)> {
+        match self {
+            Spline::Poly(s) => s.domain(),
+            Spline::Rational(s) => s.domain(),
+        }
+    }
+}
+
+fn bspline<P: Point>(
+    what: &str,
+    b: &BsplineJson,
+    conv: impl Fn(&[f64]) -> P,
+) -> Result<(Spline<P>, Vec<P>, usize), SceneError> {
+    let rows = rows_f64(&format!("{what}.points"), &b.points, None).map_err(|e| SceneError(e.0))?;
+    let dim = rows.first().map_or(3, Vec::len);
+    let pts: Vec<P> = rows.iter().map(|r| conv(r)).collect();
+    let knots = b
+        .knots
+        .iter()
+        .enumerate()
+        .map(|(i, k)| nums_f64(&format!("{what}.knots[{i}]"), k))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| SceneError(e.0))?;
+    let s = match weights(what, &b.weights)? {
+        None => Spline::Poly(
+            BSplineTensor::new(b.degree.clone(), knots, pts.clone()).map_err(|e| err(what, e))?,
+        ),
+        Some(w) => {
+            if w.len() != pts.len() {
+                return Err(SceneError(format!(
+                    "{what}.weights has {} entries for {} points",
+                    w.len(),
+                    pts.len()
+                )));
+            }
+            let h = pts.iter().zip(&w).map(|(&p, &w)| Hom::new(p, w)).collect();
+            Spline::Rational(
+                BSplineTensor::new(b.degree.clone(), knots, h).map_err(|e| err(what, e))?,
+            )
+        }
+    };
+    Ok((s, pts, dim))
+}
+
+/// A `triangle` object as a map into R³: scalar ordinates become the graph (x, y, value)
+/// over the domain (Farin's functional patch, control points at the abscissae), 2D ordinates
+/// get z = 0. Returns the map, its domain and whether it is planar.
+fn triangle3(what: &str, t: &TriangleJson) -> Result<(TriangleMap<DVec3>, Domain, bool), SceneError> {
+    let coords: Vec<Vec<crate::format::Num>> = t.points.iter().map(|o| o.coords()).collect();
+    let rows = rows_f64(&format!("{what}.points"), &coords, None).map_err(|e| SceneError(e.0))?;
+    let domain = match &t.domain {
+        Some(d) => {
+            let v = rows_f64(&format!("{what}.domain"), d, Some(2)).map_err(|e| SceneError(e.0))?;
+            if v.len() != 3 {
+                return Err(SceneError(format!(
+                    "{what}.domain has {} vertices, a triangle has 3",
+                    v.len()
+                )));
+            }
+            Domain::new(
+                DVec2::new(v[0][0], v[0][1]),
+                DVec2::new(v[1][0], v[1][1]),
+                DVec2::new(v[2][0], v[2][1]),
+            )
+            .map_err(|e| err(&format!("{what}.domain"), e))?
+        }
+        None => Domain::new(DVec2::ZERO, DVec2::X, DVec2::Y).map_err(|e| err(what, e))?,
+    };
+    let dim = rows.first().map_or(3, Vec::len);
+    let n = t.degree;
+    let pts: Vec<DVec3> = if dim == 1 {
+        // Abscissa of b_{ijk} is (i P1 + j P2 + k P3)/n (DESIGN.md §3 order).
+        let [p1, p2, p3] = domain.vertices();
+        let mut out = Vec::with_capacity(rows.len());
+        let mut r = rows.iter();
+        for k in 0..=n {
+            for j in 0..=n - k {
+                let i = n - j - k;
+                let a = if n == 0 {
+                    (p1 + p2 + p3) / 3.0
+                } else {
+                    (p1 * i as f64 + p2 * j as f64 + p3 * k as f64) / n as f64
+                };
+                let z = r.next().map_or(0.0, |v| v[0]);
+                out.push(a.extend(z));
+            }
+        }
+        out
+    } else {
+        rows.iter().map(|r| pad3(r)).collect()
+    };
+    let map = TriangleMap::new(n, pts, weights(what, &t.weights)?, Some(domain))
+        .map_err(|e| err(what, e))?;
+    Ok((map, domain, dim == 2))
+}
+
+/// The parameter domain of a surface, for drawing domain curves.
+#[derive(Debug, Clone)]
+enum ParamDomain {
+    Rect(DVec2, DVec2),
+    Triangle([DVec2; 3]),
+}
+
+impl ParamDomain {
+    fn bounds(&self) -> (DVec2, DVec2) {
+        match self {
+            ParamDomain::Rect(a, b) => (*a, *b),
+            ParamDomain::Triangle(v) => (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])),
+        }
+    }
+    fn outline(&self) -> Vec<DVec2> {
+        match self {
+            ParamDomain::Rect(a, b) => vec![*a, DVec2::new(b.x, a.y), *b, DVec2::new(a.x, b.y)],
+            ParamDomain::Triangle(v) => v.to_vec(),
+        }
+    }
+}
+
+/// What one surface contributes.
+struct SurfaceGeom {
+    domain: ParamDomain,
+    planar: bool,
+}
+
+/// Appends a composed (one-parameter) map as a polyline through points of the exact net.
+fn draw_composed(
+    l: &mut DisplayList,
+    map: &TensorMap<DVec3>,
+    color: Color,
+    with_net: bool,
+    labels: bool,
+) {
+    let deg = map.degree().first().copied().unwrap_or(0);
+    let n = segments_for_degree(deg);
+    let pts: Vec<DVec3> = (0..=n)
+        .filter_map(|k| map.eval(&[k as f64 / n as f64]).ok())
+        .collect();
+    if with_net {
+        let net = map.points();
+        l.dashed(&net, 1.0, color.with_alpha(170));
+        for (i, p) in net.iter().enumerate() {
+            l.point(*p, 2.5, color);
+            if labels {
+                l.push(super::display_list::Item::Label {
+                    pos: *p,
+                    text: format!("B{i}"),
+                    size: 10.0,
+                    color,
+                    placement: LabelPlacement::default(),
+                });
+            }
+        }
+    }
+    l.polyline(&pts, 2.5, color);
+}
+
+/// Builds the display list of a document (see the module documentation).
+pub fn display_list_from_document(
+    doc: &Document,
+    opts: &SceneOptions,
+) -> Result<DisplayList, SceneError> {
+    let nets = opts.nets.unwrap_or(doc.view.show_nets);
+    let composed_nets = opts.composed_nets.unwrap_or(doc.view.show_composed_nets);
+    let labels = opts.labels.unwrap_or(doc.view.show_labels);
+
+    // Geometry in world coordinates, drawn into `world`; the domain picture into `dom`
+    // (parameter coordinates), placed afterwards.
+    let mut world = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+    let mut dom = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+    let mut geoms: Vec<SurfaceGeom> = Vec::new();
+    let mut any_3d = false;
+
+    for (si, s) in doc.surfaces.iter().enumerate() {
+        let what = format!("surfaces[{si}]");
+        let color = rgb(s.color, Color::SURFACE);
+        let curves: Vec<(usize, &crate::document::DomainCurve)> = doc
+            .curves
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.surface == si)
+            .collect();
+        let curve_color = |ci: usize, c: &crate::document::DomainCurve| {
+            rgb(c.color, PALETTE[ci % PALETTE.len()])
+        };
+        let geom = match &s.object {
+            ObjectJson::Tensor(t) => {
+                let (map, dim) = tensor3(&format!("{what}.object"), t)?;
+                if map.params() != 2 {
+                    return Err(SceneError(format!(
+                        "{what}.object: a surface has 2 parameters, this tensor has {}",
+                        map.params()
+                    )));
+                }
+                let planar = dim == 2;
+                let f = |u: f64, v: f64| map.eval(&[u, v]).unwrap_or(DVec3::ZERO);
+                if planar {
+                    world.isolines(f, ISOLINES, 64, 0.8, color.scaled(0.7));
+                } else {
+                    world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
+                    world.isolines(f, ISOLINES, 64, 0.6, color.scaled(0.55));
+                }
+                if nets {
+                    let d = map.degree();
+                    world.control_net(&map.points(), d[0] + 1, d[1] + 1);
+                }
+                for (ci, c) in &curves {
+                    let cw = format!("curves[{ci}].object");
+                    if let ObjectJson::Tensor(ct) = &c.object {
+                        let inner = tensor2(&cw, ct)?;
+                        let composed =
+                            compose(&map, &InnerMap::from_map(&inner)).map_err(|e| err(&cw, e))?;
+                        draw_composed(&mut world, &composed, curve_color(*ci, c), composed_nets, labels);
+                    }
+                }
+                SurfaceGeom {
+                    domain: ParamDomain::Rect(DVec2::ZERO, DVec2::ONE),
+                    planar,
+                }
+            }
+            ObjectJson::Bspline(b) => {
+                let (spline, pts, dim) = bspline(&format!("{what}.object"), b, pad3)?;
+                let d = spline.domain();
+                if d.len() != 2 {
+                    return Err(SceneError(format!(
+                        "{what}.object: a surface has 2 parameters, this B-spline has {}",
+                        d.len()
+                    )));
+                }
+                let (u0, u1, v0, v1) = (d[0].0, d[0].1, d[1].0, d[1].1);
+                let f = |u: f64, v: f64| {
+                    spline
+                        .eval(&[u0 + (u1 - u0) * u, v0 + (v1 - v0) * v])
+                        .unwrap_or(DVec3::ZERO)
+                };
+                let planar = dim == 2;
+                if planar {
+                    world.isolines(f, ISOLINES, 96, 0.8, color.scaled(0.7));
+                } else {
+                    world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
+                    world.isolines(f, ISOLINES, 96, 0.6, color.scaled(0.55));
+                }
+                if nets {
+                    let counts: Vec<usize> = b
+                        .knots
+                        .iter()
+                        .zip(&b.degree)
+                        .map(|(k, p)| k.len().saturating_sub(p + 1))
+                        .collect();
+                    if counts.len() == 2 {
+                        world.control_net(&pts, counts[0], counts[1]);
+                    }
+                }
+                // Spline composition (Lasser §V) is drawn once `blossom` provides it; until
+                // then domain curves on B-spline surfaces appear in the domain only.
+                SurfaceGeom {
+                    domain: ParamDomain::Rect(DVec2::new(u0, v0), DVec2::new(u1, v1)),
+                    planar,
+                }
+            }
+            ObjectJson::Triangle(t) => {
+                let (map, domain, planar) = triangle3(&format!("{what}.object"), t)?;
+                let f = |u: f64, v: f64, w: f64| map.eval(DVec3::new(u, v, w)).unwrap_or(DVec3::ZERO);
+                if planar {
+                    // The images of the domain's edges and of a few lines parallel to them.
+                    for e in 0..3 {
+                        for k in 0..=ISOLINES {
+                            let c = k as f64 / ISOLINES as f64;
+                            let line: Vec<DVec3> = (0..=48)
+                                .map(|s| {
+                                    let a = (1.0 - c) * s as f64 / 48.0;
+                                    let mut b = [c, a, 1.0 - c - a];
+                                    b.rotate_right(e);
+                                    f(b[0], b[1], b[2])
+                                })
+                                .collect();
+                            world.polyline(&line, 0.8, color.scaled(0.7));
+                        }
+                    }
+                } else {
+                    world.triangular_surface(f, TRIANGLE_GRID, color);
+                }
+                if nets {
+                    let pts = match &map {
+                        TriangleMap::Polynomial(p) => p.points().to_vec(),
+                        TriangleMap::Rational(p) => p.points().iter().map(|h| h.project()).collect(),
+                    };
+                    triangle_net(&mut world, &pts, t.degree);
+                }
+                for (ci, c) in &curves {
+                    let cw = format!("curves[{ci}].object");
+                    if let ObjectJson::Tensor(ct) = &c.object {
+                        let inner = tensor2(&cw, ct)?;
+                        let composed =
+                            compose_triangle(&map, &InnerMap::from_map(&inner), Method::Product)
+                                .map_err(|e| err(&cw, e))?;
+                        draw_composed(&mut world, &composed, curve_color(*ci, c), composed_nets, labels);
+                    }
+                }
+                SurfaceGeom {
+                    domain: ParamDomain::Triangle(domain.vertices()),
+                    planar,
+                }
+            }
+        };
+        any_3d |= !geom.planar;
+
+        // The domain picture of this surface (used when it is the only one).
+        let outline = geom.domain.outline();
+        let mut closed = outline.clone();
+        closed.push(outline[0]);
+        dom.polyline(&closed, 1.2, Color::rgb(60, 60, 75));
+        if doc.view.show_grid
+            && let ParamDomain::Rect(a, b) = &geom.domain
+        {
+            for k in 1..ISOLINES {
+                let c = k as f64 / ISOLINES as f64;
+                let x = a.x + (b.x - a.x) * c;
+                let y = a.y + (b.y - a.y) * c;
+                let grey = Color::rgb(215, 215, 222);
+                dom.polyline(&[DVec2::new(x, a.y), DVec2::new(x, b.y)], 0.7, grey);
+                dom.polyline(&[DVec2::new(a.x, y), DVec2::new(b.x, y)], 0.7, grey);
+            }
+        }
+        for (ci, c) in &curves {
+            let cw = format!("curves[{ci}].object");
+            let color = curve_color(*ci, c);
+            match &c.object {
+                ObjectJson::Tensor(ct) => {
+                    let k = tensor2(&cw, ct)?;
+                    let n = segments_for_degree(k.degree().first().copied().unwrap_or(0));
+                    let pts: Vec<DVec2> = (0..=n)
+                        .filter_map(|s| k.eval(&[s as f64 / n as f64]).ok())
+                        .collect();
+                    if nets {
+                        dom.dashed(&k.points(), 1.0, Color::GREY);
+                    }
+                    dom.polyline(&pts, 2.5, color);
+                    if nets {
+                        for (i, p) in k.points().iter().enumerate() {
+                            dom.point(*p, 3.0, Color::BLUE);
+                            if labels {
+                                dom.label(*p, format!("k{i}"));
+                            }
+                        }
+                    }
+                }
+                ObjectJson::Bspline(cb) => {
+                    let (spline, pts, _) = bspline(&cw, cb, |r| DVec2::new(r[0], r[1]))?;
+                    let (t0, t1) = spline.domain().first().copied().unwrap_or((0.0, 1.0));
+                    let line: Vec<DVec2> = (0..=256)
+                        .filter_map(|s| spline.eval(&[t0 + (t1 - t0) * s as f64 / 256.0]))
+                        .collect();
+                    if nets {
+                        dom.dashed(&pts, 1.0, Color::GREY);
+                    }
+                    dom.polyline(&line, 2.5, color);
+                }
+                ObjectJson::Triangle(_) => {}
+            }
+        }
+        geoms.push(geom);
+    }
+
+    // Free-form deformations: the exact composed surfaces lattice ∘ embedded (Theorem 2/4).
+    for (vi, v) in doc.volumes.iter().enumerate() {
+        let what = format!("volumes[{vi}]");
+        let ObjectJson::Tensor(lt) = &v.lattice else {
+            return Err(SceneError(format!("{what}.lattice must be a tensor")));
+        };
+        let (lattice, _) = tensor3(&format!("{what}.lattice"), lt)?;
+        let color = rgb(v.color, Color::SURFACE);
+        for (k, e) in v.embedded.iter().enumerate() {
+            let ew = format!("{what}.embedded[{k}]");
+            let ObjectJson::Tensor(et) = e else {
+                return Err(SceneError(format!("{ew} must be a tensor")));
+            };
+            let (inner, _) = tensor3(&ew, et)?;
+            let deformed =
+                compose(&lattice, &InnerMap::from_map(&inner)).map_err(|e| err(&ew, e))?;
+            let f = |u: f64, v: f64| deformed.eval(&[u, v]).unwrap_or(DVec3::ZERO);
+            world.parametric_surface(f, 16, 16, color);
+        }
+        if nets {
+            lattice_net(&mut world, &lattice.points(), lattice.degree());
+        }
+        any_3d = true;
+    }
+
+    for (ti, t) in doc.triangulations.iter().enumerate() {
+        let what = format!("triangulations[{ti}]");
+        let pts = rows_f64(&format!("{what}.points"), &t.points, Some(2)).map_err(|e| SceneError(e.0))?;
+        let z = match &t.values {
+            Some(v) => nums_f64(&format!("{what}.values"), v).map_err(|e| SceneError(e.0))?,
+            None => vec![0.0; pts.len()],
+        };
+        any_3d |= t.values.is_some();
+        let p3: Vec<DVec3> = pts
+            .iter()
+            .zip(&z)
+            .map(|(p, &z)| DVec3::new(p[0], p[1], z))
+            .collect();
+        for tri in &t.triangles {
+            let (Some(&a), Some(&b), Some(&c)) =
+                (p3.get(tri[0]), p3.get(tri[1]), p3.get(tri[2]))
+            else {
+                continue;
+            };
+            world.push(super::display_list::Item::Polyline {
+                points: vec![a, b, c],
+                width: 1.0,
+                color: Color::rgb(60, 60, 75),
+                closed: true,
+                dashed: false,
+            });
+        }
+        for p in &p3 {
+            world.point(*p, 3.0, Color::BLUE);
+        }
+    }
+
+    let single_with_curves = geoms.len() == 1 && !doc.curves.is_empty();
+    let mut list = match opts.view {
+        SceneView::Domain => {
+            dom.fit_plane(0.06);
+            dom
+        }
+        SceneView::Surface => finish_world(world, any_3d, doc),
+        SceneView::Auto if !single_with_curves => finish_world(world, any_3d, doc),
+        SceneView::Auto => {
+            let (dlo, dhi) = geoms[0].domain.bounds();
+            let (wlo, whi) = world.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
+            let dsize = (dhi - dlo).max(DVec2::splat(1e-9));
+            if any_3d {
+                // The domain as a plane below the surface, stretched over its xy extent.
+                let wsize = (whi - wlo).max(DVec3::splat(1e-9));
+                let z = wlo.z - 0.45 * wsize.x.max(wsize.y);
+                let map = |p: DVec3| {
+                    let q = (p.truncate() - dlo) / dsize;
+                    DVec3::new(wlo.x + q.x * wsize.x, wlo.y + q.y * wsize.y, z)
+                };
+                place(&mut world, dom, map);
+                finish_world(world, true, doc)
+            } else {
+                // The domain to the left of the planar image, scaled to its height.
+                let wsize = (whi - wlo).truncate().max(DVec2::splat(1e-9));
+                let s = wsize.y / dsize.y;
+                let x0 = wlo.x - 0.2 * wsize.x.max(wsize.y) - dsize.x * s;
+                let map = |p: DVec3| {
+                    let q = (p.truncate() - dlo) * s;
+                    DVec3::new(x0 + q.x, wlo.y + q.y, 0.0)
+                };
+                place(&mut world, dom, map);
+                finish_world(world, false, doc)
+            }
+        }
+    };
+    list.title = (!doc.title.is_empty()).then(|| doc.title.clone());
+    Ok(list)
+}
+
+/// Moves the items of `from` through `map` and appends them to `to`.
+fn place(to: &mut DisplayList, from: DisplayList, map: impl Fn(DVec3) -> DVec3) {
+    use super::display_list::Item;
+    for mut item in from.items {
+        match &mut item {
+            Item::Polyline { points, .. } => points.iter_mut().for_each(|p| *p = map(*p)),
+            Item::Point { pos, .. } | Item::Label { pos, .. } => *pos = map(*pos),
+            Item::Mesh { positions, .. } => positions.iter_mut().for_each(|p| *p = map(*p)),
+        }
+        to.items.push(item);
+    }
+}
+
+fn finish_world(mut world: DisplayList, three_d: bool, doc: &Document) -> DisplayList {
+    if three_d {
+        let (lo, hi) = world.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
+        let cam = &doc.view.camera;
+        world.view = View::Camera(Camera::fit(
+            lo,
+            hi,
+            cam.yaw.to_degrees(),
+            cam.pitch.to_degrees(),
+        ));
+    } else {
+        world.fit_plane(0.05);
+    }
+    world
+}
+
+/// The control net of a Bézier triangle of degree n: the three families of lines parallel to
+/// the edges, and the points.
+fn triangle_net(l: &mut DisplayList, pts: &[DVec3], n: usize) {
+    let idx = |i: usize, j: usize, k: usize| blossom::triangle::index_of(n, [i, j, k]);
+    for fixed in 0..3 {
+        for c in 0..n {
+            // Points with index `fixed` equal to c, along the row.
+            let row: Vec<DVec3> = (0..=n - c)
+                .filter_map(|a| {
+                    let b = n - c - a;
+                    let ijk = match fixed {
+                        0 => [c, a, b],
+                        1 => [a, c, b],
+                        _ => [a, b, c],
+                    };
+                    idx(ijk[0], ijk[1], ijk[2]).and_then(|q| pts.get(q).copied())
+                })
+                .collect();
+            l.polyline(&row, 1.0, Color::GREY);
+        }
+    }
+    for p in pts {
+        l.point(*p, 3.0, Color::BLUE);
+    }
+}
+
+/// The lines of a K-parameter control lattice along each direction, and its points.
+fn lattice_net(l: &mut DisplayList, pts: &[DVec3], degree: &[usize]) {
+    let dims: Vec<usize> = degree.iter().map(|d| d + 1).collect();
+    let total: usize = dims.iter().product();
+    if total != pts.len() {
+        return;
+    }
+    let strides: Vec<usize> = (0..dims.len())
+        .map(|d| dims[d + 1..].iter().product())
+        .collect();
+    for d in 0..dims.len() {
+        for start in 0..total {
+            // Lines start where the index in direction d is 0.
+            if (start / strides[d]) % dims[d] != 0 {
+                continue;
+            }
+            let line: Vec<DVec3> = (0..dims[d]).map(|i| pts[start + i * strides[d]]).collect();
+            l.polyline(&line, 0.8, Color::GREY);
+        }
+    }
+    for p in pts {
+        l.point(*p, 2.5, Color::BLUE);
+    }
+}
+
+/// The display list of the built-in default scene (`assets/default.json`).
+pub fn default_display_list() -> DisplayList {
+    display_list_from_document(&Document::default_scene(), &SceneOptions::default())
+        .unwrap_or_else(|_| DisplayList::plane(DVec2::ZERO, DVec2::ONE))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::display_list::Item;
+
+    #[test]
+    fn default_scene_has_the_exact_composed_curve_of_degree_18() {
+        let doc = Document::default_scene();
+        let opts = SceneOptions {
+            composed_nets: Some(true),
+            ..Default::default()
+        };
+        let l = display_list_from_document(&doc, &opts).unwrap();
+        assert!(matches!(l.view, View::Camera(_)));
+        // The composed control polygon has (3+3)·3 + 1 = 19 points (dashed).
+        let nets: Vec<usize> = l
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Polyline {
+                    points,
+                    dashed: true,
+                    ..
+                } => Some(points.len()),
+                _ => None,
+            })
+            .collect();
+        assert!(nets.contains(&19), "{nets:?}");
+        // The composed curve runs from F(K(0)) to F(K(1)), evaluated independently here.
+        let s = doc.surface_net(0).unwrap();
+        let c = doc.curve_net(0).unwrap();
+        let f = TensorMap::new(vec![3, 3], s.points.clone(), None).unwrap();
+        let start = f.eval(&[c.points[0].x, c.points[0].y]).unwrap();
+        let end = f.eval(&[c.points[3].x, c.points[3].y]).unwrap();
+        let curve = l
+            .items
+            .iter()
+            .find_map(|i| match i {
+                Item::Polyline { points, width, .. } if *width == 2.5 && points[0].z > -0.1 => {
+                    Some(points.clone())
+                }
+                _ => None,
+            })
+            .unwrap();
+        assert!((curve[0] - start).length() < 1e-12);
+        assert!((curve[curve.len() - 1] - end).length() < 1e-12);
+        // Every drawn point lies on the surface: F(K(t)) for the matching t.
+        let k = TensorMap::new(vec![3], c.points.clone(), None).unwrap();
+        let n = curve.len() - 1;
+        for (i, p) in curve.iter().enumerate() {
+            let uv = k.eval(&[i as f64 / n as f64]).unwrap();
+            let q = f.eval(&[uv.x, uv.y]).unwrap();
+            assert!((*p - q).length() < 1e-12, "t = {i}/{n}");
+        }
+    }
+
+    #[test]
+    fn domain_view_is_planar_and_errors_name_the_object() {
+        let doc = Document::default_scene();
+        let l = display_list_from_document(
+            &doc,
+            &SceneOptions {
+                view: SceneView::Domain,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(matches!(l.view, View::Plane { .. }));
+        let bad = r#"{"version":1,"surfaces":[{"object":{"type":"tensor","degree":[1,1],
+            "points":[[0,0,0],[1,0,0],[0,1,0],[1,1,0]]}}],
+            "curves":[{"surface":0,"object":{"type":"tensor","degree":[1],
+            "points":[[0,0],[1,1]],"weights":[1,-1]}}]}"#;
+        let scene = Scene::from_json(bad).unwrap();
+        let e = scene.display_list(&SceneOptions::default()).unwrap_err();
+        assert!(e.0.contains("curves[0]"), "{e}");
+    }
+}
