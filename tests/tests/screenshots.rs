@@ -6,6 +6,7 @@
 
 use blossom::curve::{BezierCurve, de_casteljau};
 use blossom::glam::{DVec2, DVec3};
+use blossom_app::render::scene::{Scene, SceneOptions};
 use blossom_app::render::{
     Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, render,
 };
@@ -117,4 +118,72 @@ fn api_curves_2d() {
 #[test]
 fn api_surface_3d() {
     assert_snapshot("api_surface_3d", &surface_3d());
+}
+
+/// The example scenes under `assets/` (every `*.json`), sorted by name.
+fn asset_scenes() -> Vec<(String, String)> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets");
+    let mut out: Vec<(String, String)> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            (p.extension()? == "json").then(|| {
+                let name = p.file_stem().unwrap().to_string_lossy().into_owned();
+                (name, std::fs::read_to_string(&p).unwrap())
+            })
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// Every example scene renders, has a title and a caption, and matches its golden
+/// `tests/snapshots/scene-<name>.png`. All scenes are checked before the test fails, and
+/// the failure lists each one with the files it wrote.
+#[test]
+fn example_scenes_match_their_goldens() {
+    let scenes = asset_scenes();
+    assert!(
+        scenes.len() >= 5,
+        "expected the example scenes, found {scenes:?}"
+    );
+    let mut failures = Vec::new();
+    for (name, text) in &scenes {
+        let scene = match Scene::from_json(text) {
+            Ok(s) => s,
+            Err(e) => {
+                failures.push(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        if scene.document.title.is_empty() || scene.caption.is_none() {
+            failures.push(format!(
+                "{name}: a scene needs a \"title\" and a \"caption\""
+            ));
+        }
+        let list = match scene.display_list(&SceneOptions::default()) {
+            Ok(l) => l,
+            Err(e) => {
+                failures.push(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        let image = render(&list, &RenderOptions::new(SIZE.0, SIZE.1)).unwrap();
+        let golden = snapshots().join(format!("scene-{name}.png"));
+        if let Err(e) = check_golden(&image, &golden, Tolerance::default()) {
+            failures.push(e.to_string());
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Rendering is deterministic byte for byte: the same scene twice gives the same PNG.
+#[test]
+fn rendering_is_byte_for_byte_deterministic() {
+    let scene = Scene::from_json(blossom_app::document::DEFAULT_SCENE).unwrap();
+    let list = scene.display_list(&SceneOptions::default()).unwrap();
+    let opts = RenderOptions::new(SIZE.0, SIZE.1);
+    let a = render(&list, &opts).unwrap().encode_png().unwrap();
+    let b = render(&list, &opts).unwrap().encode_png().unwrap();
+    assert_eq!(a, b);
 }

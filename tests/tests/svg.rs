@@ -13,7 +13,11 @@ fn rasterize_svg(svg: &str) -> RgbaImage {
         .expect("the exported SVG parses");
     let size = tree.size().to_int_size();
     let mut pm = resvg::tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
-    resvg::render(&tree, resvg::tiny_skia::Transform::identity(), &mut pm.as_mut());
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::identity(),
+        &mut pm.as_mut(),
+    );
     RgbaImage::decode_png(&pm.encode_png().unwrap()).unwrap()
 }
 

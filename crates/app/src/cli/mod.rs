@@ -10,6 +10,7 @@ pub mod compose;
 pub mod compose_spline;
 pub mod dimension;
 pub mod join;
+pub mod render;
 
 use clap::{Parser, Subcommand};
 use serde_json::Value;
@@ -53,6 +54,8 @@ pub enum Command {
     CloughTocher(Common),
     /// Dimension of piecewise C^r polynomials over a triangulation (exact rank).
     Dimension(Common),
+    /// Headless picture of a saved scene: `blossom render SCENE -o OUT.png [--size WxH]`.
+    Render(render::RenderArgs),
 }
 
 /// A failure of a subcommand: one line for stderr.
@@ -72,6 +75,9 @@ pub enum CliError {
     /// The computation refused the input.
     #[error("{0}")]
     Math(#[from] blossom::Error),
+    /// A scene could not be rendered or its picture not written.
+    #[error("{0}")]
+    Render(String),
 }
 
 /// Reads the input file (or stdin for `-`).
@@ -127,6 +133,7 @@ pub fn run_command(cmd: &Command, text: &str) -> Result<Value, CliError> {
         Command::Join(c) => join::run(text, c.repeat),
         Command::CloughTocher(c) => clough_tocher::run(text, c.repeat),
         Command::Dimension(c) => dimension::run(text, c.repeat),
+        Command::Render(a) => render::run(text, a),
     }
 }
 
@@ -137,6 +144,7 @@ pub fn execute(cmd: &Command) -> Result<Value, CliError> {
         | Command::Join(c)
         | Command::CloughTocher(c)
         | Command::Dimension(c) => c,
+        Command::Render(a) => return render::run(&read_input(&a.scene)?, a),
     };
     let text = read_input(&common.file)?;
     run_command(cmd, &text)

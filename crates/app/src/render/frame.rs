@@ -14,6 +14,10 @@ use blossom::glam::{DVec2, DVec3};
 pub const TITLE_SIZE: f32 = 16.0;
 /// Caption text height in pixels.
 pub const CAPTION_SIZE: f32 = 12.0;
+/// Depth bias of lines and points in 3D, relative to the scene's bounding-box diagonal: a
+/// line on a surface tessellated into ~32 cells per side is pulled in front of the triangles
+/// it lies on (whose centroid depths differ from the line's by up to a cell size).
+pub const DEPTH_BIAS: f64 = 0.04;
 /// Margin around the drawing area and the text bands, in pixels.
 pub const MARGIN: f32 = 8.0;
 
@@ -220,10 +224,27 @@ impl Frame {
                 }
             }
         }
-        tris.sort_by(|a, b| b.0.total_cmp(&a.0));
-        prims.extend(tris.into_iter().map(|(_, p)| p));
+        // In 3D, curves and points are depth-sorted with the triangles too (segment by
+        // segment), pulled towards the camera by a small bias so that lines lying on a surface
+        // stay in front of the triangles they lie on; in 2D they are painted after the
+        // triangles in list order.
+        let three_d = matches!(mapper, Mapper::Camera(_));
+        let bias = if three_d {
+            list.bounds()
+                .map_or(0.0, |(lo, hi)| DEPTH_BIAS * (hi - lo).length())
+        } else {
+            0.0
+        };
+        let mut overlay: Vec<Prim> = Vec::new();
+        let mut emit = |depth: f64, prim: Prim| {
+            if three_d {
+                tris.push((depth - bias, prim));
+            } else {
+                overlay.push(prim);
+            }
+        };
 
-        // Curves and points in list order; labels collected for the end.
+        // Labels are collected for the end.
         let mut labels = Vec::new();
         for item in &list.items {
             match item {
@@ -234,37 +255,59 @@ impl Frame {
                     closed,
                     dashed,
                 } => {
-                    // Cut the polyline where it leaves the visible half-space.
-                    let mut run: Vec<DVec2> = Vec::new();
-                    let all_visible = points.iter().all(|&p| mapper.map(p).is_some());
-                    let mut flush = |run: &mut Vec<DVec2>, closed: bool| {
-                        if run.len() >= 2 {
-                            prims.push(Prim::Polyline {
-                                points: std::mem::take(run),
-                                width: *width,
-                                color: *color,
-                                closed,
-                                dashed: *dashed,
-                            });
-                        }
-                        run.clear();
+                    let line = |pts: Vec<DVec2>, closed: bool| Prim::Polyline {
+                        points: pts,
+                        width: *width,
+                        color: *color,
+                        closed,
+                        dashed: *dashed,
                     };
-                    for &p in points {
-                        match mapper.map(p) {
-                            Some((q, _)) => run.push(q),
-                            None => flush(&mut run, false),
+                    let mapped: Vec<Option<(DVec2, f64)>> =
+                        points.iter().map(|&p| mapper.map(p)).collect();
+                    if three_d {
+                        let n = mapped.len();
+                        let pairs = if *closed && n > 2 {
+                            n
+                        } else {
+                            n.saturating_sub(1)
+                        };
+                        for i in 0..pairs {
+                            if let (Some((a, da)), Some((b, db))) = (mapped[i], mapped[(i + 1) % n])
+                            {
+                                emit(0.5 * (da + db), line(vec![a, b], false));
+                            }
+                        }
+                    } else {
+                        // Cut the polyline where a vertex is not visible.
+                        let all_visible = mapped.iter().all(Option::is_some);
+                        let mut run: Vec<DVec2> = Vec::new();
+                        for m in &mapped {
+                            match m {
+                                Some((q, _)) => run.push(*q),
+                                None => {
+                                    if run.len() >= 2 {
+                                        emit(0.0, line(std::mem::take(&mut run), false));
+                                    }
+                                    run.clear();
+                                }
+                            }
+                        }
+                        if run.len() >= 2 {
+                            emit(0.0, line(run, *closed && all_visible));
                         }
                     }
-                    flush(&mut run, *closed && all_visible);
                 }
                 Item::Point { pos, radius, color } => {
-                    if let Some((c, _)) = mapper.map(*pos) {
-                        prims.push(Prim::Disc {
-                            centre: c,
-                            radius: *radius,
-                            fill: *color,
-                            outline: Color::rgb(25, 25, 35),
-                        });
+                    if let Some((c, d)) = mapper.map(*pos) {
+                        emit(
+                            d,
+                            Prim::Disc {
+                                centre: c,
+                                radius: *radius,
+                                fill: *color,
+                                outline: Color::rgb(25, 25, 35),
+                            },
+                        );
                     }
                 }
                 Item::Label {
@@ -288,6 +331,9 @@ impl Frame {
                 Item::Mesh { .. } => {}
             }
         }
+        tris.sort_by(|a, b| b.0.total_cmp(&a.0));
+        prims.extend(tris.into_iter().map(|(_, p)| p));
+        prims.extend(overlay);
         prims.extend(labels);
         prims.extend(text_prims);
         Frame {
@@ -324,7 +370,7 @@ mod tests {
     }
 
     #[test]
-    fn triangles_are_sorted_far_to_near_and_lines_come_after() {
+    fn triangles_lines_and_points_are_sorted_far_to_near_in_3d() {
         let cam = Camera::orbit(DVec3::ZERO, 10.0, 0.0, 0.0, 40.0); // eye on +x
         let mut list = DisplayList::with_camera(cam);
         let tri = |x: f64| {
@@ -347,7 +393,7 @@ mod tests {
                 _ => "other".into(),
             })
             .collect();
-        assert_eq!(kinds, [Color::BLUE.hex(), Color::ROSE.hex(), "line".into()]);
+        assert_eq!(kinds, [Color::BLUE.hex(), "line".into(), Color::ROSE.hex()]);
     }
 
     #[test]

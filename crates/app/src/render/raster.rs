@@ -163,7 +163,7 @@ pub fn render(list: &DisplayList, opts: &RenderOptions) -> Result<RgbaImage, Ren
 mod tests {
     use super::*;
     use crate::render::camera::Camera;
-    use crate::render::display_list::Shading;
+    use crate::render::display_list::{Item, Shading};
     use blossom::curve::BezierCurve;
     use blossom::glam::{DVec2, DVec3};
 
@@ -235,6 +235,40 @@ mod tests {
         );
         let img = render(&l, &RenderOptions::new(100, 100)).unwrap();
         assert_eq!(img.pixel(50, 50), [0, 200, 0, 255]);
+    }
+
+    #[test]
+    fn lines_behind_a_surface_are_hidden_and_lines_on_it_are_not() {
+        let cam = Camera::orbit(DVec3::ZERO, 10.0, 0.0, 0.0, 40.0); // eye on +x
+        let mut l = DisplayList::with_camera(cam);
+        // A square facing the camera at x = 0, split finely.
+        l.parametric_surface(
+            |u, v| DVec3::new(0.0, 4.0 * u - 2.0, 4.0 * v - 2.0),
+            8,
+            8,
+            Color::rgb(0, 200, 0),
+        );
+        if let Some(Item::Mesh { shading, .. }) = l.items.last_mut() {
+            *shading = Shading::Flat;
+        }
+        // A vertical line behind it (x = −1) and a horizontal one on it (x = 0).
+        l.polyline(
+            &[DVec3::new(-1.0, 0.0, -1.5), DVec3::new(-1.0, 0.0, 1.5)],
+            3.0,
+            Color::BLACK,
+        );
+        l.polyline(
+            &[DVec3::new(0.0, -1.5, 1.0), DVec3::new(0.0, 1.5, 1.0)],
+            3.0,
+            Color::BLACK,
+        );
+        let img = render(&l, &RenderOptions::new(100, 100)).unwrap();
+        // The hidden line's place is surface green (±1 from antialiased seam strokes).
+        let p = img.pixel(50, 60);
+        assert!(p[0] == 0 && p[1] >= 198 && p[2] == 0, "{p:?}");
+        // The visible line crosses the centre column above the middle.
+        let col: Vec<[u8; 4]> = (10..50).map(|y| img.pixel(50, y)).collect();
+        assert!(col.contains(&[0, 0, 0, 255]), "{col:?}");
     }
 
     #[test]

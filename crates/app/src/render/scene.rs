@@ -22,8 +22,8 @@
 //! theorem it illustrates; [`Scene::from_json`] reads both.
 
 use super::camera::Camera;
-use super::display_list::{Color, DisplayList, LabelPlacement, Shading, View, segments_for_degree};
-use crate::document::Document;
+use super::display_list::{Color, DisplayList, LabelPlacement, View, segments_for_degree};
+use crate::document::{CurveNet, Document};
 use crate::format::{BsplineJson, ObjectJson, TensorJson, TriangleJson, nums_f64, rows_f64};
 use blossom::compose::{InnerMap, Method, TriangleMap, compose, compose_triangle};
 use blossom::glam::{DVec2, DVec3};
@@ -122,7 +122,10 @@ fn pad3(r: &[f64]) -> DVec3 {
     )
 }
 
-fn weights(what: &str, w: &Option<Vec<crate::format::Num>>) -> Result<Option<Vec<f64>>, SceneError> {
+fn weights(
+    what: &str,
+    w: &Option<Vec<crate::format::Num>>,
+) -> Result<Option<Vec<f64>>, SceneError> {
     w.as_ref()
         .map(|w| nums_f64(&format!("{what}.weights"), w))
         .transpose()
@@ -139,12 +142,13 @@ fn tensor3(what: &str, t: &TensorJson) -> Result<(TensorMap<DVec3>, usize), Scen
     Ok((map, dim))
 }
 
-/// A planar `tensor` curve (a domain curve).
-fn tensor2(what: &str, t: &TensorJson) -> Result<TensorMap<DVec2>, SceneError> {
-    let rows =
-        rows_f64(&format!("{what}.points"), &t.points, Some(2)).map_err(|e| SceneError(e.0))?;
-    let pts = rows.iter().map(|r| DVec2::new(r[0], r[1])).collect();
-    TensorMap::new(t.degree.clone(), pts, weights(what, &t.weights)?).map_err(|e| err(what, e))
+/// A Bézier domain curve as a `blossom` map and inner map (K = 2).
+fn curve_map(c: &CurveNet) -> blossom::Result<TensorMap<DVec2>> {
+    TensorMap::new(vec![c.degree()], c.points.clone(), c.weights.clone())
+}
+
+fn curve_inner(c: &CurveNet) -> blossom::Result<InnerMap> {
+    curve_map(c).map(|m| InnerMap::from_map(&m))
 }
 
 /// A B-spline, rational ones in homogeneous form.
@@ -207,7 +211,10 @@ fn bspline<P: Point>(
 /// A `triangle` object as a map into R³: scalar ordinates become the graph (x, y, value)
 /// over the domain (Farin's functional patch, control points at the abscissae), 2D ordinates
 /// get z = 0. Returns the map, its domain and whether it is planar.
-fn triangle3(what: &str, t: &TriangleJson) -> Result<(TriangleMap<DVec3>, Domain, bool), SceneError> {
+fn triangle3(
+    what: &str,
+    t: &TriangleJson,
+) -> Result<(TriangleMap<DVec3>, Domain, bool), SceneError> {
     let coords: Vec<Vec<crate::format::Num>> = t.points.iter().map(|o| o.coords()).collect();
     let rows = rows_f64(&format!("{what}.points"), &coords, None).map_err(|e| SceneError(e.0))?;
     let domain = match &t.domain {
@@ -341,19 +348,25 @@ pub fn display_list_from_document(
             .enumerate()
             .filter(|(_, c)| c.surface == si)
             .collect();
-        let curve_color = |ci: usize, c: &crate::document::DomainCurve| {
-            rgb(c.color, PALETTE[ci % PALETTE.len()])
-        };
+        let curve_color =
+            |ci: usize, c: &crate::document::DomainCurve| rgb(c.color, PALETTE[ci % PALETTE.len()]);
         let geom = match &s.object {
-            ObjectJson::Tensor(t) => {
-                let (map, dim) = tensor3(&format!("{what}.object"), t)?;
-                if map.params() != 2 {
+            ObjectJson::Tensor(_) => {
+                let net = doc.surface_net(si).ok_or_else(|| {
+                    SceneError(format!("{what}.object is not a valid tensor net"))
+                })?;
+                if net.points.len() != (net.degree.0 + 1) * (net.degree.1 + 1) {
                     return Err(SceneError(format!(
-                        "{what}.object: a surface has 2 parameters, this tensor has {}",
-                        map.params()
+                        "{what}.object: a surface has 2 parameters"
                     )));
                 }
-                let planar = dim == 2;
+                let map = TensorMap::new(
+                    vec![net.degree.0, net.degree.1],
+                    net.points.clone(),
+                    net.weights.clone(),
+                )
+                .map_err(|e| err(&what, e))?;
+                let planar = net.dim == 2;
                 let f = |u: f64, v: f64| map.eval(&[u, v]).unwrap_or(DVec3::ZERO);
                 if planar {
                     world.isolines(f, ISOLINES, 64, 0.8, color.scaled(0.7));
@@ -362,16 +375,20 @@ pub fn display_list_from_document(
                     world.isolines(f, ISOLINES, 64, 0.6, color.scaled(0.55));
                 }
                 if nets {
-                    let d = map.degree();
-                    world.control_net(&map.points(), d[0] + 1, d[1] + 1);
+                    world.control_net(&net.points, net.degree.0 + 1, net.degree.1 + 1);
                 }
                 for (ci, c) in &curves {
                     let cw = format!("curves[{ci}].object");
-                    if let ObjectJson::Tensor(ct) = &c.object {
-                        let inner = tensor2(&cw, ct)?;
-                        let composed =
-                            compose(&map, &InnerMap::from_map(&inner)).map_err(|e| err(&cw, e))?;
-                        draw_composed(&mut world, &composed, curve_color(*ci, c), composed_nets, labels);
+                    if let Some(cn) = doc.curve_net(*ci) {
+                        let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
+                        let composed = compose(&map, &inner).map_err(|e| err(&cw, e))?;
+                        draw_composed(
+                            &mut world,
+                            &composed,
+                            curve_color(*ci, c),
+                            composed_nets,
+                            labels,
+                        );
                     }
                 }
                 SurfaceGeom {
@@ -421,7 +438,8 @@ pub fn display_list_from_document(
             }
             ObjectJson::Triangle(t) => {
                 let (map, domain, planar) = triangle3(&format!("{what}.object"), t)?;
-                let f = |u: f64, v: f64, w: f64| map.eval(DVec3::new(u, v, w)).unwrap_or(DVec3::ZERO);
+                let f =
+                    |u: f64, v: f64, w: f64| map.eval(DVec3::new(u, v, w)).unwrap_or(DVec3::ZERO);
                 if planar {
                     // The images of the domain's edges and of a few lines parallel to them.
                     for e in 0..3 {
@@ -444,18 +462,25 @@ pub fn display_list_from_document(
                 if nets {
                     let pts = match &map {
                         TriangleMap::Polynomial(p) => p.points().to_vec(),
-                        TriangleMap::Rational(p) => p.points().iter().map(|h| h.project()).collect(),
+                        TriangleMap::Rational(p) => {
+                            p.points().iter().map(|h| h.project()).collect()
+                        }
                     };
                     triangle_net(&mut world, &pts, t.degree);
                 }
                 for (ci, c) in &curves {
                     let cw = format!("curves[{ci}].object");
-                    if let ObjectJson::Tensor(ct) = &c.object {
-                        let inner = tensor2(&cw, ct)?;
-                        let composed =
-                            compose_triangle(&map, &InnerMap::from_map(&inner), Method::Product)
-                                .map_err(|e| err(&cw, e))?;
-                        draw_composed(&mut world, &composed, curve_color(*ci, c), composed_nets, labels);
+                    if let Some(cn) = doc.curve_net(*ci) {
+                        let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
+                        let composed = compose_triangle(&map, &inner, Method::Product)
+                            .map_err(|e| err(&cw, e))?;
+                        draw_composed(
+                            &mut world,
+                            &composed,
+                            curve_color(*ci, c),
+                            composed_nets,
+                            labels,
+                        );
                     }
                 }
                 SurfaceGeom {
@@ -470,6 +495,34 @@ pub fn display_list_from_document(
         let outline = geom.domain.outline();
         let mut closed = outline.clone();
         closed.push(outline[0]);
+        // A light fill, finely split so that the painter's sort orders it correctly
+        // against the surface in 3D.
+        let fill = Color::rgb(246, 246, 250);
+        let before = dom.items.len();
+        match &geom.domain {
+            ParamDomain::Rect(a, b) => {
+                let (a, b) = (*a, *b);
+                dom.parametric_surface(
+                    |u, v| DVec3::new(a.x + (b.x - a.x) * u, a.y + (b.y - a.y) * v, 0.0),
+                    8,
+                    8,
+                    fill,
+                );
+            }
+            ParamDomain::Triangle(v) => {
+                let v = *v;
+                dom.triangular_surface(
+                    |a, b, c| (v[0] * a + v[1] * b + v[2] * c).extend(0.0),
+                    8,
+                    fill,
+                );
+            }
+        }
+        for item in &mut dom.items[before..] {
+            if let super::display_list::Item::Mesh { shading, .. } = item {
+                *shading = super::display_list::Shading::Flat;
+            }
+        }
         dom.polyline(&closed, 1.2, Color::rgb(60, 60, 75));
         if doc.view.show_grid
             && let ParamDomain::Rect(a, b) = &geom.domain
@@ -487,8 +540,11 @@ pub fn display_list_from_document(
             let cw = format!("curves[{ci}].object");
             let color = curve_color(*ci, c);
             match &c.object {
-                ObjectJson::Tensor(ct) => {
-                    let k = tensor2(&cw, ct)?;
+                ObjectJson::Tensor(_) => {
+                    let cn = doc
+                        .curve_net(*ci)
+                        .ok_or_else(|| SceneError(format!("{cw} is not a valid curve")))?;
+                    let k = curve_map(&cn).map_err(|e| err(&cw, e))?;
                     let n = segments_for_degree(k.degree().first().copied().unwrap_or(0));
                     let pts: Vec<DVec2> = (0..=n)
                         .filter_map(|s| k.eval(&[s as f64 / n as f64]).ok())
@@ -540,7 +596,8 @@ pub fn display_list_from_document(
             let deformed =
                 compose(&lattice, &InnerMap::from_map(&inner)).map_err(|e| err(&ew, e))?;
             let f = |u: f64, v: f64| deformed.eval(&[u, v]).unwrap_or(DVec3::ZERO);
-            world.parametric_surface(f, 16, 16, color);
+            world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
+            world.isolines(f, ISOLINES, 64, 0.6, color.scaled(0.55));
         }
         if nets {
             lattice_net(&mut world, &lattice.points(), lattice.degree());
@@ -550,7 +607,8 @@ pub fn display_list_from_document(
 
     for (ti, t) in doc.triangulations.iter().enumerate() {
         let what = format!("triangulations[{ti}]");
-        let pts = rows_f64(&format!("{what}.points"), &t.points, Some(2)).map_err(|e| SceneError(e.0))?;
+        let pts =
+            rows_f64(&format!("{what}.points"), &t.points, Some(2)).map_err(|e| SceneError(e.0))?;
         let z = match &t.values {
             Some(v) => nums_f64(&format!("{what}.values"), v).map_err(|e| SceneError(e.0))?,
             None => vec![0.0; pts.len()],
@@ -562,8 +620,7 @@ pub fn display_list_from_document(
             .map(|(p, &z)| DVec3::new(p[0], p[1], z))
             .collect();
         for tri in &t.triangles {
-            let (Some(&a), Some(&b), Some(&c)) =
-                (p3.get(tri[0]), p3.get(tri[1]), p3.get(tri[2]))
+            let (Some(&a), Some(&b), Some(&c)) = (p3.get(tri[0]), p3.get(tri[1]), p3.get(tri[2]))
             else {
                 continue;
             };
@@ -595,7 +652,7 @@ pub fn display_list_from_document(
             if any_3d {
                 // The domain as a plane below the surface, stretched over its xy extent.
                 let wsize = (whi - wlo).max(DVec3::splat(1e-9));
-                let z = wlo.z - 0.45 * wsize.x.max(wsize.y);
+                let z = wlo.z - 0.6 * wsize.x.max(wsize.y);
                 let map = |p: DVec3| {
                     let q = (p.truncate() - dlo) / dsize;
                     DVec3::new(wlo.x + q.x * wsize.x, wlo.y + q.y * wsize.y, z)
@@ -688,7 +745,7 @@ fn lattice_net(l: &mut DisplayList, pts: &[DVec3], degree: &[usize]) {
     for d in 0..dims.len() {
         for start in 0..total {
             // Lines start where the index in direction d is 0.
-            if (start / strides[d]) % dims[d] != 0 {
+            if !(start / strides[d]).is_multiple_of(dims[d]) {
                 continue;
             }
             let line: Vec<DVec3> = (0..dims[d]).map(|i| pts[start + i * strides[d]]).collect();
@@ -763,6 +820,58 @@ mod tests {
     }
 
     #[test]
+    fn curves_on_triangles_are_composed_exactly() {
+        // A cubic functional triangle and a quadratic domain curve: degree n·N = 6
+        // (Lasser Remark 1); the drawn points equal the patch evaluated at K(t).
+        let text = r#"{"version":1,"surfaces":[{"object":{"type":"triangle","degree":3,
+            "domain":[[0,0],[1,0],[0.4,0.9]],
+            "points":[0,0.1,0.3,0.2, 0.4,0.6,0.1, 0.2,0.5, 0.3]}}],
+            "curves":[{"surface":0,"object":{"type":"tensor","degree":[2],
+            "points":[[0.1,0.05],[0.5,0.8],[0.8,0.1]]}}]}"#;
+        let doc = Document::from_json(text).unwrap();
+        let opts = SceneOptions {
+            view: SceneView::Surface,
+            composed_nets: Some(true),
+            ..Default::default()
+        };
+        let l = display_list_from_document(&doc, &opts).unwrap();
+        let polys: Vec<&Vec<DVec3>> = l
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Polyline { points, width, .. } if *width == 2.5 => Some(points),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(polys.len(), 1);
+        let dashed = l
+            .items
+            .iter()
+            .any(|i| matches!(i, Item::Polyline { points, dashed: true, .. } if points.len() == 7));
+        assert!(
+            dashed,
+            "the composed control polygon has 3·2 + 1 = 7 points"
+        );
+        // Independent evaluation: the patch by the explicit Bernstein sum at K(t).
+        let crate::format::ObjectJson::Triangle(t) = &doc.surfaces[0].object else {
+            unreachable!()
+        };
+        let (map, domain, _) = triangle3("t", t).unwrap();
+        let TriangleMap::Polynomial(patch) = &map else {
+            unreachable!()
+        };
+        let k = curve_map(&doc.curve_net(0).unwrap()).unwrap();
+        let pts = polys[0];
+        let n = pts.len() - 1;
+        for (i, p) in pts.iter().enumerate().step_by(7) {
+            let uv = k.eval(&[i as f64 / n as f64]).unwrap();
+            let q = patch.eval_sum(domain.barycentric(uv));
+            assert!((*p - q).length() < 1e-12, "{p} vs {q}");
+            assert!((p.truncate() - uv).length() < 1e-12);
+        }
+    }
+
+    #[test]
     fn domain_view_is_planar_and_errors_name_the_object() {
         let doc = Document::default_scene();
         let l = display_list_from_document(
@@ -774,11 +883,18 @@ mod tests {
         )
         .unwrap();
         assert!(matches!(l.view, View::Plane { .. }));
-        let bad = r#"{"version":1,"surfaces":[{"object":{"type":"tensor","degree":[1,1],
-            "points":[[0,0,0],[1,0,0],[0,1,0],[1,1,0]]}}],
-            "curves":[{"surface":0,"object":{"type":"tensor","degree":[1],
-            "points":[[0,0],[1,1]],"weights":[1,-1]}}]}"#;
-        let scene = Scene::from_json(bad).unwrap();
+        // A valid document whose composed degree (1+1)·600 exceeds blossom's limit.
+        let pts: Vec<String> = (0..=600)
+            .map(|i| format!("[{},0.5]", i as f64 / 600.0))
+            .collect();
+        let bad = format!(
+            r#"{{"version":1,"surfaces":[{{"object":{{"type":"tensor","degree":[1,1],
+            "points":[[0,0,0],[1,0,0],[0,1,0],[1,1,0]]}}}}],
+            "curves":[{{"surface":0,"object":{{"type":"tensor","degree":[600],
+            "points":[{}]}}}}]}}"#,
+            pts.join(",")
+        );
+        let scene = Scene::from_json(&bad).unwrap();
         let e = scene.display_list(&SceneOptions::default()).unwrap_err();
         assert!(e.0.contains("curves[0]"), "{e}");
     }
