@@ -323,6 +323,43 @@ fn draw_composed(
     l.polyline(&pts, 2.5, color);
 }
 
+/// Draws the spline composition (Lasser §V, Theorems 5–6) of a polynomial B-spline domain
+/// curve of degree p with a polynomial Bézier surface: the minimal composed B-spline from
+/// [`blossom::spline::compose_bspline_curve`], drawn through points of that exact spline.
+fn draw_spline_composition(
+    l: &mut DisplayList,
+    net: &crate::document::SurfaceNet,
+    p: usize,
+    knots: &[f64],
+    points: &[DVec2],
+    color: Color,
+    with_net: bool,
+) -> blossom::Result<()> {
+    use blossom::spline::{BSplineCurve, SplineComposeOptions, compose::bezier_as_bspline};
+    let surface =
+        blossom::tensor::TensorNet::new(vec![net.degree.0, net.degree.1], net.points.clone())?;
+    let outer = bezier_as_bspline(&surface)?;
+    let inner = BSplineCurve::new(p, knots.to_vec(), points.to_vec())?;
+    let parts =
+        blossom::spline::compose_bspline_curve(&outer, &inner, &SplineComposeOptions::default())?;
+    for part in parts {
+        let sp = &part.spline;
+        let (a, b) = sp.domain();
+        let n = (segments_for_degree(sp.degree()) * (1 + part.breakpoints.len())).min(4096);
+        let pts: Vec<DVec3> = (0..=n)
+            .map(|k| sp.eval(a + (b - a) * k as f64 / n as f64))
+            .collect();
+        if with_net {
+            l.dashed(sp.points(), 1.0, color.with_alpha(170));
+        }
+        l.polyline(&pts, 2.5, color);
+        for bp in &part.breakpoints {
+            l.point(sp.eval(bp.t), 3.0, Color::ORANGE);
+        }
+    }
+    Ok(())
+}
+
 /// Builds the display list of a document (see the module documentation).
 pub fn display_list_from_document(
     doc: &Document,
@@ -379,7 +416,26 @@ pub fn display_list_from_document(
                 }
                 for (ci, c) in &curves {
                     let cw = format!("curves[{ci}].object");
-                    if let Some(cn) = doc.curve_net(*ci) {
+                    let Some(cn) = doc.curve_net(*ci) else {
+                        continue;
+                    };
+                    if let Some((p, knots)) = &cn.spline {
+                        // Lasser §V: the minimal composed B-spline (polynomial case).
+                        if net.weights.is_none() && cn.weights.is_none() {
+                            draw_spline_composition(
+                                &mut world,
+                                &net,
+                                *p,
+                                knots,
+                                &cn.points,
+                                curve_color(*ci, c),
+                                composed_nets,
+                            )
+                            .map_err(|e| err(&cw, e))?;
+                        }
+                        continue;
+                    }
+                    {
                         let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
                         let composed = compose(&map, &inner).map_err(|e| err(&cw, e))?;
                         draw_composed(
@@ -470,7 +526,7 @@ pub fn display_list_from_document(
                 }
                 for (ci, c) in &curves {
                     let cw = format!("curves[{ci}].object");
-                    if let Some(cn) = doc.curve_net(*ci) {
+                    if let Some(cn) = doc.curve_net(*ci).filter(|c| c.spline.is_none()) {
                         let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
                         let composed = compose_triangle(&map, &inner, Method::Product)
                             .map_err(|e| err(&cw, e))?;
