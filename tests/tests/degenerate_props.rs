@@ -208,6 +208,24 @@ fn ct_case() -> impl Strategy<Value = Value> {
     )
 }
 
+/// An outer B-spline surface (clamped knots, one interior knot in u) with the same nets.
+fn bspline_compose_case() -> impl Strategy<Value = Value> {
+    (1usize..3, 0usize..3, 1usize..3).prop_flat_map(|(p, n, dim)| {
+        let count = (p + 2) * (p + 1);
+        let mut ku = vec![0.0; p + 1];
+        ku.push(0.5);
+        ku.extend(vec![1.0; p + 1]);
+        let kv: Vec<f64> = [vec![0.0; p + 1], vec![1.0; p + 1]].concat();
+        (net(count, dim), net(n + 1, 2)).prop_map(move |(op, ip)| {
+            json!({
+                "outer": {"type": "bspline", "degree": [p, p], "knots": [ku.clone(), kv.clone()],
+                          "points": op},
+                "inner": {"type": "tensor", "degree": [n], "points": ip},
+            })
+        })
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
@@ -218,6 +236,11 @@ proptest! {
 
     #[test]
     fn compose_into_degenerate_triangles(input in triangle_compose_case()) {
+        check("compose", &input, &["result"], cli::compose::run)?;
+    }
+
+    #[test]
+    fn compose_into_degenerate_bsplines(input in bspline_compose_case()) {
         check("compose", &input, &["result"], cli::compose::run)?;
     }
 
