@@ -295,28 +295,7 @@ pub struct RationalCurve<P> {
 impl<P: Point> RationalCurve<P> {
     /// A rational curve from Euclidean points and positive finite weights.
     pub fn new(points: Vec<P>, weights: Vec<f64>) -> Result<Self> {
-        if points.len() != weights.len() {
-            return Err(Error::count(
-                "weights of a rational curve",
-                points.len(),
-                weights.len(),
-            ));
-        }
-        for (i, &w) in weights.iter().enumerate() {
-            if !w.is_finite() {
-                return Err(Error::NonFinite(format!("weight {i}")));
-            }
-            if w <= 0.0 {
-                return Err(Error::Weight(format!(
-                    "weight {i} is {w}; weights must be positive"
-                )));
-            }
-        }
-        let hom = points
-            .into_iter()
-            .zip(weights)
-            .map(|(p, w)| Hom::new(p, w))
-            .collect();
+        let hom = crate::point::homogenize("a rational curve", points, weights)?;
         Ok(RationalCurve {
             hom: BezierCurve::new(hom)?,
         })

@@ -9,6 +9,7 @@
 //! homogeneous points followed by one projection (Lasser §IV: every rational case is a
 //! polynomial computation in one more dimension).
 
+use crate::{Error, Result};
 use glam::{DVec2, DVec3, DVec4};
 use std::fmt::Debug;
 use std::ops::{Add, Mul, Sub};
@@ -113,6 +114,33 @@ impl<P: Point> Hom<P> {
     pub fn project(&self) -> P {
         self.wp * (1.0 / self.w)
     }
+}
+
+/// The homogeneous points (w_i·b_i, w_i) of Euclidean points with positive finite weights,
+/// one per point; `what` names the object in the count error (e.g. "a rational curve").
+pub fn homogenize<P: Point>(what: &str, points: Vec<P>, weights: Vec<f64>) -> Result<Vec<Hom<P>>> {
+    if points.len() != weights.len() {
+        return Err(Error::count(
+            format!("weights of {what}"),
+            points.len(),
+            weights.len(),
+        ));
+    }
+    for (i, &w) in weights.iter().enumerate() {
+        if !w.is_finite() {
+            return Err(Error::NonFinite(format!("weight {i}")));
+        }
+        if w <= 0.0 {
+            return Err(Error::Weight(format!(
+                "weight {i} is {w}; weights must be positive"
+            )));
+        }
+    }
+    Ok(points
+        .into_iter()
+        .zip(weights)
+        .map(|(p, w)| Hom::new(p, w))
+        .collect())
 }
 
 impl<P: Point> Add for Hom<P> {

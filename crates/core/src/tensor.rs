@@ -629,28 +629,7 @@ impl<P: Point> RationalTensorNet<P> {
     /// A rational net from Euclidean control points and positive finite weights (one per
     /// point).
     pub fn new(degree: Vec<usize>, points: Vec<P>, weights: Vec<f64>) -> Result<Self> {
-        if points.len() != weights.len() {
-            return Err(Error::count(
-                "weights of a rational net",
-                points.len(),
-                weights.len(),
-            ));
-        }
-        for (i, &w) in weights.iter().enumerate() {
-            if !w.is_finite() {
-                return Err(Error::NonFinite(format!("weight {i}")));
-            }
-            if w <= 0.0 {
-                return Err(Error::Weight(format!(
-                    "weight {i} is {w}; weights must be positive"
-                )));
-            }
-        }
-        let hom = points
-            .into_iter()
-            .zip(weights)
-            .map(|(p, w)| Hom::new(p, w))
-            .collect();
+        let hom = crate::point::homogenize("a rational net", points, weights)?;
         Ok(RationalTensorNet {
             hom: TensorNet::new(degree, hom)?,
         })
