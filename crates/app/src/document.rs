@@ -95,6 +95,10 @@ pub struct Document {
     /// A title shown in the window and the status bar.
     #[serde(default)]
     pub title: String,
+    /// What the scene illustrates (one line; drawn under exported pictures). Optional in
+    /// files: older documents without it read as empty.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub caption: String,
     /// Outer maps: TP surfaces (Bézier or B-spline) and Bézier triangles.
     #[serde(default)]
     pub surfaces: Vec<Surface>,
@@ -199,6 +203,19 @@ pub enum Theme {
     Light,
 }
 
+/// Surface shading in the 3-D view (see `render::Shading` for the formulas).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SurfaceShading {
+    /// Lambert shading by a camera-fixed light.
+    #[default]
+    Lambert,
+    /// Zebra stripes (reflection lines): breaks show where tangent planes jump.
+    Zebra,
+    /// Isophotes (bands of equal light intensity).
+    Isophote,
+}
+
 /// The 3-D camera: orbit about `target`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -242,6 +259,8 @@ pub struct ViewSettings {
     pub theme: Theme,
     /// The 3-D camera.
     pub camera: Camera,
+    /// How surfaces are shaded in the 3-D view.
+    pub shading: SurfaceShading,
     /// The teaching view of the active curve's composition, when shown.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub teaching: Option<TeachingView>,
@@ -279,6 +298,7 @@ impl Default for ViewSettings {
             show_grid: true,
             theme: Theme::Dark,
             camera: Camera::default(),
+            shading: SurfaceShading::default(),
             teaching: None,
         }
     }
@@ -290,6 +310,7 @@ impl Default for Document {
         Document {
             version: DOCUMENT_VERSION,
             title: String::new(),
+            caption: String::new(),
             surfaces: Vec::new(),
             curves: Vec::new(),
             volumes: Vec::new(),
@@ -324,7 +345,39 @@ pub struct CurveNet {
     pub spline: Option<(usize, Vec<f64>)>,
 }
 
+impl SurfaceNet {
+    /// The surface as a `blossom` map F: \[0,1\]² → R³ (rational when weighted). The one
+    /// conversion the editor and the renderer share.
+    pub fn tensor_map(&self) -> blossom::Result<blossom::tensor::TensorMap<DVec3>> {
+        blossom::tensor::TensorMap::new(
+            vec![self.degree.0, self.degree.1],
+            self.points.clone(),
+            self.weights.clone(),
+        )
+    }
+}
+
 impl CurveNet {
+    /// A Bézier domain curve as a `blossom` map K: \[0,1\] → R² (rational when weighted);
+    /// for a B-spline curve the map of its control points as one Bézier curve (use `spline`).
+    pub fn bezier_map(&self) -> blossom::Result<blossom::tensor::TensorMap<DVec2>> {
+        blossom::tensor::TensorMap::new(
+            vec![self.degree_bezier()],
+            self.points.clone(),
+            self.weights.clone(),
+        )
+    }
+
+    /// The Bézier domain curve as the inner map of a composition (K = 2 outer parameters).
+    pub fn inner_map(&self) -> blossom::Result<blossom::compose::InnerMap> {
+        self.bezier_map()
+            .map(|m| blossom::compose::InnerMap::from_map(&m))
+    }
+
+    fn degree_bezier(&self) -> usize {
+        self.points.len().saturating_sub(1)
+    }
+
     /// A Bézier curve.
     pub fn bezier(points: Vec<DVec2>, weights: Option<Vec<f64>>) -> Self {
         CurveNet {

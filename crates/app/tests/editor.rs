@@ -219,3 +219,73 @@ fn examples_menu_opens_the_default_scene() {
     h.run();
     assert_eq!(h.state().doc, Document::default_scene());
 }
+
+/// A stand-alone display-list view (the widget the triangles workspace uses too): a primary
+/// drag orbits its camera, the projector maps the target to the centre of the rectangle.
+#[test]
+fn dl_view_orbit_changes_the_camera_and_projects_the_target_to_the_centre() {
+    use blossom::glam::DVec3;
+    use blossom_app::document::Camera;
+    use blossom_app::gui::{DlView, Navigation};
+    use blossom_app::render::{Color, DisplayList};
+    use eframe::egui;
+
+    struct State {
+        cam: Camera,
+        centre: Option<Pos2>,
+        rect: egui::Rect,
+    }
+    let rect = egui::Rect::from_min_size(egui::pos2(40.0, 30.0), egui::vec2(400.0, 300.0));
+    let mut h = Harness::builder().with_size([480.0, 360.0]).build_ui_state(
+        |ui, s: &mut State| {
+            let mut list = DisplayList::with_camera(blossom_app::gui::orbit_camera(&s.cam));
+            list.parametric_surface(|u, v| DVec3::new(u, v, 0.2 * u * v), 8, 8, Color::SURFACE);
+            list.point(DVec3::new(0.5, 0.5, 0.2), 4.0, Color::BLUE);
+            let out = DlView::new("test").label("test view").show(
+                ui,
+                s.rect,
+                &list,
+                Navigation::Orbit(&mut s.cam),
+            );
+            s.centre = out
+                .projector
+                .project(DVec3::from_array(s.cam.target))
+                .map(|p| p.0);
+        },
+        State {
+            cam: Camera::default(),
+            centre: None,
+            rect,
+        },
+    );
+    h.run();
+    let c = h
+        .state()
+        .centre
+        .expect("the target is in front of the camera");
+    assert!((c - rect.center()).length() < 1e-3, "{c:?}");
+    let yaw0 = h.state().cam.yaw;
+    let pitch0 = h.state().cam.pitch;
+    h.get_by_label("test view");
+    let from = rect.center();
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for k in 1..=5 {
+        h.hover_at(from + egui::vec2(12.0 * k as f32, 4.0 * k as f32));
+        h.run();
+    }
+    h.drop_at(from + egui::vec2(60.0, 20.0));
+    h.run();
+    let cam = &h.state().cam;
+    // 0.01 rad per pixel: yaw decreases with a rightward drag, pitch grows downward.
+    assert!(cam.yaw < yaw0 - 0.3, "yaw {} -> {}", yaw0, cam.yaw);
+    assert!(
+        cam.pitch > pitch0 + 0.1,
+        "pitch {} -> {}",
+        pitch0,
+        cam.pitch
+    );
+    assert_eq!(cam.distance, Camera::default().distance);
+}

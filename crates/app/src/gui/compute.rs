@@ -103,12 +103,7 @@ pub struct Composer {
 
 /// The surface as a `blossom` map.
 pub fn surface_map(s: &SurfaceNet) -> Result<TensorMap<DVec3>, String> {
-    TensorMap::new(
-        vec![s.degree.0, s.degree.1],
-        s.points.clone(),
-        s.weights.clone(),
-    )
-    .map_err(|e| e.to_string())
+    s.tensor_map().map_err(|e| e.to_string())
 }
 
 /// The domain curve as a `blossom` inner map (K = 2).
@@ -119,15 +114,7 @@ pub fn curve_inner(c: &CurveNet) -> Result<InnerMap, String> {
     if c.points.is_empty() {
         return Err("the curve has no control points".into());
     }
-    InnerMap::new(
-        vec![c.degree()],
-        vec![
-            c.points.iter().map(|p| p.x).collect(),
-            c.points.iter().map(|p| p.y).collect(),
-        ],
-        c.weights.clone(),
-    )
-    .map_err(|e| e.to_string())
+    c.inner_map().map_err(|e| e.to_string())
 }
 
 fn euclid3<T: MaybeHom>(p: &T) -> DVec3 {
@@ -235,8 +222,7 @@ pub fn compose_curve(s: &SurfaceNet, c: &CurveNet) -> Result<ComposedCurve, Stri
     let t0 = Instant::now();
     let composed = compose(&outer, &inner).map_err(|e| e.to_string())?;
     let compose_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let kmap = TensorMap::new(vec![c.degree()], c.points.clone(), c.weights.clone())
-        .map_err(|e| e.to_string())?;
+    let kmap = c.bezier_map().map_err(|e| e.to_string())?;
     let mut samples = Vec::with_capacity(CURVE_SAMPLES + 1);
     let mut deviation: f64 = 0.0;
     for k in 0..=CURVE_SAMPLES {

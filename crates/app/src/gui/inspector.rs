@@ -3,16 +3,16 @@
 //! options, and the teaching view of Lasser's construction (Figs. 2c–2f) with an animated de
 //! Casteljau evaluation of the composed curve.
 
-use super::view3d::Projector;
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
+use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement};
 use blossom::Hom;
 use blossom::compose::{InnerMap, Teaching, teaching};
 use blossom::curve::BezierCurve;
 use blossom::glam::DVec3;
 use blossom::tensor::TensorMap;
-use eframe::egui::{self, Color32, Stroke};
+use eframe::egui;
 
 /// Cached data of the teaching view (its settings live in the document's view settings).
 #[derive(Debug, Clone, Default)]
@@ -491,42 +491,43 @@ impl EditorApp {
 
     /// Draws the teaching view's auxiliary points, the selected convex combination and the de
     /// Casteljau construction of the composed curve in the 3-D view.
-    pub(super) fn teaching_overlay(&self, painter: &egui::Painter, proj: &Projector) {
+    /// The teaching overlay of the 3-D view as display-list items: the auxiliary points of
+    /// the selected stage with their blossom labels (Figs. 2c–2e), the combination lines of
+    /// the selected B_R (Fig. 2f), and the de Casteljau levels of the composed curve at t.
+    pub(super) fn teaching_items(&self, l: &mut DisplayList) {
         let (Some(st), Some(view)) = (&self.teaching, &self.doc.view.teaching) else {
             return;
         };
         let Some(Ok(t)) = &st.data else { return };
-        let font = egui::FontId::monospace(10.0);
         let stage = &t.stages[view.stage.min(t.stages.len() - 1)];
-        let col = Color32::from_rgb(120, 230, 200);
+        let col = Color::rgb(120, 230, 200);
         let labels = stage.nets.len() <= 40 && self.doc.view.show_labels;
         for n in &stage.nets {
             let pts = n.net.points();
             for p in pts {
-                if let Some((q, _)) = proj.project(*p) {
-                    painter.circle_filled(q, 2.5, col);
-                }
+                l.point(*p, 2.5, col);
             }
-            if labels && let Some((q, _)) = pts.first().and_then(|p| proj.project(*p)) {
-                painter.text(q, egui::Align2::LEFT_BOTTOM, &n.label, font.clone(), col);
+            if labels && let Some(p) = pts.first() {
+                l.push(Item::Label {
+                    pos: *p,
+                    text: n.label.clone(),
+                    size: 10.0,
+                    color: col,
+                    placement: LabelPlacement::default(),
+                });
             }
         }
         // Fig. 2f: B_R as a convex combination of final-stage points.
         let last = &t.stages[t.stages.len() - 1];
         if let Some(c) = t.combinations.get(view.combination) {
             let r = t.result.points();
-            if let Some((b, _)) = r.get(view.combination).and_then(|p| proj.project(*p)) {
+            if let Some(b) = r.get(view.combination) {
                 for (k, _) in &c.terms {
-                    if let Some((q, _)) = last.nets[*k]
-                        .net
-                        .points()
-                        .first()
-                        .and_then(|p| proj.project(*p))
-                    {
-                        painter.line_segment([q, b], Stroke::new(0.8, col.gamma_multiply(0.6)));
+                    if let Some(q) = last.nets[*k].net.points().first() {
+                        l.polyline(&[*q, *b], 0.8, col.with_alpha(150));
                     }
                 }
-                painter.circle_stroke(b, 6.0, Stroke::new(2.0, Color32::WHITE));
+                l.point(*b, 6.0, Color::WHITE);
             }
         }
         // de Casteljau on the composed curve (homogeneous for rational results).
@@ -536,16 +537,12 @@ impl EditorApp {
         let levels = BezierCurve::from_points_unchecked(hom).de_casteljau_levels(view.t);
         let n = levels.len().max(1) as f32;
         for (k, level) in levels.iter().enumerate() {
-            let line: Vec<egui::Pos2> = level
-                .iter()
-                .filter_map(|h| proj.project(h.project()).map(|x| x.0))
-                .collect();
-            let c = Color32::from_rgb(255, (120.0 + 120.0 * k as f32 / n) as u8, 60)
-                .gamma_multiply(0.7);
+            let line: Vec<DVec3> = level.iter().map(|h| h.project()).collect();
+            let c = Color::rgb(255, (120.0 + 120.0 * k as f32 / n) as u8, 60).with_alpha(180);
             if line.len() > 1 {
-                painter.add(egui::Shape::line(line, Stroke::new(0.8, c)));
+                l.polyline(&line, 0.8, c);
             } else if let Some(&q) = line.first() {
-                painter.circle_filled(q, 5.0, Color32::from_rgb(255, 240, 80));
+                l.point(q, 5.0, Color::rgb(255, 240, 80));
             }
         }
     }

@@ -10,6 +10,7 @@
 //! egui_kittest tests (no GPU) both call it.
 
 mod compute;
+pub mod dl_view;
 mod domain;
 mod files;
 mod inspector;
@@ -17,6 +18,9 @@ mod menu;
 mod view3d;
 
 pub use compute::{ComposedCurve, Composer};
+pub use dl_view::{
+    DlInteraction, DlResponse, DlView, Navigation, PlaneNav, ScreenProjector, orbit_camera,
+};
 pub use domain::DomainMap;
 pub use files::{Autosave, FileDialog, FileDialogKind, examples};
 

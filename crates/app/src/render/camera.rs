@@ -86,7 +86,7 @@ impl Camera {
 }
 
 /// A camera prepared for one drawing area: projects world points to pixels.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Projector {
     eye: DVec3,
     axes: [DVec3; 3],
@@ -134,6 +134,73 @@ impl Projector {
         }
         let px = self.centre + DVec2::new(c.x / d, -c.y / d) * self.scale;
         Some((px, d))
+    }
+
+    /// A world direction (a normal) in camera coordinates.
+    pub fn normal_to_camera(&self, n: DVec3) -> DVec3 {
+        DVec3::new(
+            self.axes[0].dot(n),
+            self.axes[1].dot(n),
+            self.axes[2].dot(n),
+        )
+    }
+
+    /// n·l for a unit normal `n` in camera coordinates and the (unit) light direction.
+    pub fn light_dot(&self, n: DVec3) -> f64 {
+        n.dot(self.light)
+    }
+
+    /// The light direction in camera coordinates (unit).
+    pub fn light(&self) -> DVec3 {
+        self.light
+    }
+
+    /// The ambient share of the shading.
+    pub fn ambient(&self) -> f64 {
+        self.ambient
+    }
+
+    /// The camera frame (right, up, back) in world coordinates.
+    pub fn axes(&self) -> [DVec3; 3] {
+        self.axes
+    }
+
+    /// The eye position.
+    pub fn eye(&self) -> DVec3 {
+        self.eye
+    }
+
+    /// Pixels per unit of x_cam/d.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The pixel centre of the drawing area.
+    pub fn centre(&self) -> DVec2 {
+        self.centre
+    }
+
+    /// The Lambert factor ambient + (1 − ambient)·|n·l| for a unit normal in camera
+    /// coordinates (two-sided; a zero normal gets the ambient share only).
+    pub fn lambert_normal(&self, n: DVec3) -> f64 {
+        let diffuse = if n.is_finite() {
+            n.dot(self.light).abs().min(1.0)
+        } else {
+            0.0
+        };
+        self.ambient + (1.0 - self.ambient) * diffuse
+    }
+
+    /// The world displacement that moves a point at depth `depth` by `delta` pixels: in the
+    /// plane facing the camera, or (with `along_view`) along the viewing direction by the
+    /// vertical part of `delta` (an upward drag moves away from the eye).
+    pub fn unproject_delta(&self, delta: DVec2, depth: f64, along_view: bool) -> DVec3 {
+        let s = depth.max(self.near) / self.scale;
+        if along_view {
+            -self.axes[2] * (-delta.y) * s
+        } else {
+            (self.axes[0] * delta.x - self.axes[1] * delta.y) * s
+        }
     }
 
     /// The Lambert factor ambient + (1 − ambient)·|n·l| of a triangle given in camera

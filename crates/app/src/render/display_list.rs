@@ -97,12 +97,31 @@ pub enum View {
 }
 
 /// How a triangle mesh is coloured.
+///
+/// The formulas use the unit normal n in camera coordinates (x right, y up, z towards the
+/// viewer) and the camera's light direction l (see [`super::camera`]); every back end
+/// evaluates the same function ([`super::frame::shade`]): the tiny-skia raster and the SVG
+/// once per triangle (at the mean of its vertex normals), the wgpu window per pixel.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shading {
     /// The mesh colour unchanged.
     Flat,
     /// Two-sided Lambert shading by the camera's light: colour × (ambient + (1 − ambient)·|n·l|).
     Lambert,
+    /// Zebra stripes (reflection lines): the view direction v = (0, 0, 1) reflected in the
+    /// surface, r = 2(n·v)n − v, and the stripe index ⌊stripes · φ/π⌋ of its angle
+    /// φ = atan2(r_y, r_z) ∈ (−π, π] around the camera's x axis decides dark or light. The
+    /// stripes are continuous across a G¹ (tangent-continuous) join and break at a crease.
+    Zebra {
+        /// Stripes per half turn of the reflected direction.
+        stripes: u32,
+    },
+    /// Isophotes: bands of equal |n·l| (light direction l): the band ⌊bands · |n·l|⌋
+    /// alternates dark and light, so band edges are the isophote curves |n·l| = k/bands.
+    Isophote {
+        /// Number of bands in 0 ≤ |n·l| ≤ 1.
+        bands: u32,
+    },
 }
 
 /// Where a label sits relative to its anchor point.
@@ -166,6 +185,9 @@ pub enum Item {
     Mesh {
         /// Vertex positions in world coordinates.
         positions: Vec<DVec3>,
+        /// Unit vertex normals in world coordinates (same length as `positions`); `None`:
+        /// each triangle's own plane normal is used.
+        normals: Option<Vec<DVec3>>,
         /// Triangles as indices into `positions`.
         triangles: Vec<[u32; 3]>,
         /// Base colour.
@@ -332,6 +354,7 @@ impl DisplayList {
     ) -> &mut Self {
         self.push(Item::Mesh {
             positions,
+            normals: None,
             triangles,
             color,
             shading,
@@ -363,6 +386,38 @@ impl DisplayList {
             }
         }
         self.mesh(positions, triangles, color, Shading::Lambert)
+    }
+
+    /// Appends the mesh of a (g+1)×(g+1) grid of points, row-major (`points[i*(g+1)+j]`),
+    /// with optional vertex normals (two triangles per grid cell).
+    pub fn grid_mesh(
+        &mut self,
+        points: Vec<DVec3>,
+        normals: Option<Vec<DVec3>>,
+        g: usize,
+        color: Color,
+        shading: Shading,
+    ) -> &mut Self {
+        let n = g + 1;
+        if g == 0 || points.len() != n * n {
+            return self;
+        }
+        let normals = normals.filter(|v| v.len() == points.len());
+        let idx = |i: usize, j: usize| (i * n + j) as u32;
+        let mut triangles = Vec::with_capacity(2 * g * g);
+        for i in 0..g {
+            for j in 0..g {
+                triangles.push([idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)]);
+                triangles.push([idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)]);
+            }
+        }
+        self.push(Item::Mesh {
+            positions: points,
+            normals,
+            triangles,
+            color,
+            shading,
+        })
     }
 
     /// Appends `lines + 1` isoparametric lines in each direction of a parametric patch

@@ -43,6 +43,36 @@ impl RenderOptions {
     }
 }
 
+/// What [`Frame::build_with`] produces besides the defaults of [`Frame::build`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BuildFlags {
+    /// Lay out text as glyph outlines (the raster and SVG need them; a window that draws
+    /// text with its own fonts does not).
+    pub text_outlines: bool,
+    /// Emit the triangles of meshes (a window that draws meshes on the GPU leaves them out).
+    pub meshes: bool,
+    /// Width and height of the drawing area as floats (overrides `RenderOptions` for the
+    /// mapping, so a window rectangle of fractional size maps exactly); `None`: the image size.
+    pub area: Option<DVec2>,
+    /// Margin around the drawing area in pixels (`None`: [`MARGIN`]).
+    pub margin: Option<f32>,
+    /// In 3D, paint points after every triangle and line (not depth-sorted): an editor's
+    /// handles stay visible and pickable behind a surface.
+    pub points_on_top: bool,
+}
+
+impl Default for BuildFlags {
+    fn default() -> Self {
+        BuildFlags {
+            text_outlines: true,
+            meshes: true,
+            area: None,
+            margin: None,
+            points_on_top: false,
+        }
+    }
+}
+
 /// A primitive in pixel coordinates (y down).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Prim {
@@ -77,12 +107,21 @@ pub enum Prim {
         /// Outline colour (1 px).
         outline: Color,
     },
-    /// Text as filled outlines.
+    /// Text: as filled outlines (`path`, empty without [`BuildFlags::text_outlines`]) and as
+    /// the string with its placement, for back ends with their own fonts.
     Text {
         /// The outline path.
         path: Vec<PathCmd>,
         /// Fill colour.
         color: Color,
+        /// The text.
+        text: String,
+        /// The reference point: `align` decides where it is on the line; y is the baseline.
+        anchor: DVec2,
+        /// Text height in pixels.
+        size: f32,
+        /// 0 left, 0.5 centre, 1 right.
+        align: f32,
     },
 }
 
@@ -97,23 +136,52 @@ pub struct Frame {
     pub background: Color,
     /// Primitives, back to front.
     pub prims: Vec<Prim>,
+    /// The mapping from world to pixel coordinates that was used (for picking).
+    pub mapper: ViewMapper,
 }
 
 /// How the view maps world points into the drawing area.
-enum Mapper {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViewMapper {
+    /// A 2D view: pixel = centre_px + scale·(p − centre_world), y flipped.
     Plane {
+        /// World point at the centre of the area.
         centre_world: DVec2,
+        /// Pixel centre of the area.
         centre_px: DVec2,
+        /// Pixels per world unit.
         scale: f64,
     },
+    /// A 3D view through a prepared camera.
     Camera(Projector),
 }
 
-impl Mapper {
-    /// Pixel position and depth, `None` if not visible (behind the camera, not finite).
-    fn map(&self, p: DVec3) -> Option<(DVec2, f64)> {
+impl ViewMapper {
+    /// The mapper of `view` for the drawing area with top-left `origin` and size `size`.
+    pub fn new(view: &View, origin: DVec2, size: DVec2) -> Self {
+        match view {
+            View::Plane { min, max } => {
+                let extent = (*max - *min).abs().max(DVec2::splat(1e-12));
+                let scale = (size.x / extent.x).min(size.y / extent.y);
+                ViewMapper::Plane {
+                    centre_world: (*min + *max) * 0.5,
+                    centre_px: origin + size * 0.5,
+                    scale: if scale.is_finite() && scale > 0.0 {
+                        scale
+                    } else {
+                        1.0
+                    },
+                }
+            }
+            View::Camera(cam) => ViewMapper::Camera(Projector::new(cam, origin, size)),
+        }
+    }
+
+    /// Pixel position and depth (0 in 2D), `None` if not visible (behind the camera, not
+    /// finite).
+    pub fn map(&self, p: DVec3) -> Option<(DVec2, f64)> {
         let r = match self {
-            Mapper::Plane {
+            ViewMapper::Plane {
                 centre_world,
                 centre_px,
                 scale,
@@ -121,70 +189,146 @@ impl Mapper {
                 let d = (p.truncate() - *centre_world) * *scale;
                 Some((*centre_px + DVec2::new(d.x, -d.y), 0.0))
             }
-            Mapper::Camera(proj) => proj.project(p),
+            ViewMapper::Camera(proj) => proj.project(p),
         };
         r.filter(|(q, d)| q.is_finite() && d.is_finite())
+    }
+
+    /// The world displacement that moves a point at depth `depth` by `delta` pixels on the
+    /// screen: in the plane facing the camera (2D: in the xy-plane). With `along_view`, the
+    /// vertical component of `delta` moves along the viewing direction instead (an upward
+    /// drag moves away from the viewer).
+    pub fn unproject_delta(&self, delta: DVec2, depth: f64, along_view: bool) -> DVec3 {
+        match self {
+            ViewMapper::Plane { scale, .. } => DVec3::new(delta.x, -delta.y, 0.0) / *scale,
+            ViewMapper::Camera(proj) => proj.unproject_delta(delta, depth, along_view),
+        }
+    }
+
+    /// Whether this is a 3D view.
+    pub fn is_3d(&self) -> bool {
+        matches!(self, ViewMapper::Camera(_))
+    }
+}
+
+/// The colour of a triangle (or, on the GPU, of a pixel) of a mesh with base colour `base`
+/// shaded by `shading`, for the unit normal `n` in camera coordinates (see [`Shading`]).
+/// In a 2D view (no camera) every shading is flat.
+pub fn shade(shading: Shading, base: Color, n: DVec3, proj: Option<&Projector>) -> Color {
+    let Some(proj) = proj else { return base };
+    let n = if n.is_finite() { n } else { DVec3::ZERO };
+    match shading {
+        Shading::Flat => base,
+        Shading::Lambert => base.scaled(proj.lambert_normal(n)),
+        Shading::Zebra { stripes } => {
+            // r = 2(n·v)n − v with v = (0, 0, 1).
+            let r = n * (2.0 * n.z) - DVec3::Z;
+            let phi = r.y.atan2(r.z);
+            let k = (stripes.max(1) as f64 * phi / std::f64::consts::PI).floor() as i64;
+            let light = proj.lambert_normal(n);
+            if k.rem_euclid(2) == 0 {
+                Color::rgb(245, 245, 245)
+                    .scaled(0.55 + 0.45 * light)
+                    .with_alpha(base.a)
+            } else {
+                Color::rgb(25, 25, 30).with_alpha(base.a)
+            }
+        }
+        Shading::Isophote { bands } => {
+            let c = proj.light_dot(n).abs();
+            let k = (bands.max(1) as f64 * c).floor() as i64;
+            let f = proj.lambert_normal(n);
+            if k.rem_euclid(2) == 0 {
+                base.scaled(f)
+            } else {
+                base.scaled(0.45 * f)
+            }
+        }
     }
 }
 
 impl Frame {
-    /// Projects `list` for an image of the size in `opts`.
+    /// Projects `list` for an image of the size in `opts` (text as outlines, meshes
+    /// included).
     pub fn build(list: &DisplayList, opts: &RenderOptions) -> Frame {
-        let (w, h) = (opts.width as f32, opts.height as f32);
+        Frame::build_with(list, opts, &BuildFlags::default())
+    }
+
+    /// Projects `list` with the choices in `flags`.
+    pub fn build_with(list: &DisplayList, opts: &RenderOptions, flags: &BuildFlags) -> Frame {
+        let (w, h) = match flags.area {
+            Some(a) => (a.x as f32, a.y as f32),
+            None => (opts.width as f32, opts.height as f32),
+        };
+        let margin = flags.margin.unwrap_or(MARGIN).max(0.0);
         let mut prims = Vec::new();
         let mut text_prims = Vec::new();
+        let text_prim = |t: &str, size: f32, x: f32, y: f32, align: f32, color: Color| Prim::Text {
+            path: if flags.text_outlines {
+                text::layout(t, size, x, y, align)
+            } else {
+                Vec::new()
+            },
+            color,
+            text: t.to_string(),
+            anchor: DVec2::new(x as f64, y as f64),
+            size,
+            align,
+        };
 
         // Text bands.
-        let mut top = MARGIN;
-        let mut bottom = h - MARGIN;
+        let mut top = margin;
+        let mut bottom = h - margin;
         if opts.titles {
             if let Some(title) = list.title.as_deref().filter(|t| !t.is_empty()) {
                 let baseline = top + text::ascent(TITLE_SIZE);
-                text_prims.push(Prim::Text {
-                    path: text::layout(title, TITLE_SIZE, MARGIN, baseline, 0.0),
-                    color: Color::INK,
-                });
+                text_prims.push(text_prim(
+                    title,
+                    TITLE_SIZE,
+                    margin,
+                    baseline,
+                    0.0,
+                    Color::INK,
+                ));
                 top += TITLE_SIZE * 1.35;
             }
             if let Some(caption) = list.caption.as_deref().filter(|t| !t.is_empty()) {
-                let lines = text::wrap(caption, CAPTION_SIZE, w - 2.0 * MARGIN);
+                let lines = text::wrap(caption, CAPTION_SIZE, w - 2.0 * margin);
                 let line_h = CAPTION_SIZE * 1.3;
                 let first = bottom - line_h * lines.len() as f32;
                 for (i, line) in lines.iter().enumerate() {
                     let baseline = first + line_h * i as f32 + text::ascent(CAPTION_SIZE);
-                    text_prims.push(Prim::Text {
-                        path: text::layout(line, CAPTION_SIZE, MARGIN, baseline, 0.0),
-                        color: Color::rgb(70, 70, 85),
-                    });
+                    text_prims.push(text_prim(
+                        line,
+                        CAPTION_SIZE,
+                        margin,
+                        baseline,
+                        0.0,
+                        Color::rgb(70, 70, 85),
+                    ));
                 }
-                bottom = first - MARGIN * 0.5;
+                bottom = first - margin * 0.5;
             }
         }
-        let origin = DVec2::new(MARGIN as f64, top as f64);
+        let origin = DVec2::new(margin as f64, top as f64);
         let size = DVec2::new(
-            (w - 2.0 * MARGIN).max(1.0) as f64,
+            (w - 2.0 * margin).max(1.0) as f64,
             (bottom - top).max(1.0) as f64,
         );
 
-        let mapper = match &list.view {
-            View::Plane { min, max } => {
-                let extent = (*max - *min).abs().max(DVec2::splat(1e-12));
-                let scale = (size.x / extent.x).min(size.y / extent.y);
-                Mapper::Plane {
-                    centre_world: (*min + *max) * 0.5,
-                    centre_px: origin + size * 0.5,
-                    scale: if scale.is_finite() { scale } else { 1.0 },
-                }
-            }
-            View::Camera(cam) => Mapper::Camera(Projector::new(cam, origin, size)),
+        let mapper = ViewMapper::new(&list.view, origin, size);
+        let projector = match &mapper {
+            ViewMapper::Camera(p) => Some(p),
+            ViewMapper::Plane { .. } => None,
         };
 
         // Triangles first, depth-sorted (far first) in 3D; the sort is stable, so 2D meshes
         // keep list order.
         let mut tris: Vec<(f64, Prim)> = Vec::new();
-        for item in &list.items {
+        for item in list.items.iter().filter(|_| flags.meshes) {
             if let Item::Mesh {
                 positions,
+                normals,
                 triangles,
                 color,
                 shading,
@@ -205,20 +349,29 @@ impl Frame {
                     else {
                         continue;
                     };
-                    let shade = match (&mapper, shading) {
-                        (Mapper::Camera(proj), Shading::Lambert) => proj.lambert(
-                            proj.to_camera(v[0]),
-                            proj.to_camera(v[1]),
-                            proj.to_camera(v[2]),
-                        ),
-                        _ => 1.0,
+                    let shaded = match projector {
+                        Some(proj) if *shading != Shading::Flat => {
+                            let n = normals
+                                .as_ref()
+                                .and_then(|ns| {
+                                    let s = t
+                                        .iter()
+                                        .map(|&i| ns.get(i as usize).copied())
+                                        .sum::<Option<DVec3>>()?;
+                                    s.try_normalize()
+                                })
+                                .or_else(|| (v[1] - v[0]).cross(v[2] - v[0]).try_normalize())
+                                .unwrap_or(DVec3::ZERO);
+                            shade(*shading, *color, proj.normal_to_camera(n), Some(proj))
+                        }
+                        _ => *color,
                     };
                     let depth = (m[0].1 + m[1].1 + m[2].1) / 3.0;
                     tris.push((
                         depth,
                         Prim::Triangle {
                             p: [m[0].0, m[1].0, m[2].0],
-                            color: color.scaled(shade),
+                            color: shaded,
                         },
                     ));
                 }
@@ -228,7 +381,7 @@ impl Frame {
         // segment), pulled towards the camera by a small bias so that lines lying on a surface
         // stay in front of the triangles they lie on; in 2D they are painted after the
         // triangles in list order.
-        let three_d = matches!(mapper, Mapper::Camera(_));
+        let three_d = mapper.is_3d();
         let bias = if three_d {
             list.bounds()
                 .map_or(0.0, |(lo, hi)| DEPTH_BIAS * (hi - lo).length())
@@ -236,8 +389,11 @@ impl Frame {
             0.0
         };
         let mut overlay: Vec<Prim> = Vec::new();
+        let mut on_top: Vec<Prim> = Vec::new();
         let mut emit = |depth: f64, prim: Prim| {
-            if three_d {
+            if three_d && flags.points_on_top && matches!(prim, Prim::Disc { .. }) {
+                on_top.push(prim);
+            } else if three_d {
                 tris.push((depth - bias, prim));
             } else {
                 overlay.push(prim);
@@ -322,10 +478,7 @@ impl Frame {
                             c.x as f32 + placement.offset.0,
                             c.y as f32 + placement.offset.1,
                         );
-                        labels.push(Prim::Text {
-                            path: text::layout(t, *size, x, y, placement.align),
-                            color: *color,
-                        });
+                        labels.push(text_prim(t, *size, x, y, placement.align, *color));
                     }
                 }
                 Item::Mesh { .. } => {}
@@ -334,6 +487,7 @@ impl Frame {
         tris.sort_by(|a, b| b.0.total_cmp(&a.0));
         prims.extend(tris.into_iter().map(|(_, p)| p));
         prims.extend(overlay);
+        prims.extend(on_top);
         prims.extend(labels);
         prims.extend(text_prims);
         Frame {
@@ -341,6 +495,7 @@ impl Frame {
             height: opts.height,
             background: list.background,
             prims,
+            mapper,
         }
     }
 }

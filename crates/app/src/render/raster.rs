@@ -144,7 +144,7 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
                     pm.stroke_path(&path, &paint(*outline), &stroke, id, None);
                 }
             }
-            Prim::Text { path, color } => {
+            Prim::Text { path, color, .. } => {
                 if let Some(p) = text_path(path) {
                     pm.fill_path(&p, &paint(*color), FillRule::Winding, id, None);
                 }

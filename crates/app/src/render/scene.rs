@@ -72,7 +72,7 @@ pub struct SceneOptions {
 pub struct Scene {
     /// The document.
     pub document: Document,
-    /// What the scene illustrates (the `"caption"` field; not part of the document model).
+    /// What the scene illustrates (the document's `"caption"` field, when not empty).
     pub caption: Option<String>,
 }
 
@@ -80,10 +80,7 @@ impl Scene {
     /// Parses a scene file (a document with an optional `"caption"` string).
     pub fn from_json(text: &str) -> Result<Scene, SceneError> {
         let document = Document::from_json(text).map_err(|e| SceneError(e.to_string()))?;
-        let caption = serde_json::from_str::<serde_json::Value>(text)
-            .ok()
-            .and_then(|v| v.get("caption")?.as_str().map(str::to_string))
-            .filter(|c| !c.is_empty());
+        let caption = Some(document.caption.clone()).filter(|c| !c.is_empty());
         Ok(Scene { document, caption })
     }
 
@@ -142,13 +139,13 @@ fn tensor3(what: &str, t: &TensorJson) -> Result<(TensorMap<DVec3>, usize), Scen
     Ok((map, dim))
 }
 
-/// A Bézier domain curve as a `blossom` map and inner map (K = 2).
+/// A Bézier domain curve as a `blossom` map (the conversion lives with the document).
 fn curve_map(c: &CurveNet) -> blossom::Result<TensorMap<DVec2>> {
-    TensorMap::new(vec![c.degree()], c.points.clone(), c.weights.clone())
+    c.bezier_map()
 }
 
 fn curve_inner(c: &CurveNet) -> blossom::Result<InnerMap> {
-    curve_map(c).map(|m| InnerMap::from_map(&m))
+    c.inner_map()
 }
 
 /// A B-spline, rational ones in homogeneous form.
@@ -397,12 +394,7 @@ pub fn display_list_from_document(
                         "{what}.object: a surface has 2 parameters"
                     )));
                 }
-                let map = TensorMap::new(
-                    vec![net.degree.0, net.degree.1],
-                    net.points.clone(),
-                    net.weights.clone(),
-                )
-                .map_err(|e| err(&what, e))?;
+                let map = net.tensor_map().map_err(|e| err(&what, e))?;
                 let planar = net.dim == 2;
                 let f = |u: f64, v: f64| map.eval(&[u, v]).unwrap_or(DVec3::ZERO);
                 if planar {
@@ -730,6 +722,7 @@ pub fn display_list_from_document(
         }
     };
     list.title = (!doc.title.is_empty()).then(|| doc.title.clone());
+    list.caption = (!doc.caption.is_empty()).then(|| doc.caption.clone());
     Ok(list)
 }
 

@@ -108,7 +108,7 @@ pub fn frame_to_svg(frame: &Frame) -> String {
                 paint_attr(&mut out, "stroke", *outline);
                 out.push_str("/>");
             }
-            Prim::Text { path, color } => {
+            Prim::Text { path, color, .. } => {
                 let _ = write!(out, r#"<path d="{}""#, path_data(path));
                 paint_attr(&mut out, "fill", *color);
                 out.push_str("/>");

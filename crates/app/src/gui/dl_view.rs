@@ -1,0 +1,509 @@
+//! A reusable egui widget that draws a [`DisplayList`] into a rectangle, with camera input:
+//! the editor's window back end of the display list (the same list the tiny-skia raster and
+//! the SVG export draw, so the window, `blossom render` and File ▸ Export show one picture).
+//!
+//! Drawing: [`Frame::build_with`] projects, shades and depth-sorts the list (painter's
+//! algorithm, lines and points depth-sorted with the triangles in 3D), then every primitive is
+//! painted with egui's painter — runs of consecutive triangles as one [`egui::Mesh`], labels
+//! with egui's fonts.
+//!
+//! # Use
+//!
+//! One call for a view with camera input and nothing to pick:
+//!
+//! ```ignore
+//! let mut cam = crate::document::Camera::default();        // yaw, pitch, distance, target
+//! let list: DisplayList = /* build it, any View */;
+//! let out = DlView::new("my_view").show(ui, rect, &list, Navigation::Orbit(&mut cam));
+//! // out.response: the egui response (hover, clicks, drags) of the whole rectangle
+//! // out.projector.project(world) -> Option<(Pos2, depth)>: where a world point was drawn
+//! ```
+//!
+//! With an orbit camera the list's own view is replaced by the camera
+//! ([`orbit_camera`]); with [`Navigation::Plane`] a 2D list is panned and zoomed by a
+//! [`PlaneNav`]; [`Navigation::Fixed`] draws the list's view as it is.
+//!
+//! Three steps when the caller picks things with the primary button (as the 3D views of the
+//! editor drag control points):
+//!
+//! ```ignore
+//! let mut view = DlView::new("view3d").interact(ui, rect);      // the response
+//! let before = view.projector(&list.view, Navigation::Orbit(&mut cam)); // pick with this
+//! let grabbed = view.response.drag_started() && pick(&before, press_pos).is_some();
+//! view.navigate(ui, Navigation::Orbit(&mut cam), !grabbed_or_dragging); // orbit/pan/zoom
+//! let list = build_list(&cam);                                   // with the updated camera
+//! let projector = view.paint(ui, &list);                         // what was drawn
+//! ```
+//!
+//! Input: primary drag orbits (unless the caller owns the primary button), secondary or
+//! middle drag pans, the wheel (or pinch) zooms; in 2D, primary drag pans too.
+
+use crate::document::Camera as OrbitCamera;
+use crate::render::camera::Camera;
+use crate::render::display_list::{Color, DisplayList, View};
+use crate::render::frame::{BuildFlags, Frame, Prim, RenderOptions, ViewMapper};
+use blossom::glam::{DVec2, DVec3};
+use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
+
+/// Vertical field of view of the editor's 3D views, degrees.
+pub const FOV_DEG: f64 = 35.0;
+
+/// The render camera of an orbit camera (eye on the sphere of radius `distance` around
+/// `target` at azimuth `yaw` and elevation `pitch`, z up, [`FOV_DEG`]).
+pub fn orbit_camera(cam: &OrbitCamera) -> Camera {
+    Camera::orbit(
+        DVec3::from_array(cam.target),
+        cam.distance.max(1e-3),
+        cam.yaw.to_degrees(),
+        cam.pitch.to_degrees(),
+        FOV_DEG,
+    )
+}
+
+/// Pan and zoom of a 2D list: the visible rectangle is the list's [`View::Plane`] moved by
+/// `pan` (world units) and shrunk by `zoom` about its centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaneNav {
+    /// World offset of the centre.
+    pub pan: DVec2,
+    /// Magnification (1 = the list's own rectangle).
+    pub zoom: f64,
+}
+
+impl Default for PlaneNav {
+    fn default() -> Self {
+        PlaneNav {
+            pan: DVec2::ZERO,
+            zoom: 1.0,
+        }
+    }
+}
+
+impl PlaneNav {
+    /// The list's plane view after this pan and zoom (other views unchanged).
+    pub fn apply(&self, view: &View) -> View {
+        match view {
+            View::Plane { min, max } => {
+                let c = (*min + *max) * 0.5 + self.pan;
+                let half = (*max - *min) * 0.5 / self.zoom.max(1e-9);
+                View::Plane {
+                    min: c - half,
+                    max: c + half,
+                }
+            }
+            other => other.clone(),
+        }
+    }
+}
+
+/// Which camera state the widget's input edits.
+#[derive(Debug)]
+pub enum Navigation<'a> {
+    /// A 3D orbit camera: it replaces the list's view.
+    Orbit(&'a mut OrbitCamera),
+    /// Pan and zoom of a 2D list.
+    Plane(&'a mut PlaneNav),
+    /// No camera input; the list's view as it is.
+    Fixed,
+}
+
+impl Navigation<'_> {
+    /// The view to draw for a list whose own view is `view`.
+    pub fn view_for(&self, view: &View) -> View {
+        match self {
+            Navigation::Orbit(cam) => View::Camera(orbit_camera(cam)),
+            Navigation::Plane(nav) => nav.apply(view),
+            Navigation::Fixed => view.clone(),
+        }
+    }
+}
+
+/// Maps world points to the screen positions where a [`DlView`] draws them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScreenProjector {
+    /// The frame's mapping (pixels relative to the widget rectangle's top-left corner).
+    pub mapper: ViewMapper,
+    /// The widget rectangle's top-left corner on the screen.
+    pub offset: egui::Vec2,
+}
+
+impl ScreenProjector {
+    /// Screen position and depth (0 in 2D) of a world point; `None` behind the camera.
+    pub fn project(&self, p: DVec3) -> Option<(Pos2, f64)> {
+        self.mapper.map(p).map(|(q, d)| (to_pos(q, self.offset), d))
+    }
+
+    /// The world displacement that moves a point at depth `depth` by the screen vector
+    /// `delta` (in the plane facing the camera; `along_view`: in depth, upward = away).
+    pub fn unproject_delta(&self, delta: egui::Vec2, depth: f64, along_view: bool) -> DVec3 {
+        self.mapper.unproject_delta(
+            DVec2::new(delta.x as f64, delta.y as f64),
+            depth,
+            along_view,
+        )
+    }
+
+    /// The world point of a screen position in a 2D view (`None` in 3D).
+    pub fn unproject_plane(&self, pos: Pos2) -> Option<DVec2> {
+        match self.mapper {
+            ViewMapper::Plane {
+                centre_world,
+                centre_px,
+                scale,
+            } => {
+                let q = DVec2::new(
+                    (pos.x - self.offset.x) as f64,
+                    (pos.y - self.offset.y) as f64,
+                ) - centre_px;
+                Some(centre_world + DVec2::new(q.x, -q.y) / scale)
+            }
+            ViewMapper::Camera(_) => None,
+        }
+    }
+
+    /// The index of the world point nearest to the screen position `pos` within `radius`
+    /// pixels (nearest to the viewer among equally near ones).
+    pub fn pick(&self, points: &[DVec3], pos: Pos2, radius: f32) -> Option<usize> {
+        let mut best: Option<(usize, f32, f64)> = None;
+        for (i, p) in points.iter().enumerate() {
+            if let Some((q, d)) = self.project(*p) {
+                let dist = q.distance(pos);
+                let better = match best {
+                    None => dist <= radius,
+                    Some((_, bd, bz)) => dist < bd - 0.5 || (dist <= bd + 0.5 && d < bz),
+                };
+                if better && dist <= radius {
+                    best = Some((i, dist, d));
+                }
+            }
+        }
+        best.map(|b| b.0)
+    }
+}
+
+fn to_pos(q: DVec2, offset: egui::Vec2) -> Pos2 {
+    egui::pos2(q.x as f32 + offset.x, q.y as f32 + offset.y)
+}
+
+/// The egui colour of a display-list colour (straight alpha → premultiplied).
+pub fn color32(c: Color) -> Color32 {
+    Color32::from_rgba_unmultiplied(c.r, c.g, c.b, c.a)
+}
+
+/// The display-list colour of an egui colour.
+pub fn from_color32(c: Color32) -> Color {
+    let [r, g, b, a] = c.to_srgba_unmultiplied();
+    Color::rgba(r, g, b, a)
+}
+
+/// A display-list view widget (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct DlView {
+    id: egui::Id,
+    label: String,
+    margin: f32,
+    points_on_top: bool,
+}
+
+/// What [`DlView::show`] returns.
+#[derive(Debug, Clone)]
+pub struct DlResponse {
+    /// The response of the whole rectangle (click and drag sense).
+    pub response: egui::Response,
+    /// Where world points were drawn.
+    pub projector: ScreenProjector,
+    /// Whether the camera changed this frame.
+    pub camera_changed: bool,
+}
+
+/// A [`DlView`] between [`DlView::interact`] and [`DlView::paint`].
+#[derive(Debug, Clone)]
+pub struct DlInteraction {
+    /// The response of the rectangle.
+    pub response: egui::Response,
+    /// The rectangle.
+    pub rect: Rect,
+    view: DlView,
+    view_override: Option<View>,
+}
+
+impl DlView {
+    /// A view whose egui id is derived from `id_salt` (unique per view on screen).
+    pub fn new(id_salt: impl std::hash::Hash + std::fmt::Debug) -> Self {
+        DlView {
+            id: egui::Id::unique(("blossom_dl_view", id_salt)),
+            label: "view".into(),
+            margin: 0.0,
+            points_on_top: false,
+        }
+    }
+
+    /// The accessible label of the canvas (kittest finds the view by it).
+    pub fn label(mut self, label: impl Into<String>) -> Self {
+        self.label = label.into();
+        self
+    }
+
+    /// Inner margin in pixels between the rectangle and the drawing area (default 0).
+    pub fn margin(mut self, margin: f32) -> Self {
+        self.margin = margin;
+        self
+    }
+
+    /// In 3D, paint points (handles) on top of everything instead of depth-sorting them.
+    pub fn points_on_top(mut self, on_top: bool) -> Self {
+        self.points_on_top = on_top;
+        self
+    }
+
+    /// Draws `list` into `rect` with camera input from `nav`; primary drag navigates.
+    pub fn show(
+        self,
+        ui: &mut egui::Ui,
+        rect: Rect,
+        list: &DisplayList,
+        mut nav: Navigation<'_>,
+    ) -> DlResponse {
+        let mut it = self.interact(ui, rect);
+        let camera_changed = it.navigate(ui, &mut nav, &list.view, true);
+        it.set_view(nav.view_for(&list.view));
+        let projector = it.paint(ui, list);
+        DlResponse {
+            response: it.response,
+            projector,
+            camera_changed,
+        }
+    }
+
+    /// Step 1: registers the rectangle for clicks and drags.
+    pub fn interact(self, ui: &mut egui::Ui, rect: Rect) -> DlInteraction {
+        let response = ui.interact(rect, self.id, Sense::click_and_drag());
+        let label = self.label.clone();
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, &label));
+        DlInteraction {
+            response,
+            rect,
+            view: self,
+            view_override: None,
+        }
+    }
+}
+
+impl DlInteraction {
+    fn flags(&self) -> (RenderOptions, BuildFlags) {
+        let size = self.rect.size();
+        let opts = RenderOptions {
+            width: size.x.max(1.0).ceil() as u32,
+            height: size.y.max(1.0).ceil() as u32,
+            titles: false,
+        };
+        let flags = BuildFlags {
+            text_outlines: false,
+            meshes: true,
+            area: Some(DVec2::new(size.x as f64, size.y as f64)),
+            margin: Some(self.view.margin),
+            points_on_top: self.view.points_on_top,
+        };
+        (opts, flags)
+    }
+
+    /// The projector of `view` (for example the view before this frame's navigation, to
+    /// pick what the user pressed on).
+    pub fn projector_for(&self, view: &View) -> ScreenProjector {
+        let m = self.view.margin as f64;
+        let size = self.rect.size();
+        let area = DVec2::new(
+            (size.x as f64 - 2.0 * m).max(1.0),
+            (size.y as f64 - 2.0 * m).max(1.0),
+        );
+        ScreenProjector {
+            mapper: ViewMapper::new(view, DVec2::splat(m), area),
+            offset: self.rect.min.to_vec2(),
+        }
+    }
+
+    /// The projector of a list with own view `view` under navigation `nav`.
+    pub fn projector(&self, view: &View, nav: &Navigation<'_>) -> ScreenProjector {
+        self.projector_for(&nav.view_for(view))
+    }
+
+    /// Step 2: applies orbit (primary drag, when `primary` is true), pan (secondary or
+    /// middle drag; in 2D also primary) and zoom (wheel, pinch) to `nav`. Returns whether the
+    /// camera changed. `list_view` is the list's own view (the base of a plane pan/zoom).
+    pub fn navigate(
+        &mut self,
+        ui: &egui::Ui,
+        nav: &mut Navigation<'_>,
+        list_view: &View,
+        primary: bool,
+    ) -> bool {
+        let r = &self.response;
+        let delta = r.drag_delta();
+        let prim = primary && r.dragged_by(egui::PointerButton::Primary);
+        let pan = r.dragged_by(egui::PointerButton::Secondary)
+            || r.dragged_by(egui::PointerButton::Middle);
+        let (scroll, pinch) = if r.hovered() {
+            ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()))
+        } else {
+            (0.0, 1.0)
+        };
+        let zoom = (scroll as f64 * 0.003).exp() * pinch as f64;
+        let mut changed = false;
+        match nav {
+            Navigation::Orbit(cam) => {
+                if prim && delta != egui::Vec2::ZERO {
+                    cam.yaw -= delta.x as f64 * 0.01;
+                    cam.pitch = (cam.pitch + delta.y as f64 * 0.01).clamp(-1.55, 1.55);
+                    changed = true;
+                }
+                if pan && delta != egui::Vec2::ZERO {
+                    let proj = self.projector_for(&View::Camera(orbit_camera(cam)));
+                    let shift = proj.unproject_delta(delta, cam.distance, false);
+                    let t = DVec3::from_array(cam.target) - shift;
+                    if t.is_finite() {
+                        cam.target = t.to_array();
+                        changed = true;
+                    }
+                }
+                if zoom != 1.0 && zoom.is_finite() {
+                    cam.distance = (cam.distance / zoom).clamp(0.05, 100.0);
+                    changed = true;
+                }
+            }
+            Navigation::Plane(p) => {
+                if (prim || pan) && delta != egui::Vec2::ZERO {
+                    // Pixels to world units: the scale of the current plane mapping.
+                    if let ViewMapper::Plane { scale, .. } =
+                        self.projector_for(&p.apply(list_view)).mapper
+                    {
+                        p.pan -= DVec2::new(delta.x as f64, -delta.y as f64) / scale;
+                        changed = true;
+                    }
+                }
+                if zoom != 1.0 && zoom.is_finite() {
+                    p.zoom = (p.zoom * zoom).clamp(0.05, 200.0);
+                    changed = true;
+                }
+            }
+            Navigation::Fixed => {}
+        }
+        changed
+    }
+
+    /// Draws with `view` instead of the list's own view.
+    pub fn set_view(&mut self, view: View) {
+        self.view_override = Some(view);
+    }
+
+    /// Step 3: paints `list` (with the view of [`DlInteraction::set_view`] if given) and
+    /// returns where world points were drawn.
+    pub fn paint(&self, ui: &egui::Ui, list: &DisplayList) -> ScreenProjector {
+        let (opts, flags) = self.flags();
+        let frame = match &self.view_override {
+            Some(v) if *v != list.view => {
+                let mut l = list.clone();
+                l.view = v.clone();
+                Frame::build_with(&l, &opts, &flags)
+            }
+            _ => Frame::build_with(list, &opts, &flags),
+        };
+        let painter = ui.painter_at(self.rect);
+        painter.rect_filled(self.rect, 4.0, color32(list.background));
+        paint_frame(&painter, &frame, self.rect.min.to_vec2());
+        ScreenProjector {
+            mapper: frame.mapper,
+            offset: self.rect.min.to_vec2(),
+        }
+    }
+}
+
+/// Paints a projected frame with egui's painter, its pixel (0, 0) at `offset`.
+pub fn paint_frame(painter: &egui::Painter, frame: &Frame, offset: egui::Vec2) {
+    let mut mesh = egui::Mesh::default();
+    let flush = |mesh: &mut egui::Mesh| {
+        if !mesh.is_empty() {
+            painter.add(egui::Shape::mesh(std::mem::take(mesh)));
+        }
+    };
+    for prim in &frame.prims {
+        match prim {
+            Prim::Triangle { p, color } => {
+                let c = color32(*color);
+                let base = mesh.vertices.len() as u32;
+                for q in p {
+                    mesh.colored_vertex(to_pos(*q, offset), c);
+                }
+                mesh.add_triangle(base, base + 1, base + 2);
+                continue;
+            }
+            _ => flush(&mut mesh),
+        }
+        match prim {
+            Prim::Triangle { .. } => {}
+            Prim::Polyline {
+                points,
+                width,
+                color,
+                closed,
+                dashed,
+            } => {
+                let pts: Vec<Pos2> = points.iter().map(|q| to_pos(*q, offset)).collect();
+                let stroke = Stroke::new(*width, color32(*color));
+                if *dashed {
+                    let mut pts = pts;
+                    if *closed && let Some(first) = pts.first().copied() {
+                        pts.push(first);
+                    }
+                    let w = width.max(1.0);
+                    painter.extend(egui::Shape::dashed_line(&pts, stroke, 4.0 * w, 3.0 * w));
+                } else if *closed {
+                    painter.add(egui::Shape::closed_line(pts, stroke));
+                } else if pts.len() == 2 {
+                    painter.line_segment([pts[0], pts[1]], stroke);
+                } else {
+                    painter.add(egui::Shape::line(pts, stroke));
+                }
+            }
+            Prim::Disc {
+                centre,
+                radius,
+                fill,
+                outline,
+            } => {
+                let c = to_pos(*centre, offset);
+                painter.circle(
+                    c,
+                    *radius,
+                    color32(*fill),
+                    Stroke::new(1.0, color32(*outline)),
+                );
+            }
+            Prim::Text {
+                color,
+                text,
+                anchor,
+                size,
+                align,
+                ..
+            } => {
+                let a = if *align <= 0.25 {
+                    egui::Align::Min
+                } else if *align >= 0.75 {
+                    egui::Align::Max
+                } else {
+                    egui::Align::Center
+                };
+                // The anchor's y is the baseline: place the bottom of the text a little below.
+                let pos = to_pos(*anchor, offset) + egui::vec2(0.0, 0.25 * size);
+                painter.text(
+                    pos,
+                    egui::Align2([a, egui::Align::Max]),
+                    text,
+                    egui::FontId::proportional(size * 1.1),
+                    color32(*color),
+                );
+            }
+        }
+    }
+    flush(&mut mesh);
+}
