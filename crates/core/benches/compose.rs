@@ -11,7 +11,7 @@
 //! name (or part of it) as argument runs only the matching cases.
 
 use blossom::bernstein::bernstein_all_into;
-use blossom::compose::{InnerMap, Method, compose_with, direct::DIRECT_TERM_LIMIT};
+use blossom::compose::{Composer, InnerMap, Method, compose_with, direct::DIRECT_TERM_LIMIT};
 use blossom::glam::{DVec2, DVec3};
 use blossom::point::Hom;
 use blossom::tensor::{TensorMap, TensorNet};
@@ -152,6 +152,8 @@ struct Row {
     name: String,
     degree: Vec<usize>,
     product: f64,
+    reused: f64,
+    cached: f64,
     direct: Option<f64>,
     sampling: f64,
     sampling_fast: f64,
@@ -165,6 +167,21 @@ fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool
     let degree = result.degree().to_vec();
     let product = time_ns(|| {
         black_box(compose_with(black_box(&outer), black_box(&inner), Method::Product).unwrap());
+    });
+    // A caller-held Composer: buffers reused, output into reused vectors; without and with
+    // the inner-map cache (the latter is a drag of the outer net: same inner map every call).
+    let (mut pts, mut w) = (Vec::new(), Vec::new());
+    let mut cold = Composer::without_cache();
+    let reused = time_ns(|| {
+        cold.points_into(black_box(&outer), black_box(&inner), &mut pts, &mut w)
+            .unwrap();
+        black_box(&pts);
+    });
+    let mut warm = Composer::new();
+    let cached = time_ns(|| {
+        warm.points_into(black_box(&outer), black_box(&inner), &mut pts, &mut w)
+            .unwrap();
+        black_box(&pts);
     });
     let g: f64 = inner_deg.iter().map(|d| (d + 1) as f64).product();
     let terms: f64 = outer_deg
@@ -202,6 +219,8 @@ fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool
         name: name.to_string(),
         degree,
         product,
+        reused,
+        cached,
         direct,
         sampling,
         sampling_fast,
@@ -303,16 +322,19 @@ fn main() {
         ),
     ];
     println!(
-        "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}",
+        "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9}",
         "case",
         "degree",
         "product",
+        "reused",
+        "cached",
         "direct",
         "sampling",
         "samp.fast",
         "prod/smp",
         "prod/fast",
-        "dir/prod"
+        "dir/prod",
+        "dir/reuse"
     );
     for (name, run) in cases {
         if !want(name) {
@@ -321,10 +343,12 @@ fn main() {
         let r = run();
         let deg = format!("{:?}", r.degree);
         println!(
-            "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}",
+            "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9}",
             r.name,
             deg,
             fmt_ns(r.product),
+            fmt_ns(r.reused),
+            fmt_ns(r.cached),
             r.direct.map_or("(refused)".to_string(), fmt_ns),
             fmt_ns(r.sampling),
             fmt_ns(r.sampling_fast),
@@ -332,10 +356,15 @@ fn main() {
             format!("{:.2}x", r.product / r.sampling_fast),
             r.direct
                 .map_or("-".to_string(), |d| format!("{:.0}x", d / r.product)),
+            r.direct
+                .map_or("-".to_string(), |d| format!("{:.0}x", d / r.reused)),
         );
     }
     println!(
-        "sampling: outer(inner(t)) at the (degree+1)^J grid with TensorNet::eval_basis; samp.fast: \
-         the same with an allocation-free evaluator. Times are minima over 0.5 ms batches."
+        "product: compose_with(.., Product) (allocates the result); reused: a caller-held \
+         Composer without cache, output into reused vectors; cached: Composer with the inner-map \
+         tables cached (an outer net dragged); sampling: outer(inner(t)) at the (degree+1)^J grid \
+         with TensorNet::eval_basis; samp.fast: the same with an allocation-free evaluator. \
+         Times are minima over 0.5 ms batches."
     );
 }

@@ -22,6 +22,13 @@
 //! compose_with<P: Point>(outer, inner, Method::Product | Method::Direct) -> Result<TensorMap<P>>
 //! compose_polynomial<P: Point, Q: Point>(outer: &TensorNet<P>, inner: &TensorNet<Q>) -> Result<TensorNet<P>>
 //! product::product_net<T: Point>(&TensorNet<T>, &InnerMap) -> Result<TensorNet<T>>   // T = P or Hom<P>
+//! product::product_net_general<T: Point>(..)   // any J; the reference of the curve fast path
+//!
+//! // reusable scratch space, kept across a drag (no allocation once warm, for curves)
+//! Composer::new() / Composer::without_cache() -> Composer
+//! Composer::compose<P>(&mut self, &TensorMap<P>, &InnerMap) -> Result<TensorMap<P>>
+//! Composer::net_into<T>(&mut self, &TensorNet<T>, &InnerMap, &mut Vec<T>) -> Result<()>
+//! Composer::points_into<P>(&mut self, &TensorMap<P>, &InnerMap, &mut Vec<P>, &mut Vec<f64>) -> Result<()>
 //! direct::direct_net<T: Point>(&TensorNet<T>, &InnerMap) -> Result<TensorNet<T>>
 //! teaching<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> Result<Teaching<P>>
 //! ```
@@ -68,10 +75,12 @@
 //! curve of degree n·N (Lasser's Remark 1; DeRose 1988): [`compose_triangle`] with a
 //! [`TriangleMap`] built on [`crate::triangle::TrianglePatch`].
 
+pub mod composer;
 pub mod direct;
 pub mod product;
 pub mod triangle;
 
+pub use composer::Composer;
 pub use direct::{
     AuxNet, Combination, DIRECT_TERM_LIMIT, Stage, TEACHING_LIMIT, Teaching, teaching,
 };
@@ -279,6 +288,10 @@ pub fn compose_with<P: Point>(
     match method {
         Method::Direct => direct::direct(outer, inner),
         Method::Product => {
+            if inner.params() == 1 && outer.params() > 0 {
+                // Curves: the allocation-free path (reads a rational outer net in place).
+                return composer::with_scratch(|c| c.compose(outer, inner));
+            }
             if let (TensorMap::Polynomial(o), false) = (outer, inner.is_rational()) {
                 return Ok(TensorMap::Polynomial(product::product_net(o, inner)?));
             }

@@ -1,0 +1,560 @@
+//! The allocation-free curve path of the `product` algorithm, and [`Composer`], the reusable
+//! scratch space a caller keeps across a drag.
+//!
+//! For a curve as inner map (J = 1, Lasser's Theorems 1 and 3, and every curve into a K-
+//! parameter net) every polynomial of [`super::product`] has one parameter, so the degree
+//! bookkeeping is a scalar and every product is a one-dimensional convolution. This module runs
+//! *exactly the same arithmetic, in the same order* as [`super::product::product_net_general`]
+//! (powers U_d^i, (W − U_d)^k in the scaled Bernstein basis; A_{d,i} = C(l_d, i) U_d^i
+//! (W − U_d)^{l_d−i}; the last outer direction by scaling, the others by the l_d + 1 basis
+//! products or by de Casteljau on polynomials, whichever the same multiply-add count prefers;
+//! binomials C(D, f) divided out at the end), so the results are equal to rounding — in fact
+//! bit for bit; the tests compare both paths on random inputs of every combination. What is
+//! different is only the bookkeeping:
+//!
+//! * every buffer lives in a [`Composer`] and is reused (no allocation once warm — the general
+//!   path made about 25 small allocations per call, which dominated the cubic-into-bicubic case);
+//! * binomial rows C(n, ·) are cached (computing C(18, ·) afresh costs more than a hundred
+//!   divisions);
+//! * optionally ([`Composer::new`]) the inner-map part — the scaled coefficients of U_d and
+//!   W − U_d and the basis polynomials A_{d,i}, the "Bernstein power tables" — is cached and
+//!   reused while the inner map and the outer degrees stay the same (an outer net dragged in
+//!   the editor), keyed by an exact copy of the inner map;
+//! * a rational outer net is read in place (no homogeneous copy), a polynomial outer net with a
+//!   rational inner map is lifted to (b, 1) on the fly.
+//!
+//! [`super::product::product_net`] uses a per-thread [`Composer`] without the inner cache, so
+//! [`super::compose`] gets the fast path too (it allocates only the result).
+
+use super::InnerMap;
+use super::product::{composed_degree, product_net_general};
+use crate::bernstein::{MAX_DEGREE, binomial};
+use crate::point::{Hom, Point};
+use crate::tensor::{RationalTensorNet, TensorMap, TensorNet};
+use crate::{Error, Result};
+
+/// Reusable scratch space (and an optional cache of the inner map's Bernstein power tables)
+/// for composition by the `product` algorithm. Keep one across a drag: after the first call
+/// with a given shape, composing a curve allocates nothing but the result
+/// ([`Composer::compose`]) or nothing at all ([`Composer::net_into`],
+/// [`Composer::points_into`]). Inner maps with J ≥ 2 parameters go to the general path
+/// ([`super::product::product_net_general`]), whose cost there is arithmetic, not allocation.
+///
+/// The results equal [`super::compose`] (the same arithmetic in the same order).
+#[derive(Debug, Clone)]
+pub struct Composer {
+    cache: bool,
+    /// Binomial rows (n, C(n, 0..=n)), computed with [`binomial`].
+    rows: Vec<(usize, Vec<f64>)>,
+    /// Whether `u`, `s`, `basis` hold the tables of the inner map described by the key.
+    valid: bool,
+    key_outer: Vec<usize>,
+    key_n: usize,
+    key_coords: Vec<f64>,
+    key_weights: Option<Vec<f64>>,
+    /// Scaled coefficients of U_d and W − U_d: K rows of N + 1.
+    u: Vec<f64>,
+    s: Vec<f64>,
+    /// A_{d,i} = C(l_d, i) U_d^i (W − U_d)^{l_d − i}: direction d starts at `basis_off[d]`,
+    /// (l_d + 1) rows of l_d·N + 1.
+    basis: Vec<f64>,
+    basis_off: Vec<usize>,
+    /// Powers of U_d and of W − U_d (p^0, …, p^{l_d}, p^i at `offs[i]`).
+    pu: Vec<f64>,
+    ps: Vec<f64>,
+    offs: Vec<usize>,
+    /// Structure-of-arrays polynomials of the contraction, and de Casteljau levels.
+    cur: Vec<f64>,
+    next: Vec<f64>,
+    ca: Vec<f64>,
+    cb: Vec<f64>,
+}
+
+impl Default for Composer {
+    fn default() -> Self {
+        Composer::new()
+    }
+}
+
+/// Adds the product of two polynomials in the scaled one-parameter Bernstein basis (a plain
+/// convolution) to `out` (length ≥ a.len() + b.len() − 1). The same loop as the one-parameter
+/// case of the tensor convolution used by the general path (for a one-term `b` the same sums,
+/// in one loop).
+#[inline]
+fn conv1(a: &[f64], b: &[f64], out: &mut [f64]) {
+    if let [y] = b {
+        for (o, &x) in out.iter_mut().zip(a) {
+            if x != 0.0 {
+                *o += y * x;
+            }
+        }
+        return;
+    }
+    for (i, &x) in a.iter().enumerate() {
+        if x != 0.0 {
+            for (o, &p) in out[i..i + b.len()].iter_mut().zip(b) {
+                *o += p * x;
+            }
+        }
+    }
+}
+
+/// [`conv1`] with a polynomial `b` whose coefficients are points of `dim` interleaved
+/// coordinates (and so is `out`): each coordinate gets the sums of [`conv1`], in its order.
+#[inline]
+fn conv_vec(a: &[f64], b: &[f64], out: &mut [f64], dim: usize) {
+    for (i, &x) in a.iter().enumerate() {
+        if x != 0.0 {
+            for (o, &p) in out[i * dim..i * dim + b.len()].iter_mut().zip(b) {
+                *o += p * x;
+            }
+        }
+    }
+}
+
+fn zeroed(v: &mut Vec<f64>, n: usize) {
+    v.clear();
+    v.resize(n, 0.0);
+}
+
+/// Binomial row n from the cache (computed once with [`binomial`]).
+fn row(rows: &mut Vec<(usize, Vec<f64>)>, n: usize) -> usize {
+    if let Some(i) = rows.iter().position(|(m, _)| *m == n) {
+        return i;
+    }
+    if rows.len() >= 16 {
+        rows.remove(0);
+    }
+    rows.push((n, (0..=n).map(|k| binomial(n, k)).collect()));
+    rows.len() - 1
+}
+
+/// The largest point dimension composed without a heap buffer for the coordinates.
+const MAX_STACK_DIM: usize = 16;
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Composer> = std::cell::RefCell::new(Composer::without_cache());
+}
+
+/// Runs `f` with this thread's scratch [`Composer`] (no inner cache), or a fresh one if it is
+/// in use.
+pub(crate) fn with_scratch<R>(f: impl FnOnce(&mut Composer) -> R) -> R {
+    SCRATCH.with(|c| match c.try_borrow_mut() {
+        Ok(mut c) => f(&mut c),
+        Err(_) => f(&mut Composer::without_cache()),
+    })
+}
+
+/// Point `f` of type `T` from interleaved coefficients (`T::DIM` numbers per point).
+#[inline]
+fn point_at<T: Point>(cur: &[f64], f: usize) -> T {
+    T::from_coords(&cur[f * T::DIM..(f + 1) * T::DIM])
+}
+
+/// Points of type `T` from interleaved coefficients into `out` (cleared).
+fn emit<T: Point>(cur: &[f64], sz: usize, out: &mut Vec<T>) {
+    out.clear();
+    out.extend((0..sz).map(|f| point_at::<T>(cur, f)));
+}
+
+/// The general path for any map ([`product_net_general`], homogeneous when either side is
+/// rational).
+fn general<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> Result<TensorMap<P>> {
+    if let (TensorMap::Polynomial(o), false) = (outer, inner.is_rational()) {
+        return Ok(TensorMap::Polynomial(product_net_general(o, inner)?));
+    }
+    let h = product_net_general(&outer.homogeneous(), inner)?;
+    Ok(TensorMap::Rational(RationalTensorNet::from_homogeneous(h)))
+}
+
+impl Composer {
+    /// A composer that caches the inner map's power tables between calls (reused while the
+    /// inner map and the outer degrees are unchanged, e.g. while an outer net is dragged).
+    pub fn new() -> Self {
+        Composer {
+            cache: true,
+            rows: Vec::new(),
+            valid: false,
+            key_outer: Vec::new(),
+            key_n: 0,
+            key_coords: Vec::new(),
+            key_weights: None,
+            u: Vec::new(),
+            s: Vec::new(),
+            basis: Vec::new(),
+            basis_off: Vec::new(),
+            pu: Vec::new(),
+            ps: Vec::new(),
+            offs: Vec::new(),
+            cur: Vec::new(),
+            next: Vec::new(),
+            ca: Vec::new(),
+            cb: Vec::new(),
+        }
+    }
+
+    /// A composer that reuses its buffers but recomputes the inner map's tables on every call
+    /// (what [`super::compose`] uses per thread).
+    pub fn without_cache() -> Self {
+        Composer {
+            cache: false,
+            ..Composer::new()
+        }
+    }
+
+    /// `outer ∘ inner` by the product algorithm, like [`super::compose`] (polynomial when both
+    /// maps are, rational otherwise); allocates only the result for a curve as inner map.
+    pub fn compose<P: Point>(
+        &mut self,
+        outer: &TensorMap<P>,
+        inner: &InnerMap,
+    ) -> Result<TensorMap<P>> {
+        if inner.params() != 1 || outer.params() == 0 || P::DIM >= MAX_STACK_DIM {
+            return general(outer, inner);
+        }
+        match (outer, inner.is_rational()) {
+            (TensorMap::Polynomial(o), false) => {
+                let mut pts = Vec::new();
+                let d = self.curve(o.degree(), o.points().len(), inner, &mut pts, |f, c| {
+                    o.points()[f].coord(c)
+                })?;
+                Ok(TensorMap::Polynomial(TensorNet::from_parts(vec![d], pts)))
+            }
+            _ => {
+                let mut pts: Vec<Hom<P>> = Vec::new();
+                let d = self.homogeneous_curve(outer, inner, &mut pts)?;
+                Ok(TensorMap::Rational(RationalTensorNet::from_homogeneous(
+                    TensorNet::from_parts(vec![d], pts),
+                )))
+            }
+        }
+    }
+
+    /// The composed net's control points of `outer ∘ inner` ([`super::product::product_net`])
+    /// written into `out` (cleared first; no allocation once its capacity suffices, for a curve
+    /// as inner map). Run it on `Hom<P>` points for rational cases. Returns nothing; the
+    /// degree is (Σ l_d)·N per inner direction.
+    pub fn net_into<T: Point>(
+        &mut self,
+        outer: &TensorNet<T>,
+        inner: &InnerMap,
+        out: &mut Vec<T>,
+    ) -> Result<()> {
+        if inner.params() != 1 || outer.params() == 0 || T::DIM > MAX_STACK_DIM {
+            let net = product_net_general(outer, inner)?;
+            out.clear();
+            out.extend_from_slice(net.points());
+            return Ok(());
+        }
+        self.curve(outer.degree(), outer.points().len(), inner, out, |f, c| {
+            outer.points()[f].coord(c)
+        })?;
+        Ok(())
+    }
+
+    /// The Euclidean control points of `outer ∘ inner` into `points` and, when the result is
+    /// rational, its weights into `weights` (cleared, left empty for a polynomial result) —
+    /// what an editor redraws on every frame of a drag; no allocation once warm (curves).
+    /// Errors as [`super::compose`], and [`Error::Weight`] for a composed weight that is 0
+    /// (a control point at infinity).
+    pub fn points_into<P: Point>(
+        &mut self,
+        outer: &TensorMap<P>,
+        inner: &InnerMap,
+        points: &mut Vec<P>,
+        weights: &mut Vec<f64>,
+    ) -> Result<()> {
+        weights.clear();
+        if let (TensorMap::Polynomial(o), false) = (outer, inner.is_rational()) {
+            return self.net_into(o, inner, points);
+        }
+        points.clear();
+        let mut push = |h: Hom<P>| -> Result<()> {
+            if h.w == 0.0 || !h.w.is_finite() {
+                return Err(Error::Weight(format!(
+                    "composed weight {} of control point {} (a point at infinity)",
+                    h.w,
+                    points.len()
+                )));
+            }
+            points.push(h.project());
+            weights.push(h.w);
+            Ok(())
+        };
+        if inner.params() != 1 || outer.params() == 0 || P::DIM >= MAX_STACK_DIM {
+            let h = product_net_general(&outer.homogeneous(), inner)?;
+            for &p in h.points() {
+                push(p)?;
+            }
+            return Ok(());
+        }
+        // Build the homogeneous points straight into the Euclidean lists.
+        let sz = self.homogeneous_coords(outer, inner)?;
+        for f in 0..sz {
+            push(point_at(&self.cur, f))?;
+        }
+        Ok(())
+    }
+
+    /// Homogeneous control points of a curve composed into `outer` (either kind) into `out`;
+    /// returns the composed degree.
+    fn homogeneous_curve<P: Point>(
+        &mut self,
+        outer: &TensorMap<P>,
+        inner: &InnerMap,
+        out: &mut Vec<Hom<P>>,
+    ) -> Result<usize> {
+        let sz = self.homogeneous_coords(outer, inner)?;
+        emit(&self.cur, sz, out);
+        Ok(sz - 1)
+    }
+
+    /// The curve kernel on the homogeneous points of `outer` (a rational net read in place, a
+    /// polynomial one lifted to (b, 1) on the fly); the coefficients are left in `self.cur`.
+    /// Returns the number of composed points.
+    fn homogeneous_coords<P: Point>(
+        &mut self,
+        outer: &TensorMap<P>,
+        inner: &InnerMap,
+    ) -> Result<usize> {
+        match outer {
+            TensorMap::Rational(r) => {
+                let h = r.homogeneous();
+                self.curve_coords::<Hom<P>>(h.degree(), h.points().len(), inner, |f, c| {
+                    h.points()[f].coord(c)
+                })
+            }
+            TensorMap::Polynomial(o) => {
+                self.curve_coords::<Hom<P>>(o.degree(), o.points().len(), inner, |f, c| {
+                    if c < P::DIM {
+                        o.points()[f].coord(c)
+                    } else {
+                        1.0
+                    }
+                })
+            }
+        }
+    }
+
+    /// The curve kernel with points of type `T` (coordinate `c` of outer point `f` given by
+    /// `coord`), result into `out`; returns the composed degree.
+    fn curve<T: Point>(
+        &mut self,
+        l: &[usize],
+        npts: usize,
+        inner: &InnerMap,
+        out: &mut Vec<T>,
+        coord: impl Fn(usize, usize) -> f64,
+    ) -> Result<usize> {
+        let sz = self.curve_coords::<T>(l, npts, inner, coord)?;
+        emit(&self.cur, sz, out);
+        Ok(sz - 1)
+    }
+
+    /// The inner-map tables (U_d, W − U_d, A_{d,i}) for outer degrees `l`, reused when cached.
+    fn tables(&mut self, l: &[usize], inner: &InnerMap) {
+        let n = inner.degree()[0];
+        let k = l.len();
+        if self.cache
+            && self.valid
+            && self.key_n == n
+            && self.key_outer == l
+            && self.key_weights.as_deref() == inner.weights()
+            && (0..k).all(|d| self.key_coords[d * (n + 1)..(d + 1) * (n + 1)] == *inner.coord(d))
+        {
+            return;
+        }
+        self.valid = false;
+        // β_g·C(N, g): the weight and the scaled-basis factor of inner control point g.
+        let bw = row(&mut self.rows, n);
+        zeroed(&mut self.u, k * (n + 1));
+        zeroed(&mut self.s, k * (n + 1));
+        for d in 0..k {
+            let c = inner.coord(d);
+            for g in 0..=n {
+                let w = inner.weight(g) * self.rows[bw].1[g];
+                self.u[d * (n + 1) + g] = c[g] * w;
+                self.s[d * (n + 1) + g] = w - c[g] * w;
+            }
+        }
+        let lmax = l.iter().copied().max().unwrap_or(0).max(1);
+        self.offs.clear();
+        self.offs.push(0);
+        for i in 0..=lmax {
+            let o = self.offs[i] + i * n + 1;
+            self.offs.push(o);
+        }
+        self.basis_off.clear();
+        self.basis_off.push(0);
+        for d in 0..k {
+            let o = self.basis_off[d] + (l[d] + 1) * (l[d] * n + 1);
+            self.basis_off.push(o);
+        }
+        zeroed(&mut self.basis, self.basis_off[k]);
+        zeroed(&mut self.pu, self.offs[lmax + 1]);
+        zeroed(&mut self.ps, self.offs[lmax + 1]);
+        let offs = &self.offs;
+        let fill = |p: &[f64], buf: &mut [f64], upto: usize| {
+            buf[..offs[upto + 1]].iter_mut().for_each(|x| *x = 0.0);
+            buf[0] = 1.0;
+            for i in 1..=upto {
+                let (prev, next) = buf.split_at_mut(offs[i]);
+                conv1(p, &prev[offs[i - 1]..], &mut next[..i * n + 1]);
+            }
+        };
+        for d in 0..k {
+            let ld = l[d];
+            fill(&self.u[d * (n + 1)..(d + 1) * (n + 1)], &mut self.pu, ld);
+            fill(&self.s[d * (n + 1)..(d + 1) * (n + 1)], &mut self.ps, ld);
+            let la = ld * n + 1;
+            let rl = row(&mut self.rows, ld);
+            let a = &mut self.basis[self.basis_off[d]..self.basis_off[d + 1]];
+            for (i, ai) in a.chunks_exact_mut(la).enumerate() {
+                conv1(
+                    &self.pu[offs[i]..offs[i + 1]],
+                    &self.ps[offs[ld - i]..offs[ld - i + 1]],
+                    ai,
+                );
+                let c = self.rows[rl].1[i];
+                ai.iter_mut().for_each(|x| *x *= c);
+            }
+        }
+        if self.cache {
+            self.key_n = n;
+            self.key_outer.clear();
+            self.key_outer.extend_from_slice(l);
+            self.key_coords.clear();
+            for d in 0..k {
+                self.key_coords.extend_from_slice(inner.coord(d));
+            }
+            match (&mut self.key_weights, inner.weights()) {
+                (Some(kw), Some(w)) => {
+                    kw.clear();
+                    kw.extend_from_slice(w);
+                }
+                (kw, w) => *kw = w.map(<[f64]>::to_vec),
+            }
+            self.valid = true;
+        }
+    }
+
+    /// The curve kernel for points of type `T` (coordinate `c` of outer point `f` is
+    /// `coord(f, c)`): leaves the composed coefficients (normalised Bernstein form) in
+    /// `self.cur`, point by point with the `T::DIM` coordinates interleaved (point f at
+    /// `f·DIM .. (f+1)·DIM`), so that every convolution runs over DIM·len contiguous numbers;
+    /// returns sz = D + 1. Per coefficient, the additions happen in the order of the general
+    /// path (which keeps the coordinates apart), so the sums are the same.
+    fn curve_coords<T: Point>(
+        &mut self,
+        l: &[usize],
+        npts: usize,
+        inner: &InnerMap,
+        coord: impl Fn(usize, usize) -> f64,
+    ) -> Result<usize> {
+        let dim = T::DIM;
+        super::product::check_shapes(l.len(), inner)?;
+        debug_assert!(inner.params() == 1 && dim <= MAX_STACK_DIM);
+        let n = inner.degree()[0];
+        let total = l.iter().sum::<usize>().saturating_mul(n);
+        if total > MAX_DEGREE {
+            composed_degree(l, inner.degree())?;
+        }
+        let k = l.len();
+        self.tables(l, inner);
+        // Step 2: the last direction, by scaling (the control points are constants).
+        let last = k - 1;
+        let len_last = l[last] + 1;
+        let mut cur_deg = l[last] * n;
+        let mut sz = cur_deg + 1;
+        let mut prefix = npts / len_last;
+        zeroed(&mut self.cur, prefix * sz * dim);
+        let basis_last = &self.basis[self.basis_off[last]..self.basis_off[last + 1]];
+        let mut x = [0.0; MAX_STACK_DIM];
+        for p in 0..prefix {
+            let dst = &mut self.cur[p * sz * dim..(p + 1) * sz * dim];
+            for i in 0..len_last {
+                let a = &basis_last[i * sz..(i + 1) * sz];
+                for (c, xc) in x[..dim].iter_mut().enumerate() {
+                    *xc = coord(p * len_last + i, c);
+                }
+                for (o, &ai) in dst.chunks_exact_mut(dim).zip(a) {
+                    for (oc, &xc) in o.iter_mut().zip(&x[..dim]) {
+                        *oc += xc * ai;
+                    }
+                }
+            }
+        }
+        // Step 3: the remaining directions (the same choice of method as the general path).
+        let nlen = n + 1;
+        for d in (0..last).rev() {
+            let len_d = l[d] + 1;
+            let la = l[d] * n + 1;
+            let new_deg = cur_deg + l[d] * n;
+            let new_sz = new_deg + 1;
+            let new_prefix = prefix / len_d;
+            zeroed(&mut self.next, new_prefix * new_sz * dim);
+            let cost_basis = len_d * sz * la;
+            let cost_casteljau: usize = (1..len_d)
+                .map(|r| (len_d - r) * 2 * (cur_deg + (r - 1) * n + 1) * nlen)
+                .sum();
+            let (ud, sd) = (
+                &self.u[d * nlen..(d + 1) * nlen],
+                &self.s[d * nlen..(d + 1) * nlen],
+            );
+            let (psz, nsz) = (sz * dim, new_sz * dim);
+            if cost_casteljau < cost_basis {
+                zeroed(&mut self.ca, len_d * nsz);
+                zeroed(&mut self.cb, len_d * nsz);
+                let (mut a, mut b) = (&mut self.ca, &mut self.cb);
+                for q in 0..new_prefix {
+                    for i in 0..len_d {
+                        let s0 = (q * len_d + i) * psz;
+                        a[i * nsz..i * nsz + psz].copy_from_slice(&self.cur[s0..s0 + psz]);
+                    }
+                    for r in 1..len_d {
+                        let lp = (cur_deg + (r - 1) * n + 1) * dim;
+                        let ln = (cur_deg + r * n + 1) * dim;
+                        for i in 0..len_d - r {
+                            let dst = &mut b[i * nsz..i * nsz + ln];
+                            dst.iter_mut().for_each(|x| *x = 0.0);
+                            conv_vec(sd, &a[i * nsz..i * nsz + lp], dst, dim);
+                            conv_vec(ud, &a[(i + 1) * nsz..(i + 1) * nsz + lp], dst, dim);
+                        }
+                        std::mem::swap(&mut a, &mut b);
+                    }
+                    self.next[q * nsz..(q + 1) * nsz].copy_from_slice(&a[..nsz]);
+                }
+            } else {
+                let basis = &self.basis[self.basis_off[d]..self.basis_off[d + 1]];
+                for q in 0..new_prefix {
+                    let dst = &mut self.next[q * nsz..(q + 1) * nsz];
+                    for i in 0..len_d {
+                        let s0 = (q * len_d + i) * psz;
+                        conv_vec(
+                            &basis[i * la..(i + 1) * la],
+                            &self.cur[s0..s0 + psz],
+                            dst,
+                            dim,
+                        );
+                    }
+                }
+            }
+            std::mem::swap(&mut self.cur, &mut self.next);
+            cur_deg = new_deg;
+            sz = new_sz;
+            prefix = new_prefix;
+        }
+        debug_assert_eq!(prefix, 1);
+        // Divide the binomials C(D, f) out (the same reciprocal multiply as the general path).
+        let rd = row(&mut self.rows, cur_deg);
+        let inv = &self.rows[rd].1;
+        for (f, o) in self.cur[..sz * dim].chunks_exact_mut(dim).enumerate() {
+            let s = 1.0 / inv[f];
+            o.iter_mut().for_each(|x| *x *= s);
+        }
+        Ok(sz)
+    }
+}
+
+#[cfg(test)]
+mod tests;
