@@ -31,8 +31,9 @@
 //!   rational) or `bspline` with 2-D points.
 //! * `volumes`: free-form deformation: a three-parameter `lattice` (`tensor` with 3-D points)
 //!   and the `embedded` surfaces, given in the lattice's parameter cube \[0,1\]³.
-//! * `triangulations`: planar point sets with triangles (and optional values) for the
-//!   triangle workspaces.
+//! * `triangulations`: planar point sets with triangles, optional values, Bézier patches of
+//!   degree n kept in S_n^r, Clough–Tocher settings and curves: the triangles workspace
+//!   ([`triangulation`] documents the fields).
 //! * `view`: the workspace shown, display toggles and the 3-D camera.
 //!
 //! Every field except `version` may be omitted (empty lists, default view); unknown fields are
@@ -45,6 +46,12 @@ use blossom::glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+
+pub mod triangulation;
+pub use triangulation::{
+    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SurfaceShading, TriangleDisplay,
+    Triangulation,
+};
 
 /// The document format version this build writes (and the newest it reads).
 pub const DOCUMENT_VERSION: u32 = 1;
@@ -161,22 +168,6 @@ pub struct Volume {
     /// Display colour of the deformed model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<Rgb>,
-}
-
-/// A planar triangulation with optional data values at its vertices.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Triangulation {
-    /// Display name.
-    #[serde(default)]
-    pub name: String,
-    /// The vertices `[x, y]`.
-    pub points: Vec<Vec<Num>>,
-    /// Triangles as vertex index triples.
-    #[serde(default)]
-    pub triangles: Vec<[usize; 3]>,
-    /// Data values at the vertices.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub values: Option<Vec<Num>>,
 }
 
 /// Which workspace the editor shows.
@@ -567,26 +558,7 @@ impl Document {
             }
         }
         for (i, t) in self.triangulations.iter().enumerate() {
-            let what = format!("triangulations[{i}]");
-            rows_f64(&format!("{what}.points"), &t.points, Some(2))?;
-            for (k, tri) in t.triangles.iter().enumerate() {
-                if let Some(&bad) = tri.iter().find(|&&a| a >= t.points.len()) {
-                    return Err(err(format!(
-                        "{what}.triangles[{k}] uses vertex {bad}, but there are {} points",
-                        t.points.len()
-                    )));
-                }
-            }
-            if let Some(v) = &t.values {
-                if v.len() != t.points.len() {
-                    return Err(err(format!(
-                        "{what}.values has {} entries for {} points",
-                        v.len(),
-                        t.points.len()
-                    )));
-                }
-                nums_f64(&format!("{what}.values"), v)?;
-            }
+            t.validate(&format!("triangulations[{i}]"))?;
         }
         Ok(())
     }

@@ -655,34 +655,7 @@ pub fn display_list_from_document(
 
     for (ti, t) in doc.triangulations.iter().enumerate() {
         let what = format!("triangulations[{ti}]");
-        let pts =
-            rows_f64(&format!("{what}.points"), &t.points, Some(2)).map_err(|e| SceneError(e.0))?;
-        let z = match &t.values {
-            Some(v) => nums_f64(&format!("{what}.values"), v).map_err(|e| SceneError(e.0))?,
-            None => vec![0.0; pts.len()],
-        };
-        any_3d |= t.values.is_some();
-        let p3: Vec<DVec3> = pts
-            .iter()
-            .zip(&z)
-            .map(|(p, &z)| DVec3::new(p[0], p[1], z))
-            .collect();
-        for tri in &t.triangles {
-            let (Some(&a), Some(&b), Some(&c)) = (p3.get(tri[0]), p3.get(tri[1]), p3.get(tri[2]))
-            else {
-                continue;
-            };
-            world.push(super::display_list::Item::Polyline {
-                points: vec![a, b, c],
-                width: 1.0,
-                color: Color::rgb(60, 60, 75),
-                closed: true,
-                dashed: false,
-            });
-        }
-        for p in &p3 {
-            world.point(*p, 3.0, Color::BLUE);
-        }
+        any_3d |= super::triangles::draw_triangulation(&mut world, t, &what, nets, labels)?;
     }
 
     let single_with_curves = geoms.len() == 1 && !doc.curves.is_empty();
