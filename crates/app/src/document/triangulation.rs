@@ -605,7 +605,7 @@ mod tests {
         let t = &d.triangulations[0];
         assert_eq!((t.degree, t.smoothness), (None, 0));
         assert!(t.clough_tocher.is_none() && t.curves.is_empty());
-        let json = d.to_json();
+        let json = serde_json::to_string(t).unwrap();
         for field in [
             "degree",
             "smoothness",

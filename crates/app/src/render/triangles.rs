@@ -220,8 +220,7 @@ pub fn clough_tocher(t: &Triangulation, mesh: &mesh::Triangulation) -> Result<Ct
                     adj[*a].push(*b);
                     adj[*b].push(*a);
                 }
-                let mut jets =
-                    local_jets(pts, &values, &adj, 3).map_err(|e| serr(&format!("{what}"), e))?;
+                let mut jets = local_jets(pts, &values, &adj, 3).map_err(|e| serr(what, e))?;
                 if let Some(g) = given {
                     for (j, gr) in jets.iter_mut().zip(g) {
                         let mut d = j.partials().to_vec();
@@ -888,7 +887,7 @@ mod tests {
         (t, a, j.patch)
     }
 
-    fn items_with<'a>(l: &'a DisplayList, color: Color) -> Vec<&'a Item> {
+    fn items_with(l: &DisplayList, color: Color) -> Vec<&Item> {
         l.items
             .iter()
             .filter(|i| match i {
