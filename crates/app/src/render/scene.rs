@@ -635,6 +635,10 @@ pub fn display_list_from_document(
         };
         let (lattice, _) = tensor3(&format!("{what}.lattice"), lt)?;
         let color = rgb(v.color, Color::SURFACE);
+        // A model of many patches (the teapot's 32) is tessellated more coarsely per patch,
+        // so that the whole model keeps about the triangle count of 8 patches at full
+        // resolution.
+        let (grid, lines) = tessellation_for(v.embedded.len());
         for (k, e) in v.embedded.iter().enumerate() {
             let ew = format!("{what}.embedded[{k}]");
             let ObjectJson::Tensor(et) = e else {
@@ -643,9 +647,10 @@ pub fn display_list_from_document(
             let (inner, _) = tensor3(&ew, et)?;
             let deformed =
                 compose(&lattice, &InnerMap::from_map(&inner)).map_err(|e| err(&ew, e))?;
-            let f = |u: f64, v: f64| deformed.eval(&[u, v]).unwrap_or(DVec3::ZERO);
-            world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
-            world.isolines(f, ISOLINES, 64, 0.6, color.scaled(0.55));
+            let eval = RowEval::new(&deformed);
+            let f = |u: f64, v: f64| eval.eval(u, v);
+            world.parametric_surface(f, grid, grid, color);
+            world.isolines(f, lines, 2 * grid, 0.6, color.scaled(0.55));
         }
         if nets {
             lattice_net(&mut world, &lattice.points(), lattice.degree());
@@ -697,6 +702,73 @@ pub fn display_list_from_document(
     list.title = (!doc.title.is_empty()).then(|| doc.title.clone());
     list.caption = (!doc.caption.is_empty()).then(|| doc.caption.clone());
     Ok(list)
+}
+
+/// Grid cells and isolines per patch for a model of `patches` patches: [`SURFACE_GRID`] and
+/// [`ISOLINES`] up to 8 patches, then fewer, so that the total stays near 8 · 32² cells.
+fn tessellation_for(patches: usize) -> (usize, usize) {
+    if patches <= 8 {
+        return (SURFACE_GRID, ISOLINES);
+    }
+    let grid = ((8.0 * (SURFACE_GRID * SURFACE_GRID) as f64 / patches as f64).sqrt() as usize)
+        .clamp(8, SURFACE_GRID);
+    (grid, (ISOLINES / 2).max(1))
+}
+
+/// Exact evaluation of a two-parameter net on a grid, one de Casteljau contraction per row:
+/// X(u, v) is the curve net `contract(0, u)` evaluated at v (or `contract(1, v)` at u), in
+/// homogeneous form for rational nets. The last row and column are cached, so a grid (or an
+/// isoparametric line) costs one contraction per line plus one curve evaluation per point
+/// instead of a full surface evaluation per point — the high-degree composed FFD patches
+/// (degree 27 for a tricubic lattice) stay cheap to draw.
+struct RowEval {
+    net: blossom::tensor::TensorNet<Hom<DVec3>>,
+    by_u: std::cell::RefCell<Option<(f64, blossom::tensor::TensorNet<Hom<DVec3>>)>>,
+    by_v: std::cell::RefCell<Option<(f64, blossom::tensor::TensorNet<Hom<DVec3>>)>>,
+}
+
+impl RowEval {
+    fn new(map: &TensorMap<DVec3>) -> RowEval {
+        RowEval {
+            net: map.homogeneous(),
+            by_u: Default::default(),
+            by_v: Default::default(),
+        }
+    }
+
+    fn curve_at(
+        &self,
+        cache: &std::cell::RefCell<Option<(f64, blossom::tensor::TensorNet<Hom<DVec3>>)>>,
+        dir: usize,
+        key: f64,
+        along: f64,
+    ) -> Option<DVec3> {
+        let mut c = cache.borrow_mut();
+        if c.as_ref().is_none_or(|(k, _)| *k != key) {
+            *c = Some((key, self.net.contract(dir, key).ok()?));
+        }
+        let h = c.as_ref()?.1.eval(&[along]).ok()?;
+        (h.w != 0.0).then(|| h.project())
+    }
+
+    /// X(u, v); the origin where the net cannot be evaluated (a vanishing weight).
+    fn eval(&self, u: f64, v: f64) -> DVec3 {
+        if self.net.degree().len() != 2 {
+            return DVec3::ZERO;
+        }
+        let hit_u = self.by_u.borrow().as_ref().is_some_and(|(k, _)| *k == u);
+        let hit_v = self.by_v.borrow().as_ref().is_some_and(|(k, _)| *k == v);
+        let p = if hit_u || !hit_v {
+            if !hit_u {
+                // A miss on both: prepare the column too, for isolines of constant v.
+                let _ = self.curve_at(&self.by_v, 1, v, u);
+            }
+            self.curve_at(&self.by_u, 0, u, v)
+        } else {
+            self.curve_at(&self.by_v, 1, v, u)
+        };
+        p.unwrap_or(DVec3::ZERO)
+    }
 }
 
 /// Moves the items of `from` through `map` and appends them to `to`.
@@ -891,6 +963,36 @@ mod tests {
             assert!((*p - q).length() < 1e-12, "{p} vs {q}");
             assert!((p.truncate() - uv).length() < 1e-12);
         }
+    }
+
+    #[test]
+    fn row_evaluation_equals_direct_evaluation() {
+        // A rational biquartic net: the cached row/column contraction gives X(u, v) as
+        // `TensorMap::eval` does, in any call order (rows, columns, scattered).
+        let pts: Vec<DVec3> = (0..25)
+            .map(|k| {
+                let (i, j) = ((k / 5) as f64, (k % 5) as f64);
+                DVec3::new(i, j, (i * 1.3 + j * 0.7).sin())
+            })
+            .collect();
+        let w: Vec<f64> = (0..25).map(|k| 1.0 + 0.1 * (k % 7) as f64).collect();
+        let map = TensorMap::new(vec![4, 4], pts, Some(w)).unwrap();
+        let r = RowEval::new(&map);
+        let params = [
+            (0.0, 0.0),
+            (0.0, 0.3),
+            (0.0, 1.0),
+            (0.4, 1.0),
+            (0.7, 1.0),
+            (0.7, 0.2),
+        ];
+        for (u, v) in params.iter().chain(params.iter().rev()) {
+            let a = r.eval(*u, *v);
+            let b = map.eval(&[*u, *v]).unwrap();
+            assert!((a - b).length() < 1e-12, "({u}, {v}): {a} vs {b}");
+        }
+        assert_eq!(tessellation_for(8), (SURFACE_GRID, ISOLINES));
+        assert_eq!(tessellation_for(32).0, 16);
     }
 
     #[test]
