@@ -721,10 +721,13 @@ fn tessellation_for(patches: usize) -> (usize, usize) {
 /// isoparametric line) costs one contraction per line plus one curve evaluation per point
 /// instead of a full surface evaluation per point — the high-degree composed FFD patches
 /// (degree 27 for a tricubic lattice) stay cheap to draw.
+/// The last contracted line: its parameter and the curve net left.
+type LineCache = std::cell::RefCell<Option<(f64, blossom::tensor::TensorNet<Hom<DVec3>>)>>;
+
 struct RowEval {
     net: blossom::tensor::TensorNet<Hom<DVec3>>,
-    by_u: std::cell::RefCell<Option<(f64, blossom::tensor::TensorNet<Hom<DVec3>>)>>,
-    by_v: std::cell::RefCell<Option<(f64, blossom::tensor::TensorNet<Hom<DVec3>>)>>,
+    by_u: LineCache,
+    by_v: LineCache,
 }
 
 impl RowEval {
@@ -736,13 +739,7 @@ impl RowEval {
         }
     }
 
-    fn curve_at(
-        &self,
-        cache: &std::cell::RefCell<Option<(f64, blossom::tensor::TensorNet<Hom<DVec3>>)>>,
-        dir: usize,
-        key: f64,
-        along: f64,
-    ) -> Option<DVec3> {
+    fn curve_at(&self, cache: &LineCache, dir: usize, key: f64, along: f64) -> Option<DVec3> {
         let mut c = cache.borrow_mut();
         if c.as_ref().is_none_or(|(k, _)| *k != key) {
             *c = Some((key, self.net.contract(dir, key).ok()?));
