@@ -49,8 +49,7 @@ use std::path::{Path, PathBuf};
 
 pub mod triangulation;
 pub use triangulation::{
-    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SurfaceShading, TriangleDisplay,
-    Triangulation,
+    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, TriangleDisplay, Triangulation,
 };
 
 /// The document format version this build writes (and the newest it reads).

@@ -35,7 +35,7 @@
 //! before these fields existed still load. [`Triangulation::validate`] names the field of
 //! every problem, e.g. `triangulations[0].ordinates[3]`.
 
-use crate::document::{DocumentError, Rgb, err};
+use crate::document::{DocumentError, Rgb, SurfaceShading, err};
 use crate::format::{Num, ObjectJson, nums_f64, rows_f64};
 use blossom::glam::DVec2;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
@@ -186,19 +186,6 @@ pub struct MeshCurve {
     /// Colour of the curve and its composed image.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<Rgb>,
-}
-
-/// Shading of the patch surfaces.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SurfaceShading {
-    /// Lambert shading.
-    #[default]
-    Lambert,
-    /// Zebra stripes (reflection lines): kinks show C⁰ joins, stripe kinks C¹.
-    Zebra,
-    /// Isophotes: bands of equal n·l.
-    Isophote,
 }
 
 /// What the triangles workspace and `blossom render` draw for a triangulation.

@@ -510,9 +510,9 @@ pub fn draw(
     drawn
 }
 
-/// A patch's graph as a shaded mesh. Zebra and isophote shading colour each small triangle
-/// by the exact normal (−∂f/∂x, −∂f/∂y, 1) of the patch at its centroid: zebra stripes by
-/// the normal's direction in x, isophotes by bands of n·l for a light from the upper left.
+/// A patch's graph as a shaded mesh on the `grid`-fold subdivided triangle, with the exact
+/// unit normals (−∂f/∂x, −∂f/∂y, 1)/‖·‖ of the patch at the vertices (so zebra and isophote
+/// shading show the patch's own tangent planes).
 fn surface(
     list: &mut DisplayList,
     p: &TrianglePatch<f64>,
@@ -521,10 +521,6 @@ fn surface(
     shading: SurfaceShading,
 ) {
     let f = |u: f64, v: f64, w: f64| graph(p, Bary::new(u, v, w));
-    if shading == SurfaceShading::Lambert {
-        list.triangular_surface(f, grid, color);
-        return;
-    }
     let mut tmp = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
     tmp.triangular_surface(f, grid, color);
     let Some(Item::Mesh {
@@ -535,37 +531,28 @@ fn surface(
     else {
         return;
     };
-    let Some(d) = p.domain().copied() else {
-        return;
-    };
-    let (mut dark, mut light) = (Vec::new(), Vec::new());
-    for tri in triangles {
-        let c = tri
+    let normals = p.domain().map(|d| {
+        positions
             .iter()
-            .map(|&i| positions[i as usize])
-            .fold(DVec3::ZERO, |a, b| a + b)
-            / 3.0;
-        let g = p
-            .gradient(d.barycentric(c.truncate()))
-            .unwrap_or([0.0, 0.0]);
-        let nrm = DVec3::new(-g[0], -g[1], 1.0).normalize();
-        let band = match shading {
-            SurfaceShading::Zebra => (nrm.x.atan2(nrm.z) * 12.0 / std::f64::consts::PI).floor(),
-            _ => (nrm.dot(DVec3::new(-0.5, 0.5, 0.7).normalize()) * 10.0).floor(),
-        };
-        if (band as i64).rem_euclid(2) == 0 {
-            dark.push(tri);
-        } else {
-            light.push(tri);
-        }
-    }
-    list.mesh(
-        positions.clone(),
-        dark,
-        Color::rgb(40, 40, 50),
-        Shading::Flat,
-    );
-    list.mesh(positions, light, Color::rgb(245, 245, 250), Shading::Flat);
+            .map(|q| {
+                let g = p
+                    .gradient(d.barycentric(q.truncate()))
+                    .unwrap_or([0.0, 0.0]);
+                DVec3::new(-g[0], -g[1], 1.0).normalize()
+            })
+            .collect()
+    });
+    list.push(Item::Mesh {
+        positions,
+        normals,
+        triangles,
+        color,
+        shading: match shading {
+            SurfaceShading::Lambert => Shading::Lambert,
+            SurfaceShading::Zebra => Shading::Zebra { stripes: 12 },
+            SurfaceShading::Isophote => Shading::Isophote { bands: 10 },
+        },
+    });
 }
 
 /// The lines of a triangular control net of degree n (ordinates in the fixed order), parallel
