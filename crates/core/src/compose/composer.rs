@@ -1,30 +1,33 @@
-//! The allocation-free curve path of the `product` algorithm, and [`Composer`], the reusable
-//! scratch space a caller keeps across a drag.
+//! The allocation-free path of the `product` algorithm for curves and surfaces as inner maps,
+//! and [`Composer`], the reusable scratch space a caller keeps across a drag.
 //!
-//! For a curve as inner map (J = 1, Lasser's Theorems 1 and 3, and every curve into a K-
-//! parameter net) every polynomial of [`super::product`] has one parameter, so the degree
-//! bookkeeping is a scalar and every product is a one-dimensional convolution. This module runs
-//! *exactly the same arithmetic, in the same order* as [`super::product::product_net_general`]
-//! (powers U_d^i, (W − U_d)^k in the scaled Bernstein basis; A_{d,i} = C(l_d, i) U_d^i
-//! (W − U_d)^{l_d−i}; the last outer direction by scaling, the others by the l_d + 1 basis
-//! products or by de Casteljau on polynomials, whichever the same multiply-add count prefers;
-//! binomials C(D, f) divided out at the end), so the results are equal to rounding — in fact
-//! bit for bit; the tests compare both paths on random inputs of every combination. What is
-//! different is only the bookkeeping:
+//! For a curve or a surface as inner map (J ∈ {1, 2}: Lasser's Theorems 1–4 and every curve or
+//! surface into a K-parameter net) every polynomial of [`super::product`] has at most two
+//! parameters, so the degree bookkeeping fits in a pair (a curve's degree N is held as (0, N),
+//! one row). This module runs *exactly the same arithmetic, in the same order* as
+//! [`super::product::product_net_general`] (powers U_d^i, (W − U_d)^k in the scaled Bernstein
+//! basis; A_{d,i} = C(l_d, i) U_d^i (W − U_d)^{l_d−i}; the last outer direction by scaling, the
+//! others by the l_d + 1 basis products or by de Casteljau on polynomials, whichever the same
+//! multiply-add count prefers; binomials divided out at the end), so the results are equal —
+//! the tests compare both paths with `==` on random inputs of every combination. What differs
+//! is only the bookkeeping:
 //!
 //! * every buffer lives in a [`Composer`] and is reused (no allocation once warm — the general
-//!   path made about 25 small allocations per call, which dominated the cubic-into-bicubic case);
+//!   path made about 25 small allocations per call, which dominated the cubic-into-bicubic
+//!   case);
+//! * the coordinates of the composed points are interleaved (point by point), so that each
+//!   convolution step runs over DIM·row contiguous numbers instead of DIM separate short rows;
 //! * binomial rows C(n, ·) are cached (computing C(18, ·) afresh costs more than a hundred
 //!   divisions);
 //! * optionally ([`Composer::new`]) the inner-map part — the scaled coefficients of U_d and
 //!   W − U_d and the basis polynomials A_{d,i}, the "Bernstein power tables" — is cached and
 //!   reused while the inner map and the outer degrees stay the same (an outer net dragged in
-//!   the editor), keyed by an exact copy of the inner map;
+//!   the editor, an FFD lattice moved), keyed by an exact copy of the inner map;
 //! * a rational outer net is read in place (no homogeneous copy), a polynomial outer net with a
 //!   rational inner map is lifted to (b, 1) on the fly.
 //!
-//! [`super::product::product_net`] uses a per-thread [`Composer`] without the inner cache, so
-//! [`super::compose`] gets the fast path too (it allocates only the result).
+//! [`super::product::product_net`] and [`super::compose`] use a per-thread [`Composer`] without
+//! the inner cache, so they take the fast path too (allocating only the result).
 
 use super::InnerMap;
 use super::product::{composed_degree, product_net_general};
@@ -35,10 +38,10 @@ use crate::{Error, Result};
 
 /// Reusable scratch space (and an optional cache of the inner map's Bernstein power tables)
 /// for composition by the `product` algorithm. Keep one across a drag: after the first call
-/// with a given shape, composing a curve allocates nothing but the result
+/// with a given shape, composing a curve or a surface allocates nothing but the result
 /// ([`Composer::compose`]) or nothing at all ([`Composer::net_into`],
-/// [`Composer::points_into`]). Inner maps with J ≥ 2 parameters go to the general path
-/// ([`super::product::product_net_general`]), whose cost there is arithmetic, not allocation.
+/// [`Composer::points_into`]). Inner maps with J ≥ 3 parameters go to the general path
+/// ([`super::product::product_net_general`]).
 ///
 /// The results equal [`super::compose`] (the same arithmetic in the same order).
 #[derive(Debug, Clone)]
@@ -49,7 +52,8 @@ pub struct Composer {
     /// Whether `u`, `s`, `basis` hold the tables of the inner map described by the key.
     valid: bool,
     key_outer: Vec<usize>,
-    key_n: usize,
+    key_n: Deg,
+    key_params: usize,
     key_coords: Vec<f64>,
     key_weights: Option<Vec<f64>>,
     /// Scaled coefficients of U_d and W − U_d: K rows of N + 1.
@@ -76,36 +80,51 @@ impl Default for Composer {
     }
 }
 
-/// Adds the product of two polynomials in the scaled one-parameter Bernstein basis (a plain
-/// convolution) to `out` (length ≥ a.len() + b.len() − 1). The same loop as the one-parameter
-/// case of the tensor convolution used by the general path (for a one-term `b` the same sums,
-/// in one loop).
+/// A degree (d0, d1) of a polynomial in at most two parameters; a one-parameter degree N is
+/// held as (0, N) (one row), which makes every loop below the one-parameter loop.
+type Deg = [usize; 2];
+
+fn len(d: Deg) -> usize {
+    (d[0] + 1) * (d[1] + 1)
+}
+
+fn add(a: Deg, b: Deg) -> Deg {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+fn times(a: Deg, k: usize) -> Deg {
+    [a[0] * k, a[1] * k]
+}
+
+/// Adds the product of two polynomials in the scaled Bernstein basis (a plain convolution,
+/// row-major) to `out` (of degree da + db); the coefficients of `b` and `out` are points of
+/// `dim` interleaved coordinates, those of `a` scalars. Per output number the additions come
+/// in the order of the general path's tensor convolution (a's index outermost), so each
+/// coordinate gets the same sums.
 #[inline]
-fn conv1(a: &[f64], b: &[f64], out: &mut [f64]) {
-    if let [y] = b {
-        for (o, &x) in out.iter_mut().zip(a) {
+fn conv(a: &[f64], da: Deg, b: &[f64], db: Deg, out: &mut [f64], dim: usize) {
+    if b.len() == dim {
+        // One-term b: out has a's shape.
+        for (o, &x) in out.chunks_exact_mut(dim).zip(a) {
             if x != 0.0 {
-                *o += y * x;
+                for (oc, &y) in o.iter_mut().zip(b) {
+                    *oc += y * x;
+                }
             }
         }
         return;
     }
-    for (i, &x) in a.iter().enumerate() {
-        if x != 0.0 {
-            for (o, &p) in out[i..i + b.len()].iter_mut().zip(b) {
-                *o += p * x;
-            }
+    let (ra, rb) = (da[1] + 1, db[1] + 1);
+    let ro = (ra + rb - 1) * dim;
+    let rbd = rb * dim;
+    for (ia, &x) in a.iter().enumerate() {
+        if x == 0.0 {
+            continue;
         }
-    }
-}
-
-/// [`conv1`] with a polynomial `b` whose coefficients are points of `dim` interleaved
-/// coordinates (and so is `out`): each coordinate gets the sums of [`conv1`], in its order.
-#[inline]
-fn conv_vec(a: &[f64], b: &[f64], out: &mut [f64], dim: usize) {
-    for (i, &x) in a.iter().enumerate() {
-        if x != 0.0 {
-            for (o, &p) in out[i * dim..i * dim + b.len()].iter_mut().zip(b) {
+        let (i0, i1) = (ia / ra, ia % ra);
+        for (j0, src) in b.chunks_exact(rbd).enumerate() {
+            let base = (i0 + j0) * ro + i1 * dim;
+            for (o, &p) in out[base..base + rbd].iter_mut().zip(src) {
                 *o += p * x;
             }
         }
@@ -117,17 +136,18 @@ fn zeroed(v: &mut Vec<f64>, n: usize) {
     v.resize(n, 0.0);
 }
 
-/// Binomial row n from the cache (computed once with [`binomial`]).
+/// Binomial row n from the cache (computed once with [`binomial`]); the index stays valid
+/// until the cache is trimmed at the start of the next composition.
 fn row(rows: &mut Vec<(usize, Vec<f64>)>, n: usize) -> usize {
     if let Some(i) = rows.iter().position(|(m, _)| *m == n) {
         return i;
     }
-    if rows.len() >= 16 {
-        rows.remove(0);
-    }
     rows.push((n, (0..=n).map(|k| binomial(n, k)).collect()));
     rows.len() - 1
 }
+
+/// The number of cached binomial rows above which the cache is emptied.
+const MAX_ROWS: usize = 32;
 
 /// The largest point dimension composed without a heap buffer for the coordinates.
 const MAX_STACK_DIM: usize = 16;
@@ -157,6 +177,20 @@ fn emit<T: Point>(cur: &[f64], sz: usize, out: &mut Vec<T>) {
     out.extend((0..sz).map(|f| point_at::<T>(cur, f)));
 }
 
+/// Whether the fast path takes this case: J ∈ {1, 2} inner parameters, K ≥ 1.
+fn fast(inner: &InnerMap, k: usize) -> bool {
+    matches!(inner.params(), 1 | 2) && k > 0
+}
+
+/// The composed degree as a `Vec` (the result's), from the fast path's (d0, d1).
+fn out_degree(inner: &InnerMap, d: Deg) -> Vec<usize> {
+    if inner.params() == 1 {
+        vec![d[1]]
+    } else {
+        d.to_vec()
+    }
+}
+
 /// The general path for any map ([`product_net_general`], homogeneous when either side is
 /// rational).
 fn general<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> Result<TensorMap<P>> {
@@ -176,7 +210,8 @@ impl Composer {
             rows: Vec::new(),
             valid: false,
             key_outer: Vec::new(),
-            key_n: 0,
+            key_n: [0, 0],
+            key_params: 0,
             key_coords: Vec::new(),
             key_weights: None,
             u: Vec::new(),
@@ -203,36 +238,38 @@ impl Composer {
     }
 
     /// `outer ∘ inner` by the product algorithm, like [`super::compose`] (polynomial when both
-    /// maps are, rational otherwise); allocates only the result for a curve as inner map.
+    /// maps are, rational otherwise); allocates only the result (J ≤ 2).
     pub fn compose<P: Point>(
         &mut self,
         outer: &TensorMap<P>,
         inner: &InnerMap,
     ) -> Result<TensorMap<P>> {
-        if inner.params() != 1 || outer.params() == 0 || P::DIM >= MAX_STACK_DIM {
+        if !fast(inner, outer.params()) || P::DIM >= MAX_STACK_DIM {
             return general(outer, inner);
         }
         match (outer, inner.is_rational()) {
             (TensorMap::Polynomial(o), false) => {
                 let mut pts = Vec::new();
-                let d = self.curve(o.degree(), o.points().len(), inner, &mut pts, |f, c| {
+                let d = self.net(o.degree(), o.points().len(), inner, &mut pts, |f, c| {
                     o.points()[f].coord(c)
                 })?;
-                Ok(TensorMap::Polynomial(TensorNet::from_parts(vec![d], pts)))
+                Ok(TensorMap::Polynomial(TensorNet::from_parts(
+                    out_degree(inner, d),
+                    pts,
+                )))
             }
             _ => {
                 let mut pts: Vec<Hom<P>> = Vec::new();
-                let d = self.homogeneous_curve(outer, inner, &mut pts)?;
+                let d = self.homogeneous_net(outer, inner, &mut pts)?;
                 Ok(TensorMap::Rational(RationalTensorNet::from_homogeneous(
-                    TensorNet::from_parts(vec![d], pts),
+                    TensorNet::from_parts(out_degree(inner, d), pts),
                 )))
             }
         }
     }
 
     /// The composed net's control points of `outer ∘ inner` ([`super::product::product_net`])
-    /// written into `out` (cleared first; no allocation once its capacity suffices, for a curve
-    /// as inner map). Run it on `Hom<P>` points for rational cases. Returns nothing; the
+    /// written into `out` (cleared first; no allocation once its capacity suffices, for J ≤ 2). Run it on `Hom<P>` points for rational cases. Returns nothing; the
     /// degree is (Σ l_d)·N per inner direction.
     pub fn net_into<T: Point>(
         &mut self,
@@ -240,13 +277,13 @@ impl Composer {
         inner: &InnerMap,
         out: &mut Vec<T>,
     ) -> Result<()> {
-        if inner.params() != 1 || outer.params() == 0 || T::DIM > MAX_STACK_DIM {
+        if !fast(inner, outer.params()) || T::DIM > MAX_STACK_DIM {
             let net = product_net_general(outer, inner)?;
             out.clear();
             out.extend_from_slice(net.points());
             return Ok(());
         }
-        self.curve(outer.degree(), outer.points().len(), inner, out, |f, c| {
+        self.net(outer.degree(), outer.points().len(), inner, out, |f, c| {
             outer.points()[f].coord(c)
         })?;
         Ok(())
@@ -254,7 +291,7 @@ impl Composer {
 
     /// The Euclidean control points of `outer ∘ inner` into `points` and, when the result is
     /// rational, its weights into `weights` (cleared, left empty for a polynomial result) —
-    /// what an editor redraws on every frame of a drag; no allocation once warm (curves).
+    /// what an editor redraws on every frame of a drag; no allocation once warm (J ≤ 2).
     /// Errors as [`super::compose`], and [`Error::Weight`] for a composed weight that is 0
     /// (a control point at infinity).
     pub fn points_into<P: Point>(
@@ -281,7 +318,7 @@ impl Composer {
             weights.push(h.w);
             Ok(())
         };
-        if inner.params() != 1 || outer.params() == 0 || P::DIM >= MAX_STACK_DIM {
+        if !fast(inner, outer.params()) || P::DIM >= MAX_STACK_DIM {
             let h = product_net_general(&outer.homogeneous(), inner)?;
             for &p in h.points() {
                 push(p)?;
@@ -289,43 +326,43 @@ impl Composer {
             return Ok(());
         }
         // Build the homogeneous points straight into the Euclidean lists.
-        let sz = self.homogeneous_coords(outer, inner)?;
+        let sz = len(self.homogeneous_coords(outer, inner)?);
         for f in 0..sz {
             push(point_at(&self.cur, f))?;
         }
         Ok(())
     }
 
-    /// Homogeneous control points of a curve composed into `outer` (either kind) into `out`;
+    /// Homogeneous control points of the inner map composed into `outer` (either kind) into `out`;
     /// returns the composed degree.
-    fn homogeneous_curve<P: Point>(
+    fn homogeneous_net<P: Point>(
         &mut self,
         outer: &TensorMap<P>,
         inner: &InnerMap,
         out: &mut Vec<Hom<P>>,
-    ) -> Result<usize> {
-        let sz = self.homogeneous_coords(outer, inner)?;
-        emit(&self.cur, sz, out);
-        Ok(sz - 1)
+    ) -> Result<Deg> {
+        let d = self.homogeneous_coords(outer, inner)?;
+        emit(&self.cur, len(d), out);
+        Ok(d)
     }
 
-    /// The curve kernel on the homogeneous points of `outer` (a rational net read in place, a
+    /// The kernel on the homogeneous points of `outer` (a rational net read in place, a
     /// polynomial one lifted to (b, 1) on the fly); the coefficients are left in `self.cur`.
-    /// Returns the number of composed points.
+    /// Returns the composed degree.
     fn homogeneous_coords<P: Point>(
         &mut self,
         outer: &TensorMap<P>,
         inner: &InnerMap,
-    ) -> Result<usize> {
+    ) -> Result<Deg> {
         match outer {
             TensorMap::Rational(r) => {
                 let h = r.homogeneous();
-                self.curve_coords::<Hom<P>>(h.degree(), h.points().len(), inner, |f, c| {
+                self.kernel::<Hom<P>>(h.degree(), h.points().len(), inner, |f, c| {
                     h.points()[f].coord(c)
                 })
             }
             TensorMap::Polynomial(o) => {
-                self.curve_coords::<Hom<P>>(o.degree(), o.points().len(), inner, |f, c| {
+                self.kernel::<Hom<P>>(o.degree(), o.points().len(), inner, |f, c| {
                     if c < P::DIM {
                         o.points()[f].coord(c)
                     } else {
@@ -336,58 +373,62 @@ impl Composer {
         }
     }
 
-    /// The curve kernel with points of type `T` (coordinate `c` of outer point `f` given by
+    /// The kernel with points of type `T` (coordinate `c` of outer point `f` given by
     /// `coord`), result into `out`; returns the composed degree.
-    fn curve<T: Point>(
+    fn net<T: Point>(
         &mut self,
         l: &[usize],
         npts: usize,
         inner: &InnerMap,
         out: &mut Vec<T>,
         coord: impl Fn(usize, usize) -> f64,
-    ) -> Result<usize> {
-        let sz = self.curve_coords::<T>(l, npts, inner, coord)?;
-        emit(&self.cur, sz, out);
-        Ok(sz - 1)
+    ) -> Result<Deg> {
+        let d = self.kernel::<T>(l, npts, inner, coord)?;
+        emit(&self.cur, len(d), out);
+        Ok(d)
     }
 
     /// The inner-map tables (U_d, W − U_d, A_{d,i}) for outer degrees `l`, reused when cached.
     fn tables(&mut self, l: &[usize], inner: &InnerMap) {
-        let n = inner.degree()[0];
+        let n = inner_deg(inner);
+        let nl = len(n);
         let k = l.len();
         if self.cache
             && self.valid
             && self.key_n == n
+            && self.key_params == inner.params()
             && self.key_outer == l
             && self.key_weights.as_deref() == inner.weights()
-            && (0..k).all(|d| self.key_coords[d * (n + 1)..(d + 1) * (n + 1)] == *inner.coord(d))
+            && (0..k).all(|d| self.key_coords[d * nl..(d + 1) * nl] == *inner.coord(d))
         {
             return;
         }
         self.valid = false;
-        // β_g·C(N, g): the weight and the scaled-basis factor of inner control point g.
-        let bw = row(&mut self.rows, n);
-        zeroed(&mut self.u, k * (n + 1));
-        zeroed(&mut self.s, k * (n + 1));
+        // β_g·C(N, g): the weight and the scaled-basis factor of inner control point g
+        // (C(N0, g0)·C(N1, g1) for surfaces, multiplied in the general path's order).
+        let (r0, r1) = (row(&mut self.rows, n[0]), row(&mut self.rows, n[1]));
+        zeroed(&mut self.u, k * nl);
+        zeroed(&mut self.s, k * nl);
         for d in 0..k {
             let c = inner.coord(d);
-            for g in 0..=n {
-                let w = inner.weight(g) * self.rows[bw].1[g];
-                self.u[d * (n + 1) + g] = c[g] * w;
-                self.s[d * (n + 1) + g] = w - c[g] * w;
+            for g in 0..nl {
+                let bw = self.rows[r0].1[g / (n[1] + 1)] * self.rows[r1].1[g % (n[1] + 1)];
+                let w = inner.weight(g) * bw;
+                self.u[d * nl + g] = c[g] * w;
+                self.s[d * nl + g] = w - c[g] * w;
             }
         }
         let lmax = l.iter().copied().max().unwrap_or(0).max(1);
         self.offs.clear();
         self.offs.push(0);
         for i in 0..=lmax {
-            let o = self.offs[i] + i * n + 1;
+            let o = self.offs[i] + len(times(n, i));
             self.offs.push(o);
         }
         self.basis_off.clear();
         self.basis_off.push(0);
         for d in 0..k {
-            let o = self.basis_off[d] + (l[d] + 1) * (l[d] * n + 1);
+            let o = self.basis_off[d] + (l[d] + 1) * len(times(n, l[d]));
             self.basis_off.push(o);
         }
         zeroed(&mut self.basis, self.basis_off[k]);
@@ -399,21 +440,32 @@ impl Composer {
             buf[0] = 1.0;
             for i in 1..=upto {
                 let (prev, next) = buf.split_at_mut(offs[i]);
-                conv1(p, &prev[offs[i - 1]..], &mut next[..i * n + 1]);
+                let li = len(times(n, i));
+                conv(
+                    p,
+                    n,
+                    &prev[offs[i - 1]..],
+                    times(n, i - 1),
+                    &mut next[..li],
+                    1,
+                );
             }
         };
         for d in 0..k {
             let ld = l[d];
-            fill(&self.u[d * (n + 1)..(d + 1) * (n + 1)], &mut self.pu, ld);
-            fill(&self.s[d * (n + 1)..(d + 1) * (n + 1)], &mut self.ps, ld);
-            let la = ld * n + 1;
+            fill(&self.u[d * nl..(d + 1) * nl], &mut self.pu, ld);
+            fill(&self.s[d * nl..(d + 1) * nl], &mut self.ps, ld);
+            let la = len(times(n, ld));
             let rl = row(&mut self.rows, ld);
             let a = &mut self.basis[self.basis_off[d]..self.basis_off[d + 1]];
             for (i, ai) in a.chunks_exact_mut(la).enumerate() {
-                conv1(
+                conv(
                     &self.pu[offs[i]..offs[i + 1]],
+                    times(n, i),
                     &self.ps[offs[ld - i]..offs[ld - i + 1]],
+                    times(n, ld - i),
                     ai,
+                    1,
                 );
                 let c = self.rows[rl].1[i];
                 ai.iter_mut().for_each(|x| *x *= c);
@@ -421,6 +473,7 @@ impl Composer {
         }
         if self.cache {
             self.key_n = n;
+            self.key_params = inner.params();
             self.key_outer.clear();
             self.key_outer.extend_from_slice(l);
             self.key_coords.clear();
@@ -438,34 +491,42 @@ impl Composer {
         }
     }
 
-    /// The curve kernel for points of type `T` (coordinate `c` of outer point `f` is
-    /// `coord(f, c)`): leaves the composed coefficients (normalised Bernstein form) in
-    /// `self.cur`, point by point with the `T::DIM` coordinates interleaved (point f at
-    /// `f·DIM .. (f+1)·DIM`), so that every convolution runs over DIM·len contiguous numbers;
-    /// returns sz = D + 1. Per coefficient, the additions happen in the order of the general
-    /// path (which keeps the coordinates apart), so the sums are the same.
-    fn curve_coords<T: Point>(
+    /// The kernel for points of type `T` (coordinate `c` of outer point `f` is `coord(f, c)`):
+    /// leaves the composed coefficients (normalised Bernstein form, row-major) in `self.cur`,
+    /// point by point with the `T::DIM` coordinates interleaved (point f at
+    /// `f·DIM .. (f+1)·DIM`), so that every convolution runs over DIM·row contiguous numbers;
+    /// returns the composed degree. Per coefficient, the additions happen in the order of the
+    /// general path (which keeps the coordinates apart), so the sums are the same.
+    fn kernel<T: Point>(
         &mut self,
         l: &[usize],
         npts: usize,
         inner: &InnerMap,
         coord: impl Fn(usize, usize) -> f64,
-    ) -> Result<usize> {
+    ) -> Result<Deg> {
         let dim = T::DIM;
         super::product::check_shapes(l.len(), inner)?;
-        debug_assert!(inner.params() == 1 && dim <= MAX_STACK_DIM);
-        let n = inner.degree()[0];
-        let total = l.iter().sum::<usize>().saturating_mul(n);
-        if total > MAX_DEGREE {
+        debug_assert!(fast(inner, l.len()) && dim <= MAX_STACK_DIM);
+        let r: usize = l.iter().sum();
+        if inner
+            .degree()
+            .iter()
+            .any(|&n| r.saturating_mul(n) > MAX_DEGREE)
+        {
             composed_degree(l, inner.degree())?;
         }
+        let n = inner_deg(inner);
+        crate::tensor::net_size(&times(n, r))?;
         let k = l.len();
+        if self.rows.len() > MAX_ROWS {
+            self.rows.clear();
+        }
         self.tables(l, inner);
         // Step 2: the last direction, by scaling (the control points are constants).
         let last = k - 1;
         let len_last = l[last] + 1;
-        let mut cur_deg = l[last] * n;
-        let mut sz = cur_deg + 1;
+        let mut cur_deg = times(n, l[last]);
+        let mut sz = len(cur_deg);
         let mut prefix = npts / len_last;
         zeroed(&mut self.cur, prefix * sz * dim);
         let basis_last = &self.basis[self.basis_off[last]..self.basis_off[last + 1]];
@@ -485,17 +546,18 @@ impl Composer {
             }
         }
         // Step 3: the remaining directions (the same choice of method as the general path).
-        let nlen = n + 1;
+        let nlen = len(n);
         for d in (0..last).rev() {
             let len_d = l[d] + 1;
-            let la = l[d] * n + 1;
-            let new_deg = cur_deg + l[d] * n;
-            let new_sz = new_deg + 1;
+            let deg_a = times(n, l[d]);
+            let la = len(deg_a);
+            let new_deg = add(cur_deg, deg_a);
+            let new_sz = len(new_deg);
             let new_prefix = prefix / len_d;
             zeroed(&mut self.next, new_prefix * new_sz * dim);
             let cost_basis = len_d * sz * la;
             let cost_casteljau: usize = (1..len_d)
-                .map(|r| (len_d - r) * 2 * (cur_deg + (r - 1) * n + 1) * nlen)
+                .map(|r| (len_d - r) * 2 * len(add(cur_deg, times(n, r - 1))) * nlen)
                 .sum();
             let (ud, sd) = (
                 &self.u[d * nlen..(d + 1) * nlen],
@@ -512,13 +574,13 @@ impl Composer {
                         a[i * nsz..i * nsz + psz].copy_from_slice(&self.cur[s0..s0 + psz]);
                     }
                     for r in 1..len_d {
-                        let lp = (cur_deg + (r - 1) * n + 1) * dim;
-                        let ln = (cur_deg + r * n + 1) * dim;
+                        let dp = add(cur_deg, times(n, r - 1));
+                        let (lp, ln) = (len(dp) * dim, len(add(dp, n)) * dim);
                         for i in 0..len_d - r {
                             let dst = &mut b[i * nsz..i * nsz + ln];
                             dst.iter_mut().for_each(|x| *x = 0.0);
-                            conv_vec(sd, &a[i * nsz..i * nsz + lp], dst, dim);
-                            conv_vec(ud, &a[(i + 1) * nsz..(i + 1) * nsz + lp], dst, dim);
+                            conv(sd, n, &a[i * nsz..i * nsz + lp], dp, dst, dim);
+                            conv(ud, n, &a[(i + 1) * nsz..(i + 1) * nsz + lp], dp, dst, dim);
                         }
                         std::mem::swap(&mut a, &mut b);
                     }
@@ -530,9 +592,11 @@ impl Composer {
                     let dst = &mut self.next[q * nsz..(q + 1) * nsz];
                     for i in 0..len_d {
                         let s0 = (q * len_d + i) * psz;
-                        conv_vec(
+                        conv(
                             &basis[i * la..(i + 1) * la],
+                            deg_a,
                             &self.cur[s0..s0 + psz],
+                            cur_deg,
                             dst,
                             dim,
                         );
@@ -545,14 +609,28 @@ impl Composer {
             prefix = new_prefix;
         }
         debug_assert_eq!(prefix, 1);
-        // Divide the binomials C(D, f) out (the same reciprocal multiply as the general path).
-        let rd = row(&mut self.rows, cur_deg);
-        let inv = &self.rows[rd].1;
+        // Divide the binomials C(D0, f0)·C(D1, f1) out (the same reciprocal multiply as the
+        // general path).
+        let (r0, r1) = (
+            row(&mut self.rows, cur_deg[0]),
+            row(&mut self.rows, cur_deg[1]),
+        );
+        let (c0, c1) = (&self.rows[r0].1, &self.rows[r1].1);
+        let w1 = cur_deg[1] + 1;
         for (f, o) in self.cur[..sz * dim].chunks_exact_mut(dim).enumerate() {
-            let s = 1.0 / inv[f];
+            let s = 1.0 / (c0[f / w1] * c1[f % w1]);
             o.iter_mut().for_each(|x| *x *= s);
         }
-        Ok(sz)
+        Ok(cur_deg)
+    }
+}
+
+/// The inner degree as (N0, N1); a curve's N as (0, N).
+fn inner_deg(inner: &InnerMap) -> Deg {
+    match *inner.degree() {
+        [n] => [0, n],
+        [n0, n1] => [n0, n1],
+        _ => [0, 0],
     }
 }
 

@@ -29,6 +29,10 @@
 //! Composer::compose<P>(&mut self, &TensorMap<P>, &InnerMap) -> Result<TensorMap<P>>
 //! Composer::net_into<T>(&mut self, &TensorNet<T>, &InnerMap, &mut Vec<T>) -> Result<()>
 //! Composer::points_into<P>(&mut self, &TensorMap<P>, &InnerMap, &mut Vec<P>, &mut Vec<f64>) -> Result<()>
+//!
+//! // free-form deformation of many patches, in parallel across patches (rayon)
+//! compose_many<P>(outer: &TensorMap<P>, inners: &[InnerMap]) -> Result<Vec<TensorMap<P>>>
+//! Deformer::new().compose(outer, inners) / .points_into(outer, inners, &mut out)   // cached per patch
 //! direct::direct_net<T: Point>(&TensorNet<T>, &InnerMap) -> Result<TensorNet<T>>
 //! teaching<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> Result<Teaching<P>>
 //! ```
@@ -77,6 +81,7 @@
 
 pub mod composer;
 pub mod direct;
+pub mod many;
 pub mod product;
 pub mod triangle;
 
@@ -84,6 +89,7 @@ pub use composer::Composer;
 pub use direct::{
     AuxNet, Combination, DIRECT_TERM_LIMIT, Stage, TEACHING_LIMIT, Teaching, teaching,
 };
+pub use many::{Deformer, compose_many};
 pub use triangle::{TriangleMap, compose_triangle};
 
 use crate::point::Point;
@@ -288,8 +294,9 @@ pub fn compose_with<P: Point>(
     match method {
         Method::Direct => direct::direct(outer, inner),
         Method::Product => {
-            if inner.params() == 1 && outer.params() > 0 {
-                // Curves: the allocation-free path (reads a rational outer net in place).
+            if matches!(inner.params(), 1 | 2) && outer.params() > 0 {
+                // Curves and surfaces: the allocation-free path (reads a rational outer net
+                // in place).
                 return composer::with_scratch(|c| c.compose(outer, inner));
             }
             if let (TensorMap::Polynomial(o), false) = (outer, inner.is_rational()) {

@@ -125,22 +125,23 @@ pub(crate) fn check_shapes(outer_params: usize, inner: &InnerMap) -> Result<()> 
 /// homogeneous numerator Σ_I b_I Π C U^I (W−U)^{l−I} (its weight part, for `T = Hom<P>`, is the
 /// composed denominator).
 ///
-/// A curve as inner map (J = 1) takes the allocation-free path of [`super::composer`] (a
-/// per-thread [`super::Composer`] without the inner cache: the same arithmetic in the same
-/// order, so the same result as [`product_net_general`]); J ≥ 2 takes the general path.
+/// A curve or a surface as inner map (J ∈ {1, 2}) takes the allocation-free path of
+/// [`super::composer`] (a per-thread [`super::Composer`] without the inner cache: the same
+/// arithmetic in the same order, so the same result as [`product_net_general`]); J ≥ 3 takes
+/// the general path.
 pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<TensorNet<T>> {
-    if inner.params() != 1 || outer.params() == 0 {
+    if !matches!(inner.params(), 1 | 2) || outer.params() == 0 {
         return product_net_general(outer, inner);
     }
     let mut out = Vec::new();
     super::composer::with_scratch(|c| c.net_into(outer, inner, &mut out))?;
-    let d = outer.degree().iter().sum::<usize>() * inner.degree()[0];
-    Ok(TensorNet::from_parts(vec![d], out))
+    let deg = composed_degree(outer.degree(), inner.degree())?;
+    Ok(TensorNet::from_parts(deg, out))
 }
 
 /// The general path of [`product_net`], for any number J of inner parameters: the same
 /// algorithm with multi-parameter degree bookkeeping and fresh buffers. [`product_net`] uses it
-/// for J ≥ 2; for curves it is the reference the fast path is tested against.
+/// for J ≥ 3; for curves and surfaces it is the reference the fast path is tested against.
 pub fn product_net_general<T: Point>(
     outer: &TensorNet<T>,
     inner: &InnerMap,

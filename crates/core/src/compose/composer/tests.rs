@@ -1,7 +1,8 @@
-//! The curve fast path against the general path (bit for bit) and against outer(inner(t))
-//! evaluated directly, on random inputs of every combination: K = 1..=4 outer parameters,
-//! polynomial or rational on either side, with one [`Composer`] reused across calls so that
-//! both cache hits (outer points changed) and misses (inner map changed) are exercised.
+//! The fast path against the general path (equal with `==`) and against outer(inner(t))
+//! evaluated directly, on random inputs of every combination it takes: curves (J = 1) into
+//! K = 1..=4 outer parameters and surfaces (J = 2) into K = 1..=3, polynomial or rational on
+//! either side, with one [`Composer`] reused across calls so that both cache hits (outer points
+//! changed) and misses (inner map changed) are exercised.
 
 use super::*;
 use crate::compose::product::product_net_general;
@@ -17,41 +18,45 @@ struct Case {
 }
 
 fn case() -> impl Strategy<Value = Case> {
-    (1usize..5, any::<bool>(), any::<bool>(), 0usize..7)
-        .prop_flat_map(|(k, ro, ri, n)| {
-            let omax = match k {
-                1 | 2 => 5,
-                3 => 3,
+    (1usize..3, 1usize..5, any::<bool>(), any::<bool>())
+        .prop_flat_map(|(j, k, ro, ri)| {
+            let k = if j == 2 { k.min(3) } else { k };
+            let omax = match (j, k) {
+                (1, 1 | 2) => 5,
+                (1, 3) | (2, 1 | 2) => 3,
                 _ => 2,
             };
+            let imax = if j == 1 { 6 } else { 3 };
             (
                 proptest::collection::vec(0usize..=omax, k),
-                Just((k, ro, ri, n)),
+                proptest::collection::vec(0usize..=imax, j),
+                Just((k, ro, ri)),
             )
         })
-        .prop_flat_map(|(od, (k, ro, ri, n))| {
+        .prop_flat_map(|(od, id, (k, ro, ri))| {
+            let ni: usize = id.iter().map(|d| d + 1).product();
             let no: usize = od.iter().map(|d| d + 1).product();
             let pts = || proptest::collection::vec((-2.0f64..2.0, -2.0f64..2.0, -2.0f64..2.0), no);
             let coords =
-                || proptest::collection::vec(proptest::collection::vec(-0.1f64..1.1, n + 1), k);
+                || proptest::collection::vec(proptest::collection::vec(-0.1f64..1.1, ni), k);
             (
-                Just((od, ro, ri, n)),
+                Just((od, id, ro, ri)),
                 pts(),
                 pts(),
                 proptest::collection::vec(0.3f64..3.0, no),
                 coords(),
                 coords(),
-                proptest::collection::vec(0.3f64..3.0, n + 1),
+                proptest::collection::vec(0.3f64..3.0, ni),
             )
         })
-        .prop_map(|((od, ro, ri, n), p1, p2, ow, c1, c2, iw)| {
+        .prop_map(|((od, id, ro, ri), p1, p2, ow, c1, c2, iw)| {
             let v = |p: Vec<(f64, f64, f64)>| -> Vec<DVec3> {
                 p.into_iter().map(|(x, y, z)| DVec3::new(x, y, z)).collect()
             };
             let outer = TensorMap::new(od.clone(), v(p1), ro.then(|| ow.clone())).unwrap();
             let moved = TensorMap::new(od, v(p2), ro.then_some(ow)).unwrap();
-            let inner = InnerMap::new(vec![n], c1, ri.then(|| iw.clone())).unwrap();
-            let inner2 = InnerMap::new(vec![n], c2, ri.then_some(iw)).unwrap();
+            let inner = InnerMap::new(id.clone(), c1, ri.then(|| iw.clone())).unwrap();
+            let inner2 = InnerMap::new(id, c2, ri.then_some(iw)).unwrap();
             Case {
                 outer,
                 moved,
@@ -108,10 +113,18 @@ fn check(
         .map(|p| p.length())
         .fold(1.0, f64::max);
     for s in 0..=6 {
-        let t = s as f64 / 6.0;
-        let x = got.eval(&[t]).unwrap();
-        let y = outer.eval(&inner.eval(&[t]).unwrap()).unwrap();
-        prop_assert!((x - y).length() <= 1e-10 * scale, "t={}: {} vs {}", t, x, y);
+        let t: Vec<f64> = (0..inner.params())
+            .map(|i| ((s * (i + 3) + 1) % 7) as f64 / 6.0)
+            .collect();
+        let x = got.eval(&t).unwrap();
+        let y = outer.eval(&inner.eval(&t).unwrap()).unwrap();
+        prop_assert!(
+            (x - y).length() <= 1e-10 * scale,
+            "t={:?}: {} vs {}",
+            t,
+            x,
+            y
+        );
     }
     Ok(())
 }
@@ -120,7 +133,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn fast_curve_path_equals_general_path(c in case()) {
+    fn fast_path_equals_general_path(c in case()) {
         let mut composer = Composer::new();
         check(&mut composer, &c.outer, &c.inner)?;
         // Cache hit: same inner map, outer points moved (a drag).
@@ -144,9 +157,10 @@ fn composer_handles_surfaces_and_errors_like_compose() {
         )
         .unwrap(),
     );
+    // A J = 3 inner map (a small volume inside the volume) takes the general path.
     let s = InnerMap::new(
-        vec![1, 2],
-        vec![vec![0.3; 6], vec![0.6; 6], vec![0.1; 6]],
+        vec![1, 1, 1],
+        vec![vec![0.3; 8], vec![0.6; 8], vec![0.1; 8]],
         None,
     )
     .unwrap();
