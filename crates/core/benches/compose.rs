@@ -10,7 +10,6 @@
 //! `BENCH_MS` milliseconds, default 150; set the environment variable to change it). A case
 //! name (or part of it) as argument runs only the matching cases.
 
-use blossom::bernstein::bernstein_all_into;
 use blossom::compose::{Composer, InnerMap, Method, compose_with, direct::DIRECT_TERM_LIMIT};
 use blossom::glam::{DVec2, DVec3};
 use blossom::point::Hom;
@@ -18,7 +17,7 @@ use blossom::tensor::{TensorMap, TensorNet};
 use blossom::{Point, Result};
 use std::hint::black_box;
 mod common;
-use common::{fmt_ns, time_ns};
+use common::{FastEval, fmt_ns, time_ns};
 
 fn outer_net(degree: &[usize], rational: bool) -> TensorMap<DVec3> {
     let n: usize = degree.iter().map(|d| d + 1).product();
@@ -75,50 +74,6 @@ fn sample<Q: Point>(
         acc += outer.eval_basis(&u)?.project();
     }
     Ok(acc)
-}
-
-/// An allocation-free evaluator of a homogeneous tensor net (explicit Bernstein sums into
-/// reused buffers): the strict sampling baseline.
-struct FastEval<T> {
-    degree: Vec<usize>,
-    basis: Vec<Vec<f64>>,
-    scratch: Vec<T>,
-}
-
-impl<T: Point> FastEval<T> {
-    fn new(net: &TensorNet<T>) -> Self {
-        FastEval {
-            degree: net.degree().to_vec(),
-            basis: net.degree().iter().map(|&n| vec![0.0; n + 1]).collect(),
-            scratch: vec![T::zero(); net.points().len()],
-        }
-    }
-
-    fn eval(&mut self, pts: &[T], u: &[f64]) -> T {
-        for (b, &t) in self.basis.iter_mut().zip(u) {
-            bernstein_all_into(t, b);
-        }
-        let k = self.degree.len();
-        let mut len = pts.len();
-        let last = &self.basis[k - 1];
-        for (r, row) in pts.chunks_exact(last.len()).enumerate() {
-            self.scratch[r] = row
-                .iter()
-                .zip(last)
-                .fold(T::zero(), |a, (&p, &w)| a + p * w);
-        }
-        len /= last.len();
-        for d in (0..k - 1).rev() {
-            let b = &self.basis[d];
-            for q in 0..len / b.len() {
-                let v =
-                    (0..b.len()).fold(T::zero(), |a, i| a + self.scratch[q * b.len() + i] * b[i]);
-                self.scratch[q] = v;
-            }
-            len /= b.len();
-        }
-        self.scratch[0]
-    }
 }
 
 /// The strict sampling baseline: the same grid with [`FastEval`] (no allocation per point).

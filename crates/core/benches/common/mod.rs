@@ -1,5 +1,8 @@
 //! Timing helpers shared by the core benchmarks (included with `mod common;`).
 
+use blossom::Point;
+use blossom::bernstein::bernstein_all_into;
+use blossom::tensor::TensorNet;
 use std::time::{Duration, Instant};
 
 /// Time per call in nanoseconds: the minimum over short batches (about 0.5 ms each) until the
@@ -38,5 +41,52 @@ pub fn fmt_ns(ns: f64) -> String {
         format!("{:.1} µs", ns / 1e3)
     } else {
         format!("{:.2} ms", ns / 1e6)
+    }
+}
+
+/// An allocation-free evaluator of a homogeneous tensor net (explicit Bernstein sums into
+/// reused buffers): the strict sampling baseline.
+#[allow(dead_code)]
+#[derive(Clone)]
+pub struct FastEval<T> {
+    degree: Vec<usize>,
+    basis: Vec<Vec<f64>>,
+    scratch: Vec<T>,
+}
+
+#[allow(dead_code)]
+impl<T: Point> FastEval<T> {
+    pub fn new(net: &TensorNet<T>) -> Self {
+        FastEval {
+            degree: net.degree().to_vec(),
+            basis: net.degree().iter().map(|&n| vec![0.0; n + 1]).collect(),
+            scratch: vec![T::zero(); net.points().len()],
+        }
+    }
+
+    pub fn eval(&mut self, pts: &[T], u: &[f64]) -> T {
+        for (b, &t) in self.basis.iter_mut().zip(u) {
+            bernstein_all_into(t, b);
+        }
+        let k = self.degree.len();
+        let mut len = pts.len();
+        let last = &self.basis[k - 1];
+        for (r, row) in pts.chunks_exact(last.len()).enumerate() {
+            self.scratch[r] = row
+                .iter()
+                .zip(last)
+                .fold(T::zero(), |a, (&p, &w)| a + p * w);
+        }
+        len /= last.len();
+        for d in (0..k - 1).rev() {
+            let b = &self.basis[d];
+            for q in 0..len / b.len() {
+                let v =
+                    (0..b.len()).fold(T::zero(), |a, i| a + self.scratch[q * b.len() + i] * b[i]);
+                self.scratch[q] = v;
+            }
+            len /= b.len();
+        }
+        self.scratch[0]
     }
 }
