@@ -335,6 +335,57 @@ pub struct CurveNet {
     pub spline: Option<(usize, Vec<f64>)>,
 }
 
+/// A B-spline surface read from a document, in `f64` (points row-major as for tensors).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplineSurfaceNet {
+    /// Degrees (p, q).
+    pub degree: (usize, usize),
+    /// Full knot vectors in u and v.
+    pub knots: (Vec<f64>, Vec<f64>),
+    /// Control points, `points[i*cols + j]`.
+    pub points: Vec<DVec3>,
+    /// Weights (rational nets only).
+    pub weights: Option<Vec<f64>>,
+    /// Number of coordinates in the file.
+    pub dim: usize,
+}
+
+impl SplineSurfaceNet {
+    /// Control points per direction: (knots − degree − 1) in u and in v.
+    pub fn counts(&self) -> (usize, usize) {
+        (
+            self.knots.0.len().saturating_sub(self.degree.0 + 1),
+            self.knots.1.len().saturating_sub(self.degree.1 + 1),
+        )
+    }
+
+    /// The parameter domain [u0, u1] × [v0, v1] (knots p and len − p − 1 in each direction).
+    pub fn domain(&self) -> Option<((f64, f64), (f64, f64))> {
+        let d = |k: &[f64], p: usize| Some((*k.get(p)?, *k.get(k.len().checked_sub(p + 1)?)?));
+        Some((
+            d(&self.knots.0, self.degree.0)?,
+            d(&self.knots.1, self.degree.1)?,
+        ))
+    }
+
+    /// The distinct interior knots (knot lines) in u and v.
+    pub fn knot_lines(&self) -> (Vec<f64>, Vec<f64>) {
+        let lines = |k: &[f64], p: usize| -> Vec<f64> {
+            let n = k.len();
+            if n < 2 * (p + 1) {
+                return Vec::new();
+            }
+            let mut v: Vec<f64> = k[p + 1..n - p - 1].to_vec();
+            v.dedup();
+            v
+        };
+        (
+            lines(&self.knots.0, self.degree.0),
+            lines(&self.knots.1, self.degree.1),
+        )
+    }
+}
+
 impl SurfaceNet {
     /// The surface as a `blossom` map F: \[0,1\]² → R³ (rational when weighted). The one
     /// conversion the editor and the renderer share.
@@ -586,16 +637,45 @@ impl Document {
         })
     }
 
-    /// Writes control point `k` of the `tensor` surface `i` (keeps its dimension).
-    pub fn set_surface_point(&mut self, i: usize, k: usize, p: DVec3) -> bool {
-        let Some(Surface {
-            object: ObjectJson::Tensor(t),
-            ..
-        }) = self.surfaces.get_mut(i)
-        else {
-            return false;
+    /// Surface `i` in `f64` when it is a two-parameter `bspline` object.
+    pub fn spline_surface(&self, i: usize) -> Option<SplineSurfaceNet> {
+        let ObjectJson::Bspline(b) = &self.surfaces.get(i)?.object else {
+            return None;
         };
-        let Some(row) = t.points.get_mut(k) else {
+        if b.degree.len() != 2 || b.knots.len() != 2 {
+            return None;
+        }
+        let rows = rows_f64("points", &b.points, None).ok()?;
+        let dim = rows.first().map_or(3, Vec::len);
+        let points = rows
+            .iter()
+            .map(|r| DVec3::new(r[0], r[1], r.get(2).copied().unwrap_or(0.0)))
+            .collect();
+        let weights = match &b.weights {
+            Some(w) => Some(nums_f64("weights", w).ok()?),
+            None => None,
+        };
+        Some(SplineSurfaceNet {
+            degree: (b.degree[0], b.degree[1]),
+            knots: (
+                nums_f64("knots", &b.knots[0]).ok()?,
+                nums_f64("knots", &b.knots[1]).ok()?,
+            ),
+            points,
+            weights,
+            dim,
+        })
+    }
+
+    /// Writes control point `k` of the `tensor` or `bspline` surface `i` (keeps its
+    /// dimension).
+    pub fn set_surface_point(&mut self, i: usize, k: usize, p: DVec3) -> bool {
+        let points = match self.surfaces.get_mut(i).map(|s| &mut s.object) {
+            Some(ObjectJson::Tensor(t)) => &mut t.points,
+            Some(ObjectJson::Bspline(b)) => &mut b.points,
+            _ => return false,
+        };
+        let Some(row) = points.get_mut(k) else {
             return false;
         };
         let dim = row.len();

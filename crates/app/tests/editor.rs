@@ -289,3 +289,134 @@ fn dl_view_orbit_changes_the_camera_and_projects_the_target_to_the_centre() {
     );
     assert_eq!(cam.distance, Camera::default().distance);
 }
+
+#[test]
+fn caption_typed_in_the_inspector_survives_save_and_reopen() {
+    let dir = std::env::temp_dir().join(format!("blossom-kittest-cap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("captioned.json");
+    let mut h = harness();
+    h.state_mut().doc.caption.clear();
+    h.run();
+    let field = h.get_by_label("Caption");
+    field.focus();
+    field.type_text("Lasser Theorem 1");
+    h.run();
+    assert_eq!(h.state().doc.caption, "Lasser Theorem 1");
+    assert!(h.state_mut().save_to(path.clone()));
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains(r#""caption": "Lasser Theorem 1""#), "{text}");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::N);
+    h.run();
+    assert_ne!(h.state().doc.caption, "Lasser Theorem 1");
+    assert!(h.state_mut().open_path(path.clone()));
+    h.run();
+    assert_eq!(h.state().doc.caption, "Lasser Theorem 1");
+    // A document written before captions existed still opens (serde default).
+    let old = text.replace(r#""caption": "Lasser Theorem 1","#, "");
+    assert!(!old.contains("caption"));
+    assert_eq!(Document::from_json(&old).unwrap().caption, "");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn export_png_and_svg_render_the_view_from_the_display_list() {
+    use blossom_app::render::{RgbaImage, render, to_svg};
+    let dir = std::env::temp_dir().join(format!("blossom-kittest-exp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("view.png");
+    let svg = dir.join("view.svg");
+    let mut h = harness();
+    h.state_mut().doc.caption = "the caption".into();
+    h.run();
+    // Through the menu and the dialog's path field.
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label_contains("Export PNG").click();
+    h.run();
+    h.state_mut().file_dialog.as_mut().unwrap().path = png.display().to_string();
+    h.run();
+    h.get_by_label("Export").click();
+    h.run();
+    assert!(h.state().file_dialog.is_none(), "{:?}", h.state().message);
+    let img = RgbaImage::decode_png(&std::fs::read(&png).unwrap()).unwrap();
+    // The size follows the 3-D view on screen (twice its size), not the 1280×800 window.
+    let r = h.state().view_rect.unwrap();
+    assert_eq!(
+        (img.width(), img.height()),
+        (
+            (2.0 * r.width()).round() as u32,
+            (2.0 * r.height()).round() as u32
+        )
+    );
+    // It is the tiny-skia rendering of the view's display list, byte for byte.
+    let (list, opts) = h.state_mut().export_list();
+    assert_eq!(list.caption.as_deref(), Some("the caption"));
+    assert_eq!(img, render(&list, &opts).unwrap());
+    // Light theme: the corner is the light background, not the dark window's.
+    assert!(img.pixel(1, 1)[0] > 200, "{:?}", img.pixel(1, 1));
+
+    assert!(
+        h.state_mut()
+            .file_action(blossom_app::gui::FileDialogKind::ExportSvg, svg.clone())
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(text, to_svg(&list, &opts));
+    assert!(
+        text.matches("<polygon").count() > 1000,
+        "the shaded surface"
+    );
+    // A bad path is an error in the status bar, not a panic.
+    assert!(
+        !h.state_mut()
+            .export_picture("/nonexistent/dir/x.png".into(), false)
+    );
+    assert!(h.state().message.as_ref().unwrap().error);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A bicubic B-spline surface with knot lines u = 1/2 and v = 1/2 and a cubic Bézier domain
+/// curve crossing both: the editor composes it exactly (Lasser §V, Theorem 6) into a B-spline
+/// of degree (3 + 3)·3 = 18 with C² breakpoints where it crosses the knot lines.
+#[test]
+fn bspline_surface_domain_curve_composes_exactly() {
+    let mut pts = Vec::new();
+    for i in 0..5 {
+        for j in 0..5 {
+            let z = ((i * 7 + j * 3) % 5) as f64 * 0.1;
+            pts.push(format!("[{},{},{z}]", i as f64 / 4.0, j as f64 / 4.0));
+        }
+    }
+    let text = format!(
+        r#"{{"version":1,"title":"spline",
+        "surfaces":[{{"object":{{"type":"bspline","degree":[3,3],
+          "knots":[[0,0,0,0,0.5,1,1,1,1],[0,0,0,0,0.5,1,1,1,1]],
+          "points":[{}]}}}}],
+        "curves":[{{"surface":0,"object":{{"type":"tensor","degree":[3],
+          "points":[[0.1,0.2],[0.35,0.9],[0.7,0.05],[0.9,0.7]]}}}}]}}"#,
+        pts.join(",")
+    );
+    let doc = Document::from_json(&text).unwrap();
+    let mut h = harness();
+    h.state_mut().set_document(doc, None);
+    h.run();
+    let app = h.state();
+    let k = app.composer.curves[0].as_ref().expect("composes");
+    assert_eq!(k.degree, 18);
+    // The deviation is measured against F(K(t)) with F evaluated by de Boor on the surface
+    // net and K by de Casteljau, independently of the composition.
+    assert!(k.deviation < 1e-12, "deviation {}", k.deviation);
+    // K crosses u = 1/2 and v = 1/2 transversally: each crossing is a breakpoint where the
+    // composed spline is at least C² (the surface is C² across its simple knots; Theorem 6
+    // guarantees e = 2, generic data attain exactly that, and the knot multiplicity is 18 − e).
+    let crossings: Vec<_> = k.breakpoints.iter().filter(|b| !b.inner_knot).collect();
+    assert!(crossings.len() >= 2, "{:?}", k.breakpoints);
+    for b in &crossings {
+        assert!((2..18).contains(&b.continuity), "{b:?}");
+        let on_line = (b.param.x - 0.5).abs() < 1e-12 || (b.param.y - 0.5).abs() < 1e-12;
+        assert!(on_line, "{b:?}");
+    }
+    h.get_by_label_contains("composed degree 18");
+    // The surface's control points are handles in the 3-D view (5 × 5).
+    assert_eq!(app.composer.meshes[0].points.len(), 33 * 33);
+}

@@ -6,7 +6,7 @@
 //! Nothing is recomposed or approximated here: composed nets come from `blossom::compose`,
 //! points on them from `TensorMap::eval`.
 
-use crate::document::{CurveNet, Document, SurfaceNet};
+use crate::document::{CurveNet, Document, SplineSurfaceNet, SurfaceNet};
 use crate::format::{ObjectJson, nums_f64, rows_f64};
 use blossom::Hom;
 use blossom::bernstein::bernstein_all;
@@ -90,15 +90,33 @@ pub struct Deformed {
 /// The cache: recomputes an entry only when its inputs change.
 #[derive(Debug, Default)]
 pub struct Composer {
-    curve_keys: Vec<Option<(SurfaceNet, CurveNet)>>,
+    curve_keys: Vec<Option<(SurfaceKey, CurveNet)>>,
     /// Per domain curve: its composition, or why there is none.
     pub curves: Vec<Result<ComposedCurve, String>>,
-    surface_keys: Vec<Option<SurfaceNet>>,
+    surface_keys: Vec<Option<SurfaceKey>>,
     /// Per surface: its tessellation (empty for non-tensor surfaces).
     pub meshes: Vec<Mesh>,
     volume_keys: Vec<Option<(ObjectJson, Vec<ObjectJson>)>>,
     /// Per volume: the deformed surfaces.
     pub deformed: Vec<Deformed>,
+}
+
+/// What a surface's cached entries depend on.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SurfaceKey {
+    /// A (rational) Bézier surface.
+    Bezier(SurfaceNet),
+    /// A (rational) B-spline surface.
+    Spline(SplineSurfaceNet),
+}
+
+impl SurfaceKey {
+    /// Surface `i` of `doc`, when it is a two-parameter tensor or B-spline surface.
+    pub fn of(doc: &Document, i: usize) -> Option<SurfaceKey> {
+        doc.surface_net(i)
+            .map(SurfaceKey::Bezier)
+            .or_else(|| doc.spline_surface(i).map(SurfaceKey::Spline))
+    }
 }
 
 /// The surface as a `blossom` map.
@@ -126,7 +144,7 @@ fn euclid3<T: MaybeHom>(p: &T) -> DVec3 {
 fn compose_spline_generic<T: MaybeHom, Q: MaybeHom>(
     outer: &BSplineTensor<T>,
     inner: &BSplineCurve<Q>,
-    f: &TensorMap<DVec3>,
+    f: &dyn Fn(DVec2) -> Result<DVec3, String>,
     k: &dyn Fn(f64) -> DVec2,
 ) -> Result<ComposedCurve, String> {
     let t0 = Instant::now();
@@ -144,8 +162,7 @@ fn compose_spline_generic<T: MaybeHom, Q: MaybeHom>(
     for i in 0..=CURVE_SAMPLES {
         let t = a + (b - a) * i as f64 / CURVE_SAMPLES as f64;
         let p = euclid3(&sp.eval(t));
-        let uv = k(t);
-        let q = f.eval(&[uv.x, uv.y]).map_err(|e| e.to_string())?;
+        let q = f(k(t))?;
         deviation = deviation.max((p - q).length());
         samples.push(p);
     }
@@ -179,7 +196,8 @@ fn compose_spline_curve(
     p: usize,
     knots: &[f64],
 ) -> Result<ComposedCurve, String> {
-    let f = surface_map(s)?;
+    let map = surface_map(s)?;
+    let f = |uv: DVec2| map.eval(&[uv.x, uv.y]).map_err(|e| e.to_string());
     let err = |e: blossom::Error| e.to_string();
     let rational = s.weights.is_some() || c.weights.is_some();
     let k_eval: Box<dyn Fn(f64) -> DVec2> = match &c.weights {
@@ -198,7 +216,7 @@ fn compose_spline_curve(
         let inner = BSplineCurve::new(p, knots.to_vec(), c.points.clone()).map_err(err)?;
         return compose_spline_generic(&outer, &inner, &f, &*k_eval);
     }
-    let outer = bezier_as_bspline(&f.homogeneous()).map_err(err)?;
+    let outer = bezier_as_bspline(&map.homogeneous()).map_err(err)?;
     match &c.weights {
         Some(w) => {
             let inner = BSplineCurve::rational(p, knots.to_vec(), &c.points, w).map_err(err)?;
@@ -209,6 +227,126 @@ fn compose_spline_curve(
             compose_spline_generic(&outer, &inner, &f, &*k_eval)
         }
     }
+}
+
+/// A domain curve as a B-spline curve: its own knots, or for a Bézier curve of degree N the
+/// clamped knots (0^{N+1}, 1^{N+1}) (one piece).
+fn curve_knots(c: &CurveNet) -> Result<(usize, Vec<f64>), String> {
+    match &c.spline {
+        Some((p, knots)) => Ok((*p, knots.clone())),
+        None => {
+            let n = c.degree();
+            if n == 0 {
+                return Err("a domain curve needs at least two control points".into());
+            }
+            let mut k = vec![0.0; n + 1];
+            k.extend(vec![1.0; n + 1]);
+            Ok((n, k))
+        }
+    }
+}
+
+/// Composes a (Bézier or B-spline) domain curve into a B-spline surface: Lasser §V,
+/// Theorem 6, by [`compose_bspline_curve`] — the curve is split where it crosses the
+/// surface's knot lines, each piece composed exactly, and the minimal B-spline reassembled
+/// with the continuity attained at each breakpoint. Rational surfaces or curves go through the
+/// homogeneous form (Lasser §IV).
+pub fn compose_on_spline_surface(
+    s: &SplineSurfaceNet,
+    c: &CurveNet,
+) -> Result<ComposedCurve, String> {
+    let err = |e: blossom::Error| e.to_string();
+    let (p, knots) = curve_knots(c)?;
+    let degrees = vec![s.degree.0, s.degree.1];
+    let sk = vec![s.knots.0.clone(), s.knots.1.clone()];
+    let k_eval: Box<dyn Fn(f64) -> DVec2> = match &c.weights {
+        Some(w) => {
+            let kc = BSplineCurve::rational(p, knots.clone(), &c.points, w).map_err(err)?;
+            Box::new(move |t| kc.eval_projected(t))
+        }
+        None => {
+            let kc = BSplineCurve::new(p, knots.clone(), c.points.clone()).map_err(err)?;
+            Box::new(move |t| kc.eval(t))
+        }
+    };
+    let rational = s.weights.is_some() || c.weights.is_some();
+    if !rational {
+        let outer = BSplineTensor::new(degrees, sk, s.points.clone()).map_err(err)?;
+        let f = |uv: DVec2| outer.eval(&[uv.x, uv.y]).map_err(err);
+        let inner = BSplineCurve::new(p, knots, c.points.clone()).map_err(err)?;
+        return compose_spline_generic(&outer, &inner, &f, &*k_eval);
+    }
+    let ws = s
+        .weights
+        .clone()
+        .unwrap_or_else(|| vec![1.0; s.points.len()]);
+    if ws.len() != s.points.len() {
+        return Err(format!(
+            "the surface has {} weights for {} points",
+            ws.len(),
+            s.points.len()
+        ));
+    }
+    let hom: Vec<Hom<DVec3>> = s
+        .points
+        .iter()
+        .zip(&ws)
+        .map(|(p, w)| Hom::new(*p, *w))
+        .collect();
+    let outer = BSplineTensor::new(degrees, sk, hom).map_err(err)?;
+    let f = |uv: DVec2| {
+        let h = outer.eval(&[uv.x, uv.y]).map_err(err)?;
+        if h.w == 0.0 {
+            return Err("the surface's weights sum to zero here".to_string());
+        }
+        Ok(h.project())
+    };
+    match &c.weights {
+        Some(w) => {
+            let inner = BSplineCurve::rational(p, knots, &c.points, w).map_err(err)?;
+            compose_spline_generic(&outer, &inner, &f, &*k_eval)
+        }
+        None => {
+            let inner = BSplineCurve::new(p, knots, c.points.clone()).map_err(err)?;
+            compose_spline_generic(&outer, &inner, &f, &*k_eval)
+        }
+    }
+}
+
+/// Tessellates a B-spline surface on a (g+1)² grid of its parameter domain (de Boor at
+/// each grid point; rational nets projected).
+pub fn tessellate_spline(s: &SplineSurfaceNet, g: usize) -> Result<Mesh, String> {
+    let err = |e: blossom::Error| e.to_string();
+    let ((u0, u1), (v0, v1)) = s.domain().ok_or("the knot vectors are too short")?;
+    let degrees = vec![s.degree.0, s.degree.1];
+    let sk = vec![s.knots.0.clone(), s.knots.1.clone()];
+    let ws = s
+        .weights
+        .clone()
+        .unwrap_or_else(|| vec![1.0; s.points.len()]);
+    let hom: Vec<Hom<DVec3>> = s
+        .points
+        .iter()
+        .zip(&ws)
+        .map(|(p, w)| Hom::new(*p, *w))
+        .collect();
+    let net = BSplineTensor::new(degrees, sk, hom).map_err(err)?;
+    let n = g + 1;
+    let mut points = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let u = u0 + (u1 - u0) * i as f64 / g as f64;
+            let v = v0 + (v1 - v0) * j as f64 / g as f64;
+            let h = net.eval(&[u, v]).map_err(err)?;
+            points.push(if h.w != 0.0 { h.project() } else { h.wp });
+        }
+    }
+    let normals = grid_normals(&points, n);
+    Ok(Mesh {
+        grid: g,
+        points,
+        normals,
+    })
 }
 
 /// Composes curve `c` into surface `s` and measures it: Lasser's Theorem 1/3 for a Bézier
@@ -388,13 +526,18 @@ impl Composer {
         self.surface_keys.resize(ns, None);
         self.meshes.resize(ns, Mesh::default());
         for i in 0..ns {
-            let key = doc.surface_net(i);
+            let key = SurfaceKey::of(doc, i);
             if self.surface_keys[i] != key {
-                self.meshes[i] = key
-                    .as_ref()
-                    .and_then(|s| surface_map(s).ok())
-                    .map(|m| tessellate(&m, SURFACE_GRID))
-                    .unwrap_or_default();
+                self.meshes[i] = match &key {
+                    Some(SurfaceKey::Bezier(s)) => surface_map(s)
+                        .ok()
+                        .map(|m| tessellate(&m, SURFACE_GRID))
+                        .unwrap_or_default(),
+                    Some(SurfaceKey::Spline(s)) => {
+                        tessellate_spline(s, SURFACE_GRID).unwrap_or_default()
+                    }
+                    None => Mesh::default(),
+                };
                 self.surface_keys[i] = key;
             }
         }
@@ -403,16 +546,18 @@ impl Composer {
         self.curves.resize(nc, Err("not composed yet".to_string()));
         for i in 0..nc {
             let surface = doc.curves[i].surface;
-            let key = match (doc.surface_net(surface), doc.curve_net(i)) {
+            let key = match (SurfaceKey::of(doc, surface), doc.curve_net(i)) {
                 (Some(s), Some(c)) => Some((s, c)),
                 _ => None,
             };
             if self.curve_keys[i] != key || key.is_none() {
                 self.curves[i] = match &key {
-                    Some((s, c)) => compose_curve(s, c),
-                    None => {
-                        Err("the editor composes curves on Bézier (tensor) surfaces".to_string())
-                    }
+                    Some((SurfaceKey::Bezier(s), c)) => compose_curve(s, c),
+                    Some((SurfaceKey::Spline(s), c)) => compose_on_spline_surface(s, c),
+                    None => Err(
+                        "the editor composes curves on Bézier and B-spline tensor surfaces"
+                            .to_string(),
+                    ),
                 };
                 self.curve_keys[i] = key;
             }

@@ -3,8 +3,8 @@
 //! follows the number of points), Shift+click inserts one into the nearest polygon leg, drag
 //! moves one (one undo step per drag), Delete removes the selected one.
 
-use super::{Composer, EditorApp, Selection};
-use crate::document::{CurveNet, Document, DomainCurve, Rgb, curve_object};
+use super::{EditorApp, Selection};
+use crate::document::{CurveNet, DomainCurve, Rgb, curve_object};
 use blossom::curve::{BezierCurve, RationalCurve};
 use blossom::glam::DVec2;
 use blossom::spline::BSplineCurve;
@@ -241,7 +241,32 @@ impl EditorApp {
 
         // --- drawing
         let grid_col = visuals.widgets.noninteractive.bg_stroke.color;
-        if self.doc.view.show_grid {
+        // A B-spline surface shows its knot grid (the cells where it is one polynomial
+        // piece, Lasser §V); a Bézier surface a plain 10×10 grid.
+        let spline = (0..self.doc.surfaces.len()).find_map(|i| self.doc.spline_surface(i));
+        if let Some(sp) = &spline {
+            let (ku, kv) = sp.knot_lines();
+            let s = Stroke::new(1.2, visuals.text_color().gamma_multiply(0.6));
+            for u in ku.iter().filter(|u| (0.0..=1.0).contains(*u)) {
+                painter.line_segment(
+                    [
+                        map.to_screen(DVec2::new(*u, 0.0)),
+                        map.to_screen(DVec2::new(*u, 1.0)),
+                    ],
+                    s,
+                );
+            }
+            for v in kv.iter().filter(|v| (0.0..=1.0).contains(*v)) {
+                painter.line_segment(
+                    [
+                        map.to_screen(DVec2::new(0.0, *v)),
+                        map.to_screen(DVec2::new(1.0, *v)),
+                    ],
+                    s,
+                );
+            }
+        }
+        if self.doc.view.show_grid && spline.is_none() {
             for k in 1..10 {
                 let t = k as f64 / 10.0;
                 let s = Stroke::new(if k == 5 { 1.0 } else { 0.5 }, grid_col);
@@ -401,46 +426,4 @@ impl EditorApp {
         }
         let _ = &self.composer;
     }
-}
-
-/// The domain view of `doc` as an SVG picture of `size`×`size` pixels: the unit square, the
-/// domain curves and their control polygons.
-pub fn domain_svg(doc: &Document, _composer: &Composer, size: f64) -> String {
-    let m = 20.0;
-    let s = size - 2.0 * m;
-    let xy = |p: DVec2| (m + p.x * s, m + (1.0 - p.y) * s);
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{size}\" height=\"{size}\" \
-         viewBox=\"0 0 {size} {size}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
-         <rect x=\"{m}\" y=\"{m}\" width=\"{s}\" height=\"{s}\" fill=\"none\" stroke=\"black\"/>\n"
-    );
-    for (i, c) in doc.curves.iter().enumerate() {
-        let Some(n) = doc.curve_net(i) else { continue };
-        let [r, g, b] = c.color.unwrap_or(PALETTE[i % PALETTE.len()]);
-        let pts = |v: &[DVec2]| {
-            v.iter()
-                .map(|&p| {
-                    let (x, y) = xy(p);
-                    format!("{x:.2},{y:.2}")
-                })
-                .collect::<Vec<_>>()
-                .join(" ")
-        };
-        out += &format!(
-            "<polyline points=\"{}\" fill=\"none\" stroke=\"rgb({r},{g},{b})\" stroke-opacity=\"0.5\"/>\n",
-            pts(&n.points)
-        );
-        out += &format!(
-            "<polyline points=\"{}\" fill=\"none\" stroke=\"rgb({r},{g},{b})\" stroke-width=\"2.5\"/>\n",
-            pts(&curve_polyline(&n, 200))
-        );
-        for &p in &n.points {
-            let (x, y) = xy(p);
-            out += &format!(
-                "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"4\" fill=\"rgb({r},{g},{b})\"/>\n"
-            );
-        }
-    }
-    out += "</svg>\n";
-    out
 }

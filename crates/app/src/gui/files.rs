@@ -152,62 +152,53 @@ impl EditorApp {
         match kind {
             FileDialogKind::Open => self.open_path(path),
             FileDialogKind::SaveAs => self.save_to(path),
-            FileDialogKind::ExportPng => {
-                self.request_png_export(path);
-                true
-            }
-            FileDialogKind::ExportSvg => self.export_svg(path),
+            FileDialogKind::ExportPng => self.export_picture(path, false),
+            FileDialogKind::ExportSvg => self.export_picture(path, true),
         }
     }
 
-    /// Saves a screenshot of the window (taken at the next frame) as PNG.
-    fn request_png_export(&mut self, path: PathBuf) {
-        self.pending_png = Some(path);
-        self.info("exporting the window as PNG…");
+    /// The picture that File ▸ Export writes: the 3-D view's display list
+    /// ([`EditorApp::view3d_list`]) with the document's camera, in the light theme, with the
+    /// title and caption, and its size in pixels (twice the view's size on screen, so the
+    /// framing matches the window; 1280×800 before the view was first drawn).
+    pub fn export_list(&mut self) -> (crate::render::DisplayList, crate::render::RenderOptions) {
+        self.composer.update(&self.doc);
+        let list = self.view3d_list(&egui::Visuals::light());
+        let (w, h) = self
+            .view_rect
+            .map(|r| {
+                (
+                    (2.0 * r.width()).round().clamp(64.0, 4096.0) as u32,
+                    (2.0 * r.height()).round().clamp(64.0, 4096.0) as u32,
+                )
+            })
+            .unwrap_or((1280, 800));
+        (list, crate::render::RenderOptions::new(w, h))
     }
 
-    /// Starts a pending PNG export and reports a finished one (called every frame).
-    pub(super) fn poll_png_export(&mut self, ctx: &egui::Context) {
-        if let Some(path) = self.pending_png.take() {
-            let (tx, rx) = std::sync::mpsc::channel();
-            self.png_export = Some(rx);
-            ctx.request_screenshot(move |image| {
-                let size = image.size;
-                let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-                let r = tiny_skia::IntSize::from_wh(size[0] as u32, size[1] as u32)
-                    .and_then(|s| tiny_skia::Pixmap::from_vec(bytes, s))
-                    .ok_or_else(|| "empty picture".to_string())
-                    .and_then(|p| p.encode_png().map_err(|e| e.to_string()))
-                    .and_then(|png| write_atomic(&path, &png).map_err(|e| e.to_string()))
-                    .map(|()| path.display().to_string());
-                let _ = tx.send(r);
-            });
-        }
-        if let Some(rx) = &self.png_export {
-            match rx.try_recv() {
-                Ok(Ok(p)) => {
-                    self.png_export = None;
-                    self.info(format!("exported {p}"));
-                }
-                Ok(Err(e)) => {
-                    self.png_export = None;
-                    self.error(format!("could not export PNG: {e}"));
-                }
-                Err(_) => ctx.request_repaint(),
-            }
-        }
-    }
-
-    /// Writes the domain view of the scene as SVG (the composition workspace's left half).
-    fn export_svg(&mut self, path: PathBuf) -> bool {
-        let svg = super::domain::domain_svg(&self.doc, &self.composer, 800.0);
-        match write_atomic(&path, svg.as_bytes()) {
+    /// Renders the current view from its display list (tiny-skia for PNG, the SVG back end
+    /// for SVG) and writes it atomically; errors go to the status bar.
+    pub fn export_picture(&mut self, path: PathBuf, svg: bool) -> bool {
+        let (list, opts) = self.export_list();
+        let bytes = if svg {
+            Ok(crate::render::to_svg(&list, &opts).into_bytes())
+        } else {
+            crate::render::render(&list, &opts)
+                .map_err(|e| e.to_string())
+                .and_then(|img| img.encode_png().map_err(|e| e.to_string()))
+        };
+        match bytes.and_then(|b| write_atomic(&path, &b).map_err(|e| e.to_string())) {
             Ok(()) => {
-                self.info(format!("exported {}", path.display()));
+                self.info(format!(
+                    "exported {} ({}×{})",
+                    path.display(),
+                    opts.width,
+                    opts.height
+                ));
                 true
             }
             Err(e) => {
-                self.error(format!("could not export: {e}"));
+                self.error(format!("could not export {}: {e}", path.display()));
                 false
             }
         }

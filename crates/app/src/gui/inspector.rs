@@ -33,6 +33,12 @@ impl EditorApp {
                 .labelled_by(label.id);
         });
         ui.horizontal(|ui| {
+            let label = ui.label("Caption");
+            ui.text_edit_singleline(&mut self.doc.caption)
+                .on_hover_text("What the scene illustrates; drawn under exported pictures")
+                .labelled_by(label.id);
+        });
+        ui.horizontal(|ui| {
             ui.selectable_value(
                 &mut self.doc.view.workspace,
                 Workspace::Composition,

@@ -236,8 +236,6 @@ pub struct EditorApp {
     /// Show the control-point-only approximation of FFD instead of the exact one.
     pub show_approx_ffd: bool,
     examples: Option<Vec<(String, PathBuf)>>,
-    pending_png: Option<PathBuf>,
-    png_export: Option<std::sync::mpsc::Receiver<Result<String, String>>>,
     window_title: String,
 }
 
@@ -270,8 +268,6 @@ impl EditorApp {
             smoke: SmokeControl::none(),
             show_approx_ffd: false,
             examples: None,
-            pending_png: None,
-            png_export: None,
             window_title: String::new(),
         }
     }
@@ -449,7 +445,6 @@ impl EditorApp {
             Workspace::Ffd => self.ffd_workspace(ui),
         });
         self.windows(&ctx);
-        self.poll_png_export(&ctx);
         // Inspector edits (drag values, text fields) end when the pointer is released and no
         // field has keyboard focus: that makes one undo step.
         if self.history.in_progress()

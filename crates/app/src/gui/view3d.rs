@@ -31,19 +31,32 @@ enum Handle {
     Lattice(usize, usize),
 }
 
+/// The control points of a tensor or B-spline net with its "degree" per direction (points
+/// per direction − 1, which is what [`net_edges`] needs).
 fn tensor_points(obj: &ObjectJson) -> Option<(Vec<usize>, Vec<DVec3>)> {
-    let ObjectJson::Tensor(t) = obj else {
-        return None;
+    let (dims, rows) = match obj {
+        ObjectJson::Tensor(t) => (t.degree.clone(), &t.points),
+        ObjectJson::Bspline(b) => (
+            b.knots
+                .iter()
+                .zip(&b.degree)
+                .map(|(k, p)| k.len().checked_sub(p + 2))
+                .collect::<Option<Vec<usize>>>()?,
+            &b.points,
+        ),
+        ObjectJson::Triangle(_) => return None,
     };
-    let pts = t
-        .points
+    if dims.iter().map(|d| d + 1).product::<usize>() != rows.len() {
+        return None;
+    }
+    let pts = rows
         .iter()
         .map(|r| {
             let c = |k: usize| r.get(k).map_or(0.0, Num::to_f64);
             DVec3::new(c(0), c(1), c(2))
         })
         .collect();
-    Some((t.degree.clone(), pts))
+    Some((dims, pts))
 }
 
 /// Line segments of a TP control net (neighbours along each direction).
@@ -216,9 +229,14 @@ impl EditorApp {
                 l.point(p, 4.0, HANDLE);
                 if self.doc.view.show_labels
                     && let Handle::Surface(s, k) = h
-                    && let Some(net) = self.doc.surface_net(s)
+                    && let Some((deg, _)) = self
+                        .doc
+                        .surfaces
+                        .get(s)
+                        .and_then(|x| tensor_points(&x.object))
+                    && deg.len() == 2
                 {
-                    let m = net.degree.1 + 1;
+                    let m = deg[1] + 1;
                     l.push(Item::Label {
                         pos: p,
                         text: format!("b{}{}", k / m, k % m),
