@@ -13,8 +13,9 @@
 //!   the piecewise linear interpolant of `values` raised to degree n (zero without values).
 //! * **Clough–Tocher** settings (`clough_tocher`, §IV, Figs. 9 and 11): the C¹ or C² scheme,
 //!   the edge rule, a test function (`source`, as in `blossom clough-tocher`) or the vertex
-//!   `values` with optional `gradients`; which triangle's construction is shown and up to
-//!   which step.
+//!   `values` with optional `gradients` (scattered data; `reference` names the test function
+//!   the error is measured against); which triangle's construction is shown and up to which
+//!   step.
 //! * **Domain curves** (`curves`): Bézier curves in the plane of the triangulation; over the
 //!   patches each piece between triangle edges composes to an exact Bézier curve of degree
 //!   n·N (Lasser 1991, Remark 1).
@@ -137,6 +138,10 @@ pub struct CloughTocherSettings {
     /// (Σ c·xⁱ·yʲ), as in `blossom clough-tocher`. Without it the vertex `values` are used.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub source: Option<serde_json::Value>,
+    /// The test function the error is measured against when the data are the vertex
+    /// `values` (scattered data); absent: the `source`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<serde_json::Value>,
     /// Vertex gradients `[gx, gy]` (the editor's handles); estimated when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gradients: Option<Vec<Vec<Num>>>,
@@ -172,6 +177,16 @@ impl CloughTocherSettings {
             .as_ref()
             .map(|v| crate::cli::clough_tocher::parse_source(v).map_err(|e| err(e.to_string())))
             .transpose()
+    }
+
+    /// The function the error is measured against: `reference`, else `source`.
+    pub fn error_reference(&self) -> Result<Option<Source>, DocumentError> {
+        match &self.reference {
+            Some(v) => crate::cli::clough_tocher::parse_source(v)
+                .map(Some)
+                .map_err(|e| err(e.to_string())),
+            None => self.test_function(),
+        }
     }
 }
 
@@ -448,6 +463,8 @@ impl Triangulation {
         if let Some(ct) = &self.clough_tocher {
             let cw = format!("{what}.clough_tocher");
             let source = ct.test_function().map_err(|e| err(format!("{cw}.{e}")))?;
+            ct.error_reference()
+                .map_err(|e| err(format!("{cw}.reference: {e}")))?;
             if source.is_none() && self.values.is_none() {
                 return Err(err(format!(
                     "{cw} needs the vertex `values` or a `source` test function"

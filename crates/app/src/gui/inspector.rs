@@ -45,10 +45,17 @@ impl EditorApp {
                 "Composition",
             );
             ui.selectable_value(&mut self.doc.view.workspace, Workspace::Ffd, "FFD");
+            ui.selectable_value(
+                &mut self.doc.view.workspace,
+                Workspace::Triangles,
+                "Triangles",
+            );
         });
         ui.separator();
         if self.doc.view.workspace == Workspace::Ffd {
             self.ffd_inspector(ui);
+        } else if self.doc.view.workspace == Workspace::Triangles {
+            self.triangles_inspector(ui);
         } else {
             self.surface_inspector(ui);
             ui.separator();

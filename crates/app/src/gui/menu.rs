@@ -176,6 +176,7 @@ impl EditorApp {
                 ui.separator();
                 ui.radio_value(&mut v.workspace, Workspace::Composition, "Composition");
                 ui.radio_value(&mut v.workspace, Workspace::Ffd, "Free-form deformation");
+                ui.radio_value(&mut v.workspace, Workspace::Triangles, "Triangles");
                 ui.separator();
                 ui.radio_value(&mut v.theme, Theme::Dark, "Dark theme");
                 ui.radio_value(&mut v.theme, Theme::Light, "Light theme");

@@ -15,6 +15,7 @@ mod domain;
 mod files;
 mod inspector;
 mod menu;
+mod triangles;
 mod view3d;
 
 pub use compute::{ComposedCurve, Composer};
@@ -23,6 +24,7 @@ pub use dl_view::{
 };
 pub use domain::DomainMap;
 pub use files::{Autosave, FileDialog, FileDialogKind, examples};
+pub use triangles::{Example, TEST_FUNCTIONS, Tool, TrianglesState};
 
 use crate::document::{Document, Theme, Workspace};
 use crate::history::History;
@@ -231,6 +233,8 @@ pub struct EditorApp {
     /// Teaching view state.
     pub teaching: Option<inspector::TeachingState>,
     view3d: view3d::ViewState,
+    /// The triangles workspace's state.
+    pub triangles: triangles::TrianglesState,
     domain: domain::DomainState,
     smoke: SmokeControl,
     /// Show the control-point-only approximation of FFD instead of the exact one.
@@ -264,6 +268,7 @@ impl EditorApp {
             show_about: false,
             teaching: None,
             view3d: view3d::ViewState::default(),
+            triangles: triangles::TrianglesState::default(),
             domain: domain::DomainState::default(),
             smoke: SmokeControl::none(),
             show_approx_ffd: false,
@@ -441,7 +446,8 @@ impl EditorApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.inspector(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| match self.doc.view.workspace {
-            Workspace::Composition | Workspace::Triangles => self.composition_workspace(ui),
+            Workspace::Composition => self.composition_workspace(ui),
+            Workspace::Triangles => self.triangles_workspace(ui),
             Workspace::Ffd => self.ffd_workspace(ui),
         });
         self.windows(&ctx);

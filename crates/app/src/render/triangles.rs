@@ -82,7 +82,7 @@ fn serr(what: &str, e: impl std::fmt::Display) -> SceneError {
 pub struct CtModel {
     /// The interpolant over the whole triangulation.
     pub interp: CloughTocher,
-    /// The test function, for the error.
+    /// The test function the error is measured against (`reference`, else `source`).
     pub source: Option<Source>,
 }
 
@@ -235,7 +235,13 @@ pub fn clough_tocher(t: &Triangulation, mesh: &mesh::Triangulation) -> Result<Ct
             }
         }
     };
-    Ok(CtModel { interp, source })
+    let reference = ct
+        .error_reference()
+        .map_err(|e| serr(&format!("{what}.reference"), e))?;
+    Ok(CtModel {
+        interp,
+        source: reference,
+    })
 }
 
 /// Options of [`draw`].
@@ -730,7 +736,7 @@ fn split_construction(
                     .collect(),
                 vec![
                     "• vertex data (V1)",
-                    "■ edge data (E1)",
+                    "squares: edge data (E1)",
                     "o C¹ inside",
                     "x centroid",
                 ],

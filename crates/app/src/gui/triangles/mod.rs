@@ -1,0 +1,963 @@
+//! The triangles workspace (issue 8): piecewise Bézier patches over a triangulation, their
+//! C^r joins, the dimension of the spline space, Clough–Tocher splits and curves composed
+//! onto the patches (Farin 1980; Lasser 1991, Remark 1).
+//!
+//! Left: the triangulation in the plane — click to add a vertex, drag to move one, Delete to
+//! remove the selected one; in "Draw triangles" mode three clicks on vertices make a
+//! triangle; in "Select" mode a click picks a triangle (for the Clough–Tocher split) or an
+//! edge (whose Theorem 5 rows are highlighted). Right: the 3-D view of the same
+//! [`crate::render::triangles`] display list that `blossom render` draws — drag an ordinate up
+//! or down and the others follow onto the C^r space with the smallest change
+//! (`Projector::project_fixed`). The inspector on the left holds degree, smoothness, the
+//! dimension panel, display switches, Clough–Tocher and scattered data.
+//!
+//! Every edit is validated as a document ([`Document::validate`]); an edit that would make it
+//! invalid (overlapping triangles, a vertex on top of another, …) is refused with the message
+//! in the status bar and the document stays as it was. Changing the mesh (adding, moving,
+//! deleting vertices, new triangles) keeps the surface's heights at the vertices and resets
+//! the patches to their linear interpolant projected onto C^r; raising the degree is exact
+//! (degree elevation), lowering it keeps the heights at the vertices.
+
+mod panel;
+
+use super::EditorApp;
+use super::dl_view::{self, DlView, Navigation, PlaneNav, from_color32};
+use crate::document::{Document, Triangulation};
+use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement, View};
+use crate::render::triangles::{DrawOptions, Drawn, TriangleModel, draw};
+use blossom::glam::{DVec2, DVec3};
+use blossom::triangle::dimension::{DimensionReport, Projector, SplineSpace};
+use eframe::egui::{self, Rect};
+
+pub use panel::{Example, TEST_FUNCTIONS};
+
+/// What a click in the plane view does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tool {
+    /// Click: add a vertex; drag: move one.
+    #[default]
+    Vertices,
+    /// Three clicks on vertices: a triangle.
+    DrawTriangles,
+    /// Click: select a triangle or an edge.
+    Select,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Drag {
+    Vertex(usize),
+    CurvePoint(usize, usize),
+    /// A global ordinate of the spline space.
+    Ordinate(usize),
+    /// A vertex value (Clough–Tocher data handle).
+    Value(usize),
+}
+
+/// The derived data of the active triangulation, rebuilt when it changes.
+#[derive(Debug)]
+struct ModelCache {
+    key: Triangulation,
+    model: Result<TriangleModel, String>,
+}
+
+/// The exact dimension report and the determining set of (mesh, n, r), rebuilt when one of
+/// them changes (not when ordinates move).
+#[derive(Debug)]
+struct ReportCache {
+    key: (Vec<Vec<crate::format::Num>>, Vec<[usize; 3]>, usize, usize),
+    report: Result<DimensionReport, String>,
+    free: Option<Vec<bool>>,
+}
+
+/// The state of the triangles workspace.
+#[derive(Debug)]
+pub struct TrianglesState {
+    /// The triangulation edited.
+    pub active: usize,
+    /// The plane view's tool.
+    pub tool: Tool,
+    /// The selected vertex.
+    pub selected_vertex: Option<usize>,
+    /// The selected triangle (the one "Split" uses).
+    pub selected_triangle: Option<usize>,
+    /// Vertices clicked so far for a new triangle.
+    pub pending: Vec<usize>,
+    /// Recompute the Delaunay triangulation after adding or deleting vertices.
+    pub auto_delaunay: bool,
+    /// Screen rectangle of the plane view in the last frame (for tests).
+    pub plane_rect: Option<Rect>,
+    /// Screen rectangle of the 3-D view in the last frame.
+    pub view_rect: Option<Rect>,
+    /// What the 3-D view drew in the last frame (ordinate positions for picking).
+    pub drawn: Drawn,
+    /// Number of scattered points to generate.
+    pub scatter_count: usize,
+    /// Path field for loading points.
+    pub load_path: String,
+    plane: PlaneNav,
+    drag: Option<Drag>,
+    drag_before: Option<Document>,
+    model: Option<ModelCache>,
+    report: Option<ReportCache>,
+    projector: Option<(ReportKey, Projector)>,
+    seed: u64,
+    /// The last frame's plane projector (where world points of the plane view were drawn).
+    pub plane_projector: Option<dl_view::ScreenProjector>,
+    /// The last frame's 3-D projector (before this frame's camera change).
+    pub view_projector: Option<dl_view::ScreenProjector>,
+}
+
+type ReportKey = (Vec<Vec<crate::format::Num>>, Vec<[usize; 3]>, usize, usize);
+
+impl Default for TrianglesState {
+    fn default() -> Self {
+        TrianglesState {
+            active: 0,
+            tool: Tool::Vertices,
+            selected_vertex: None,
+            selected_triangle: None,
+            pending: Vec::new(),
+            auto_delaunay: true,
+            plane_rect: None,
+            view_rect: None,
+            drawn: Drawn::default(),
+            scatter_count: 40,
+            load_path: String::new(),
+            plane: PlaneNav::default(),
+            drag: None,
+            drag_before: None,
+            model: None,
+            report: None,
+            projector: None,
+            seed: 1,
+            plane_projector: None,
+            view_projector: None,
+        }
+    }
+}
+
+fn report_key(t: &Triangulation) -> Option<ReportKey> {
+    let tris = t.effective_triangles().ok()?;
+    Some((t.points.clone(), tris, t.degree?, t.smoothness))
+}
+
+/// The surface height at p: the patches', else the Clough–Tocher interpolant's, else the
+/// linear interpolant of the values; `None` outside.
+fn height_at(model: &TriangleModel, t: &Triangulation, p: DVec2) -> Option<f64> {
+    let (tr, u) = model.mesh.locate(p)?;
+    if let Some(ps) = &model.patches {
+        return Some(ps[tr].eval(u));
+    }
+    if let Some(ct) = &model.ct {
+        return ct.interp.value(p);
+    }
+    let v = t.values_f64()?;
+    let tri = model.mesh.triangles()[tr];
+    Some(u.x * v[tri[0]] + u.y * v[tri[1]] + u.z * v[tri[2]])
+}
+
+impl EditorApp {
+    /// The active triangulation (if any).
+    pub fn tri(&self) -> Option<&Triangulation> {
+        self.doc.triangulations.get(self.triangles.active)
+    }
+
+    fn tri_mut(&mut self) -> Option<&mut Triangulation> {
+        self.doc.triangulations.get_mut(self.triangles.active)
+    }
+
+    /// The model of the active triangulation (rebuilt when it changed).
+    pub fn tri_model(&mut self) -> Option<&TriangleModel> {
+        let t = self.tri()?.clone();
+        if !t.needs_mesh() {
+            self.triangles.model = None;
+            return None;
+        }
+        if self.triangles.model.as_ref().is_none_or(|c| c.key != t) {
+            let model = TriangleModel::new(&t).map_err(|e| e.0);
+            self.triangles.model = Some(ModelCache { key: t, model });
+        }
+        self.triangles.model.as_ref()?.model.as_ref().ok()
+    }
+
+    /// The exact dimension report of the active space S_n^r (cached on mesh, n and r).
+    pub fn tri_report(&mut self) -> Option<&Result<DimensionReport, String>> {
+        let t = self.tri()?;
+        let key = report_key(t)?;
+        if self.triangles.report.as_ref().is_none_or(|c| c.key != key) {
+            let report = t
+                .exact_mesh()
+                .map_err(|e| e.to_string())
+                .and_then(|m| SplineSpace::new(m, key.2, key.3).map_err(|e| e.to_string()))
+                .map(|s| s.report());
+            let free = report.as_ref().ok().map(|r| {
+                let mut f = vec![false; r.analysis.ordinates];
+                for &id in &r.analysis.determining_set {
+                    if let Some(x) = f.get_mut(id) {
+                        *x = true;
+                    }
+                }
+                f
+            });
+            self.triangles.report = Some(ReportCache { key, report, free });
+        }
+        self.triangles.report.as_ref().map(|c| &c.report)
+    }
+
+    /// The least-change projector onto the active C^r space (cached on mesh, n and r).
+    fn tri_projector(&mut self) -> Option<(SplineSpace, Projector)> {
+        let t = self.tri()?.clone();
+        let key = report_key(&t)?;
+        let space = SplineSpace::new(t.mesh().ok()?, key.2, key.3).ok()?;
+        if self.triangles.projector.as_ref().is_none_or(|p| p.0 != key) {
+            self.triangles.projector = Some((key, space.projector()));
+        }
+        let p = self.triangles.projector.as_ref()?.1.clone();
+        Some((space, p))
+    }
+
+    /// Projects the active triangulation's patches onto its C^r space (least change).
+    pub fn tri_project(&mut self) -> Result<(), String> {
+        let Some(t) = self.tri().cloned() else {
+            return Ok(());
+        };
+        if t.degree.is_none() {
+            return Ok(());
+        }
+        let mesh = t.mesh().map_err(|e| e.to_string())?;
+        let patches = t
+            .patches(&mesh)
+            .map_err(|e| e.to_string())?
+            .unwrap_or_default();
+        let (space, proj) = self
+            .tri_projector()
+            .ok_or_else(|| "the spline space could not be built".to_string())?;
+        let x = space.gather(&patches).map_err(|e| e.to_string())?;
+        let x = proj.project(&x).map_err(|e| e.to_string())?;
+        let ps = space.patches(&x).map_err(|e| e.to_string())?;
+        let ords: Vec<Vec<f64>> = ps.iter().map(|p| p.points().to_vec()).collect();
+        if let Some(t) = self.tri_mut() {
+            t.set_ordinates(&ords);
+        }
+        Ok(())
+    }
+
+    /// Validates the document after an edit: keeps it and records one undo step, or restores
+    /// `before` and shows the error. Returns whether the edit was kept.
+    fn tri_commit(&mut self, before: Document, what: &str) -> bool {
+        match self.doc.validate() {
+            Ok(()) => {
+                self.record(before);
+                true
+            }
+            Err(e) => {
+                self.doc = before;
+                self.error(format!("{what}: {e}"));
+                false
+            }
+        }
+    }
+
+    /// After a change of the mesh: the heights at the vertices (of the surface before the
+    /// change, `heights`) become the values, the patches their linear interpolant raised to
+    /// degree n and projected onto C^r.
+    fn tri_remesh(&mut self, heights: Vec<f64>) -> Result<(), String> {
+        let Some(t) = self.tri_mut() else {
+            return Ok(());
+        };
+        if t.degree.is_some() {
+            t.values = Some(heights.into_iter().map(crate::format::Num::Float).collect());
+            t.ordinates = None;
+        } else if t.values.is_some() {
+            t.values = Some(heights.into_iter().map(crate::format::Num::Float).collect());
+        }
+        if let Some(ct) = t.clough_tocher.as_mut() {
+            ct.split = None;
+            ct.gradients = None;
+        }
+        t.display.join = None;
+        if self.triangles.auto_delaunay
+            && let Some(t) = self.tri_mut()
+        {
+            t.triangles.clear();
+            if t.needs_mesh() {
+                t.triangles = t.effective_triangles().map_err(|e| e.to_string())?;
+            }
+        }
+        self.doc.validate().map_err(|e| e.to_string())?;
+        self.tri_project()
+    }
+
+    fn tri_heights(&mut self) -> Vec<f64> {
+        let Some(t) = self.tri().cloned() else {
+            return Vec::new();
+        };
+        let verts = t.vertices();
+        let old = t.values_f64();
+        let model = self.tri_model().cloned();
+        verts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                model
+                    .as_ref()
+                    .and_then(|m| height_at(m, &t, *p))
+                    .or_else(|| old.as_ref().and_then(|v| v.get(i).copied()))
+                    .unwrap_or(0.0)
+            })
+            .collect()
+    }
+
+    /// Adds a vertex at p (the surface's height there becomes its value).
+    pub fn tri_add_vertex(&mut self, p: DVec2) -> bool {
+        let before = self.doc.clone();
+        let mut heights = self.tri_heights();
+        let h = self
+            .tri_model()
+            .cloned()
+            .and_then(|m| self.tri().and_then(|t| height_at(&m, t, p)))
+            .unwrap_or(0.0);
+        heights.push(h);
+        let Some(t) = self.tri_mut() else {
+            return false;
+        };
+        t.points.push(vec![
+            crate::format::Num::Float(p.x),
+            crate::format::Num::Float(p.y),
+        ]);
+        if let Some(v) = t.values.as_mut() {
+            v.push(crate::format::Num::Float(h));
+        }
+        if let Err(e) = self.tri_remesh(heights) {
+            self.doc = before;
+            self.error(format!("cannot add the vertex: {e}"));
+            return false;
+        }
+        let n = self.tri().map_or(0, |t| t.points.len());
+        self.triangles.selected_vertex = n.checked_sub(1);
+        self.tri_commit(before, "cannot add the vertex")
+    }
+
+    /// Deletes vertex i and the triangles using it.
+    pub fn tri_delete_vertex(&mut self, i: usize) -> bool {
+        let before = self.doc.clone();
+        let mut heights = self.tri_heights();
+        let Some(t) = self.tri_mut() else {
+            return false;
+        };
+        if i >= t.points.len() {
+            return false;
+        }
+        t.points.remove(i);
+        if i < heights.len() {
+            heights.remove(i);
+        }
+        if let Some(v) = t.values.as_mut() {
+            v.remove(i);
+        }
+        t.triangles.retain(|tr| !tr.contains(&i));
+        for tr in &mut t.triangles {
+            for v in tr.iter_mut() {
+                if *v > i {
+                    *v -= 1;
+                }
+            }
+        }
+        if let Some(c) = t.clough_tocher.as_mut()
+            && let Some(g) = c.gradients.as_mut()
+            && i < g.len()
+        {
+            g.remove(i);
+        }
+        if let Err(e) = self.tri_remesh(heights) {
+            self.doc = before;
+            self.error(format!("cannot delete the vertex: {e}"));
+            return false;
+        }
+        self.triangles.selected_vertex = None;
+        self.triangles.selected_triangle = None;
+        self.tri_commit(before, "cannot delete the vertex")
+    }
+
+    /// Replaces the triangles by the Delaunay triangulation of the vertices.
+    pub fn tri_delaunay(&mut self) -> bool {
+        let before = self.doc.clone();
+        let heights = self.tri_heights();
+        let Some(t) = self.tri_mut() else {
+            return false;
+        };
+        match blossom::triangle::mesh::delaunay_triangles(&t.vertices()) {
+            Ok(tris) => t.triangles = tris,
+            Err(e) => {
+                self.error(format!("Delaunay: {e}"));
+                return false;
+            }
+        }
+        let auto = self.triangles.auto_delaunay;
+        self.triangles.auto_delaunay = false;
+        let r = self.tri_remesh(heights);
+        self.triangles.auto_delaunay = auto;
+        if let Err(e) = r {
+            self.doc = before;
+            self.error(format!("Delaunay: {e}"));
+            return false;
+        }
+        self.tri_commit(before, "Delaunay")
+    }
+
+    /// Adds the triangle (a, b, c) drawn by hand (the mesh must stay valid).
+    pub fn tri_add_triangle(&mut self, tri: [usize; 3]) -> bool {
+        let before = self.doc.clone();
+        let heights = self.tri_heights();
+        let Some(t) = self.tri_mut() else {
+            return false;
+        };
+        t.triangles.push(tri);
+        if let Err(e) = t.mesh() {
+            self.doc = before;
+            self.error(format!("cannot add the triangle {tri:?}: {e}"));
+            return false;
+        }
+        let auto = self.triangles.auto_delaunay;
+        self.triangles.auto_delaunay = false;
+        let r = self.tri_remesh(heights);
+        self.triangles.auto_delaunay = auto;
+        if let Err(e) = r {
+            self.doc = before;
+            self.error(format!("cannot add the triangle {tri:?}: {e}"));
+            return false;
+        }
+        self.tri_commit(before, "cannot add the triangle")
+    }
+
+    /// Sets the degree n: raising is exact (degree elevation, eq. (25)); lowering keeps the
+    /// heights at the vertices. The patches are then projected onto C^r.
+    pub fn tri_set_degree(&mut self, n: usize) -> bool {
+        let before = self.doc.clone();
+        let heights = self.tri_heights();
+        let model = self.tri_model().cloned();
+        let Some(t) = self.tri_mut() else {
+            return false;
+        };
+        let old = t.degree;
+        if old == Some(n) {
+            return false;
+        }
+        t.degree = Some(n);
+        t.smoothness = t.smoothness.min(n);
+        match (old, model.and_then(|m| m.patches)) {
+            (Some(o), Some(ps)) if n > o => {
+                let up: Result<Vec<Vec<f64>>, _> = ps
+                    .iter()
+                    .map(|p| p.elevate(n - o).map(|q| q.points().to_vec()))
+                    .collect();
+                match up {
+                    Ok(o) => t.set_ordinates(&o),
+                    Err(e) => {
+                        self.doc = before;
+                        self.error(format!("degree {n}: {e}"));
+                        return false;
+                    }
+                }
+            }
+            _ => {
+                t.values = Some(heights.into_iter().map(crate::format::Num::Float).collect());
+                t.ordinates = None;
+            }
+        }
+        if let Err(e) = self.doc.validate() {
+            self.doc = before;
+            self.error(format!("degree {n}: {e}"));
+            return false;
+        }
+        if let Err(e) = self.tri_project() {
+            self.doc = before;
+            self.error(format!("degree {n}: {e}"));
+            return false;
+        }
+        self.tri_commit(before, "degree")
+    }
+
+    /// Sets the smoothness r and projects the patches onto the new C^r space (least change).
+    pub fn tri_set_smoothness(&mut self, r: usize) -> bool {
+        let before = self.doc.clone();
+        let Some(t) = self.tri_mut() else {
+            return false;
+        };
+        if t.smoothness == r {
+            return false;
+        }
+        t.smoothness = r;
+        if let Err(e) = self.doc.validate() {
+            self.doc = before;
+            self.error(format!("smoothness: {e}"));
+            return false;
+        }
+        if let Err(e) = self.tri_project() {
+            self.doc = before;
+            self.error(format!("smoothness: {e}"));
+            return false;
+        }
+        self.tri_commit(before, "smoothness")
+    }
+
+    /// Moves global ordinate `id` by `dz` and projects the others back onto C^r with the
+    /// smallest change that keeps the dragged value (one frame of a drag).
+    pub fn tri_move_ordinate(&mut self, id: usize, dz: f64) -> Result<(), String> {
+        let t = self.tri().cloned().ok_or("no triangulation")?;
+        let mesh = t.mesh().map_err(|e| e.to_string())?;
+        let patches = t
+            .patches(&mesh)
+            .map_err(|e| e.to_string())?
+            .ok_or("no patches")?;
+        let (space, proj) = self.tri_projector().ok_or("no spline space")?;
+        let mut x = space.gather(&patches).map_err(|e| e.to_string())?;
+        let cur = x.get_mut(id).ok_or("no such ordinate")?;
+        *cur += dz;
+        if !cur.is_finite() {
+            return Err("the ordinate is not finite".into());
+        }
+        let x = proj.project_fixed(&x, &[id]).map_err(|e| e.to_string())?;
+        let ps = space.patches(&x).map_err(|e| e.to_string())?;
+        let ords: Vec<Vec<f64>> = ps.iter().map(|p| p.points().to_vec()).collect();
+        if let Some(t) = self.tri_mut() {
+            t.set_ordinates(&ords);
+        }
+        Ok(())
+    }
+
+    /// Draws the triangles workspace into the central panel.
+    pub(super) fn triangles_workspace(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        if self.doc.triangulations.is_empty() {
+            ui.vertical_centered(|ui| {
+                ui.add_space(rect.height() * 0.4);
+                ui.label("No triangulation in this document.");
+                if ui.button("New triangulation").clicked() {
+                    self.tri_new_example(Example::Cubic);
+                }
+            });
+            return;
+        }
+        if self.triangles.active >= self.doc.triangulations.len() {
+            self.triangles.active = 0;
+        }
+        let gap = 6.0;
+        let half = (rect.width() - gap) / 2.0;
+        let left = Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
+        let right = Rect::from_min_max(egui::pos2(left.right() + gap, rect.top()), rect.max);
+        self.plane_view(ui, left);
+        self.tri_view3d(ui, right);
+        ui.allocate_rect(rect, egui::Sense::hover());
+    }
+
+    fn plane_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
+        let text = from_color32(visuals.text_color());
+        let t = self
+            .tri()
+            .cloned()
+            .unwrap_or_else(|| Triangulation::from_points(&[]));
+        let verts = t.vertices();
+        let tris = t.effective_triangles().unwrap_or_default();
+        let (lo, hi) = verts.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(a, b), p| (a.min(*p), b.max(*p)),
+        );
+        let (lo, hi) = if lo.x <= hi.x {
+            (lo, hi)
+        } else {
+            (DVec2::ZERO, DVec2::ONE)
+        };
+        let size = (hi - lo).max(DVec2::splat(0.2));
+        let mut l = DisplayList::plane(lo - size * 0.12, hi + size * 0.12);
+        l.background = from_color32(visuals.extreme_bg_color);
+        if let Some(s) = self.triangles.selected_triangle
+            && let Some(tr) = tris.get(s)
+        {
+            l.mesh(
+                tr.iter().map(|&i| verts[i].extend(0.0)).collect(),
+                vec![[0, 1, 2]],
+                Color::rgba(230, 140, 30, 60),
+                crate::render::Shading::Flat,
+            );
+        }
+        for tr in &tris {
+            l.push(Item::Polyline {
+                points: tr.iter().map(|&i| verts[i].extend(0.0)).collect(),
+                width: 1.2,
+                color: text.with_alpha(200),
+                closed: true,
+                dashed: false,
+            });
+        }
+        if let Some([a, b]) = t.display.join
+            && a < verts.len()
+            && b < verts.len()
+        {
+            l.polyline(&[verts[a], verts[b]], 3.5, crate::render::triangles::JOIN);
+        }
+        // Clough–Tocher split of the chosen triangle.
+        if let Some(s) = t.clough_tocher.as_ref().and_then(|c| c.split)
+            && let Some(tr) = tris.get(s)
+        {
+            let c = (verts[tr[0]] + verts[tr[1]] + verts[tr[2]]) / 3.0;
+            for &v in tr {
+                l.dashed(&[verts[v], c], 1.0, text.with_alpha(160));
+            }
+        }
+        for c in 0..t.curves.len() {
+            if let Some(k) = t.curve_points(c)
+                && let Ok(bc) = blossom::curve::BezierCurve::new(k.clone())
+            {
+                let m = 96;
+                let pts: Vec<DVec2> = (0..=m).map(|s| bc.eval(s as f64 / m as f64)).collect();
+                l.polyline(&pts, 2.0, Color::ROSE);
+                l.dashed(&k, 1.0, Color::GREY);
+                for p in &k {
+                    l.point(*p, 3.5, Color::ROSE);
+                }
+            }
+        }
+        for (i, p) in verts.iter().enumerate() {
+            let sel =
+                self.triangles.selected_vertex == Some(i) || self.triangles.pending.contains(&i);
+            l.point(
+                *p,
+                if sel { 6.0 } else { 4.5 },
+                if sel { Color::ORANGE } else { Color::BLUE },
+            );
+            if self.doc.view.show_labels {
+                l.push(Item::Label {
+                    pos: p.extend(0.0),
+                    text: format!("P{i}"),
+                    size: 11.0,
+                    color: text,
+                    placement: LabelPlacement::default(),
+                });
+            }
+        }
+        l
+    }
+
+    fn plane_view(&mut self, ui: &mut egui::Ui, rect: Rect) {
+        self.triangles.plane_rect = Some(rect);
+        let visuals = ui.visuals().clone();
+        let list = self.plane_list(&visuals);
+        let mut it = DlView::new("triangles_plane")
+            .label("triangulation")
+            .margin(8.0)
+            .interact(ui, rect);
+        let nav_view = self.triangles.plane.apply(&list.view);
+        let before = it.projector_for(&nav_view);
+        self.triangles.plane_projector = Some(before);
+        let resp = it.response.clone();
+        let t = self.tri().cloned();
+        let verts: Vec<DVec3> = t
+            .as_ref()
+            .map(|t| t.vertices().iter().map(|p| p.extend(0.0)).collect())
+            .unwrap_or_default();
+        let press = ui.input(|i| i.pointer.press_origin());
+        if resp.drag_started_by(egui::PointerButton::Primary)
+            && let Some(pos) = press
+        {
+            let vertex = before.pick(&verts, pos, 9.0);
+            let curve_pt = t.as_ref().and_then(|t| {
+                (0..t.curves.len()).find_map(|c| {
+                    let k: Vec<DVec3> = t.curve_points(c)?.iter().map(|p| p.extend(0.0)).collect();
+                    before.pick(&k, pos, 9.0).map(|j| (c, j))
+                })
+            });
+            self.triangles.drag = match (vertex, curve_pt, self.triangles.tool) {
+                (Some(v), _, Tool::Vertices) => Some(Drag::Vertex(v)),
+                (None, Some((c, j)), _) => Some(Drag::CurvePoint(c, j)),
+                _ => None,
+            };
+            if self.triangles.drag.is_some() {
+                self.history.begin(&self.doc);
+                self.triangles.drag_before = Some(self.doc.clone());
+                if let Some(Drag::Vertex(v)) = self.triangles.drag {
+                    self.triangles.selected_vertex = Some(v);
+                }
+            }
+        }
+        if resp.dragged_by(egui::PointerButton::Primary)
+            && let Some(pos) = resp.interact_pointer_pos()
+            && let Some(w) = before.unproject_plane(pos)
+        {
+            match self.triangles.drag {
+                Some(Drag::Vertex(v)) => {
+                    if let Some(t) = self.tri_mut()
+                        && let Some(p) = t.points.get_mut(v)
+                    {
+                        *p = vec![
+                            crate::format::Num::Float(w.x),
+                            crate::format::Num::Float(w.y),
+                        ];
+                    }
+                }
+                Some(Drag::CurvePoint(c, j)) => {
+                    if let Some(t) = self.tri_mut()
+                        && let Some(curve) = t.curves.get_mut(c)
+                        && let crate::format::ObjectJson::Tensor(tj) = &mut curve.object
+                        && let Some(p) = tj.points.get_mut(j)
+                    {
+                        *p = vec![
+                            crate::format::Num::Float(w.x),
+                            crate::format::Num::Float(w.y),
+                        ];
+                    }
+                }
+                _ => {}
+            }
+        }
+        if resp.drag_stopped()
+            && let Some(d) = self.triangles.drag.take()
+        {
+            let before = self.triangles.drag_before.take();
+            if let Drag::Vertex(_) = d {
+                // A moved vertex changes the domains: check the mesh, then re-project.
+                let valid = self.doc.validate().map_err(|e| e.to_string());
+                let ok = valid.clone().and_then(|_| self.tri_project());
+                if let (Err(e), Some(b)) = (ok, before) {
+                    self.doc = b;
+                    self.error(format!("cannot move the vertex there: {e}"));
+                }
+            }
+            self.history.commit(&self.doc);
+        }
+        if resp.clicked()
+            && let Some(pos) = resp.interact_pointer_pos()
+            && let Some(w) = before.unproject_plane(pos)
+        {
+            self.plane_click(&before, pos, w, &verts);
+        }
+        let grabbing = self.triangles.drag.is_some();
+        {
+            let mut nav = Navigation::Plane(&mut self.triangles.plane);
+            it.navigate(ui, &mut nav, &list.view, !grabbing);
+        }
+        it.set_view(self.triangles.plane.apply(&list.view));
+        let proj = it.paint(ui, &list);
+        self.triangles.plane_projector = Some(proj);
+        let hint = match self.triangles.tool {
+            Tool::Vertices => {
+                "Click: add a vertex · drag: move · Delete: remove selected · right-drag: pan"
+            }
+            Tool::DrawTriangles => "Click three vertices: a triangle",
+            Tool::Select => "Click a triangle (split) or an edge (Theorem 5 rows)",
+        };
+        ui.painter_at(rect).text(
+            rect.left_top() + egui::vec2(8.0, 6.0),
+            egui::Align2::LEFT_TOP,
+            hint,
+            egui::FontId::proportional(12.0),
+            visuals.text_color(),
+        );
+    }
+
+    fn plane_click(
+        &mut self,
+        proj: &dl_view::ScreenProjector,
+        pos: egui::Pos2,
+        w: DVec2,
+        verts: &[DVec3],
+    ) {
+        let hit = proj.pick(verts, pos, 9.0);
+        match self.triangles.tool {
+            Tool::Vertices => match hit {
+                Some(v) => self.triangles.selected_vertex = Some(v),
+                None => {
+                    self.tri_add_vertex(w);
+                }
+            },
+            Tool::DrawTriangles => {
+                if let Some(v) = hit
+                    && !self.triangles.pending.contains(&v)
+                {
+                    self.triangles.pending.push(v);
+                    if self.triangles.pending.len() == 3 {
+                        let p = std::mem::take(&mut self.triangles.pending);
+                        self.tri_add_triangle([p[0], p[1], p[2]]);
+                    }
+                }
+            }
+            Tool::Select => {
+                let Some(t) = self.tri().cloned() else { return };
+                let Ok(mesh) = t.mesh() else { return };
+                // The nearest edge within 6 px, else the triangle containing the point.
+                let pts = mesh.points();
+                let mut best: Option<(f32, [usize; 2])> = None;
+                for e in mesh.edges() {
+                    let (Some((a, _)), Some((b, _))) = (
+                        proj.project(pts[e.a].extend(0.0)),
+                        proj.project(pts[e.b].extend(0.0)),
+                    ) else {
+                        continue;
+                    };
+                    let ab = b - a;
+                    let s = ((pos - a).dot(ab) / ab.length_sq().max(1e-6)).clamp(0.0, 1.0);
+                    let d = (a + ab * s).distance(pos);
+                    if d < 6.0 && best.is_none_or(|b| d < b.0) {
+                        best = Some((d, [e.a, e.b]));
+                    }
+                }
+                if let Some((_, edge)) = best {
+                    let before = self.doc.clone();
+                    if let Some(t) = self.tri_mut() {
+                        t.display.join = if t.display.join == Some(edge) {
+                            None
+                        } else {
+                            Some(edge)
+                        };
+                    }
+                    self.tri_commit(before, "join");
+                } else {
+                    self.triangles.selected_triangle = mesh.locate(w).map(|x| x.0);
+                }
+            }
+        }
+    }
+
+    fn tri_view3d(&mut self, ui: &mut egui::Ui, rect: Rect) {
+        self.triangles.view_rect = Some(rect);
+        let visuals = ui.visuals().clone();
+        let mut it = DlView::new("triangles_3d")
+            .label("triangles 3-D view")
+            .points_on_top(true)
+            .interact(ui, rect);
+        let cam_view = View::Camera(dl_view::orbit_camera(&self.doc.view.camera));
+        let before = it.projector_for(&cam_view);
+        self.triangles.view_projector = Some(before);
+        let resp = it.response.clone();
+        let press = ui.input(|i| i.pointer.press_origin());
+        if resp.drag_started_by(egui::PointerButton::Primary)
+            && let Some(pos) = press
+        {
+            let ords = self.triangles.drawn.ordinates.clone();
+            let pts: Vec<DVec3> = ords.iter().map(|o| o.pos).collect();
+            self.triangles.drag = before
+                .pick(&pts, pos, 10.0)
+                .and_then(|k| ords[k].global)
+                .map(Drag::Ordinate);
+            if self.triangles.drag.is_none() {
+                // Clough–Tocher data handles: the vertex values.
+                let t = self.tri().cloned();
+                if let Some(t) = t
+                    && t.degree.is_none()
+                    && t.clough_tocher.as_ref().is_some_and(|c| c.source.is_none())
+                    && let Some(v) = t.values_f64()
+                {
+                    let pts: Vec<DVec3> = t
+                        .vertices()
+                        .iter()
+                        .zip(&v)
+                        .map(|(p, z)| p.extend(*z))
+                        .collect();
+                    self.triangles.drag = before.pick(&pts, pos, 10.0).map(Drag::Value);
+                }
+            }
+            if self.triangles.drag.is_some() {
+                self.history.begin(&self.doc);
+            }
+        }
+        if resp.dragged_by(egui::PointerButton::Primary) {
+            let d = resp.drag_delta();
+            match self.triangles.drag {
+                Some(Drag::Ordinate(id)) => {
+                    let pos = self
+                        .triangles
+                        .drawn
+                        .ordinates
+                        .iter()
+                        .find(|o| o.global == Some(id))
+                        .map(|o| o.pos);
+                    if let Some(p) = pos
+                        && let Some((_, depth)) = before.project(p)
+                    {
+                        let dz = before.unproject_delta(d, depth, false).z;
+                        if dz != 0.0
+                            && let Err(e) = self.tri_move_ordinate(id, dz)
+                        {
+                            self.error(format!("cannot move the ordinate: {e}"));
+                        }
+                    }
+                }
+                Some(Drag::Value(i)) => {
+                    let t = self.tri().cloned();
+                    if let Some(t) = t
+                        && let Some(v) = t.values_f64()
+                        && let Some(&z) = v.get(i)
+                    {
+                        let p = t.vertices()[i].extend(z);
+                        if let Some((_, depth)) = before.project(p) {
+                            let dz = before.unproject_delta(d, depth, false).z;
+                            if let Some(t) = self.tri_mut()
+                                && let Some(vals) = t.values.as_mut()
+                            {
+                                vals[i] = crate::format::Num::Float(z + dz);
+                            }
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        if resp.drag_stopped()
+            && matches!(
+                self.triangles.drag,
+                Some(Drag::Ordinate(_) | Drag::Value(_))
+            )
+        {
+            self.triangles.drag = None;
+            self.history.commit(&self.doc);
+        }
+        let orbit = !matches!(
+            self.triangles.drag,
+            Some(Drag::Ordinate(_) | Drag::Value(_))
+        );
+        {
+            let mut nav = Navigation::Orbit(&mut self.doc.view.camera);
+            it.navigate(ui, &mut nav, &cam_view, orbit);
+        }
+        // Build and paint the list.
+        let mut list = DisplayList::with_camera(dl_view::orbit_camera(&self.doc.view.camera));
+        list.background = from_color32(visuals.extreme_bg_color);
+        let t = self.tri().cloned();
+        let nets = self.doc.view.show_nets;
+        let labels = self.doc.view.show_labels;
+        let model = self.tri_model().cloned();
+        let free = if t
+            .as_ref()
+            .is_some_and(|t| t.display.free && t.degree.is_some())
+        {
+            self.tri_report();
+            self.triangles.report.as_ref().and_then(|c| c.free.clone())
+        } else {
+            None
+        };
+        if let Some(t) = &t {
+            self.triangles.drawn = draw(
+                &mut list,
+                t,
+                model.as_ref(),
+                &DrawOptions { nets, labels, free },
+            );
+        }
+        it.paint(ui, &list);
+        let painter = ui.painter_at(rect);
+        let mut line = "Patches — drag an ordinate (the others follow in C^r); drag: orbit · right-drag: pan · wheel: zoom".to_string();
+        if let Some(e) = self.triangles.drawn.ct_error {
+            line = format!("Clough–Tocher: max |CT − f| = {e:.2e} on the sample grid");
+        }
+        if let Some(Err(e)) = self.triangles.model.as_ref().map(|c| &c.model) {
+            line = format!("cannot draw: {e}");
+        }
+        painter.text(
+            rect.left_top() + egui::vec2(8.0, 6.0),
+            egui::Align2::LEFT_TOP,
+            line,
+            egui::FontId::proportional(12.0),
+            visuals.text_color(),
+        );
+    }
+}

@@ -1,0 +1,759 @@
+//! The triangles workspace's inspector: triangulation, degree and smoothness, the dimension
+//! panel, display switches, Clough–Tocher and scattered data; and the examples.
+
+use super::{Tool, TrianglesState};
+use crate::document::{
+    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SurfaceShading, Triangulation, Workspace,
+};
+use crate::format::{Num, ObjectJson, TensorJson};
+use crate::gui::EditorApp;
+use blossom::glam::DVec2;
+use blossom::triangle::scattered::Source;
+use eframe::egui;
+
+/// Test functions offered for Clough–Tocher and scattered data: (name, `source` JSON).
+pub const TEST_FUNCTIONS: [(&str, &str); 5] = [
+    ("Franke", r#""franke""#),
+    (
+        "x³ − 2xy² + y/2 (cubic)",
+        r#"{"terms":[[1,3,0],[-2,1,2],[0.5,0,1]]}"#,
+    ),
+    ("x² + y² (quadratic)", r#"{"terms":[[1,2,0],[1,0,2]]}"#),
+    (
+        "x⁶ + y⁶ − 2x³y³ (sextic)",
+        r#"{"terms":[[1,6,0],[1,0,6],[-2,3,3]]}"#,
+    ),
+    ("x + y/2 (plane)", r#"{"terms":[[1,1,0],[0.5,0,1]]}"#),
+];
+
+/// The examples the workspace can create.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Example {
+    /// Six points, Delaunay, cubic C¹ patches with Franke heights and a curve across.
+    Cubic,
+    /// Morgan–Scott's triangulation at its symmetric position (exact coordinates): dim S_2^1
+    /// is 7, one more than Theorem 11 and the lower bound.
+    MorganScott,
+    /// A convex quadrilateral with both diagonals (Farin's excluded case): dim S_2^1 = 8,
+    /// Theorem 11 says 7.
+    Quadrilateral,
+    /// A Clough–Tocher split of one triangle with Franke data, Fig. 9 step by step.
+    CloughTocher,
+    /// Scattered data (Franke values at 40 points) with the C¹ interpolant.
+    Scattered,
+}
+
+impl Example {
+    /// Every example with its button label.
+    pub const ALL: [(Example, &'static str); 5] = [
+        (Example::Cubic, "Cubic C¹ patches"),
+        (Example::MorganScott, "Morgan–Scott"),
+        (Example::Quadrilateral, "Quadrilateral + diagonals"),
+        (Example::CloughTocher, "Clough–Tocher split"),
+        (Example::Scattered, "Scattered data"),
+    ];
+}
+
+fn exact(s: &str) -> Num {
+    Num::Exact(Num::parse_exact(s).unwrap_or_default())
+}
+
+fn source(i: usize) -> serde_json::Value {
+    serde_json::from_str(TEST_FUNCTIONS[i % TEST_FUNCTIONS.len()].1).unwrap_or_default()
+}
+
+fn franke() -> Source {
+    Source::Franke
+}
+
+/// A deterministic pseudo-random number in [0, 1).
+fn next(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 53) as f64
+}
+
+impl EditorApp {
+    /// Adds an example triangulation, makes it active and shows the triangles workspace.
+    pub fn tri_new_example(&mut self, e: Example) {
+        let before = self.doc.clone();
+        let f = franke();
+        let t = match e {
+            Example::Cubic => {
+                let pts = [
+                    DVec2::new(0.0, 0.0),
+                    DVec2::new(1.0, 0.0),
+                    DVec2::new(0.0, 1.0),
+                    DVec2::new(1.0, 1.0),
+                    DVec2::new(0.35, 0.4),
+                    DVec2::new(0.7, 0.62),
+                ];
+                let mut t = Triangulation::from_points(&pts);
+                t.name = "cubic C¹ patches".into();
+                t.values = Some(pts.iter().map(|p| Num::Float(f.value(*p))).collect());
+                t.degree = Some(3);
+                t.smoothness = 1;
+                t.triangles = blossom::triangle::mesh::delaunay_triangles(&pts).unwrap_or_default();
+                t.curves.push(MeshCurve {
+                    name: "curve".into(),
+                    object: ObjectJson::Tensor(TensorJson {
+                        degree: vec![2],
+                        points: vec![
+                            vec![Num::Float(0.1), Num::Float(0.15)],
+                            vec![Num::Float(0.9), Num::Float(0.3)],
+                            vec![Num::Float(0.45), Num::Float(0.9)],
+                        ],
+                        weights: None,
+                    }),
+                    color: None,
+                });
+                t
+            }
+            Example::MorganScott => {
+                let p = |x: &str, y: &str| vec![exact(x), exact(y)];
+                let mut t = Triangulation::from_points(&[]);
+                t.name = "Morgan–Scott (symmetric)".into();
+                t.points = vec![
+                    p("0", "0"),
+                    p("1", "0"),
+                    p("0", "1"),
+                    p("5/12", "5/12"),
+                    p("1/6", "5/12"),
+                    p("5/12", "1/6"),
+                ];
+                t.triangles = vec![
+                    [0, 1, 5],
+                    [1, 2, 3],
+                    [2, 0, 4],
+                    [0, 5, 4],
+                    [1, 3, 5],
+                    [2, 4, 3],
+                    [3, 4, 5],
+                ];
+                t.degree = Some(2);
+                t.smoothness = 1;
+                t
+            }
+            Example::Quadrilateral => {
+                let p = |x: &str, y: &str| vec![exact(x), exact(y)];
+                let mut t = Triangulation::from_points(&[]);
+                t.name = "quadrilateral with both diagonals".into();
+                t.points = vec![
+                    p("0", "0"),
+                    p("1", "0"),
+                    p("1", "1"),
+                    p("1/3", "4/3"),
+                    p("2/3", "2/3"),
+                ];
+                t.triangles = vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
+                t.degree = Some(2);
+                t.smoothness = 1;
+                t
+            }
+            Example::CloughTocher => {
+                let pts = [
+                    DVec2::new(0.05, 0.05),
+                    DVec2::new(0.95, 0.15),
+                    DVec2::new(0.4, 0.95),
+                ];
+                let mut t = Triangulation::from_points(&pts);
+                t.name = "Clough–Tocher split".into();
+                t.triangles = vec![[0, 1, 2]];
+                t.clough_tocher = Some(CloughTocherSettings {
+                    scheme: CtScheme::C1,
+                    edge: Some(CtEdgeRule::Data),
+                    source: Some(source(0)),
+                    split: Some(0),
+                    step: Some(1),
+                    ..Default::default()
+                });
+                t
+            }
+            Example::Scattered => {
+                let mut seed = 7;
+                let pts: Vec<DVec2> = (0..40)
+                    .map(|_| DVec2::new(next(&mut seed), next(&mut seed)))
+                    .collect();
+                let mut t = Triangulation::from_points(&pts);
+                t.name = "scattered data".into();
+                t.values = Some(pts.iter().map(|p| Num::Float(f.value(*p))).collect());
+                t.clough_tocher = Some(CloughTocherSettings {
+                    scheme: CtScheme::C1,
+                    reference: Some(source(0)),
+                    ..Default::default()
+                });
+                t
+            }
+        };
+        self.doc.triangulations.push(t);
+        self.triangles.active = self.doc.triangulations.len() - 1;
+        self.doc.view.workspace = Workspace::Triangles;
+        self.triangles.selected_triangle = None;
+        self.triangles.selected_vertex = None;
+        self.fit_camera();
+        if e == Example::Cubic {
+            let _ = self.tri_project();
+        }
+        if self.tri_commit(before, "example") {
+            self.info(format!(
+                "added the example \"{}\"",
+                self.tri().map(|t| t.name.clone()).unwrap_or_default()
+            ));
+        }
+    }
+
+    /// Points the 3-D camera at the active triangulation.
+    pub fn fit_camera(&mut self) {
+        let Some(t) = self.tri() else { return };
+        let v = t.vertices();
+        if v.is_empty() {
+            return;
+        }
+        let (lo, hi) = v.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(a, b), p| (a.min(*p), b.max(*p)),
+        );
+        let c = (lo + hi) * 0.5;
+        let size = (hi - lo).max_element().max(1e-3);
+        let cam = &mut self.doc.view.camera;
+        cam.target = [c.x, c.y, 0.25 * size];
+        cam.distance = 2.6 * size;
+    }
+
+    /// Generates `n` scattered points in [0, 1]² with values of test function `f`
+    /// (index into [`TEST_FUNCTIONS`]) and the C¹ or C² interpolant of those values.
+    pub fn tri_generate_scattered(&mut self, n: usize, f: usize, scheme: CtScheme) -> bool {
+        let before = self.doc.clone();
+        let src = match crate::cli::clough_tocher::parse_source(&source(f)) {
+            Ok(s) => s,
+            Err(e) => {
+                self.error(format!("test function: {e}"));
+                return false;
+            }
+        };
+        let mut seed = self.triangles.seed;
+        self.triangles.seed = self.triangles.seed.wrapping_add(1);
+        let pts: Vec<DVec2> = (0..n.max(3))
+            .map(|_| DVec2::new(next(&mut seed), next(&mut seed)))
+            .collect();
+        let mut t = Triangulation::from_points(&pts);
+        t.name = format!("{} scattered points", pts.len());
+        t.values = Some(pts.iter().map(|p| Num::Float(src.value(*p))).collect());
+        t.clough_tocher = Some(CloughTocherSettings {
+            scheme,
+            reference: Some(source(f)),
+            ..Default::default()
+        });
+        self.doc.triangulations.push(t);
+        self.triangles.active = self.doc.triangulations.len() - 1;
+        self.fit_camera();
+        self.tri_commit(before, "scattered data")
+    }
+
+    /// Loads points `x y [z]` (one per line, or a JSON list of `[x, y, z?]`) as a new
+    /// triangulation with the C¹ interpolant of the values (zero where none is given).
+    pub fn tri_load_points(&mut self, path: &std::path::Path) -> bool {
+        let before = self.doc.clone();
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                self.error(format!("cannot read {}: {e}", path.display()));
+                return false;
+            }
+        };
+        let rows: Result<Vec<Vec<f64>>, String> = if text.trim_start().starts_with('[') {
+            serde_json::from_str::<Vec<Vec<f64>>>(&text).map_err(|e| format!("invalid JSON: {e}"))
+        } else {
+            text.lines()
+                .enumerate()
+                .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+                .map(|(i, l)| {
+                    l.split(|c: char| c.is_whitespace() || c == ',')
+                        .filter(|s| !s.is_empty())
+                        .map(|s| {
+                            s.parse::<f64>()
+                                .map_err(|_| format!("line {}: \"{s}\" is not a number", i + 1))
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        let rows = match rows {
+            Ok(r) => r,
+            Err(e) => {
+                self.error(format!("{}: {e}", path.display()));
+                return false;
+            }
+        };
+        if let Some(i) = rows.iter().position(|r| r.len() < 2 || r.len() > 3) {
+            self.error(format!(
+                "{}: point {i} has {} numbers, expected x y or x y z",
+                path.display(),
+                rows[i].len()
+            ));
+            return false;
+        }
+        let pts: Vec<DVec2> = rows.iter().map(|r| DVec2::new(r[0], r[1])).collect();
+        let mut t = Triangulation::from_points(&pts);
+        t.name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        t.values = Some(
+            rows.iter()
+                .map(|r| Num::Float(r.get(2).copied().unwrap_or(0.0)))
+                .collect(),
+        );
+        t.clough_tocher = Some(CloughTocherSettings::default());
+        self.doc.triangulations.push(t);
+        self.triangles.active = self.doc.triangulations.len() - 1;
+        self.fit_camera();
+        self.tri_commit(before, &format!("{}", path.display()))
+    }
+
+    /// Splits triangle `t` (Clough–Tocher; switched on with Franke's function if it was off)
+    /// and shows the first construction step.
+    pub fn tri_split(&mut self, t: usize) -> bool {
+        let before = self.doc.clone();
+        let Some(tr) = self.tri_mut() else {
+            return false;
+        };
+        let ct = tr
+            .clough_tocher
+            .get_or_insert_with(|| CloughTocherSettings {
+                source: Some(source(0)),
+                ..Default::default()
+            });
+        ct.split = Some(t);
+        ct.step = Some(1);
+        self.tri_commit(before, "split")
+    }
+
+    /// Changes the Clough–Tocher settings of the active triangulation (one undo step).
+    pub fn tri_set_ct(&mut self, f: impl FnOnce(&mut Option<CloughTocherSettings>)) -> bool {
+        let before = self.doc.clone();
+        let Some(tr) = self.tri_mut() else {
+            return false;
+        };
+        f(&mut tr.clough_tocher);
+        if self.doc == before {
+            return false;
+        }
+        self.tri_commit(before, "Clough–Tocher")
+    }
+
+    /// The inspector of the triangles workspace.
+    pub(in crate::gui) fn triangles_inspector(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Triangles");
+        ui.label("Examples:");
+        ui.horizontal_wrapped(|ui| {
+            for (e, name) in Example::ALL {
+                if ui.small_button(name).clicked() {
+                    self.tri_new_example(e);
+                }
+            }
+        });
+        if self.doc.triangulations.is_empty() {
+            return;
+        }
+        let names: Vec<String> = self
+            .doc
+            .triangulations
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                if t.name.is_empty() {
+                    format!("triangulation {i}")
+                } else {
+                    format!("{i}: {}", t.name)
+                }
+            })
+            .collect();
+        let mut active = self.triangles.active.min(names.len() - 1);
+        egui::ComboBox::from_label("Triangulation")
+            .selected_text(names[active].clone())
+            .show_ui(ui, |ui| {
+                for (i, n) in names.iter().enumerate() {
+                    ui.selectable_value(&mut active, i, n);
+                }
+            });
+        if active != self.triangles.active {
+            self.triangles.active = active;
+            self.triangles.selected_vertex = None;
+            self.triangles.selected_triangle = None;
+            self.fit_camera();
+        }
+        if ui.small_button("Delete this triangulation").clicked() {
+            let before = self.doc.clone();
+            self.doc.triangulations.remove(active);
+            self.triangles.active = 0;
+            self.tri_commit(before, "delete");
+            return;
+        }
+        ui.separator();
+        ui.horizontal(|ui| {
+            let st: &mut TrianglesState = &mut self.triangles;
+            ui.selectable_value(&mut st.tool, Tool::Vertices, "Vertices");
+            ui.selectable_value(&mut st.tool, Tool::DrawTriangles, "Draw triangles");
+            ui.selectable_value(&mut st.tool, Tool::Select, "Select");
+        });
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut self.triangles.auto_delaunay, "Auto Delaunay");
+            if ui.button("Delaunay").clicked() {
+                self.tri_delaunay();
+            }
+            if let Some(v) = self.triangles.selected_vertex
+                && ui.button(format!("Delete P{v}")).clicked()
+            {
+                self.tri_delete_vertex(v);
+            }
+        });
+        let Some(t) = self.tri().cloned() else { return };
+        ui.label(format!(
+            "{} vertices, {} triangles",
+            t.points.len(),
+            t.effective_triangles().map_or(0, |x| x.len())
+        ));
+        ui.separator();
+
+        // Degree and smoothness.
+        let mut patches = t.degree.is_some();
+        if ui.checkbox(&mut patches, "Bézier patches").changed() {
+            if patches {
+                self.tri_set_degree(3);
+            } else {
+                let before = self.doc.clone();
+                if let Some(tr) = self.tri_mut() {
+                    tr.degree = None;
+                    tr.smoothness = 0;
+                    tr.ordinates = None;
+                }
+                self.tri_commit(before, "patches");
+            }
+        }
+        if let Some(n) = t.degree {
+            let mut nn = n;
+            let mut r = t.smoothness;
+            ui.add(egui::Slider::new(&mut nn, 1..=8).text("degree n"));
+            if nn != n {
+                self.tri_set_degree(nn);
+            }
+            ui.add(egui::Slider::new(&mut r, 0..=nn).text("smoothness r"));
+            if r != t.smoothness && nn == n {
+                self.tri_set_smoothness(r);
+            }
+            self.dimension_panel(ui);
+        }
+        ui.separator();
+
+        // Display.
+        let before = self.doc.clone();
+        if let Some(tr) = self.tri_mut() {
+            let d = &mut tr.display;
+            ui.horizontal_wrapped(|ui| {
+                ui.checkbox(&mut d.net, "net");
+                ui.checkbox(&mut d.surface, "surface");
+                ui.checkbox(&mut d.free, "free/determined");
+                ui.checkbox(&mut d.badges, "badges");
+            });
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut d.shading, SurfaceShading::Lambert, "Shaded");
+                ui.selectable_value(&mut d.shading, SurfaceShading::Zebra, "Zebra");
+                ui.selectable_value(&mut d.shading, SurfaceShading::Isophote, "Isophotes");
+            });
+            if let Some([a, b]) = d.join {
+                ui.horizontal(|ui| {
+                    ui.label(format!("Theorem 5 rows of edge P{a}–P{b}"));
+                    if ui.small_button("clear").clicked() {
+                        d.join = None;
+                    }
+                });
+            }
+        }
+        if self.doc != before {
+            self.tri_commit(before, "display");
+        }
+        if let Some(m) = self.tri_model() {
+            let badges = m.badges();
+            if !badges.is_empty() {
+                ui.collapsing(
+                    format!("Continuity ({} interior edges)", badges.len()),
+                    |ui| {
+                        for b in badges {
+                            let txt = match b.report.order {
+                                Some(k) => format!("P{}–P{}: C{k}", b.edge[0], b.edge[1]),
+                                None => format!("P{}–P{}: not continuous", b.edge[0], b.edge[1]),
+                            };
+                            let low = b.report.order.is_none_or(|k| k < t.smoothness);
+                            if low {
+                                ui.colored_label(egui::Color32::from_rgb(220, 60, 60), txt);
+                            } else {
+                                ui.label(txt);
+                            }
+                        }
+                    },
+                );
+            }
+        }
+        ui.separator();
+        self.ct_panel(ui, &t);
+        ui.separator();
+        self.scattered_panel(ui);
+    }
+
+    fn dimension_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(rep) = self.tri_report() else { return };
+        let rep = match rep {
+            Ok(r) => r.clone(),
+            Err(e) => {
+                ui.colored_label(egui::Color32::from_rgb(220, 60, 60), e.clone());
+                return;
+            }
+        };
+        let d = rep.dimension() as i64;
+        let red = egui::Color32::from_rgb(220, 60, 60);
+        ui.label(format!(
+            "dim S_{}^{} = {d} (exact rank: {} ordinates, {} conditions, rank {})",
+            rep.degree,
+            rep.smoothness,
+            rep.analysis.ordinates,
+            rep.analysis.conditions,
+            rep.analysis.rank
+        ));
+        let row = |ui: &mut egui::Ui, name: String, v: Option<i64>| match v {
+            Some(v) if v != d => {
+                ui.colored_label(red, format!("{name}: {v} ≠ {d}"));
+            }
+            Some(v) => {
+                ui.label(format!("{name}: {v}"));
+            }
+            None => {
+                ui.label(format!("{name}: does not apply"));
+            }
+        };
+        row(ui, format!("Farin ({})", rep.farin_formula), rep.farin);
+        row(ui, "Farin, printed Theorem 6".into(), rep.farin_printed);
+        row(ui, "Schumaker's lower bound".into(), rep.lower_bound);
+        if !rep.topology.excluded_vertices.is_empty() {
+            ui.colored_label(
+                red,
+                format!(
+                    "vertices {:?}: a convex quadrilateral with both diagonals (excluded by \
+                     Theorem 11)",
+                    rep.topology.excluded_vertices
+                ),
+            );
+        }
+    }
+
+    fn ct_panel(&mut self, ui: &mut egui::Ui, t: &Triangulation) {
+        let mut on = t.clough_tocher.is_some();
+        if ui.checkbox(&mut on, "Clough–Tocher interpolant").changed() {
+            let has_values = t.values.is_some();
+            self.tri_set_ct(|c| {
+                *c = on.then(|| CloughTocherSettings {
+                    source: (!has_values).then(|| source(0)),
+                    ..Default::default()
+                })
+            });
+        }
+        let Some(ct) = t.clough_tocher.clone() else {
+            return;
+        };
+        let mut next_ct = ct.clone();
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut next_ct.scheme, CtScheme::C1, "C¹ (Fig. 9)");
+            ui.selectable_value(&mut next_ct.scheme, CtScheme::C2, "C² (Fig. 11)");
+        });
+        let current = ct
+            .source
+            .as_ref()
+            .and_then(|s| TEST_FUNCTIONS.iter().position(|f| source_eq(s, f.1)));
+        let label = match current {
+            Some(i) => TEST_FUNCTIONS[i].0.to_string(),
+            None if ct.source.is_some() => "custom".into(),
+            None => "vertex values".into(),
+        };
+        egui::ComboBox::from_label("data")
+            .selected_text(label)
+            .show_ui(ui, |ui| {
+                if t.values.is_some()
+                    && ui
+                        .selectable_label(ct.source.is_none(), "vertex values")
+                        .clicked()
+                {
+                    next_ct.source = None;
+                    if next_ct.edge == Some(CtEdgeRule::Data) {
+                        next_ct.edge = None;
+                    }
+                }
+                for (i, (name, _)) in TEST_FUNCTIONS.iter().enumerate() {
+                    if ui.selectable_label(current == Some(i), *name).clicked() {
+                        next_ct.source = Some(source(i));
+                    }
+                }
+            });
+        if next_ct.scheme == CtScheme::C1 {
+            let mut rule = next_ct.edge_rule();
+            ui.horizontal(|ui| {
+                ui.label("edge rule");
+                if next_ct.source.is_some() {
+                    ui.selectable_value(&mut rule, CtEdgeRule::Data, "data");
+                }
+                ui.selectable_value(&mut rule, CtEdgeRule::NormalLinear, "normal-linear");
+                ui.selectable_value(&mut rule, CtEdgeRule::CentroidLinear, "centroid-linear");
+            });
+            if rule != ct.edge_rule() {
+                next_ct.edge = Some(rule);
+            }
+        }
+        ui.horizontal(|ui| {
+            if let Some(s) = self.triangles.selected_triangle
+                && ui.button(format!("Split triangle {s}")).clicked()
+            {
+                next_ct.split = Some(s);
+                next_ct.step = Some(1);
+            }
+            if next_ct.split.is_some() && ui.small_button("unsplit").clicked() {
+                next_ct.split = None;
+                next_ct.step = None;
+            }
+        });
+        if next_ct.split.is_some() {
+            let count = next_ct.step_count();
+            let mut step = next_ct.step.unwrap_or(count).min(count);
+            ui.horizontal(|ui| {
+                if ui.small_button("prev").clicked() && step > 1 {
+                    step -= 1;
+                }
+                ui.add(egui::Slider::new(&mut step, 1..=count).text("step"));
+                if ui.small_button("next").clicked() && step < count {
+                    step += 1;
+                }
+            });
+            next_ct.step = Some(step);
+        }
+        if next_ct.step.is_some_and(|s| s > next_ct.step_count()) {
+            next_ct.step = Some(next_ct.step_count());
+        }
+        // Vertex data as handles: the selected vertex's value and gradient.
+        if next_ct.source.is_none()
+            && let Some(v) = self.triangles.selected_vertex
+            && v < t.points.len()
+        {
+            let mut value = t
+                .values_f64()
+                .and_then(|x| x.get(v).copied())
+                .unwrap_or(0.0);
+            let g = next_ct
+                .gradients
+                .as_ref()
+                .and_then(|g| g.get(v))
+                .map(|r| [r[0].to_f64(), r[1].to_f64()]);
+            let mut gr = g.unwrap_or([0.0, 0.0]);
+            let mut given = g.is_some();
+            ui.horizontal(|ui| {
+                ui.label(format!("P{v}: value"));
+                ui.add(egui::DragValue::new(&mut value).speed(0.01));
+            });
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut given, "gradient");
+                ui.add_enabled(given, egui::DragValue::new(&mut gr[0]).speed(0.01));
+                ui.add_enabled(given, egui::DragValue::new(&mut gr[1]).speed(0.01));
+            });
+            let before = self.doc.clone();
+            let np = t.points.len();
+            if let Some(tr) = self.tri_mut() {
+                if let Some(vals) = tr.values.as_mut()
+                    && vals.get(v).map(Num::to_f64) != Some(value)
+                {
+                    vals[v] = Num::Float(value);
+                }
+                if given != g.is_some() || (given && Some(gr) != g) {
+                    let grads = next_ct.gradients.get_or_insert_with(|| {
+                        // Start from the interpolant's own (estimated) gradients.
+                        vec![vec![Num::Float(0.0), Num::Float(0.0)]; np]
+                    });
+                    if given {
+                        grads[v] = vec![Num::Float(gr[0]), Num::Float(gr[1])];
+                    } else {
+                        next_ct.gradients = None;
+                    }
+                }
+                tr.clough_tocher = Some(next_ct.clone());
+            }
+            if self.doc != before {
+                self.history.begin(&before);
+            }
+            return;
+        }
+        if next_ct != ct {
+            self.tri_set_ct(|c| *c = Some(next_ct));
+        }
+    }
+
+    fn scattered_panel(&mut self, ui: &mut egui::Ui) {
+        ui.label("Scattered data");
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut self.triangles.scatter_count, 10..=400).text("points"));
+        });
+        ui.horizontal(|ui| {
+            if ui.button("Generate (Franke, C¹)").clicked() {
+                let n = self.triangles.scatter_count;
+                self.tri_generate_scattered(n, 0, CtScheme::C1);
+            }
+            if ui.button("Generate (Franke, C²)").clicked() {
+                let n = self.triangles.scatter_count;
+                self.tri_generate_scattered(n, 0, CtScheme::C2);
+            }
+        });
+        ui.horizontal(|ui| {
+            let label = ui.label("Load points");
+            ui.text_edit_singleline(&mut self.triangles.load_path)
+                .labelled_by(label.id);
+            if ui.button("Load").clicked() {
+                let p = std::path::PathBuf::from(self.triangles.load_path.trim());
+                self.tri_load_points(&p);
+            }
+        });
+        ui.horizontal(|ui| {
+            if ui.button("Add curve").clicked() {
+                let before = self.doc.clone();
+                if let Some(t) = self.tri_mut() {
+                    let v = t.vertices();
+                    let (lo, hi) = v.iter().fold(
+                        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                        |(a, b), p| (a.min(*p), b.max(*p)),
+                    );
+                    let at = |a: f64, b: f64| {
+                        let p = lo + (hi - lo) * DVec2::new(a, b);
+                        vec![Num::Float(p.x), Num::Float(p.y)]
+                    };
+                    t.curves.push(MeshCurve {
+                        name: format!("curve {}", t.curves.len() + 1),
+                        object: ObjectJson::Tensor(TensorJson {
+                            degree: vec![2],
+                            points: vec![at(0.15, 0.2), at(0.85, 0.35), at(0.5, 0.85)],
+                            weights: None,
+                        }),
+                        color: None,
+                    });
+                }
+                self.tri_commit(before, "curve");
+            }
+            let has = self.tri().is_some_and(|t| !t.curves.is_empty());
+            if has && ui.button("Remove curve").clicked() {
+                let before = self.doc.clone();
+                if let Some(t) = self.tri_mut() {
+                    t.curves.pop();
+                }
+                self.tri_commit(before, "curve");
+            }
+        });
+    }
+}
+
+fn source_eq(v: &serde_json::Value, text: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|w| w == *v)
+}

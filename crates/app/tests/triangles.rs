@@ -1,0 +1,260 @@
+//! Interaction tests of the triangles workspace with egui_kittest (no GPU): add a vertex,
+//! change r, drag an ordinate (the C^r checker still passes), split a triangle, undo, the
+//! dimension panel of Morgan–Scott, and refused edits that keep the document.
+
+use blossom::glam::DVec2;
+use blossom_app::document::Workspace;
+use blossom_app::gui::{EditorApp, Tool};
+use blossom_app::render::triangles::TriangleModel;
+use eframe::egui::{Key, Modifiers, Pos2, accesskit::Role};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+fn harness() -> Harness<'static, EditorApp> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), EditorApp::new(None));
+    h.run();
+    h
+}
+
+/// The workspace with the example added through its button.
+fn with_example(label: &str) -> Harness<'static, EditorApp> {
+    let mut h = harness();
+    h.get_by_label("Triangles").click();
+    h.run();
+    assert_eq!(h.state().doc.view.workspace, Workspace::Triangles);
+    h.get_by_label(label).click();
+    h.run();
+    h.run();
+    h
+}
+
+fn click(h: &mut Harness<'_, EditorApp>, at: Pos2) {
+    h.hover_at(at);
+    h.run();
+    h.drag_at(at);
+    h.run();
+    h.drop_at(at);
+    h.run();
+}
+
+fn drag(h: &mut Harness<'_, EditorApp>, from: Pos2, to: Pos2) {
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for k in 1..=5 {
+        h.hover_at(from + (to - from) * (k as f32 / 5.0));
+        h.run();
+    }
+    h.drop_at(to);
+    h.run();
+}
+
+fn plane_pos(h: &Harness<'_, EditorApp>, w: DVec2) -> Pos2 {
+    h.state()
+        .triangles
+        .plane_projector
+        .expect("the plane view was drawn")
+        .project(w.extend(0.0))
+        .expect("visible")
+        .0
+}
+
+/// Every interior edge of the active triangulation joins at least C^r (the checker).
+fn min_order(app: &EditorApp) -> Option<usize> {
+    let t = app.tri().unwrap();
+    let m = TriangleModel::new(t).unwrap();
+    m.badges()
+        .iter()
+        .map(|b| b.report.order)
+        .min()
+        .unwrap_or(Some(usize::MAX))
+}
+
+#[test]
+fn example_button_adds_cubic_c1_patches_that_pass_the_checker() {
+    let h = with_example("Cubic C¹ patches");
+    let app = h.state();
+    let t = app.tri().unwrap();
+    assert_eq!((t.degree, t.smoothness), (Some(3), 1));
+    assert!(min_order(app).unwrap() >= 1);
+    // The dimension panel shows the exact dimension.
+    h.get_by_label_contains("dim S_3^1 = ");
+}
+
+#[test]
+fn click_adds_a_vertex_and_undo_removes_it() {
+    let mut h = with_example("Cubic C¹ patches");
+    let before = h.state().doc.clone();
+    let n = h.state().tri().unwrap().points.len();
+    let target = DVec2::new(0.6, 0.25);
+    let at = plane_pos(&h, target);
+    click(&mut h, at);
+    let t = h.state().tri().unwrap().clone();
+    assert_eq!(t.points.len(), n + 1);
+    let p = t.vertices()[n];
+    assert!((p - target).length() < 0.01, "{p}");
+    // Re-triangulated (Delaunay) and back in C^1.
+    assert!(t.triangles.iter().any(|tr| tr.contains(&n)));
+    assert!(min_order(h.state()).unwrap() >= 1);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, before);
+}
+
+#[test]
+fn changing_r_projects_onto_the_new_space() {
+    let mut h = with_example("Cubic C¹ patches");
+    let slider = h.get_by_role_and_label(Role::Slider, "smoothness r");
+    slider.set_value_accesskit(2.0);
+    h.run();
+    h.run();
+    let t = h.state().tri().unwrap().clone();
+    assert_eq!(t.smoothness, 2);
+    assert!(min_order(h.state()).unwrap() >= 2, "projected onto C²");
+    h.get_by_label_contains("dim S_3^2 = ");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().tri().unwrap().smoothness, 1);
+}
+
+#[test]
+fn dragging_an_ordinate_keeps_cr_and_is_one_undo_step() {
+    let mut h = with_example("Cubic C¹ patches");
+    h.run();
+    let before = h.state().doc.clone();
+    // An interior ordinate of triangle 0 (b_111), drawn in the 3-D view.
+    let o = h
+        .state()
+        .triangles
+        .drawn
+        .ordinates
+        .iter()
+        .find(|o| o.triangle == 0 && o.local == 5)
+        .copied()
+        .expect("ordinates drawn");
+    let proj = h.state().triangles.view_projector.unwrap();
+    let from = proj.project(o.pos).unwrap().0;
+    drag(&mut h, from, from + eframe::egui::vec2(0.0, -40.0));
+    let app = h.state();
+    assert_ne!(app.doc, before, "the ordinate moved");
+    let t = app.tri().unwrap();
+    let mesh = t.mesh().unwrap();
+    let patches = t.patches(&mesh).unwrap().unwrap();
+    let z = patches[0].points()[5];
+    assert!(z > o.pos.z + 1e-3, "dragged up: {} -> {z}", o.pos.z);
+    // The others followed: the checker still finds C¹ across every interior edge.
+    assert!(min_order(app).unwrap() >= 1);
+    // The camera did not move while dragging the ordinate.
+    assert_eq!(app.doc.view.camera, before.view.camera);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, before, "one undo step restores the drag");
+}
+
+#[test]
+fn select_a_triangle_split_it_and_step_through_fig9() {
+    let mut h = with_example("Cubic C¹ patches");
+    h.state_mut().triangles.tool = Tool::Select;
+    h.run();
+    let t = h.state().tri().unwrap().clone();
+    let v = t.vertices();
+    let tr = t.triangles[2];
+    let c = (v[tr[0]] + v[tr[1]] + v[tr[2]]) / 3.0;
+    let at = plane_pos(&h, c);
+    click(&mut h, at);
+    assert_eq!(h.state().triangles.selected_triangle, Some(2));
+    h.get_by_label("Clough–Tocher interpolant").click();
+    h.run();
+    h.get_by_label("Split triangle 2").click();
+    h.run();
+    let ct = h.state().tri().unwrap().clough_tocher.clone().unwrap();
+    assert_eq!((ct.split, ct.step), (Some(2), Some(1)));
+    h.get_by_label("next").click();
+    h.run();
+    assert_eq!(
+        h.state()
+            .tri()
+            .unwrap()
+            .clough_tocher
+            .as_ref()
+            .unwrap()
+            .step,
+        Some(2)
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(
+        h.state()
+            .tri()
+            .unwrap()
+            .clough_tocher
+            .as_ref()
+            .unwrap()
+            .step,
+        Some(1)
+    );
+}
+
+#[test]
+fn morgan_scott_dimension_panel_shows_the_disagreement() {
+    let h = with_example("Morgan–Scott");
+    h.get_by_label_contains("dim S_2^1 = 7");
+    // Theorem 11 and the lower bound both say 6.
+    h.get_by_label_contains("Schumaker's lower bound: 6 ≠ 7");
+    h.get_by_label_contains("(theorem 11): 6 ≠ 7");
+    let h = with_example("Quadrilateral + diagonals");
+    h.get_by_label_contains("dim S_2^1 = 8");
+    h.get_by_label_contains("excluded by Theorem 11");
+}
+
+#[test]
+fn refused_edits_keep_the_document_and_say_why() {
+    let mut h = with_example("Cubic C¹ patches");
+    // A triangle overlapping the Delaunay triangles.
+    let before = h.state().doc.clone();
+    let ok = h.state_mut().tri_add_triangle([0, 1, 3]);
+    h.run();
+    assert!(!ok);
+    assert_eq!(h.state().doc, before);
+    let msg = h.state().message.clone().unwrap();
+    assert!(
+        msg.error && msg.text.contains("cannot add the triangle"),
+        "{msg:?}"
+    );
+    // Drawing triangles by hand: three clicks on vertices.
+    let mut app_doc = h.state().doc.clone();
+    app_doc.triangulations[0].triangles.clear();
+    h.state_mut().set_document(app_doc, None);
+    h.state_mut().triangles.auto_delaunay = false;
+    h.state_mut().triangles.tool = Tool::DrawTriangles;
+    h.run();
+    let v = h.state().tri().unwrap().vertices();
+    for i in [0, 1, 4] {
+        let at = plane_pos(&h, v[i]);
+        click(&mut h, at);
+    }
+    let t = h.state().tri().unwrap();
+    assert_eq!(t.triangles, vec![[0, 1, 4]]);
+}
+
+#[test]
+fn scattered_data_example_shows_the_interpolant_and_its_error() {
+    let mut h = with_example("Scattered data");
+    h.run();
+    let e = h
+        .state()
+        .triangles
+        .drawn
+        .ct_error
+        .expect("error against Franke");
+    assert!(e > 0.0 && e < 0.5, "{e}");
+    h.get_by_label("Generate (Franke, C²)").click();
+    h.run();
+    h.run();
+    let t = h.state().tri().unwrap();
+    assert_eq!(t.points.len(), 40);
+    assert!(h.state().triangles.drawn.ct_error.is_some());
+}
