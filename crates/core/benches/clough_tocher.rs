@@ -131,6 +131,40 @@ fn ns_per_query(s: &Setup, f: impl Fn() -> f64) -> (f64, Option<f64>) {
     (best, cpu)
 }
 
+/// Batches of 2,000 queries timed one by one, for about a second: (minimum, median) ns per
+/// query over the batches. On a shared machine the minimum is a batch that ran undisturbed.
+fn batch_ns(q: &[DVec2], f: impl Fn(&[DVec2]) -> f64) -> (f64, f64) {
+    let budget = Duration::from_millis(
+        std::env::var("BENCH_MS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1000),
+    );
+    let mut v = Vec::new();
+    let start = Instant::now();
+    while start.elapsed() < budget || v.len() < 50 {
+        for c in q.chunks(2000) {
+            let t0 = Instant::now();
+            black_box(f(c));
+            v.push(t0.elapsed().as_nanos() as f64 / c.len() as f64);
+        }
+    }
+    v.sort_by(f64::total_cmp);
+    (v[0], v[v.len() / 2])
+}
+
+fn linear_batch(s: &Setup, q: &[DVec2]) -> f64 {
+    let tris = s.c1.triangles();
+    let mut acc = 0.0;
+    for p in q {
+        if let Some((t, l)) = s.c1.locate(*p) {
+            let [a, b, c] = tris[t];
+            acc += l.x * s.values[a] + l.y * s.values[b] + l.z * s.values[c];
+        }
+    }
+    acc
+}
+
 fn main() {
     let s = setup();
     let mut c = Criterion::default()
@@ -180,4 +214,25 @@ fn main() {
         );
     }
     println!("(wall: best of 5 passes; CPU: thread CPU time over 20 passes, 10 ms ticks)");
+    let lb = batch_ns(&s.queries, |q| linear_batch(&s, q));
+    let b1 = batch_ns(&s.queries, |q| ct_pass(&s.c1, q));
+    let b2 = batch_ns(&s.queries, |q| ct_pass(&s.c2, q));
+    println!(
+        "{:<48} {:>12} {:>8} {:>12} {:>8}",
+        "batches of 2,000 random queries", "min ns/q", "ratio", "median ns/q", "ratio"
+    );
+    for (name, x) in [
+        ("baseline: piecewise linear (same locator)", lb),
+        ("C¹ Clough–Tocher value + gradient", b1),
+        ("C² Clough–Tocher value + gradient", b2),
+    ] {
+        println!(
+            "{name:<48} {:>12.1} {:>8.2} {:>12.1} {:>8.2}",
+            x.0,
+            x.0 / lb.0,
+            x.1,
+            x.1 / lb.1
+        );
+    }
+    println!("(min: the fastest batch, i.e. one that ran undisturbed; median: the typical batch)");
 }
