@@ -8,6 +8,7 @@
 //! * [`compare`]: image comparison with a tolerance and a diff image, and golden-image
 //!   (screenshot) checks ([`check_golden`], `UPDATE_SNAPSHOTS=1`).
 //! * [`text`]: labels with the font shipped in `assets/fonts/` (no system fonts).
+//! * [`teaching`]: Lasser's construction stages (Figs. 2a–2f) for the teaching view.
 //! * [`triangles`]: triangulations — Bézier patches, C^r badges, Clough–Tocher splits.
 //!
 //! ```
@@ -30,6 +31,7 @@ pub mod image;
 pub mod raster;
 pub mod scene;
 pub mod svg;
+pub mod teaching;
 pub mod text;
 pub mod triangles;
 

@@ -23,6 +23,7 @@
 
 use super::camera::Camera;
 use super::display_list::{Color, DisplayList, LabelPlacement, View, segments_for_degree};
+use super::teaching::TeachingPicture;
 use crate::document::{CurveNet, Document};
 use crate::format::{BsplineJson, ObjectJson, TensorJson, TriangleJson, nums_f64, rows_f64};
 use blossom::compose::{InnerMap, Method, TriangleMap, compose, compose_triangle};
@@ -65,31 +66,128 @@ pub struct SceneOptions {
     pub composed_nets: Option<bool>,
     /// Label control points.
     pub labels: Option<bool>,
+    /// What the teaching view (`view.teaching` of the document) adds to the picture;
+    /// `None`: [`TeachingPicture::default`].
+    pub teaching: Option<TeachingPicture>,
+    /// Draw tensor surfaces shaded (`false`: only their isoparametric lines, so that the
+    /// nets and auxiliary points of Lasser's Figs. 2c–2f stay visible).
+    pub shaded: Option<bool>,
+    /// Magnification of the fitted 3D camera (1: the whole bounding sphere in view; larger
+    /// values move the eye closer, for small figures whose geometry stays well inside it).
+    pub zoom: Option<f64>,
 }
 
-/// A scene file: a document and its caption.
+/// A scene file: a document, its caption and how to picture it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
     /// The document.
     pub document: Document,
     /// What the scene illustrates (the document's `"caption"` field, when not empty).
     pub caption: Option<String>,
+    /// The scene file's own picture options (its `"render"` object, not part of the
+    /// document model): used where the caller's options leave a choice open.
+    pub options: SceneOptions,
 }
 
 impl Scene {
-    /// Parses a scene file (a document with an optional `"caption"` string).
+    /// Parses a scene file: a document with an optional `"caption"` string and an optional
+    /// `"render"` object `{"view": "auto"|"surface"|"domain", "shaded": bool, "zoom": z, "teaching": {"nets": bool,
+    /// "combination": bool, "de_casteljau": bool}}` (Lasser's Figs. 2a–2f are one document
+    /// pictured in different ways). A `"render"` field of the wrong shape is an error naming
+    /// it.
     pub fn from_json(text: &str) -> Result<Scene, SceneError> {
         let document = Document::from_json(text).map_err(|e| SceneError(e.to_string()))?;
         let caption = Some(document.caption.clone()).filter(|c| !c.is_empty());
-        Ok(Scene { document, caption })
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| SceneError(e.to_string()))?;
+        let options = match value.get("render") {
+            None => SceneOptions::default(),
+            Some(r) => render_options(r)?,
+        };
+        Ok(Scene {
+            document,
+            caption,
+            options,
+        })
     }
 
-    /// The display list of the scene (title and caption included).
+    /// The display list of the scene (title and caption included). `opts` wins over the
+    /// scene's own options wherever it makes a choice (a view other than `Auto`, `Some`).
     pub fn display_list(&self, opts: &SceneOptions) -> Result<DisplayList, SceneError> {
-        let mut l = display_list_from_document(&self.document, opts)?;
+        let own = &self.options;
+        let merged = SceneOptions {
+            view: if opts.view == SceneView::Auto {
+                own.view
+            } else {
+                opts.view
+            },
+            nets: opts.nets.or(own.nets),
+            composed_nets: opts.composed_nets.or(own.composed_nets),
+            labels: opts.labels.or(own.labels),
+            teaching: opts.teaching.or(own.teaching),
+            shaded: opts.shaded.or(own.shaded),
+            zoom: opts.zoom.or(own.zoom),
+        };
+        let mut l = display_list_from_document(&self.document, &merged)?;
         l.caption = self.caption.clone();
         Ok(l)
     }
+}
+
+/// The curve the teaching view explains: the first Bézier (tensor) domain curve of the
+/// document that lies on a tensor surface.
+fn teaching_curve(doc: &Document) -> Option<usize> {
+    doc.curves.iter().position(|c| {
+        matches!(c.object, ObjectJson::Tensor(_))
+            && matches!(
+                doc.surfaces.get(c.surface).map(|s| &s.object),
+                Some(ObjectJson::Tensor(_))
+            )
+    })
+}
+
+/// The `"render"` object of a scene file (see [`Scene::from_json`]).
+fn render_options(r: &serde_json::Value) -> Result<SceneOptions, SceneError> {
+    let bad = |field: &str, want: &str| SceneError(format!("render.{field} must be {want}"));
+    let obj = r
+        .as_object()
+        .ok_or_else(|| SceneError("render must be an object".into()))?;
+    let mut o = SceneOptions::default();
+    if let Some(v) = obj.get("view") {
+        o.view = match v.as_str() {
+            Some("auto") => SceneView::Auto,
+            Some("surface") => SceneView::Surface,
+            Some("domain") => SceneView::Domain,
+            _ => return Err(bad("view", "\"auto\", \"surface\" or \"domain\"")),
+        };
+    }
+    if let Some(v) = obj.get("zoom") {
+        o.zoom = Some(
+            v.as_f64()
+                .filter(|z| z.is_finite() && (0.1..=10.0).contains(z))
+                .ok_or_else(|| bad("zoom", "a number from 0.1 to 10"))?,
+        );
+    }
+    if let Some(v) = obj.get("shaded") {
+        o.shaded = Some(v.as_bool().ok_or_else(|| bad("shaded", "true or false"))?);
+    }
+    if let Some(t) = obj.get("teaching") {
+        let t = t.as_object().ok_or_else(|| bad("teaching", "an object"))?;
+        let mut pic = TeachingPicture::default();
+        for (key, slot) in [
+            ("nets", &mut pic.nets),
+            ("combination", &mut pic.combination),
+            ("de_casteljau", &mut pic.de_casteljau),
+        ] {
+            if let Some(v) = t.get(key) {
+                *slot = v
+                    .as_bool()
+                    .ok_or_else(|| bad(&format!("teaching.{key}"), "true or false"))?;
+            }
+        }
+        o.teaching = Some(pic);
+    }
+    Ok(o)
 }
 
 /// Surface tessellation: grid cells per direction.
@@ -397,7 +495,10 @@ pub fn display_list_from_document(
                 let map = net.tensor_map().map_err(|e| err(&what, e))?;
                 let planar = net.dim == 2;
                 let f = |u: f64, v: f64| map.eval(&[u, v]).unwrap_or(DVec3::ZERO);
-                if planar {
+                if !planar && !opts.shaded.unwrap_or(true) {
+                    // Only the boundary curves: the nets in front stay readable.
+                    world.isolines(f, 1, 64, 0.8, color.scaled(0.7));
+                } else if planar {
                     world.isolines(f, ISOLINES, 64, 0.8, color.scaled(0.7));
                 } else {
                     world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
@@ -437,6 +538,22 @@ pub fn display_list_from_document(
                             composed_nets,
                             labels,
                         );
+                        // The teaching view follows the first Bézier curve of the document.
+                        if let Some(tv) = &doc.view.teaching
+                            && teaching_curve(doc) == Some(*ci)
+                        {
+                            let t = blossom::compose::teaching(&map, &inner)
+                                .map_err(|e| err("view.teaching", e))?;
+                            super::teaching::world_items(
+                                &mut world,
+                                &t,
+                                tv,
+                                &opts.teaching.unwrap_or_default(),
+                                &net.points,
+                                net.degree,
+                                labels,
+                            );
+                        }
                     }
                 }
                 SurfaceGeom {
@@ -597,6 +714,13 @@ pub fn display_list_from_document(
                     let pts: Vec<DVec2> = (0..=n)
                         .filter_map(|s| k.eval(&[s as f64 / n as f64]).ok())
                         .collect();
+                    if doc.view.teaching.is_some()
+                        && teaching_curve(doc) == Some(*ci)
+                        && let ParamDomain::Rect(a, b) = &geom.domain
+                    {
+                        // Lasser's Fig. 2a: parameter lines and their intersections.
+                        super::teaching::domain_items(&mut dom, &k.points(), *a, *b, labels);
+                    }
                     if nets {
                         dom.dashed(&k.points(), 1.0, Color::GREY);
                     }
@@ -669,8 +793,8 @@ pub fn display_list_from_document(
             dom.fit_plane(0.06);
             dom
         }
-        SceneView::Surface => finish_world(world, any_3d, doc),
-        SceneView::Auto if !single_with_curves => finish_world(world, any_3d, doc),
+        SceneView::Surface => finish_world(world, any_3d, doc, opts),
+        SceneView::Auto if !single_with_curves => finish_world(world, any_3d, doc, opts),
         SceneView::Auto => {
             let (dlo, dhi) = geoms[0].domain.bounds();
             let (wlo, whi) = world.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
@@ -684,7 +808,7 @@ pub fn display_list_from_document(
                     DVec3::new(wlo.x + q.x * wsize.x, wlo.y + q.y * wsize.y, z)
                 };
                 place(&mut world, dom, map);
-                finish_world(world, true, doc)
+                finish_world(world, true, doc, opts)
             } else {
                 // The domain to the left of the planar image, scaled to its height.
                 let wsize = (whi - wlo).truncate().max(DVec2::splat(1e-9));
@@ -695,7 +819,7 @@ pub fn display_list_from_document(
                     DVec3::new(x0 + q.x, wlo.y + q.y, 0.0)
                 };
                 place(&mut world, dom, map);
-                finish_world(world, false, doc)
+                finish_world(world, false, doc, opts)
             }
         }
     };
@@ -781,16 +905,20 @@ fn place(to: &mut DisplayList, from: DisplayList, map: impl Fn(DVec3) -> DVec3) 
     }
 }
 
-fn finish_world(mut world: DisplayList, three_d: bool, doc: &Document) -> DisplayList {
+fn finish_world(
+    mut world: DisplayList,
+    three_d: bool,
+    doc: &Document,
+    opts: &SceneOptions,
+) -> DisplayList {
     if three_d {
         let (lo, hi) = world.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
         let cam = &doc.view.camera;
-        world.view = View::Camera(Camera::fit(
-            lo,
-            hi,
-            cam.yaw.to_degrees(),
-            cam.pitch.to_degrees(),
-        ));
+        let mut camera = Camera::fit(lo, hi, cam.yaw.to_degrees(), cam.pitch.to_degrees());
+        if let Some(z) = opts.zoom {
+            camera.eye = camera.target + (camera.eye - camera.target) / z;
+        }
+        world.view = View::Camera(camera);
     } else {
         world.fit_plane(0.05);
     }
@@ -990,6 +1118,31 @@ mod tests {
         }
         assert_eq!(tessellation_for(8), (SURFACE_GRID, ISOLINES));
         assert_eq!(tessellation_for(32).0, 16);
+    }
+
+    #[test]
+    fn render_options_of_a_scene_file_are_read_and_checked() {
+        let base = r#"{"version":1,"title":"t","caption":"c","render":RENDER}"#;
+        let ok = base.replace(
+            "RENDER",
+            r#"{"view":"domain","zoom":1.5,"shaded":false,"teaching":{"nets":true}}"#,
+        );
+        let s = Scene::from_json(&ok).unwrap();
+        assert_eq!(s.options.view, SceneView::Domain);
+        assert_eq!(s.options.zoom, Some(1.5));
+        assert_eq!(s.options.shaded, Some(false));
+        let pic = s.options.teaching.unwrap();
+        assert!(pic.nets && pic.combination && !pic.de_casteljau);
+        for (bad, field) in [
+            (r#"{"view":"side"}"#, "render.view"),
+            (r#"{"zoom":0}"#, "render.zoom"),
+            (r#"{"shaded":1}"#, "render.shaded"),
+            (r#"{"teaching":{"nets":"yes"}}"#, "render.teaching.nets"),
+            (r#"[1]"#, "render"),
+        ] {
+            let e = Scene::from_json(&base.replace("RENDER", bad)).unwrap_err();
+            assert!(e.0.contains(field), "{bad}: {e}");
+        }
     }
 
     #[test]
