@@ -8,6 +8,9 @@
 //! * `parallel`: [`compose_many`] (rayon across patches);
 //! * `drag`: a [`Deformer`] kept across calls (per-patch cached tables, output vectors reused,
 //!   parallel) — what an editor pays per frame while the lattice is dragged;
+//! * `linear`: a [`Deformer::with_linear_maps`] (each patch's composition kept as a linear
+//!   map of the lattice points, applied as one matrix product per frame), on one thread and
+//!   on all; `lin.setup` is its first call (building the maps);
 //! * baseline `sampling`: outer(inner(s, t)) at the 28 × 28 grid of every patch with an
 //!   allocation-free evaluator, on one thread and in parallel — what a fit-based method must at
 //!   least pay.
@@ -128,6 +131,9 @@ struct Row {
     serial: f64,
     parallel: f64,
     drag: f64,
+    lin_setup: f64,
+    lin1: f64,
+    lin: f64,
     sampling: f64,
     sampling_par: f64,
 }
@@ -146,6 +152,24 @@ fn case(name: &'static str, outer: &TensorMap<DVec3>, inners: &[InnerMap]) -> Ro
     let drag = time_ns(|| {
         d.points_into(black_box(outer), inners, &mut out).unwrap();
         black_box(&out);
+    });
+    let t0 = std::time::Instant::now();
+    let mut ld = Deformer::with_linear_maps();
+    ld.points_into(outer, inners, &mut out).unwrap();
+    let lin_setup = t0.elapsed().as_nanos() as f64;
+    let lin = time_ns(|| {
+        ld.points_into(black_box(outer), inners, &mut out).unwrap();
+        black_box(&out);
+    });
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let lin1 = one.install(|| {
+        time_ns(|| {
+            ld.points_into(black_box(outer), inners, &mut out).unwrap();
+            black_box(&out);
+        })
     });
     let ho = outer.homogeneous();
     let nets: Vec<TensorNet<DVec3>> = inners
@@ -178,6 +202,9 @@ fn case(name: &'static str, outer: &TensorMap<DVec3>, inners: &[InnerMap]) -> Ro
         serial,
         parallel,
         drag,
+        lin_setup,
+        lin1,
+        lin,
         sampling,
         sampling_par,
     }
@@ -201,36 +228,41 @@ fn main() {
         case("teapot (assets/ffd-teapot.json)", &tea_outer, &tea_inners),
     ];
     println!(
-        "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9}",
+        "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9}",
         "case",
         "serial",
         "parallel",
         "drag",
+        "lin.setup",
+        "linear 1t",
+        "linear",
         "sampling",
         "samp.par",
         "ser/par",
-        "par/samp",
-        "par/s.par",
-        "drag/samp"
+        "ser/samp",
+        "lin1/samp"
     );
     for r in rows {
         println!(
-            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7.2}x {:>8.2}x {:>8.2}x {:>8.2}x",
+            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7.2}x {:>8.2}x {:>8.2}x",
             r.name,
             fmt_ns(r.serial),
             fmt_ns(r.parallel),
             fmt_ns(r.drag),
+            fmt_ns(r.lin_setup),
+            fmt_ns(r.lin1),
+            fmt_ns(r.lin),
             fmt_ns(r.sampling),
             fmt_ns(r.sampling_par),
             r.serial / r.parallel,
-            r.parallel / r.sampling,
-            r.parallel / r.sampling_par,
-            r.drag / r.sampling,
+            r.serial / r.sampling,
+            r.lin1 / r.sampling,
         );
     }
     println!(
         "serial: compose() patch by patch; parallel: compose_many (rayon); drag: Deformer with \
-         per-patch cached tables, outputs reused; sampling: the 28x28 grid per patch with an \
+         per-patch cached tables, outputs reused; linear: Deformer::with_linear_maps (1t: on one \
+         thread), lin.setup its first call; sampling: the 28x28 grid per patch with an \
          allocation-free evaluator (samp.par: in parallel). Minima over short batches."
     );
 }

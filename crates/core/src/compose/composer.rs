@@ -150,7 +150,7 @@ fn row(rows: &mut Vec<(usize, Vec<f64>)>, n: usize) -> usize {
 const MAX_ROWS: usize = 32;
 
 /// The largest point dimension composed without a heap buffer for the coordinates.
-const MAX_STACK_DIM: usize = 16;
+pub(crate) const MAX_STACK_DIM: usize = 16;
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Composer> = std::cell::RefCell::new(Composer::without_cache());
@@ -178,7 +178,7 @@ fn emit<T: Point>(cur: &[f64], sz: usize, out: &mut Vec<T>) {
 }
 
 /// Whether the fast path takes this case: J ∈ {1, 2} inner parameters, K ≥ 1.
-fn fast(inner: &InnerMap, k: usize) -> bool {
+pub(crate) fn fast(inner: &InnerMap, k: usize) -> bool {
     matches!(inner.params(), 1 | 2) && k > 0
 }
 
@@ -622,6 +622,97 @@ impl Composer {
             o.iter_mut().for_each(|x| *x *= s);
         }
         Ok(cur_deg)
+    }
+
+    /// The composition as a linear map of the outer control points: for outer degrees `l`
+    /// and this inner map (J ≤ 2), `m[I·S + f]` (S composed points, I the outer control
+    /// point's flat index) is coefficient f of the composed net of the outer net with b_I = 1
+    /// and every other b = 0, i.e. the normalised Bernstein coefficients of
+    /// Π_d C(l_d, I_d) U_d^{I_d} (W − U_d)^{l_d − I_d}. Then composed point f is
+    /// Σ_I m[I·S + f]·b_I (homogeneous points for rational maps) — the whole composition
+    /// becomes one matrix product, which is what a drag of the outer net repeats.
+    /// `m` is resized. Errors as [`super::compose`], and J ≥ 3 is refused.
+    pub fn linear_map(&mut self, l: &[usize], inner: &InnerMap, m: &mut Vec<f64>) -> Result<()> {
+        super::product::check_shapes(l.len(), inner)?;
+        if !fast(inner, l.len()) {
+            return Err(Error::Invalid(format!(
+                "the linear map of a composition needs a curve or a surface as inner map, \
+                 not {} parameters",
+                inner.params()
+            )));
+        }
+        composed_degree(l, inner.degree())?;
+        if self.rows.len() > MAX_ROWS {
+            self.rows.clear();
+        }
+        self.tables(l, inner);
+        let n = inner_deg(inner);
+        // Products over the directions, d = 0 first (its index slowest, as in the net).
+        zeroed(&mut self.cur, 1);
+        self.cur[0] = 1.0;
+        let mut count = 1;
+        let mut deg: Deg = [0, 0];
+        for (d, &ld) in l.iter().enumerate() {
+            let deg_a = times(n, ld);
+            let (la, lq) = (len(deg_a), len(deg));
+            let new_deg = add(deg, deg_a);
+            let nl = len(new_deg);
+            zeroed(&mut self.next, count * (ld + 1) * nl);
+            let basis = &self.basis[self.basis_off[d]..self.basis_off[d + 1]];
+            for q in 0..count {
+                let src = &self.cur[q * lq..(q + 1) * lq];
+                for i in 0..=ld {
+                    let o = (q * (ld + 1) + i) * nl;
+                    conv(
+                        &basis[i * la..(i + 1) * la],
+                        deg_a,
+                        src,
+                        deg,
+                        &mut self.next[o..o + nl],
+                        1,
+                    );
+                }
+            }
+            std::mem::swap(&mut self.cur, &mut self.next);
+            count *= ld + 1;
+            deg = new_deg;
+        }
+        let (r0, r1) = (row(&mut self.rows, deg[0]), row(&mut self.rows, deg[1]));
+        let (c0, c1) = (&self.rows[r0].1, &self.rows[r1].1);
+        let (sz, w1) = (len(deg), deg[1] + 1);
+        m.clear();
+        m.extend_from_slice(&self.cur[..count * sz]);
+        for col in m.chunks_exact_mut(sz) {
+            for (f, x) in col.iter_mut().enumerate() {
+                *x *= 1.0 / (c0[f / w1] * c1[f % w1]);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Composed points from a linear map `m` (S = `m.len() / outer.len()` points per column):
+/// `out[f] = Σ_I m[I·S + f]·outer[I]` for points of `dim` coordinates given by `coord`,
+/// interleaved into `out` (resized to S·dim).
+pub(crate) fn apply_linear(
+    m: &[f64],
+    npts: usize,
+    dim: usize,
+    coord: impl Fn(usize, usize) -> f64,
+    out: &mut Vec<f64>,
+) {
+    let sz = m.len() / npts.max(1);
+    zeroed(out, sz * dim);
+    let mut x = [0.0; MAX_STACK_DIM];
+    for (i, col) in m.chunks_exact(sz).enumerate() {
+        for (c, xc) in x[..dim].iter_mut().enumerate() {
+            *xc = coord(i, c);
+        }
+        for (o, &a) in out.chunks_exact_mut(dim).zip(col) {
+            for (oc, &xc) in o.iter_mut().zip(&x[..dim]) {
+                *oc += xc * a;
+            }
+        }
     }
 }
 

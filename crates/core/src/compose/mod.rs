@@ -33,6 +33,8 @@
 //! // free-form deformation of many patches, in parallel across patches (rayon)
 //! compose_many<P>(outer: &TensorMap<P>, inners: &[InnerMap]) -> Result<Vec<TensorMap<P>>>
 //! Deformer::new().compose(outer, inners) / .points_into(outer, inners, &mut out)   // cached per patch
+//! Deformer::with_linear_maps()   // each patch as a linear map of the outer points (fastest drag)
+//! Composer::linear_map(&mut self, outer_degree, &InnerMap, &mut Vec<f64>) -> Result<()>
 //! direct::direct_net<T: Point>(&TensorNet<T>, &InnerMap) -> Result<TensorNet<T>>
 //! teaching<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> Result<Teaching<P>>
 //! ```
