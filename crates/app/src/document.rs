@@ -497,8 +497,8 @@ impl Document {
                 Some(_) => {}
             },
         }
-        let doc: Document =
-            serde_json::from_value(value).map_err(|e| err(format!("invalid document: {e}")))?;
+        // A type error names its field: `surfaces[0].object.points[3][1]: invalid type: ...`.
+        let doc: Document = crate::format::from_value_at("", value)?;
         doc.validate()?;
         Ok(doc)
     }

@@ -257,7 +257,10 @@ pub struct TriangleJson {
 }
 
 /// A triangle ordinate: a bare number (functional patch) or a coordinate list.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+///
+/// Deserialised by hand rather than as an untagged enum, so that a bad coordinate is reported
+/// at its own path (`points[4][1]: ...`) instead of "did not match any variant".
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum OrdinateJson {
     /// A scalar ordinate.
@@ -277,7 +280,11 @@ impl OrdinateJson {
 }
 
 /// Any geometric object of DESIGN.md §6, tagged by `"type"`.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+///
+/// Deserialised by hand (not by serde's internally tagged derive, which buffers the object and
+/// so loses the position of an error inside it): a type error names the field inside the
+/// object, e.g. `surfaces[0].object.points[3][1]: invalid type: boolean ...`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "lowercase")]
 pub enum ObjectJson {
     /// A (rational) tensor-product Bézier net.
@@ -288,9 +295,206 @@ pub enum ObjectJson {
     Triangle(TriangleJson),
 }
 
-/// Parses JSON text into `T`, turning serde's message into one that names the problem.
+impl<'de> Deserialize<'de> for OrdinateJson {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = OrdinateJson;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number, an exact-number string, or a list of numbers")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<OrdinateJson, E> {
+                Ok(OrdinateJson::Scalar(Num::Float(v)))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<OrdinateJson, E> {
+                Ok(OrdinateJson::Scalar(Num::Float(v as f64)))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<OrdinateJson, E> {
+                Ok(OrdinateJson::Scalar(Num::Float(v as f64)))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<OrdinateJson, E> {
+                Num::parse_exact(v)
+                    .map(|q| OrdinateJson::Scalar(Num::Exact(q)))
+                    .map_err(|e| E::custom(e.0))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<OrdinateJson, A::Error> {
+                let mut v = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(16));
+                while let Some(x) = seq.next_element::<Num>()? {
+                    v.push(x);
+                }
+                Ok(OrdinateJson::Point(v))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl<'de> Deserialize<'de> for ObjectJson {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let value = serde_json::Value::deserialize(d)?;
+        ObjectJson::from_value(value).map_err(|e| D::Error::custom(e.0))
+    }
+}
+
+impl ObjectJson {
+    /// The object from a JSON value, dispatching on `"type"`. An error inside the object starts
+    /// with its path relative to the object (`.points[3][1]: ...`), which [`from_value_at`]
+    /// and [`parse`] join to the path of the object itself.
+    fn from_value(value: serde_json::Value) -> Result<ObjectJson, FormatError> {
+        let ty = match &value {
+            serde_json::Value::Object(m) => match m.get("type") {
+                None => return Err(FormatError("missing field `type`".into())),
+                Some(serde_json::Value::String(s)) => s.clone(),
+                Some(other) => {
+                    return Err(FormatError(format!(
+                        ".type: expected \"tensor\", \"bspline\" or \"triangle\", found {}",
+                        json_kind(other)
+                    )));
+                }
+            },
+            other => {
+                return Err(FormatError(format!(
+                    "invalid type: {}, expected an object with \"type\": \"tensor\", \
+                     \"bspline\" or \"triangle\"",
+                    json_kind(other)
+                )));
+            }
+        };
+        let nested =
+            |e: serde_path_to_error::Error<serde_json::Error>| FormatError(nested_message(&e));
+        match ty.as_str() {
+            "tensor" => serde_path_to_error::deserialize(value)
+                .map(ObjectJson::Tensor)
+                .map_err(nested),
+            "bspline" => serde_path_to_error::deserialize(value)
+                .map(ObjectJson::Bspline)
+                .map_err(nested),
+            "triangle" => serde_path_to_error::deserialize(value)
+                .map(ObjectJson::Triangle)
+                .map_err(nested),
+            other => Err(FormatError(format!(
+                ".type: unknown variant `{other}`, expected one of `tensor`, `bspline`, \
+                 `triangle`"
+            ))),
+        }
+    }
+}
+
+/// A short description of a JSON value for messages ("boolean `true`", "a list", ...).
+fn json_kind(v: &serde_json::Value) -> String {
+    use serde_json::Value::*;
+    match v {
+        Null => "null".into(),
+        Bool(b) => format!("boolean `{b}`"),
+        Number(n) => format!("number `{n}`"),
+        String(s) if s.chars().count() <= 40 => format!("string {s:?}"),
+        String(_) => "a string".into(),
+        Array(_) => "a list".into(),
+        Object(_) => "an object".into(),
+    }
+}
+
+/// The path of a deserialisation error as written in messages: `surfaces[0].object.points[3]`
+/// (empty at the top level).
+fn path_string(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut s = String::new();
+    for seg in path.iter() {
+        match seg {
+            Segment::Seq { index } => s.push_str(&format!("[{index}]")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(key);
+            }
+            Segment::Unknown => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push('?');
+            }
+        }
+    }
+    s
+}
+
+/// Joins the path of a field to a message that may itself start with a path relative to that
+/// field (`.points[3]: ...` from inside an [`ObjectJson`]).
+fn join_path(path: &str, msg: &str) -> String {
+    if msg.starts_with(['.', '[']) {
+        if path.is_empty() {
+            msg.trim_start_matches('.').to_string()
+        } else {
+            format!("{path}{msg}")
+        }
+    } else if path.is_empty() {
+        msg.to_string()
+    } else {
+        format!("{path}: {msg}")
+    }
+}
+
+/// The message of an error inside an [`ObjectJson`]: relative path first (`.points[3][1]: ...`).
+fn nested_message(e: &serde_path_to_error::Error<serde_json::Error>) -> String {
+    let path = path_string(e.path());
+    let msg = e.inner().to_string();
+    if path.is_empty() {
+        msg
+    } else {
+        join_path(&format!(".{path}"), &msg)
+    }
+}
+
+/// The message of a deserialisation error with its field path, under `what` (a prefix such as
+/// `"outer"`, or `""`). Syntax errors (not JSON at all) say "invalid JSON"; type errors start
+/// with the path: `what.points[3][1]: invalid type: ...`.
+fn path_message(what: &str, e: &serde_path_to_error::Error<serde_json::Error>) -> String {
+    use serde_json::error::Category;
+    if matches!(
+        e.inner().classify(),
+        Category::Syntax | Category::Eof | Category::Io
+    ) {
+        return format!("invalid JSON: {}", e.inner());
+    }
+    let mut path = what.to_string();
+    let rel = path_string(e.path());
+    if !rel.is_empty() {
+        if !path.is_empty() && !rel.starts_with('[') {
+            path.push('.');
+        }
+        path.push_str(&rel);
+    }
+    let msg = e.inner().to_string();
+    if path.is_empty() && !msg.starts_with(['.', '[']) {
+        format!("invalid input: {msg}")
+    } else {
+        join_path(&path, &msg)
+    }
+}
+
+/// Deserialises `T` from a JSON value; a type error names the field path under `what`
+/// (`from_value_at::<ObjectJson>("outer", v)` → `outer.points[3][1]: invalid type: ...`).
+pub fn from_value_at<T: serde::de::DeserializeOwned>(
+    what: &str,
+    value: serde_json::Value,
+) -> Result<T, FormatError> {
+    serde_path_to_error::deserialize(value).map_err(|e| FormatError(path_message(what, &e)))
+}
+
+/// Parses JSON text into `T`. Text that is not JSON gives "invalid JSON: ... at line L column
+/// C"; a field of the wrong type or a missing field gives its path, e.g.
+/// `patch.points[3][1]: invalid type: boolean `true`, expected ...`.
 pub fn parse<T: for<'de> Deserialize<'de>>(text: &str) -> Result<T, FormatError> {
-    serde_json::from_str(text).map_err(FormatError::from)
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value: T =
+        serde_path_to_error::deserialize(&mut de).map_err(|e| FormatError(path_message("", &e)))?;
+    de.end().map_err(FormatError::from)?;
+    Ok(value)
 }
 
 #[cfg(test)]
@@ -332,6 +536,26 @@ mod tests {
         let tri: ObjectJson =
             parse(r#"{"type":"triangle","degree":1,"points":[1,[2],3]}"#).unwrap();
         assert!(matches!(tri, ObjectJson::Triangle(_)));
+        // Type errors name the field path, also inside a tagged object and a triangle ordinate.
+        let e = parse::<ObjectJson>(r#"{"type":"tensor","degree":[1],"points":[[0,0],[1,true]]}"#)
+            .unwrap_err();
+        assert!(
+            e.0.starts_with("points[1][1]: invalid type: boolean"),
+            "{e}"
+        );
+        let v: serde_json::Value =
+            serde_json::from_str(r#"{"type":"triangle","degree":1,"points":[0,[1,"x"],2]}"#)
+                .unwrap();
+        let e = from_value_at::<ObjectJson>("outer", v).unwrap_err();
+        assert!(
+            e.0.starts_with("outer.points[1][1]: \"x\" is not a number"),
+            "{e}"
+        );
+        let e = parse::<Vec<ObjectJson>>(r#"[{"type":"tensor","degree":[1],"points":[]}, 5]"#)
+            .unwrap_err();
+        assert!(e.0.starts_with("[1]: invalid type: number `5`"), "{e}");
+        let e = parse::<ObjectJson>(r#"{"type":"tensor","#).unwrap_err();
+        assert!(e.0.starts_with("invalid JSON: EOF"), "{e}");
         assert!(
             rows_f64("points", &[vec![Num::Float(1.0)]], Some(2))
                 .unwrap_err()

@@ -13,7 +13,9 @@
 //! points and weights. Errors are one line naming the field or the problem.
 
 use super::{CliError, timed, with_timing};
-use crate::format::{FormatError, Num, ObjectJson, TensorJson, TriangleJson, nums_f64, rows_f64};
+use crate::format::{
+    FormatError, Num, ObjectJson, TensorJson, TriangleJson, from_value_at, nums_f64, rows_f64,
+};
 use blossom::Point;
 use blossom::compose::{InnerMap, Method, TriangleMap, compose_triangle, compose_with};
 use blossom::glam::{DVec2, DVec3, DVec4};
@@ -52,10 +54,8 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
             )));
         }
     };
-    let outer: ObjectJson =
-        serde_json::from_value(outer_v.clone()).map_err(|e| input_err(format!("outer: {e}")))?;
-    let inner: ObjectJson =
-        serde_json::from_value(inner_v.clone()).map_err(|e| input_err(format!("inner: {e}")))?;
+    let outer: ObjectJson = from_value_at("outer", outer_v.clone())?;
+    let inner: ObjectJson = from_value_at("inner", inner_v.clone())?;
     let inner = match inner {
         ObjectJson::Tensor(t) => inner_map(&t)?,
         _ => {

@@ -25,7 +25,9 @@
 //! (then `"result"` is the first part). See `blossom::spline::compose` for the mathematics.
 
 use super::{CliError, timed, with_timing};
-use crate::format::{BsplineJson, FormatError, ObjectJson, TensorJson, nums_f64, rows_f64};
+use crate::format::{
+    BsplineJson, FormatError, ObjectJson, TensorJson, from_value_at, nums_f64, rows_f64,
+};
 use blossom::glam::DVec4;
 use blossom::spline::compose::{
     ComposedSpline, ComposedTensor, MaybeHom, SplineComposeOptions, bezier_as_bspline,
@@ -51,8 +53,7 @@ struct Parsed {
 }
 
 fn parse_object(what: &str, v: &Value) -> Result<Parsed, CliError> {
-    let obj: ObjectJson =
-        serde_json::from_value(v.clone()).map_err(|e| err(format!("{what}: {e}")))?;
+    let obj: ObjectJson = from_value_at(what, v.clone())?;
     let (degree, knots, points, weights) = match obj {
         ObjectJson::Tensor(TensorJson {
             degree,
