@@ -165,3 +165,27 @@ fn loading_a_bad_document_file_names_the_file_and_keeps_nothing() {
     assert!(e.contains("doc_surface_point_count.json"), "{e}");
     assert!(!e.contains('\n'), "{e}");
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    // `blossom dimension … | head -c 10` closed the pipe before the output was written, and
+    // `println!` panicked ("failed printing to stdout: Broken pipe") with a backtrace.
+    let Some(bin) = binary() else {
+        eprintln!("note: target/debug/blossom is not built; skipping the closed-pipe check");
+        return;
+    };
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cli/dimension-ct.json");
+    let mut child = std::process::Command::new(&bin)
+        .arg("dimension")
+        .arg(&input)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the reading end at once: the computation takes longer than this.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.lines().count() <= 1, "{stderr}");
+}

@@ -936,6 +936,29 @@ mod tests {
         assert!(d.to_json().contains("\"1/3\""));
     }
 
+    /// Found by the end-to-end recovery test (tests/e2e/): serde_json's default float parser
+    /// is off by one unit in the last place for some numbers, so a dragged point moved by
+    /// 1 ulp on every save and load. With `float_roundtrip` every f64 comes back bit for bit.
+    #[test]
+    fn float_coordinates_survive_a_round_trip_bit_for_bit() {
+        let mut d = Document::default_scene();
+        let mut net = d.curve_net(0).unwrap();
+        let mut x: f64 = 0.9020640254020691;
+        for k in 0..200 {
+            net.points
+                .push(blossom::glam::DVec2::new(x, 1.0 / (k as f64 + 3.0)));
+            x = (x * 1.618_033_988_749_895).fract();
+        }
+        d.set_curve_net(0, &net);
+        let again = Document::from_json(&d.to_json()).unwrap();
+        let back = again.curve_net(0).unwrap();
+        for (a, b) in net.points.iter().zip(&back.points) {
+            assert_eq!(a.x.to_bits(), b.x.to_bits(), "{} came back as {}", a.x, b.x);
+            assert_eq!(a.y.to_bits(), b.y.to_bits(), "{} came back as {}", a.y, b.y);
+        }
+        assert_eq!(again, d);
+    }
+
     #[test]
     fn edits_through_the_helpers() {
         let mut d = Document::default_scene();

@@ -7,6 +7,7 @@
 pub mod cli;
 pub mod document;
 pub mod format;
+#[cfg(feature = "gui")]
 pub mod gui;
 pub mod history;
 pub mod render;

@@ -9,8 +9,18 @@ fn main() -> ExitCode {
     match &cli.command {
         Some(cmd) => match execute(cmd) {
             Ok(v) => {
-                println!("{v}");
-                ExitCode::SUCCESS
+                // Not `println!`: it panics when stdout is closed (`blossom … | head`).
+                use std::io::Write;
+                let mut out = std::io::stdout().lock();
+                match writeln!(out, "{v}").and_then(|()| out.flush()) {
+                    Ok(()) => ExitCode::SUCCESS,
+                    // The reader went away: nothing left to say to it.
+                    Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::FAILURE,
+                    Err(e) => {
+                        eprintln!("blossom: cannot write the output: {e}");
+                        ExitCode::FAILURE
+                    }
+                }
             }
             Err(e) => {
                 eprintln!("blossom: {e}");

@@ -18,6 +18,19 @@ use blossom::triangle::mesh::Triangulation;
 use serde::Deserialize;
 use serde_json::{Value, json};
 
+/// The largest C^r system that `dimension` solves exactly: at most this many local ordinates,
+/// #triangles · (n+1)(n+2)/2 (the unknowns before C⁰ identification; the conditions are fewer).
+///
+/// The exact rank is fraction-free Gaussian elimination on big integers that grow with every
+/// elimination step, so the cost grows much faster than the system, and most with the
+/// smoothness r. Measured with the debug build on the shared 2-core machine (load ≈ 8): the
+/// 3-triangle Clough–Tocher split with r = n − 1 takes 1.0 s at n = 20, 6.3 s at n = 30 and
+/// 11.8 s at n = 34 (1890 local ordinates); 72 triangles of degree 5 (1512) take 4.0 s with
+/// r = 4 and 0.08 s with r = 2; 18 triangles of degree 11, r = 9 (1404) 9.6 s. Extrapolated,
+/// the worst accepted input stays under about a minute. A larger space is refused, before any
+/// work, with [`blossom::Error::TooLarge`] naming this limit.
+pub const MAX_EXACT_ORDINATES: usize = 3_000;
+
 #[derive(Debug, Deserialize)]
 struct Input {
     points: Vec<Vec<Num>>,
@@ -48,6 +61,25 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
                 );
             }
         }
+    }
+    // Checked before any work: the space itself allocates per local ordinate.
+    let local = (input.degree.checked_add(1))
+        .and_then(|a| a.checked_mul(input.degree.checked_add(2)?))
+        .map(|c| c / 2)
+        .and_then(|c| c.checked_mul(input.triangles.len()))
+        .unwrap_or(usize::MAX);
+    if local > MAX_EXACT_ORDINATES && input.degree <= blossom::bernstein::MAX_DEGREE {
+        return Err(blossom::Error::too_large(
+            format!(
+                "exact dimension: {} triangle(s) of degree {} give a C^r system whose number of \
+                 local ordinates",
+                input.triangles.len(),
+                input.degree
+            ),
+            local,
+            MAX_EXACT_ORDINATES,
+        )
+        .into());
     }
     let mesh = Triangulation::new_exact(pts, input.triangles.clone())?;
     let space = SplineSpace::new(mesh, input.degree, input.smoothness)?;
@@ -146,6 +178,41 @@ mod tests {
         assert_eq!(v["dimension"], 7);
         assert_eq!(v["farin"], 6);
         assert!(!v["notes"].as_array().unwrap().is_empty());
+    }
+
+    #[test]
+    fn the_exact_size_limit_is_named_and_checked_before_any_work() {
+        let one = |n: usize| {
+            format!(
+                r#"{{"points": [[0,0],[1,0],[0,1]], "triangles": [[0,1,2]], "degree": {n},
+                    "smoothness": 1}}"#
+            )
+        };
+        // 76·77/2 = 2926 local ordinates: accepted (one triangle has no conditions).
+        let v = run(&one(75), None).unwrap();
+        assert_eq!(v["dimension"], 2926);
+        // 78·79/2 = 3081: refused, naming the limit.
+        let e = run(&one(77), None).unwrap_err().to_string();
+        assert!(
+            e.contains("local ordinates 3081 exceeds the limit 3000"),
+            "{e}"
+        );
+        // Many triangles of a small degree count too; an absurd degree is the degree limit.
+        let tris: Vec<[usize; 3]> = vec![[0, 1, 2]; 301];
+        let many = format!(
+            r#"{{"points": [[0,0],[1,0],[0,1]], "triangles": {tris:?}, "degree": 3,
+                "smoothness": 1}}"#
+        );
+        let e = run(&many, None).unwrap_err().to_string();
+        assert!(
+            e.contains("301 triangle(s) of degree 3") && e.contains("3010"),
+            "{e}"
+        );
+        let e = run(&one(5000), None).unwrap_err().to_string();
+        assert!(
+            e.contains("spline degree 5000 exceeds the limit 1000"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -289,13 +289,22 @@ impl Autosave {
     }
 
     /// `$XDG_STATE_HOME/blossom/recovery.json` (default `~/.local/state`), else the temp dir;
-    /// every 20 s.
+    /// every 20 s, or every `$BLOSSOM_AUTOSAVE_SECS` seconds (a positive number; the
+    /// end-to-end recovery test uses 1).
     pub fn default_location() -> Self {
         let base = std::env::var_os("XDG_STATE_HOME")
             .map(PathBuf::from)
             .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/state")))
             .unwrap_or_else(std::env::temp_dir);
-        Autosave::new(base.join("blossom/recovery.json"), Duration::from_secs(20))
+        let secs = std::env::var("BLOSSOM_AUTOSAVE_SECS")
+            .ok()
+            .and_then(|s| s.trim().parse::<f64>().ok())
+            .filter(|s| s.is_finite() && *s > 0.0 && *s <= 86_400.0)
+            .unwrap_or(20.0);
+        Autosave::new(
+            base.join("blossom/recovery.json"),
+            Duration::from_secs_f64(secs),
+        )
     }
 
     /// The recovery document left by an unclean exit, if any.

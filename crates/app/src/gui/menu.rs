@@ -311,7 +311,7 @@ impl EditorApp {
                         path.display()
                     ));
                     ui.horizontal(|ui| {
-                        if ui.button("Recover").clicked() {
+                        if ui.button("Recover").on_hover_text("Enter").clicked() {
                             choice = Some(true);
                         }
                         if ui.button("Discard").clicked() {
@@ -319,6 +319,13 @@ impl EditorApp {
                         }
                     });
                 });
+            // Enter recovers (what the end-to-end recovery test presses, tests/e2e/).
+            if choice.is_none()
+                && !ctx.egui_wants_keyboard_input()
+                && ctx.input(|i| i.key_pressed(egui::Key::Enter))
+            {
+                choice = Some(true);
+            }
             match choice {
                 Some(true) => {
                     self.set_document(doc, None);

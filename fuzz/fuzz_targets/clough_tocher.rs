@@ -1,0 +1,21 @@
+//! `blossom clough-tocher`'s input: any text must give `Ok` or a one-line error, never a panic,
+//! a hang or unbounded memory (issue 11).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    match blossom_app::cli::clough_tocher::run(text, None) {
+        Ok(_) => {}
+        Err(e) => {
+            let m = e.to_string();
+            assert!(
+                !m.trim().is_empty() && !m.contains('\n'),
+                "not one line: {m:?}"
+            );
+        }
+    }
+});

@@ -1,0 +1,25 @@
+//! `blossom join`'s input: any text must give `Ok` or a one-line error, never a panic,
+//! a hang or unbounded memory (issue 11).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    match blossom_app::cli::join::run(text, None) {
+        // `null` in the result would be a non-finite number printed as JSON.
+        Ok(out) => assert!(
+            !out["result"].to_string().contains("null"),
+            "a non-finite number in the result: {out}"
+        ),
+        Err(e) => {
+            let m = e.to_string();
+            assert!(
+                !m.trim().is_empty() && !m.contains('\n'),
+                "not one line: {m:?}"
+            );
+        }
+    }
+});
