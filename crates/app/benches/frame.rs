@@ -7,12 +7,15 @@
 //! recomposition and surface tessellation alone (`Composer::update`). The GPU upload and
 //! draw are not included.
 //!
-//! Scenes: the default scene (a domain point dragged with real pointer events) and the FFD
-//! vase (a lattice point moved every frame: 8 bicubic patches recomposed to degree (18, 18)).
+//! Scenes: the default scene (a domain point dragged with real pointer events), the FFD vase
+//! (an interior lattice point moved every frame: 8 bicubic patches recomposed to degree
+//! (18, 18)) and the FFD teapot (32 bicubic patches in a tricubic lattice, degree (27, 27)).
+//! The 3-D view goes through the display-list widget's painter path here (no GPU): display
+//! list, `Frame::build` (projection, shading, depth sort) and egui shapes are all in "UI".
 //! Baseline, measured in the same run: an idle frame of the same scene (nothing changed, the
 //! composition cached). The table prints medians and the ratio drag / idle.
 //!
-//! `cargo bench -p blossom-app --bench frame` (about 10 s).
+//! `cargo bench -p blossom-app --bench frame` (about 20 s).
 
 use blossom::glam::DVec2;
 use blossom_app::document::Document;
@@ -150,29 +153,41 @@ fn bench_default() -> (Times, Times, Vec<Duration>) {
     (idle, drag, compose)
 }
 
-fn move_lattice_point(doc: &mut Document, k: usize) {
+/// Moves one interior lattice point on a small circle around its place (as a drag does).
+fn move_lattice_point(doc: &mut Document, k: usize, centre: &[f64; 3], index: usize) {
     let ObjectJson::Tensor(t) = &mut doc.volumes[0].lattice else {
-        unreachable!("the FFD scene has a tensor lattice")
+        unreachable!("the FFD scenes have a tensor lattice")
     };
     let a = k as f64 * 0.07;
-    let p = &mut t.points[13]; // the centre of the triquadratic lattice
-    *p = vec![
-        Num::Float(0.5 + 0.15 * a.cos()),
-        Num::Float(0.5 + 0.15 * a.sin()),
-        Num::Float(0.55),
+    t.points[index] = vec![
+        Num::Float(centre[0] + 0.15 * a.cos()),
+        Num::Float(centre[1] + 0.15 * a.sin()),
+        Num::Float(centre[2]),
     ];
 }
 
-/// Moves the centre lattice point every frame (as a drag does), FFD vase scene.
-fn bench_ffd() -> (Times, Times, Vec<Duration>) {
-    let (ctx, mut app) = new_app(load("ffd-vase.json"));
+/// An interior lattice point (index (1, 1, 1)) and its position.
+fn interior_point(doc: &Document) -> (usize, [f64; 3]) {
+    let ObjectJson::Tensor(t) = &doc.volumes[0].lattice else {
+        unreachable!("the FFD scenes have a tensor lattice")
+    };
+    let (m, n) = (t.degree[1] + 1, t.degree[2] + 1);
+    let index = (m + 1) * n + 1;
+    let p = &t.points[index];
+    (index, [p[0].to_f64(), p[1].to_f64(), p[2].to_f64()])
+}
+
+/// Moves an interior lattice point every frame (as a drag does) in an FFD scene.
+fn bench_ffd(scene: &str) -> (Times, Times, Vec<Duration>) {
+    let (ctx, mut app) = new_app(load(scene));
+    let (index, centre) = interior_point(&app.doc);
     let mut idle = Times::default();
     for n in 0..FRAMES {
         frame(&ctx, &mut app, vec![], 10 + n, &mut idle);
     }
     let mut drag = Times::default();
     for k in 0..FRAMES {
-        move_lattice_point(&mut app.doc, k);
+        move_lattice_point(&mut app.doc, k, &centre, index);
         frame(&ctx, &mut app, vec![], 1000 + k, &mut drag);
     }
     let mut doc = app.doc.clone();
@@ -180,7 +195,7 @@ fn bench_ffd() -> (Times, Times, Vec<Duration>) {
     composer.update(&doc);
     let mut compose = Vec::new();
     for k in 0..FRAMES {
-        move_lattice_point(&mut doc, k + 500);
+        move_lattice_point(&mut doc, k + 500, &centre, index);
         let t0 = Instant::now();
         composer.update(&doc);
         compose.push(t0.elapsed());
@@ -196,9 +211,11 @@ fn main() {
         "{:<16} {:>10} {:>10} {:>10} {:>12} {:>12} {:>14}",
         "scene", "idle", "drag", "drag UI", "drag tess.", "recompose", "drag/idle"
     );
-    for (name, (mut idle, mut drag, mut compose)) in
-        [("default", bench_default()), ("ffd-vase", bench_ffd())]
-    {
+    for (name, (mut idle, mut drag, mut compose)) in [
+        ("default", bench_default()),
+        ("ffd-vase", bench_ffd("ffd-vase.json")),
+        ("ffd-teapot", bench_ffd("ffd-teapot.json")),
+    ] {
         let idle_total: Vec<Duration> = idle
             .ui
             .iter()

@@ -10,7 +10,7 @@ use crate::document::{CurveNet, Document, SplineSurfaceNet, SurfaceNet};
 use crate::format::{ObjectJson, nums_f64, rows_f64};
 use blossom::Hom;
 use blossom::bernstein::bernstein_all;
-use blossom::compose::{InnerMap, compose};
+use blossom::compose::{Deformer, InnerMap, compose};
 use blossom::glam::{DVec2, DVec3};
 use blossom::spline::compose::{MaybeHom, bezier_as_bspline};
 use blossom::spline::{BSplineCurve, BSplineTensor, SplineComposeOptions, compose_bspline_curve};
@@ -99,6 +99,7 @@ pub struct Composer {
     volume_keys: Vec<Option<(ObjectJson, Vec<ObjectJson>)>>,
     /// Per volume: the deformed surfaces.
     pub deformed: Vec<Deformed>,
+    deformers: Vec<Deformer>,
 }
 
 /// What a surface's cached entries depend on.
@@ -472,7 +473,14 @@ fn tensor_of(obj: &ObjectJson) -> Result<TensorMap<DVec3>, String> {
 }
 
 /// Deforms the embedded surfaces by the lattice: exactly (composition) and approximately.
-pub fn deform(lattice: &ObjectJson, embedded: &[ObjectJson], g: usize) -> Deformed {
+/// The exact compositions go through `deformer` (one cached `blossom` composer per patch,
+/// patches in parallel), which keeps the per-patch tables across a drag of the lattice.
+pub fn deform(
+    lattice: &ObjectJson,
+    embedded: &[ObjectJson],
+    g: usize,
+    deformer: &mut Deformer,
+) -> Deformed {
     let mut out = Deformed::default();
     let lat = match tensor_of(lattice) {
         Ok(l) => l,
@@ -481,21 +489,25 @@ pub fn deform(lattice: &ObjectJson, embedded: &[ObjectJson], g: usize) -> Deform
             return out;
         }
     };
-    let t0 = Instant::now();
-    let mut composed = Vec::new();
+    let mut maps = Vec::with_capacity(embedded.len());
     for e in embedded {
-        match tensor_of(e).and_then(|m| {
-            let inner = InnerMap::from_map(&m);
-            let c = compose(&lat, &inner).map_err(|e| e.to_string())?;
-            Ok((m, c))
-        }) {
-            Ok(x) => composed.push(x),
+        match tensor_of(e) {
+            Ok(m) => maps.push(m),
             Err(e) => {
                 out.error = Some(e);
                 return out;
             }
         }
     }
+    let inners: Vec<InnerMap> = maps.iter().map(InnerMap::from_map).collect();
+    let t0 = Instant::now();
+    let composed = match deformer.compose(&lat, &inners) {
+        Ok(c) => maps.into_iter().zip(c).collect::<Vec<_>>(),
+        Err(e) => {
+            out.error = Some(e.to_string());
+            return out;
+        }
+    };
     out.compose_ms = t0.elapsed().as_secs_f64() * 1e3;
     for (m, c) in composed {
         out.degrees.push((c.degree()[0], c.degree()[1]));
@@ -565,11 +577,12 @@ impl Composer {
         let nv = doc.volumes.len();
         self.volume_keys.resize(nv, None);
         self.deformed.resize(nv, Deformed::default());
+        self.deformers.resize_with(nv, Deformer::new);
         for i in 0..nv {
             let v = &doc.volumes[i];
             let key = Some((v.lattice.clone(), v.embedded.clone()));
             if self.volume_keys[i] != key {
-                self.deformed[i] = deform(&v.lattice, &v.embedded, 10);
+                self.deformed[i] = deform(&v.lattice, &v.embedded, 10, &mut self.deformers[i]);
                 self.volume_keys[i] = key;
             }
         }

@@ -203,6 +203,7 @@ pub struct DlView {
     label: String,
     margin: f32,
     points_on_top: bool,
+    gpu: Option<super::gpu::GpuAvailable>,
 }
 
 /// What [`DlView::show`] returns.
@@ -235,6 +236,7 @@ impl DlView {
             label: "view".into(),
             margin: 0.0,
             points_on_top: false,
+            gpu: None,
         }
     }
 
@@ -253,6 +255,14 @@ impl DlView {
     /// In 3D, paint points (handles) on top of everything instead of depth-sorting them.
     pub fn points_on_top(mut self, on_top: bool) -> Self {
         self.points_on_top = on_top;
+        self
+    }
+
+    /// Draw the meshes and solid lines of 3D lists on the GPU (wgpu paint callback with a
+    /// depth buffer) when `gpu` is given — the editor passes what [`super::gpu::init`]
+    /// returned for the window; `None` keeps egui's painter for everything.
+    pub fn gpu(mut self, gpu: Option<super::gpu::GpuAvailable>) -> Self {
+        self.gpu = gpu;
         self
     }
 
@@ -303,6 +313,7 @@ impl DlInteraction {
             area: Some(DVec2::new(size.x as f64, size.y as f64)),
             margin: Some(self.view.margin),
             points_on_top: self.view.points_on_top,
+            solid_lines: true,
         };
         (opts, flags)
     }
@@ -398,17 +409,31 @@ impl DlInteraction {
     /// Step 3: paints `list` (with the view of [`DlInteraction::set_view`] if given) and
     /// returns where world points were drawn.
     pub fn paint(&self, ui: &egui::Ui, list: &DisplayList) -> ScreenProjector {
-        let (opts, flags) = self.flags();
-        let frame = match &self.view_override {
-            Some(v) if *v != list.view => {
-                let mut l = list.clone();
-                l.view = v.clone();
-                Frame::build_with(&l, &opts, &flags)
-            }
-            _ => Frame::build_with(list, &opts, &flags),
+        let (opts, mut flags) = self.flags();
+        let view = self.view_override.as_ref().unwrap_or(&list.view);
+        let gpu = self
+            .view
+            .gpu
+            .filter(|_| matches!(view, View::Camera(_)) && self.view.margin == 0.0);
+        if gpu.is_some() {
+            flags.meshes = false;
+            flags.solid_lines = false;
+        }
+        let owned;
+        let list = if *view != list.view {
+            let mut l = list.clone();
+            l.view = view.clone();
+            owned = l;
+            &owned
+        } else {
+            list
         };
+        let frame = Frame::build_with(list, &opts, &flags);
         let painter = ui.painter_at(self.rect);
         painter.rect_filled(self.rect, 4.0, color32(list.background));
+        if let (Some(gpu), ViewMapper::Camera(proj)) = (gpu, &frame.mapper) {
+            super::gpu::paint(&painter, self.rect, self.view.id.value(), list, proj, gpu);
+        }
         paint_frame(&painter, &frame, self.rect.min.to_vec2());
         ScreenProjector {
             mapper: frame.mapper,

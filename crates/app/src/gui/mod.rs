@@ -13,6 +13,7 @@ mod compute;
 pub mod dl_view;
 mod domain;
 mod files;
+pub mod gpu;
 mod inspector;
 mod menu;
 mod triangles;
@@ -146,12 +147,16 @@ pub fn run_editor(opts: EditorOptions) -> Result<(), eframe::Error> {
             .with_inner_size([1280.0, 800.0])
             .with_title("Blossom"),
         renderer: eframe::Renderer::Wgpu,
+        // The 3-D views draw meshes through a wgpu paint callback (gui::gpu) that needs a
+        // depth buffer in egui's render pass; MSAA smooths its edges.
+        depth_buffer: gpu::DEPTH_BITS,
+        multisampling: gpu::MSAA,
         ..Default::default()
     };
     eframe::run_native(
         "Blossom",
         native,
-        Box::new(move |_cc| {
+        Box::new(move |cc| {
             let autosave = if smoke.active() {
                 None
             } else {
@@ -162,6 +167,10 @@ pub fn run_editor(opts: EditorOptions) -> Result<(), eframe::Error> {
                 app.open_path(path.clone());
             }
             app.smoke = smoke;
+            // BLOSSOM_NO_GPU=1 keeps the painter path (for comparisons).
+            if std::env::var_os("BLOSSOM_NO_GPU").is_none() {
+                app.gpu = gpu::init(cc.wgpu_render_state.as_ref());
+            }
             Ok(Box::new(app))
         }),
     )
@@ -239,6 +248,8 @@ pub struct EditorApp {
     smoke: SmokeControl,
     /// Show the control-point-only approximation of FFD instead of the exact one.
     pub show_approx_ffd: bool,
+    /// The wgpu mesh pipeline of the window (`None`: painter only, as in kittest).
+    pub gpu: Option<gpu::GpuAvailable>,
     examples: Option<Vec<(String, PathBuf)>>,
     window_title: String,
 }
@@ -272,6 +283,7 @@ impl EditorApp {
             domain: domain::DomainState::default(),
             smoke: SmokeControl::none(),
             show_approx_ffd: false,
+            gpu: None,
             examples: None,
             window_title: String::new(),
         }

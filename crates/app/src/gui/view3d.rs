@@ -277,6 +277,7 @@ impl EditorApp {
         let mut it = DlView::new("view3d")
             .label("3-D view")
             .points_on_top(true)
+            .gpu(self.gpu)
             .interact(ui, rect);
         let cam_view = View::Camera(dl_view::orbit_camera(&self.doc.view.camera));
         let before: ScreenProjector = it.projector_for(&cam_view);

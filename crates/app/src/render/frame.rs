@@ -59,6 +59,9 @@ pub struct BuildFlags {
     /// In 3D, paint points after every triangle and line (not depth-sorted): an editor's
     /// handles stay visible and pickable behind a surface.
     pub points_on_top: bool,
+    /// Emit solid (not dashed) polylines (a window that draws them on the GPU with the
+    /// meshes leaves them out).
+    pub solid_lines: bool,
 }
 
 impl Default for BuildFlags {
@@ -69,6 +72,7 @@ impl Default for BuildFlags {
             area: None,
             margin: None,
             points_on_top: false,
+            solid_lines: true,
         }
     }
 }
@@ -404,6 +408,7 @@ impl Frame {
         let mut labels = Vec::new();
         for item in &list.items {
             match item {
+                Item::Polyline { dashed: false, .. } if !flags.solid_lines => {}
                 Item::Polyline {
                     points,
                     width,
@@ -580,5 +585,37 @@ mod tests {
             })
             .collect();
         assert_eq!(runs, [2, 2]);
+    }
+
+    #[test]
+    fn zebra_and_isophote_shading_follow_their_formulas() {
+        let cam = Camera::orbit(DVec3::ZERO, 5.0, 0.0, 0.0, 40.0);
+        let proj = Projector::new(&cam, DVec2::ZERO, DVec2::splat(100.0));
+        let z = Shading::Zebra { stripes: 4 };
+        // Facing the viewer: r = v, φ = 0, stripe 0 (light).
+        let facing = shade(z, Color::ROSE, DVec3::Z, Some(&proj));
+        assert!(facing.r > 130 && facing.r == facing.g, "{facing:?}");
+        // n = (0, sin θ, cos θ): r = (0, sin 2θ, cos 2θ), φ = 2θ. θ = 15°: φ = 30°, stripe
+        // ⌊4/6⌋ = 0 (light); θ = 30°: stripe ⌊4/3⌋ = 1 (dark); θ = 50°: stripe ⌊20/9⌋ = 2.
+        let tilt = |deg: f64| {
+            let t = deg.to_radians();
+            DVec3::new(0.0, t.sin(), t.cos())
+        };
+        assert!(shade(z, Color::ROSE, tilt(15.0), Some(&proj)).r > 130);
+        assert_eq!(shade(z, Color::ROSE, tilt(30.0), Some(&proj)).r, 25);
+        assert!(shade(z, Color::ROSE, tilt(50.0), Some(&proj)).r > 130);
+        assert_eq!(shade(z, Color::ROSE, tilt(-15.0), Some(&proj)).r, 25);
+        // Isophotes: band ⌊bands·|n·l|⌋; even bands Lambert, odd bands darker.
+        let l = proj.light();
+        let iso = Shading::Isophote { bands: 10 };
+        let n_even = l; // |n·l| = 1 → band 10 (even)
+        let lit = shade(iso, Color::WHITE, n_even, Some(&proj));
+        assert_eq!(lit, Color::WHITE.scaled(proj.lambert_normal(n_even)));
+        // |n·l| = 0.35 → band 3 (odd).
+        let odd = l * 0.35 + l.any_orthonormal_vector() * (1.0 - 0.35f64 * 0.35).sqrt();
+        let dark = shade(iso, Color::WHITE, odd, Some(&proj));
+        assert_eq!(dark, Color::WHITE.scaled(0.45 * proj.lambert_normal(odd)));
+        // A 2D view has no light: every shading is flat.
+        assert_eq!(shade(z, Color::ROSE, DVec3::Z, None), Color::ROSE);
     }
 }

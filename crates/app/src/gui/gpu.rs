@@ -1,0 +1,496 @@
+//! The wgpu back end of the display list: meshes and solid lines of a 3D list drawn through
+//! eframe's paint callback ([`egui_wgpu::CallbackTrait`]) with a depth buffer, per-pixel
+//! shading, and the painter for what stays 2D (points, labels, dashed lines) on top.
+//!
+//! * The CPU prepares one vertex stream per view and frame (a few thousand triangles for the
+//!   editor's scenes): clip coordinates from the same [`Projector`] as the raster back end
+//!   (x_ndc = s·x_cam/(d·w/2), y_ndc = s·y_cam/(d·h/2), z/w = f(d − n)/((f − n)d), w = d, with
+//!   d the depth, s the pixel scale and [n, f] the scene's depth range), the normal in camera
+//!   coordinates, the base colour and the shading ([`Shading`]).
+//! * The fragment shader normalises the interpolated normal and evaluates the same formulas
+//!   as [`crate::render::frame::shade`] — Lambert, zebra stripes, isophotes — per pixel (the
+//!   tiny-skia raster evaluates them per triangle).
+//! * Solid polylines become screen-space quads of their pixel width, depth-tested with the
+//!   bias of [`crate::render::frame::DEPTH_BIAS`] so that lines lying on a surface stay visible.
+//!
+//! The pipeline is created once from the window's render state ([`init`]); without one (the
+//! kittest tests, a GL or software fallback without wgpu) the widget paints everything with
+//! egui's painter. The window asks for a 32-bit depth buffer and 4× MSAA ([`DEPTH_FORMAT`],
+//! [`MSAA`]) so the pipeline matches egui's render pass.
+
+use crate::render::camera::Projector;
+use crate::render::display_list::{DisplayList, Item, Shading};
+use crate::render::frame::DEPTH_BIAS;
+use blossom::glam::{DVec2, DVec3};
+use eframe::egui;
+use eframe::egui_wgpu::{self, wgpu};
+use std::sync::Arc;
+
+/// Depth buffer bits asked of eframe (`NativeOptions::depth_buffer`).
+pub const DEPTH_BITS: u8 = 32;
+/// The depth format egui-wgpu creates for [`DEPTH_BITS`].
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Multisampling asked of eframe (`NativeOptions::multisampling`).
+pub const MSAA: u16 = 4;
+
+/// One vertex: clip position, camera-space normal, straight-alpha sRGB colour, and
+/// (mode, parameter, ambient, sRGB target) where mode 0 = flat, 1 = Lambert, 2 = zebra,
+/// 3 = isophote; then the light direction in camera coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
+pub struct GpuVertex {
+    /// Clip-space position.
+    pub clip: [f32; 4],
+    /// Normal in camera coordinates (not necessarily unit).
+    pub normal: [f32; 4],
+    /// Colour, 0–1 per channel, sRGB-encoded, straight alpha.
+    pub color: [f32; 4],
+    /// Mode, stripes/bands, ambient, target-is-sRGB flag.
+    pub params: [f32; 4],
+    /// Light direction (camera coordinates, unit).
+    pub light: [f32; 4],
+}
+
+const VERTEX_FLOATS: usize = 20;
+
+const SHADER: &str = r#"
+struct V {
+    @location(0) clip: vec4<f32>,
+    @location(1) normal: vec4<f32>,
+    @location(2) color: vec4<f32>,
+    @location(3) params: vec4<f32>,
+    @location(4) light: vec4<f32>,
+};
+struct F {
+    @builtin(position) pos: vec4<f32>,
+    @location(0) normal: vec3<f32>,
+    @location(1) color: vec4<f32>,
+    @location(2) params: vec4<f32>,
+    @location(3) light: vec3<f32>,
+};
+@vertex fn vs(v: V) -> F {
+    var o: F;
+    o.pos = v.clip;
+    o.normal = v.normal.xyz;
+    o.color = v.color;
+    o.params = v.params;
+    o.light = v.light.xyz;
+    return o;
+}
+fn to_linear(c: vec3<f32>) -> vec3<f32> {
+    let lo = c / 12.92;
+    let hi = pow((c + 0.055) / 1.055, vec3<f32>(2.4));
+    return select(hi, lo, c <= vec3<f32>(0.04045));
+}
+@fragment fn fs(f: F) -> @location(0) vec4<f32> {
+    let mode = i32(f.params.x + 0.5);
+    var rgb = f.color.rgb;
+    if (mode != 0) {
+        var n = f.normal;
+        let len = length(n);
+        if (len > 0.0) { n = n / len; }
+        let ambient = f.params.z;
+        let lambert = ambient + (1.0 - ambient) * min(abs(dot(n, f.light)), 1.0);
+        if (mode == 1) {
+            rgb = rgb * lambert;
+        } else if (mode == 2) {
+            // Reflected view direction r = 2(n·v)n − v, v = (0, 0, 1); stripes of its angle.
+            let r = n * (2.0 * n.z) - vec3<f32>(0.0, 0.0, 1.0);
+            let phi = atan2(r.y, r.z);
+            let k = i32(floor(f.params.y * phi / 3.14159265));
+            if ((k % 2 + 2) % 2 == 0) {
+                rgb = vec3<f32>(245.0 / 255.0) * (0.55 + 0.45 * lambert);
+            } else {
+                rgb = vec3<f32>(25.0 / 255.0, 25.0 / 255.0, 30.0 / 255.0);
+            }
+        } else {
+            let c = abs(dot(n, f.light));
+            let k = i32(floor(f.params.y * c));
+            if (k % 2 == 0) { rgb = rgb * lambert; } else { rgb = rgb * 0.45 * lambert; }
+        }
+    }
+    if (f.params.w > 0.5) { rgb = to_linear(rgb); }
+    let a = f.color.a;
+    return vec4<f32>(rgb * a, a);
+}
+"#;
+
+/// The GPU resources shared by every view (kept in egui-wgpu's callback resources).
+struct GpuResources {
+    pipeline: wgpu::RenderPipeline,
+    buffers: std::collections::HashMap<u64, (wgpu::Buffer, u64)>,
+}
+
+/// Whether the GPU path is ready (set once by [`init`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct GpuAvailable {
+    /// The render target is sRGB (colours are converted in the shader).
+    pub srgb: bool,
+}
+
+/// Creates the pipeline for the window's render state; `None` when there is no wgpu state.
+pub fn init(rs: Option<&egui_wgpu::RenderState>) -> Option<GpuAvailable> {
+    let rs = rs?;
+    let device = &rs.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("blossom_mesh"),
+        source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("blossom_mesh"),
+        bind_group_layouts: &[],
+        immediate_size: 0,
+    });
+    let attributes: Vec<wgpu::VertexAttribute> = (0..5)
+        .map(|i| wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Float32x4,
+            offset: 16 * i as u64,
+            shader_location: i,
+        })
+        .collect();
+    let srgb = rs.target_format.is_srgb();
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("blossom_mesh"),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: (VERTEX_FLOATS * 4) as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &attributes,
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: MSAA.max(1) as u32,
+            ..Default::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: rs.target_format,
+                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    rs.renderer.write().callback_resources.insert(GpuResources {
+        pipeline,
+        buffers: Default::default(),
+    });
+    Some(GpuAvailable { srgb })
+}
+
+/// The paint callback of one view: its vertices for this frame.
+struct MeshCallback {
+    key: u64,
+    vertices: Arc<Vec<f32>>,
+}
+
+impl egui_wgpu::CallbackTrait for MeshCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &egui_wgpu::ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(res) = resources.get_mut::<GpuResources>() else {
+            return Vec::new();
+        };
+        let bytes: Vec<u8> = self.vertices.iter().flat_map(|f| f.to_ne_bytes()).collect();
+        let need = (bytes.len() as u64).max(16);
+        let entry = res.buffers.entry(self.key);
+        let (buf, cap) = entry.or_insert_with(|| {
+            (
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("blossom_mesh_vertices"),
+                    size: need.next_power_of_two(),
+                    usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }),
+                need.next_power_of_two(),
+            )
+        });
+        if *cap < need {
+            *cap = need.next_power_of_two();
+            *buf = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("blossom_mesh_vertices"),
+                size: *cap,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+        }
+        if !bytes.is_empty() {
+            queue.write_buffer(buf, 0, &bytes);
+        }
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        let Some(res) = resources.get::<GpuResources>() else {
+            return;
+        };
+        let Some((buf, _)) = res.buffers.get(&self.key) else {
+            return;
+        };
+        let n = (self.vertices.len() / VERTEX_FLOATS) as u32;
+        if n == 0 {
+            return;
+        }
+        render_pass.set_pipeline(&res.pipeline);
+        render_pass.set_vertex_buffer(0, buf.slice(..));
+        render_pass.draw(0..n, 0..1);
+    }
+}
+
+/// Clip coordinates of camera point `c` for a viewport of `size` pixels, depth range [n, f].
+fn clip_of(proj: &Projector, c: DVec3, size: DVec2, n: f64, f: f64) -> [f32; 4] {
+    let d = -c.z;
+    let s = proj.scale();
+    [
+        (c.x * s / (0.5 * size.x)) as f32,
+        (c.y * s / (0.5 * size.y)) as f32,
+        (f * (d - n) / (f - n)) as f32,
+        d as f32,
+    ]
+}
+
+/// The vertex stream of the meshes and solid polylines of `list` seen by `proj` in a
+/// viewport of `size` pixels (see the module documentation). `srgb`: the target converts.
+pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -> Vec<f32> {
+    // Depth range of everything drawn.
+    let mut dmin = f64::INFINITY;
+    let mut dmax: f64 = 0.0;
+    let mut see = |p: &DVec3| {
+        let d = -proj.to_camera(*p).z;
+        if d.is_finite() && d > 0.0 {
+            dmin = dmin.min(d);
+            dmax = dmax.max(d);
+        }
+    };
+    for item in &list.items {
+        match item {
+            Item::Mesh { positions, .. } => positions.iter().for_each(&mut see),
+            Item::Polyline { points, .. } => points.iter().for_each(&mut see),
+            _ => {}
+        }
+    }
+    if !dmin.is_finite() || dmax <= 0.0 {
+        return Vec::new();
+    }
+    let near = (dmin * 0.5).max(dmax * 1e-4);
+    let far = dmax * 1.5 + 1e-9;
+    let bias = list
+        .bounds()
+        .map_or(0.0, |(lo, hi)| DEPTH_BIAS * (hi - lo).length());
+    let light = proj.light();
+    let light4 = [light.x as f32, light.y as f32, light.z as f32, 0.0];
+    let ambient = proj.ambient() as f32;
+    let srgb_flag = if srgb { 1.0 } else { 0.0 };
+    let mut out: Vec<f32> = Vec::new();
+    let mut push = |clip: [f32; 4], normal: DVec3, color: [f32; 4], params: [f32; 4]| {
+        out.extend_from_slice(&clip);
+        out.extend_from_slice(&[normal.x as f32, normal.y as f32, normal.z as f32, 0.0]);
+        out.extend_from_slice(&color);
+        out.extend_from_slice(&params);
+        out.extend_from_slice(&light4);
+    };
+    for item in &list.items {
+        match item {
+            Item::Mesh {
+                positions,
+                normals,
+                triangles,
+                color,
+                shading,
+            } => {
+                let (mode, param) = match shading {
+                    Shading::Flat => (0.0, 0.0),
+                    Shading::Lambert => (1.0, 0.0),
+                    Shading::Zebra { stripes } => (2.0, *stripes.max(&1) as f32),
+                    Shading::Isophote { bands } => (3.0, *bands.max(&1) as f32),
+                };
+                let params = [mode, param, ambient, srgb_flag];
+                let col = [
+                    color.r as f32 / 255.0,
+                    color.g as f32 / 255.0,
+                    color.b as f32 / 255.0,
+                    color.a as f32 / 255.0,
+                ];
+                let normals = normals.as_ref().filter(|n| n.len() == positions.len());
+                for t in triangles {
+                    let Some(v) = t
+                        .iter()
+                        .map(|&i| positions.get(i as usize).copied())
+                        .collect::<Option<Vec<DVec3>>>()
+                    else {
+                        continue;
+                    };
+                    if v.iter().any(|p| !p.is_finite()) {
+                        continue;
+                    }
+                    let face = (v[1] - v[0]).cross(v[2] - v[0]);
+                    for (k, p) in v.iter().enumerate() {
+                        let n = normals.map_or(face, |ns| ns[t[k] as usize]);
+                        let c = proj.to_camera(*p);
+                        push(
+                            clip_of(proj, c, size, near, far),
+                            proj.normal_to_camera(n),
+                            col,
+                            params,
+                        );
+                    }
+                }
+            }
+            Item::Polyline {
+                points,
+                width,
+                color,
+                closed,
+                dashed: false,
+            } => {
+                let a = color.a as f32 / 255.0 * width.clamp(0.0, 1.0).max(0.35);
+                let col = [
+                    color.r as f32 / 255.0,
+                    color.g as f32 / 255.0,
+                    color.b as f32 / 255.0,
+                    a,
+                ];
+                let params = [0.0, 0.0, ambient, srgb_flag];
+                let half = (width.max(1.0) * 0.5) as f64;
+                let n = points.len();
+                let pairs = if *closed && n > 2 {
+                    n
+                } else {
+                    n.saturating_sub(1)
+                };
+                for i in 0..pairs {
+                    let (Some((pa, da)), Some((pb, db))) =
+                        (proj.project(points[i]), proj.project(points[(i + 1) % n]))
+                    else {
+                        continue;
+                    };
+                    let dir = (pb - pa).try_normalize().unwrap_or(DVec2::X);
+                    // Extend by half a width at both ends (square caps close the joins).
+                    let (pa, pb) = (pa - dir * half, pb + dir * half);
+                    let perp = DVec2::new(-dir.y, dir.x) * half;
+                    let ndc = |p: DVec2, d: f64| {
+                        let q = p - proj.centre();
+                        let d = (d - bias).max(near);
+                        [
+                            (q.x / (0.5 * size.x)) as f32,
+                            (-q.y / (0.5 * size.y)) as f32,
+                            (far * (d - near) / ((far - near) * d)) as f32,
+                            1.0,
+                        ]
+                    };
+                    let corners = [
+                        ndc(pa + perp, da),
+                        ndc(pa - perp, da),
+                        ndc(pb + perp, db),
+                        ndc(pb - perp, db),
+                    ];
+                    for k in [0, 1, 2, 2, 1, 3] {
+                        push(corners[k], DVec3::Z, col, params);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// Adds the paint callback drawing `list`'s meshes and solid lines into `rect`.
+pub fn paint(
+    painter: &egui::Painter,
+    rect: egui::Rect,
+    key: u64,
+    list: &DisplayList,
+    proj: &Projector,
+    gpu: GpuAvailable,
+) {
+    let size = DVec2::new(rect.width() as f64, rect.height() as f64);
+    let vertices = Arc::new(vertices(list, proj, size, gpu.srgb));
+    painter.add(egui_wgpu::Callback::new_paint_callback(
+        rect,
+        MeshCallback { key, vertices },
+    ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::camera::Camera;
+    use crate::render::display_list::Color;
+
+    #[test]
+    fn clip_coordinates_land_on_the_projected_pixels_and_order_depth() {
+        let cam = Camera::orbit(DVec3::new(0.2, 0.1, 0.0), 4.0, 30.0, 25.0, 35.0);
+        let size = DVec2::new(300.0, 200.0);
+        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let tri = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.3),
+            DVec3::new(0.0, 1.0, -0.2),
+        ];
+        let mut l = DisplayList::with_camera(cam);
+        l.mesh(tri.clone(), vec![[0, 1, 2]], Color::ROSE, Shading::Lambert);
+        let v = vertices(&l, &proj, size, false);
+        assert_eq!(v.len(), 3 * VERTEX_FLOATS);
+        let mut depths = Vec::new();
+        for (k, p) in tri.iter().enumerate() {
+            let c = &v[k * VERTEX_FLOATS..k * VERTEX_FLOATS + 4];
+            let (x, y, z, w) = (c[0] as f64, c[1] as f64, c[2] as f64, c[3] as f64);
+            let px = DVec2::new((1.0 + x / w) * 0.5 * size.x, (1.0 - y / w) * 0.5 * size.y);
+            let (expect, d) = proj.project(*p).unwrap();
+            assert!((px - expect).length() < 1e-3, "{px} vs {expect}");
+            assert!((w - d).abs() < 1e-5);
+            assert!((0.0..=1.0).contains(&(z / w)), "{}", z / w);
+            depths.push((d, z / w));
+        }
+        // z/w grows with the depth.
+        depths.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert!(depths[0].1 < depths[1].1 && depths[1].1 < depths[2].1);
+        // Mode 1 = Lambert, light and ambient passed through.
+        assert_eq!(v[12], 1.0);
+        assert!((v[14] - 0.3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn solid_lines_become_quads_dashed_lines_do_not() {
+        let cam = Camera::orbit(DVec3::ZERO, 4.0, 0.0, 20.0, 35.0);
+        let size = DVec2::new(200.0, 200.0);
+        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let mut l = DisplayList::with_camera(cam);
+        l.polyline(&[DVec3::ZERO, DVec3::Y, DVec3::Z], 2.0, Color::BLACK);
+        l.dashed(&[DVec3::ZERO, DVec3::X], 1.0, Color::GREY);
+        let v = vertices(&l, &proj, size, false);
+        // Two segments, six vertices each.
+        assert_eq!(v.len(), 12 * VERTEX_FLOATS);
+    }
+}
