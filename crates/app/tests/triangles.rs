@@ -258,3 +258,42 @@ fn scattered_data_example_shows_the_interpolant_and_its_error() {
     assert_eq!(t.points.len(), 40);
     assert!(h.state().triangles.drawn.ct_error.is_some());
 }
+
+/// Writes the examples as scene files into `$BLOSSOM_SCENES_DIR` (for the README
+/// screenshots: `blossom <scene>` with `BLOSSOM_SCREENSHOT`); ignored in normal runs.
+#[test]
+#[ignore]
+fn write_example_scenes() {
+    let Some(dir) = std::env::var_os("BLOSSOM_SCENES_DIR") else {
+        return;
+    };
+    let dir = std::path::PathBuf::from(dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (label, file, edit) in [
+        ("Cubic C¹ patches", "triangles-cubic.json", 0),
+        ("Morgan–Scott", "triangles-morgan-scott.json", 1),
+        ("Clough–Tocher split", "triangles-clough-tocher.json", 2),
+        ("Scattered data", "triangles-scattered.json", 3),
+    ] {
+        let mut h = harness();
+        h.get_by_label("Triangles").click();
+        h.run();
+        // Only the example in the document.
+        h.state_mut().doc.surfaces.clear();
+        h.state_mut().doc.curves.clear();
+        h.get_by_label(label).click();
+        h.run();
+        let app = h.state_mut();
+        let a = app.triangles.active;
+        let t = &mut app.doc.triangulations[a];
+        let name = t.name.clone();
+        match edit {
+            0 => t.display.join = Some([0, 4]),
+            2 => t.clough_tocher.as_mut().unwrap().step = Some(3),
+            _ => {}
+        }
+        app.doc.title = name;
+        app.doc.caption = String::new();
+        app.doc.save(&dir.join(file)).unwrap();
+    }
+}

@@ -342,14 +342,8 @@ pub fn draw(
     let mpts = mesh.points();
 
     // The triangulation in the plane z = base.
-    for tri in mesh.triangles() {
-        list.push(Item::Polyline {
-            points: tri.iter().map(|&i| mpts[i].extend(base)).collect(),
-            width: 1.0,
-            color: MESH,
-            closed: true,
-            dashed: false,
-        });
+    for e in mesh.edges() {
+        list.polyline(&[mpts[e.a].extend(base), mpts[e.b].extend(base)], 1.0, MESH);
     }
     for p in mpts {
         list.point(p.extend(base), 2.5, MESH);
@@ -778,23 +772,24 @@ fn split_construction(
             list.point(p.extend(*z), 4.0, STEP_COLORS[*s % STEP_COLORS.len()]);
         }
     }
-    // A legend anchored above the triangle.
-    let top = subs
+    // A legend below the triangle's lowest corner, in the plane.
+    let corner = subs
         .iter()
         .filter_map(|sp| sp.domain().map(|d| d.vertices()))
         .flatten()
-        .fold(DVec2::new(f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-            DVec2::new(a.x.min(p.x), a.y.max(p.y))
-        });
-    let zmax = ords.iter().map(|o| o.2).fold(f64::NEG_INFINITY, f64::max);
+        .fold(
+            DVec2::splat(f64::INFINITY),
+            |a, p| if p.y < a.y { p } else { a },
+        );
+    let zmin = ords.iter().map(|o| o.2).fold(0.0f64, f64::min);
     for (i, name) in names.iter().enumerate().take(shown) {
         list.push(Item::Label {
-            pos: top.extend(zmax),
+            pos: corner.extend(zmin),
             text: format!("{}. {name}", i + 1),
             size: 11.0,
             color: STEP_COLORS[i % STEP_COLORS.len()],
             placement: LabelPlacement {
-                offset: (0.0, -8.0 - 14.0 * (shown - 1 - i) as f32),
+                offset: (10.0, 16.0 + 14.0 * i as f32),
                 align: 0.0,
             },
         });

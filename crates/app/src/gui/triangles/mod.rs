@@ -581,14 +581,19 @@ impl EditorApp {
                 crate::render::Shading::Flat,
             );
         }
-        for tr in &tris {
-            l.push(Item::Polyline {
-                points: tr.iter().map(|&i| verts[i].extend(0.0)).collect(),
-                width: 1.2,
-                color: text.with_alpha(200),
-                closed: true,
-                dashed: false,
-            });
+        // Each edge once, as a segment (closed polylines of slivers get long miter spikes).
+        let mut edges: Vec<[usize; 2]> = tris
+            .iter()
+            .flat_map(|tr| {
+                (0..3).map(move |m| [tr[m].min(tr[(m + 1) % 3]), tr[m].max(tr[(m + 1) % 3])])
+            })
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        for [a, b] in edges {
+            if a < verts.len() && b < verts.len() {
+                l.polyline(&[verts[a], verts[b]], 1.2, text.with_alpha(200));
+            }
         }
         if let Some([a, b]) = t.display.join
             && a < verts.len()

@@ -217,8 +217,8 @@ impl EditorApp {
         let c = (lo + hi) * 0.5;
         let size = (hi - lo).max_element().max(1e-3);
         let cam = &mut self.doc.view.camera;
-        cam.target = [c.x, c.y, 0.25 * size];
-        cam.distance = 2.6 * size;
+        cam.target = [c.x, c.y, 0.3 * size];
+        cam.distance = 3.2 * size;
     }
 
     /// Generates `n` scattered points in [0, 1]² with values of test function `f`
