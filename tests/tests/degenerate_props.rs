@@ -290,3 +290,121 @@ fn compose_degrees_at_and_past_the_limit() {
         }
     }
 }
+
+/// Every numeric leaf of `v` with its path in the form the error messages use
+/// (`outer.points[2][0]`).
+fn numeric_leaves(v: &Value, path: String, out: &mut Vec<(String, Vec<PathStep>)>) {
+    fn walk(
+        v: &Value,
+        path: &str,
+        steps: &mut Vec<PathStep>,
+        out: &mut Vec<(String, Vec<PathStep>)>,
+    ) {
+        match v {
+            Value::Number(_) => out.push((path.to_string(), steps.clone())),
+            Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    steps.push(PathStep::Index(i));
+                    walk(x, &format!("{path}[{i}]"), steps, out);
+                    steps.pop();
+                }
+            }
+            Value::Object(o) => {
+                for (k, x) in o {
+                    steps.push(PathStep::Key(k.clone()));
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    walk(x, &p, steps, out);
+                    steps.pop();
+                }
+            }
+            _ => {}
+        }
+    }
+    walk(v, &path, &mut Vec::new(), out);
+}
+
+#[derive(Debug, Clone)]
+enum PathStep {
+    Key(String),
+    Index(usize),
+}
+
+fn leaf_mut<'a>(v: &'a mut Value, steps: &[PathStep]) -> &'a mut Value {
+    steps.iter().fold(v, |v, s| match s {
+        PathStep::Key(k) => &mut v[k.as_str()],
+        PathStep::Index(i) => &mut v[*i],
+    })
+}
+
+/// NaN and infinity in every numeric field of every README example and example scene, in
+/// every spelling that gets past the JSON parser (`"NaN"`, `"-Infinity"`, `"1e400"`, which is
+/// exact but not a finite f64): each must be refused with a one-line message that names the
+/// field (its path, or the list it sits in), never accepted, never a panic.
+#[test]
+fn nan_and_infinity_in_every_numeric_field_are_refused_by_name() {
+    type Run = Box<dyn Fn(&str) -> Result<(), String>>;
+    let cli_run = |f: fn(&str, Option<u32>) -> Result<Value, cli::CliError>| -> Run {
+        Box::new(move |t: &str| f(t, None).map(drop).map_err(|e| e.to_string()))
+    };
+    let doc_run: Run = Box::new(|t: &str| {
+        blossom_app::document::Document::from_json(t)
+            .map(drop)
+            .map_err(|e| e.to_string())
+    });
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
+    let cases: Vec<(&str, Run)> = vec![
+        ("cli/compose-example1.json", cli_run(cli::compose::run)),
+        ("cli/compose-bspline.json", cli_run(cli::compose::run)),
+        ("cli/join-example3.json", cli_run(cli::join::run)),
+        ("cli/dimension-ct.json", cli_run(cli::dimension::run)),
+        (
+            "cli/clough-tocher-cubic.json",
+            cli_run(cli::clough_tocher::run),
+        ),
+        ("default.json", doc_run),
+    ];
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for (file, run) in &cases {
+        let text = std::fs::read_to_string(root.join(file)).unwrap();
+        let base: Value = serde_json::from_str(&text).unwrap();
+        assert!(run(&text).is_ok(), "{file} itself must be valid");
+        let mut leaves = Vec::new();
+        numeric_leaves(&base, String::new(), &mut leaves);
+        for (path, steps) in leaves {
+            for bad in ["NaN", "-Infinity", "1e400"] {
+                // `dimension` computes with exact rationals: 10⁴⁰⁰ is a valid exact coordinate.
+                if bad == "1e400" && file.contains("dimension") {
+                    continue;
+                }
+                let mut v = base.clone();
+                *leaf_mut(&mut v, &steps) = Value::String(bad.into());
+                let t = v.to_string();
+                checked += 1;
+                let parent = path.rsplit_once('[').map_or(path.as_str(), |(p, _)| p);
+                match catch_unwind(AssertUnwindSafe(|| run(&t))) {
+                    Err(_) => failures.push(format!("{file}: {path} = {bad:?}: PANIC")),
+                    Ok(Ok(())) => failures.push(format!("{file}: {path} = {bad:?}: accepted")),
+                    Ok(Err(m)) if m.contains('\n') => {
+                        failures.push(format!("{file}: {path} = {bad:?}: not one line: {m:?}"))
+                    }
+                    Ok(Err(m)) if !m.contains(&path) && !m.contains(parent) => {
+                        failures.push(format!("{file}: {path} = {bad:?}: does not name it: {m}"))
+                    }
+                    Ok(Err(_)) => {}
+                }
+            }
+        }
+    }
+    assert!(checked > 300, "only {checked} cases");
+    assert!(
+        failures.is_empty(),
+        "{} of {checked}:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}

@@ -11,10 +11,25 @@ use num_traits::{One, ToPrimitive, Zero};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::fmt;
 
-/// An error in a JSON document; the message names the field.
+/// An error in a JSON document; the message names the field (shown on one line).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
+#[error("{}", one_line(.0))]
 pub struct FormatError(pub String);
+
+/// `s` on one line: line breaks and other control characters (from input strings that a
+/// message quotes, e.g. `"type": "t\nsor"`) written as escapes, so that an error message is
+/// always one line. Found by the fuzzers.
+pub fn one_line(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
 
 impl From<serde_json::Error> for FormatError {
     fn from(e: serde_json::Error) -> Self {

@@ -73,10 +73,10 @@ pub enum CliError {
     #[error("{0}")]
     Input(#[from] crate::format::FormatError),
     /// The computation refused the input.
-    #[error("{0}")]
+    #[error("{}", crate::format::one_line(&.0.to_string()))]
     Math(#[from] blossom::Error),
     /// A scene could not be rendered or its picture not written.
-    #[error("{0}")]
+    #[error("{}", crate::format::one_line(.0))]
     Render(String),
 }
 
