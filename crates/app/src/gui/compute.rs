@@ -473,8 +473,9 @@ fn tensor_of(obj: &ObjectJson) -> Result<TensorMap<DVec3>, String> {
 }
 
 /// Deforms the embedded surfaces by the lattice: exactly (composition) and approximately.
-/// The exact compositions go through `deformer` (one cached `blossom` composer per patch,
-/// patches in parallel), which keeps the per-patch tables across a drag of the lattice.
+/// The exact compositions go through `deformer` (the editor's are
+/// `Deformer::with_linear_maps`: each patch's composition kept as a linear map of the lattice
+/// points, patches in parallel), so a drag of the lattice costs one matrix product per patch.
 pub fn deform(
     lattice: &ObjectJson,
     embedded: &[ObjectJson],
@@ -577,7 +578,7 @@ impl Composer {
         let nv = doc.volumes.len();
         self.volume_keys.resize(nv, None);
         self.deformed.resize(nv, Deformed::default());
-        self.deformers.resize_with(nv, Deformer::new);
+        self.deformers.resize_with(nv, Deformer::with_linear_maps);
         for i in 0..nv {
             let v = &doc.volumes[i];
             let key = Some((v.lattice.clone(), v.embedded.clone()));
