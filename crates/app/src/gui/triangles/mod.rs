@@ -393,16 +393,7 @@ impl EditorApp {
                 return false;
             }
         }
-        let auto = self.triangles.auto_delaunay;
-        self.triangles.auto_delaunay = false;
-        let r = self.tri_remesh(heights);
-        self.triangles.auto_delaunay = auto;
-        if let Err(e) = r {
-            self.doc = before;
-            self.error(format!("Delaunay: {e}"));
-            return false;
-        }
-        self.tri_commit(before, "Delaunay")
+        self.tri_remesh_kept(before, heights, "Delaunay")
     }
 
     /// Adds the triangle (a, b, c) drawn by hand (the mesh must stay valid).
@@ -418,16 +409,22 @@ impl EditorApp {
             self.error(format!("cannot add the triangle {tri:?}: {e}"));
             return false;
         }
+        self.tri_remesh_kept(before, heights, &format!("cannot add the triangle {tri:?}"))
+    }
+
+    /// Refits the patches to the triangles just set (without re-running Delaunay), then
+    /// records one undo step; on failure restores `before` and reports `what: error`.
+    fn tri_remesh_kept(&mut self, before: Document, heights: Vec<f64>, what: &str) -> bool {
         let auto = self.triangles.auto_delaunay;
         self.triangles.auto_delaunay = false;
         let r = self.tri_remesh(heights);
         self.triangles.auto_delaunay = auto;
         if let Err(e) = r {
             self.doc = before;
-            self.error(format!("cannot add the triangle {tri:?}: {e}"));
+            self.error(format!("{what}: {e}"));
             return false;
         }
-        self.tri_commit(before, "cannot add the triangle")
+        self.tri_commit(before, what)
     }
 
     /// Sets the degree n: raising is exact (degree elevation, eq. (25)); lowering keeps the
