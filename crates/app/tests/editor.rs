@@ -5,42 +5,13 @@ use blossom::glam::DVec2;
 use blossom_app::document::Document;
 use blossom_app::gui::{DomainMap, EditorApp, examples};
 use eframe::egui::{Key, Modifiers, Pos2};
+mod common;
+use common::{click, drag, harness, open_through_the_dialog};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-fn harness() -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), EditorApp::new(None));
-    h.run();
-    h
-}
-
 fn domain_map(h: &Harness<'_, EditorApp>) -> DomainMap {
     DomainMap::fit(h.state().domain_rect.expect("the domain view was drawn"))
-}
-
-/// Press, move in a few steps, release: a drag as a user makes it.
-fn drag(h: &mut Harness<'_, EditorApp>, from: Pos2, to: Pos2) {
-    h.hover_at(from);
-    h.run();
-    h.drag_at(from);
-    h.run();
-    for k in 1..=5 {
-        h.hover_at(from + (to - from) * (k as f32 / 5.0));
-        h.run();
-    }
-    h.drop_at(to);
-    h.run();
-}
-
-fn click(h: &mut Harness<'_, EditorApp>, at: Pos2) {
-    h.hover_at(at);
-    h.run();
-    h.drag_at(at);
-    h.run();
-    h.drop_at(at);
-    h.run();
 }
 
 /// Screen pixel → parameter tolerance of the domain view.
@@ -152,14 +123,7 @@ fn save_and_reopen_through_the_file_dialog_gives_the_same_document() {
     h.key_press_modifiers(Modifiers::COMMAND, Key::N);
     h.run();
     assert_ne!(h.state().doc, edited);
-    h.key_press_modifiers(Modifiers::COMMAND, Key::O);
-    h.run();
-    let field = h.get_by_label("Path:");
-    field.focus();
-    field.type_text(&path.display().to_string());
-    h.run();
-    h.get_by_label("Open").click();
-    h.run();
+    open_through_the_dialog(&mut h, &path);
     assert_eq!(h.state().doc, edited);
     assert_eq!(h.state().path.as_deref(), Some(path.as_path()));
     std::fs::remove_dir_all(&dir).unwrap();

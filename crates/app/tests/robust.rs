@@ -6,40 +6,21 @@
 
 use blossom_app::document::Document;
 use blossom_app::gui::{Autosave, EditorApp};
-use eframe::egui::{Key, Modifiers};
-use egui_kittest::Harness;
+use eframe::egui::Key;
+mod common;
+use common::{harness_with, open_through_the_dialog};
 use egui_kittest::kittest::Queryable;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
-
-fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), app);
-    h.run();
-    h
-}
 
 /// The bad-input corpus of the tests package.
 fn corpus() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/bad_inputs")
 }
 
-/// Opens `path` through File ▸ Open (Ctrl+O, the path field, the Open button).
-fn open_through_the_dialog(h: &mut Harness<'_, EditorApp>, path: &Path) {
-    h.key_press_modifiers(Modifiers::COMMAND, Key::O);
-    h.run();
-    let field = h.get_by_label("Path:");
-    field.focus();
-    field.type_text(&path.display().to_string());
-    h.run();
-    h.get_by_label("Open").click();
-    h.run();
-}
-
 #[test]
 fn opening_a_bad_file_shows_the_message_and_keeps_the_document() {
-    let mut h = harness(EditorApp::new(None));
+    let mut h = harness_with(EditorApp::new(None));
     let before = h.state().doc.clone();
     let undo_before = h.state().history.can_undo();
     let file = corpus().join("doc_path_point_bool.json");
@@ -62,7 +43,7 @@ fn opening_a_bad_file_shows_the_message_and_keeps_the_document() {
 
 #[test]
 fn a_newer_format_version_is_refused_clearly() {
-    let mut h = harness(EditorApp::new(None));
+    let mut h = harness_with(EditorApp::new(None));
     let before = h.state().doc.clone();
     open_through_the_dialog(&mut h, &corpus().join("doc_newer_version.json"));
     let app = h.state();
@@ -77,7 +58,7 @@ fn a_newer_format_version_is_refused_clearly() {
 
 #[test]
 fn every_bad_document_in_the_corpus_leaves_the_editor_as_it_was() {
-    let mut h = harness(EditorApp::new(None));
+    let mut h = harness_with(EditorApp::new(None));
     let before = h.state().doc.clone();
     let mut n = 0;
     let mut files: Vec<PathBuf> = std::fs::read_dir(corpus())
@@ -116,7 +97,7 @@ fn a_recovery_file_is_offered_and_enter_restores_it() {
     crashed.save(&path).unwrap();
 
     let app = EditorApp::new(Some(Autosave::new(path.clone(), Duration::from_secs(3600))));
-    let mut h = harness(app);
+    let mut h = harness_with(app);
     assert_ne!(
         h.state().doc,
         crashed,

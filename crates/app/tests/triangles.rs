@@ -7,16 +7,10 @@ use blossom_app::document::Workspace;
 use blossom_app::gui::{EditorApp, Tool};
 use blossom_app::render::triangles::TriangleModel;
 use eframe::egui::{Key, Modifiers, Pos2, accesskit::Role};
+mod common;
+use common::{click, drag, harness};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-
-fn harness() -> Harness<'static, EditorApp> {
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_ui_state(|ui, app: &mut EditorApp| app.show(ui), EditorApp::new(None));
-    h.run();
-    h
-}
 
 /// The workspace with the example added through its button.
 fn with_example(label: &str) -> Harness<'static, EditorApp> {
@@ -28,28 +22,6 @@ fn with_example(label: &str) -> Harness<'static, EditorApp> {
     h.run();
     h.run();
     h
-}
-
-fn click(h: &mut Harness<'_, EditorApp>, at: Pos2) {
-    h.hover_at(at);
-    h.run();
-    h.drag_at(at);
-    h.run();
-    h.drop_at(at);
-    h.run();
-}
-
-fn drag(h: &mut Harness<'_, EditorApp>, from: Pos2, to: Pos2) {
-    h.hover_at(from);
-    h.run();
-    h.drag_at(from);
-    h.run();
-    for k in 1..=5 {
-        h.hover_at(from + (to - from) * (k as f32 / 5.0));
-        h.run();
-    }
-    h.drop_at(to);
-    h.run();
 }
 
 fn plane_pos(h: &Harness<'_, EditorApp>, w: DVec2) -> Pos2 {
