@@ -21,7 +21,23 @@ fn with_example(label: &str) -> Harness<'static, EditorApp> {
     h.get_by_label(label).click();
     h.run();
     h.run();
+    wait_for_dimension(&mut h);
     h
+}
+
+/// Runs frames until the worker thread's exact dimension of the current space has arrived
+/// and been drawn (bounded: panics after about 10 s).
+fn wait_for_dimension(h: &mut Harness<'_, EditorApp>) {
+    for _ in 0..1000 {
+        h.run();
+        let ready = h.state_mut().tri_report().is_none_or(|v| v.current);
+        if ready && !h.state().tri_report_busy() {
+            h.run();
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    panic!("the exact dimension did not arrive within the bounded wait");
 }
 
 fn plane_pos(h: &Harness<'_, EditorApp>, w: DVec2) -> Pos2 {
@@ -83,6 +99,7 @@ fn changing_r_projects_onto_the_new_space() {
     slider.set_value_accesskit(2.0);
     h.run();
     h.run();
+    wait_for_dimension(&mut h);
     let t = h.state().tri().unwrap().clone();
     assert_eq!(t.smoothness, 2);
     assert!(min_order(h.state()).unwrap() >= 2, "projected onto C²");
@@ -180,6 +197,55 @@ fn morgan_scott_dimension_panel_shows_the_disagreement() {
     let h = with_example("Quadrilateral + diagonals");
     h.get_by_label_contains("dim S_2^1 = 8");
     h.get_by_label_contains("excluded by Theorem 11");
+}
+
+#[test]
+fn the_dimension_arrives_from_the_worker_and_a_too_large_space_names_the_limit() {
+    // Morgan–Scott: after the worker finished, the panel shows the exact result, current
+    // (not greyed) and without the "computing" line.
+    let mut h = with_example("Morgan–Scott");
+    h.get_by_label_contains("dim S_2^1 = 7");
+    assert!(
+        h.query_by_label_contains("computing the exact dimension")
+            .is_none()
+    );
+    let v = h.state_mut().tri_report().unwrap();
+    assert!(v.current);
+    let rep = v.entry.unwrap();
+    let rep = rep.report.as_ref().unwrap();
+    assert_eq!((rep.dimension(), rep.farin), (7, Some(6)));
+    // Back to a space computed before: from the cache, at once (no worker).
+    h.state_mut().tri_set_smoothness(0);
+    wait_for_dimension(&mut h);
+    h.state_mut().tri_set_smoothness(1);
+    let v = h.state_mut().tri_report().unwrap();
+    assert!(v.current && !h.state().tri_report_busy(), "cached");
+    // A jittered 7 × 7 grid (about 70 triangles) of degree 8: 45 local ordinates per triangle,
+    // over the core's limit of 3000; the
+    // panel says so, naming the size and the limit (the same message as `blossom dimension`).
+    let mut pts = Vec::new();
+    for i in 0..7 {
+        for j in 0..7 {
+            let jx = 0.011 * (((i * 7 + j) * 37 % 11) as f64 - 5.0);
+            let jy = 0.013 * (((i * 5 + j * 3) * 17 % 7) as f64 - 3.0);
+            pts.push(format!("[{},{}]", i as f64 / 6.0 + jx, j as f64 / 6.0 + jy));
+        }
+    }
+    let text = format!(
+        r#"{{"version":1,"triangulations":[{{"points":[{}],"degree":8,"smoothness":0}}]}}"#,
+        pts.join(",")
+    );
+    let doc = blossom_app::document::Document::from_json(&text).unwrap();
+    let nt = doc.triangulations[0].effective_triangles().unwrap().len();
+    assert!(nt * 45 > 3000, "{nt} triangles");
+    h.state_mut().set_document(doc, None);
+    h.state_mut().doc.view.workspace = Workspace::Triangles;
+    wait_for_dimension(&mut h);
+    h.get_by_label_contains(&format!("{nt} triangle(s) of degree 8"));
+    h.get_by_label_contains(&format!(
+        "local ordinates {} exceeds the limit 3000",
+        nt * 45
+    ));
 }
 
 #[test]

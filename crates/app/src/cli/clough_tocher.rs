@@ -32,11 +32,9 @@ use super::{CliError, timed, with_timing};
 use crate::format::{FormatError, Num, nums_f64, rows_f64};
 use blossom::glam::DVec2;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
-use blossom::triangle::clough_tocher::{CloughTocher, Scheme};
+use blossom::triangle::clough_tocher::{CloughTocher, GradientMethod, Scheme, VertexEstimate};
 use blossom::triangle::mesh::Triangulation;
-use blossom::triangle::scattered::{
-    Jet, Source, local_gradients, local_jets, min_energy_gradients,
-};
+use blossom::triangle::scattered::{Jet, Source};
 use serde::Deserialize;
 use serde_json::{Map, Value, json};
 use std::collections::HashMap;
@@ -118,15 +116,6 @@ fn edge_key(k: &str) -> Result<(usize, usize), CliError> {
     let a: usize = a.trim().parse().map_err(|_| bad())?;
     let b: usize = b.trim().parse().map_err(|_| bad())?;
     Ok((a.min(b), a.max(b)))
-}
-
-fn adjacency(tri: &Triangulation) -> Vec<Vec<usize>> {
-    let mut adj = vec![Vec::new(); tri.points().len()];
-    for e in tri.edges() {
-        adj[e.a].push(e.b);
-        adj[e.b].push(e.a);
-    }
-    adj
 }
 
 /// Runs the subcommand on the JSON input `text`.
@@ -256,15 +245,13 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
                 let jets = match (&given_jets, &values) {
                     (Some(j), _) => j.clone(),
                     (None, Some(vals)) => {
-                        let mut jets = local_jets(&points, vals, &adjacency(&tri), 3)?;
-                        if let Some(g) = &gradients {
-                            for (j, gr) in jets.iter_mut().zip(g) {
-                                let mut d = j.partials().to_vec();
-                                d[1] = gr.x;
-                                d[2] = gr.y;
-                                *j = Jet::new(3, d)?;
-                            }
-                        }
+                        let (jets, _) = CloughTocher::vertex_jets(
+                            &tri,
+                            vals,
+                            gradients.as_deref(),
+                            Scheme::C2,
+                            GradientMethod::Global,
+                        )?;
                         extra.insert(
                             "jet_estimate".into(),
                             json!({"method": "local cubic least squares"}),
@@ -301,29 +288,34 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
                 CloughTocher::c2(&tri, &jets, &second)?
             } else {
                 let vals = values.as_ref().expect("checked above");
-                let grads = match &gradients {
-                    Some(g) => g.clone(),
-                    None if local => {
+                let method = if local {
+                    GradientMethod::Local
+                } else {
+                    GradientMethod::Global
+                };
+                let (jets, how) = CloughTocher::vertex_jets(
+                    &tri,
+                    vals,
+                    gradients.as_deref(),
+                    Scheme::C1(rule),
+                    method,
+                )?;
+                match how {
+                    VertexEstimate::Local => {
                         extra.insert("gradient_estimate".into(), json!({"method": "local"}));
-                        local_gradients(&points, vals, &adjacency(&tri))?
                     }
-                    None => {
-                        let edges: Vec<[usize; 2]> =
-                            tri.edges().iter().map(|e| [e.a, e.b]).collect();
-                        let g = min_energy_gradients(&points, vals, &edges)?;
+                    VertexEstimate::Global {
+                        iterations,
+                        residual,
+                    } => {
                         extra.insert(
                             "gradient_estimate".into(),
-                            json!({"method": "global", "iterations": g.iterations,
-                                   "relative_residual": g.residual}),
+                            json!({"method": "global", "iterations": iterations,
+                                   "relative_residual": residual}),
                         );
-                        g.gradients
                     }
-                };
-                let jets: Vec<Jet> = vals
-                    .iter()
-                    .zip(&grads)
-                    .map(|(v, g)| Jet::linear(*v, *g))
-                    .collect();
+                    VertexEstimate::Given | VertexEstimate::LocalCubic => {}
+                }
                 let eg = match (&edge_grads, rule) {
                     (Some(m), EdgeRule::Data) => {
                         let mut out = Vec::with_capacity(tri.edges().len());

@@ -13,23 +13,16 @@
 
 use super::{CliError, timed, with_timing};
 use crate::format::{FormatError, Num, parse};
-use blossom::triangle::dimension::{DimensionReport, SplineSpace};
+use blossom::triangle::dimension::{DimensionReport, SplineSpace, check_exact_size};
 use blossom::triangle::mesh::Triangulation;
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-/// The largest C^r system that `dimension` solves exactly: at most this many local ordinates,
-/// #triangles · (n+1)(n+2)/2 (the unknowns before C⁰ identification; the conditions are fewer).
-///
-/// The exact rank is fraction-free Gaussian elimination on big integers that grow with every
-/// elimination step, so the cost grows much faster than the system, and most with the
-/// smoothness r. Measured with the debug build on the shared 2-core machine (load ≈ 8): the
-/// 3-triangle Clough–Tocher split with r = n − 1 takes 1.0 s at n = 20, 6.3 s at n = 30 and
-/// 11.8 s at n = 34 (1890 local ordinates); 72 triangles of degree 5 (1512) take 4.0 s with
-/// r = 4 and 0.08 s with r = 2; 18 triangles of degree 11, r = 9 (1404) 9.6 s. Extrapolated,
-/// the worst accepted input stays under about a minute. A larger space is refused, before any
-/// work, with [`blossom::Error::TooLarge`] naming this limit.
-pub const MAX_EXACT_ORDINATES: usize = 3_000;
+/// The largest C^r system that `dimension` solves exactly (the core's limit, one home for the
+/// CLI and the editor; see [`blossom::triangle::dimension::MAX_EXACT_ORDINATES`] for the
+/// measurements behind it). A larger space is refused, before any work, with
+/// [`blossom::Error::TooLarge`] naming the size.
+pub use blossom::triangle::dimension::MAX_EXACT_ORDINATES;
 
 #[derive(Debug, Deserialize)]
 struct Input {
@@ -63,27 +56,10 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
         }
     }
     // Checked before any work: the space itself allocates per local ordinate.
-    let local = (input.degree.checked_add(1))
-        .and_then(|a| a.checked_mul(input.degree.checked_add(2)?))
-        .map(|c| c / 2)
-        .and_then(|c| c.checked_mul(input.triangles.len()))
-        .unwrap_or(usize::MAX);
-    if local > MAX_EXACT_ORDINATES && input.degree <= blossom::bernstein::MAX_DEGREE {
-        return Err(blossom::Error::too_large(
-            format!(
-                "exact dimension: {} triangle(s) of degree {} give a C^r system whose number of \
-                 local ordinates",
-                input.triangles.len(),
-                input.degree
-            ),
-            local,
-            MAX_EXACT_ORDINATES,
-        )
-        .into());
-    }
+    check_exact_size(input.triangles.len(), input.degree)?;
     let mesh = Triangulation::new_exact(pts, input.triangles.clone())?;
     let space = SplineSpace::new(mesh, input.degree, input.smoothness)?;
-    let (rep, timing) = timed(repeat, || Ok::<_, CliError>(space.report()))?;
+    let (rep, timing) = timed(repeat, || Ok::<_, CliError>(space.exact_report()?))?;
     Ok(with_timing(report_json(&space, &rep), timing))
 }
 

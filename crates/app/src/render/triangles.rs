@@ -35,7 +35,7 @@ use blossom::triangle::clough_tocher::{CloughTocher, Scheme};
 use blossom::triangle::continuity::{ContinuityReport, check_continuity};
 use blossom::triangle::dimension::SplineSpace;
 use blossom::triangle::mesh;
-use blossom::triangle::scattered::{Jet, Source, local_jets, min_energy_gradients};
+use blossom::triangle::scattered::Source;
 use blossom::triangle::{Bary, TrianglePatch, index_of, multi_indices};
 
 /// Subdivisions per edge of a patch's surface mesh.
@@ -170,7 +170,8 @@ impl TriangleModel {
 /// The Clough–Tocher interpolant of a triangulation's settings: every datum from the test
 /// function when there is one (`CloughTocher::from_source`), else the vertex values with the
 /// given gradients or, for C¹, gradients by the global minimum-energy method, for C² 3-jets by
-/// local cubic least squares (the estimates of `blossom clough-tocher`).
+/// local cubic least squares (`CloughTocher::from_values`, the one home of these estimates,
+/// shared with `blossom clough-tocher`).
 pub fn clough_tocher(t: &Triangulation, mesh: &mesh::Triangulation) -> Result<CtModel, SceneError> {
     let what = "clough_tocher";
     let Some(ct) = &t.clough_tocher else {
@@ -180,12 +181,11 @@ pub fn clough_tocher(t: &Triangulation, mesh: &mesh::Triangulation) -> Result<Ct
         .test_function()
         .map_err(|e| serr(&format!("{what}.source"), e))?;
     let rule = ct.edge_rule().rule();
-    let pts = mesh.points();
+    let scheme = match ct.scheme {
+        CtScheme::C1 => Scheme::C1(rule),
+        CtScheme::C2 => Scheme::C2,
+    };
     let interp = if let Some(src) = &source {
-        let scheme = match ct.scheme {
-            CtScheme::C1 => Scheme::C1(rule),
-            CtScheme::C2 => Scheme::C2,
-        };
         CloughTocher::from_source(mesh, src, scheme).map_err(|e| serr(what, e))?
     } else {
         let values = t
@@ -196,44 +196,9 @@ pub fn clough_tocher(t: &Triangulation, mesh: &mesh::Triangulation) -> Result<Ct
                 .map(|r| DVec2::new(r[0].to_f64(), r[1].to_f64()))
                 .collect()
         });
-        let edges: Vec<[usize; 2]> = mesh.edges().iter().map(|e| [e.a, e.b]).collect();
-        match ct.scheme {
-            CtScheme::C1 => {
-                let grads = match given {
-                    Some(g) => g,
-                    None => {
-                        min_energy_gradients(pts, &values, &edges)
-                            .map_err(|e| serr(&format!("{what}.gradients"), e))?
-                            .gradients
-                    }
-                };
-                let jets: Vec<Jet> = values
-                    .iter()
-                    .zip(&grads)
-                    .map(|(v, g)| Jet::linear(*v, *g))
-                    .collect();
-                CloughTocher::c1(mesh, &jets, rule, None).map_err(|e| serr(what, e))?
-            }
-            CtScheme::C2 => {
-                let mut adj = vec![Vec::new(); pts.len()];
-                for [a, b] in &edges {
-                    adj[*a].push(*b);
-                    adj[*b].push(*a);
-                }
-                let mut jets = local_jets(pts, &values, &adj, 3).map_err(|e| serr(what, e))?;
-                if let Some(g) = given {
-                    for (j, gr) in jets.iter_mut().zip(g) {
-                        let mut d = j.partials().to_vec();
-                        d[1] = gr.x;
-                        d[2] = gr.y;
-                        *j = Jet::new(3, d).map_err(|e| serr(what, e))?;
-                    }
-                }
-                let second =
-                    CloughTocher::edge_second_from_jets(mesh, &jets).map_err(|e| serr(what, e))?;
-                CloughTocher::c2(mesh, &jets, &second).map_err(|e| serr(what, e))?
-            }
-        }
+        CloughTocher::from_values(mesh, &values, given.as_deref(), scheme, Default::default())
+            .map_err(|e| serr(what, e))?
+            .0
     };
     let reference = ct
         .error_reference()

@@ -219,6 +219,46 @@ trait Scalar: Num + Clone + Neg<Output = Self> + FromPrimitive {}
 impl Scalar for f64 {}
 impl Scalar for BigRational {}
 
+/// The largest C^r system whose dimension is computed exactly: at most this many local
+/// ordinates, #triangles · (n+1)(n+2)/2 (the unknowns before C⁰ identification; the
+/// conditions are fewer).
+///
+/// The exact rank ([`SplineSpace::analyze`]) is fraction-free Gaussian elimination on big
+/// integers that grow with every elimination step, so the cost grows much faster than the
+/// system, and most with the smoothness r. Measured with the debug build on a shared 2-core
+/// machine (load ≈ 8): the 3-triangle Clough–Tocher split with r = n − 1 takes 1.0 s at n = 20,
+/// 6.3 s at n = 30 and 11.8 s at n = 34 (1890 local ordinates); 72 triangles of degree 5
+/// (1512) take 4.0 s with r = 4 and 0.08 s with r = 2; 18 triangles of degree 11, r = 9
+/// (1404) 9.6 s. Extrapolated, the worst accepted input stays under about a minute. The one
+/// home of this limit: `blossom dimension` and the editor's dimension panel both check it
+/// with [`check_exact_size`] (through [`SplineSpace::exact_report`]).
+pub const MAX_EXACT_ORDINATES: usize = 3_000;
+
+/// Checks, before any work, that the exact dimension of degree-n splines over `triangles`
+/// triangles is within [`MAX_EXACT_ORDINATES`]; returns the number of local ordinates
+/// #triangles · (n+1)(n+2)/2. A degree above the degree limit is that error
+/// ([`check_degree`]); a larger system is [`Error::TooLarge`] naming the triangles, the degree
+/// and the size.
+pub fn check_exact_size(triangles: usize, n: usize) -> Result<usize> {
+    check_degree("spline degree", n)?;
+    let local = (n + 1)
+        .checked_mul(n + 2)
+        .map(|c| c / 2)
+        .and_then(|c| c.checked_mul(triangles))
+        .unwrap_or(usize::MAX);
+    if local > MAX_EXACT_ORDINATES {
+        return Err(Error::too_large(
+            format!(
+                "exact dimension: {triangles} triangle(s) of degree {n} give a C^r system whose \
+                 number of local ordinates"
+            ),
+            local,
+            MAX_EXACT_ORDINATES,
+        ));
+    }
+    Ok(local)
+}
+
 /// The C^r spline space S_n^r over a triangulation (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct SplineSpace {
@@ -596,6 +636,13 @@ impl SplineSpace {
     pub fn report(&self) -> DimensionReport {
         let a = self.analyze();
         DimensionReport::new(&self.mesh, self.n, self.r, a)
+    }
+
+    /// [`Self::report`] after [`check_exact_size`]: the exact dimension of a space within
+    /// [`MAX_EXACT_ORDINATES`], else the size error (before any elimination).
+    pub fn exact_report(&self) -> Result<DimensionReport> {
+        check_exact_size(self.mesh.triangles().len(), self.n)?;
+        Ok(self.report())
     }
 }
 

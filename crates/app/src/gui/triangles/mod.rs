@@ -19,6 +19,7 @@
 //! (degree elevation), lowering it keeps the heights at the vertices.
 
 mod panel;
+mod worker;
 
 use super::EditorApp;
 use super::dl_view::{self, DlView, Navigation, PlaneNav, from_color32};
@@ -26,10 +27,11 @@ use crate::document::{Document, Triangulation};
 use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement, View};
 use crate::render::triangles::{DrawOptions, Drawn, TriangleModel, draw};
 use blossom::glam::{DVec2, DVec3};
-use blossom::triangle::dimension::{DimensionReport, Projector, SplineSpace};
+use blossom::triangle::dimension::{Projector, SplineSpace};
 use eframe::egui::{self, Rect};
 
 pub use panel::{Example, TEST_FUNCTIONS};
+pub use worker::{ReportEntry, ReportView};
 
 /// What a click in the plane view does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -58,15 +60,6 @@ enum Drag {
 struct ModelCache {
     key: Triangulation,
     model: Result<TriangleModel, String>,
-}
-
-/// The exact dimension report and the determining set of (mesh, n, r), rebuilt when one of
-/// them changes (not when ordinates move).
-#[derive(Debug)]
-struct ReportCache {
-    key: (Vec<Vec<crate::format::Num>>, Vec<[usize; 3]>, usize, usize),
-    report: Result<DimensionReport, String>,
-    free: Option<Vec<bool>>,
 }
 
 /// The state of the triangles workspace.
@@ -98,7 +91,7 @@ pub struct TrianglesState {
     drag: Option<Drag>,
     drag_before: Option<Document>,
     model: Option<ModelCache>,
-    report: Option<ReportCache>,
+    report: worker::DimensionWorker,
     projector: Option<(ReportKey, Projector)>,
     seed: u64,
     /// The last frame's plane projector (where world points of the plane view were drawn).
@@ -107,7 +100,7 @@ pub struct TrianglesState {
     pub view_projector: Option<dl_view::ScreenProjector>,
 }
 
-type ReportKey = (Vec<Vec<crate::format::Num>>, Vec<[usize; 3]>, usize, usize);
+use worker::ReportKey;
 
 impl Default for TrianglesState {
     fn default() -> Self {
@@ -127,7 +120,7 @@ impl Default for TrianglesState {
             drag: None,
             drag_before: None,
             model: None,
-            report: None,
+            report: worker::DimensionWorker::default(),
             projector: None,
             seed: 1,
             plane_projector: None,
@@ -180,28 +173,18 @@ impl EditorApp {
         self.triangles.model.as_ref()?.model.as_ref().ok()
     }
 
-    /// The exact dimension report of the active space S_n^r (cached on mesh, n and r).
-    pub fn tri_report(&mut self) -> Option<&Result<DimensionReport, String>> {
-        let t = self.tri()?;
-        let key = report_key(t)?;
-        if self.triangles.report.as_ref().is_none_or(|c| c.key != key) {
-            let report = t
-                .exact_mesh()
-                .map_err(|e| e.to_string())
-                .and_then(|m| SplineSpace::new(m, key.2, key.3).map_err(|e| e.to_string()))
-                .map(|s| s.report());
-            let free = report.as_ref().ok().map(|r| {
-                let mut f = vec![false; r.analysis.ordinates];
-                for &id in &r.analysis.determining_set {
-                    if let Some(x) = f.get_mut(id) {
-                        *x = true;
-                    }
-                }
-                f
-            });
-            self.triangles.report = Some(ReportCache { key, report, free });
-        }
-        self.triangles.report.as_ref().map(|c| &c.report)
+    /// The exact dimension report of the active space S_n^r: cached on (mesh, n, r), else
+    /// requested from a worker thread (then the last result is returned, not current, until
+    /// the new one arrives; see [`worker`]). `None` without patches.
+    pub fn tri_report(&mut self) -> Option<ReportView> {
+        let t = self.tri()?.clone();
+        let key = report_key(&t)?;
+        Some(self.triangles.report.get(key, &t))
+    }
+
+    /// Whether an exact dimension is being computed on a worker thread.
+    pub fn tri_report_busy(&self) -> bool {
+        self.triangles.report.busy()
     }
 
     /// The least-change projector onto the active C^r space (cached on mesh, n and r).
@@ -545,6 +528,11 @@ impl EditorApp {
         let right = Rect::from_min_max(egui::pos2(left.right() + gap, rect.top()), rect.max);
         self.plane_view(ui, left);
         self.tri_view3d(ui, right);
+        if self.tri_report_busy() {
+            // Look for the worker's answer (the panel may be hidden).
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(50));
+        }
         ui.allocate_rect(rect, egui::Sense::hover());
     }
 
@@ -932,8 +920,10 @@ impl EditorApp {
             .as_ref()
             .is_some_and(|t| t.display.free && t.degree.is_some())
         {
-            self.tri_report();
-            self.triangles.report.as_ref().and_then(|c| c.free.clone())
+            self.tri_report()
+                .filter(|v| v.current)
+                .and_then(|v| v.entry)
+                .and_then(|e| e.free.clone())
         } else {
             None
         };

@@ -8,6 +8,7 @@ use crate::document::{
 use crate::format::{Num, ObjectJson, TensorJson};
 use crate::gui::EditorApp;
 use blossom::glam::DVec2;
+use blossom::triangle::dimension::DimensionReport;
 use blossom::triangle::scattered::Source;
 use eframe::egui;
 
@@ -503,48 +504,23 @@ impl EditorApp {
     }
 
     fn dimension_panel(&mut self, ui: &mut egui::Ui) {
-        let Some(rep) = self.tri_report() else { return };
-        let rep = match rep {
-            Ok(r) => r.clone(),
+        let Some(view) = self.tri_report() else {
+            return;
+        };
+        if !view.current {
+            ui.horizontal(|ui| {
+                spinner(ui);
+                ui.label("computing the exact dimension…");
+            });
+        }
+        let Some(entry) = view.entry else { return };
+        // The previous space's numbers stay, greyed, until the new ones arrive.
+        ui.add_enabled_ui(view.current, |ui| match &entry.report {
+            Ok(rep) => dimension_rows(ui, rep),
             Err(e) => {
                 ui.colored_label(egui::Color32::from_rgb(220, 60, 60), e.clone());
-                return;
             }
-        };
-        let d = rep.dimension() as i64;
-        let red = egui::Color32::from_rgb(220, 60, 60);
-        ui.label(format!(
-            "dim S_{}^{} = {d} (exact rank: {} ordinates, {} conditions, rank {})",
-            rep.degree,
-            rep.smoothness,
-            rep.analysis.ordinates,
-            rep.analysis.conditions,
-            rep.analysis.rank
-        ));
-        let row = |ui: &mut egui::Ui, name: String, v: Option<i64>| match v {
-            Some(v) if v != d => {
-                ui.colored_label(red, format!("{name}: {v} ≠ {d}"));
-            }
-            Some(v) => {
-                ui.label(format!("{name}: {v}"));
-            }
-            None => {
-                ui.label(format!("{name}: does not apply"));
-            }
-        };
-        row(ui, format!("Farin ({})", rep.farin_formula), rep.farin);
-        row(ui, "Farin, printed Theorem 6".into(), rep.farin_printed);
-        row(ui, "Schumaker's lower bound".into(), rep.lower_bound);
-        if !rep.topology.excluded_vertices.is_empty() {
-            ui.colored_label(
-                red,
-                format!(
-                    "vertices {:?}: a convex quadrilateral with both diagonals (excluded by \
-                     Theorem 11)",
-                    rep.topology.excluded_vertices
-                ),
-            );
-        }
+        });
     }
 
     fn ct_panel(&mut self, ui: &mut egui::Ui, t: &Triangulation) {
@@ -756,4 +732,65 @@ impl EditorApp {
 
 fn source_eq(v: &serde_json::Value, text: &str) -> bool {
     serde_json::from_str::<serde_json::Value>(text).is_ok_and(|w| w == *v)
+}
+
+/// The exact dimension beside Farin's counts and the lower bound (disagreements in red).
+fn dimension_rows(ui: &mut egui::Ui, rep: &DimensionReport) {
+    let d = rep.dimension() as i64;
+    let red = egui::Color32::from_rgb(220, 60, 60);
+    ui.label(format!(
+        "dim S_{}^{} = {d} (exact rank: {} ordinates, {} conditions, rank {})",
+        rep.degree,
+        rep.smoothness,
+        rep.analysis.ordinates,
+        rep.analysis.conditions,
+        rep.analysis.rank
+    ));
+    let row = |ui: &mut egui::Ui, name: String, v: Option<i64>| match v {
+        Some(v) if v != d => {
+            ui.colored_label(red, format!("{name}: {v} ≠ {d}"));
+        }
+        Some(v) => {
+            ui.label(format!("{name}: {v}"));
+        }
+        None => {
+            ui.label(format!("{name}: does not apply"));
+        }
+    };
+    row(ui, format!("Farin ({})", rep.farin_formula), rep.farin);
+    row(ui, "Farin, printed Theorem 6".into(), rep.farin_printed);
+    row(ui, "Schumaker's lower bound".into(), rep.lower_bound);
+    if !rep.topology.excluded_vertices.is_empty() {
+        ui.colored_label(
+            red,
+            format!(
+                "vertices {:?}: a convex quadrilateral with both diagonals (excluded by \
+                 Theorem 11)",
+                rep.topology.excluded_vertices
+            ),
+        );
+    }
+}
+
+/// A small turning arc (egui's spinner asks for an immediate repaint every frame; this one
+/// repaints at about 30 Hz, and only while something is computed).
+fn spinner(ui: &mut egui::Ui) {
+    let size = ui.text_style_height(&egui::TextStyle::Body);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::hover());
+    let t = ui.input(|i| i.time);
+    let c = rect.center();
+    let r = size * 0.4;
+    let start = (t * 5.0) % std::f64::consts::TAU;
+    let pts: Vec<egui::Pos2> = (0..=16)
+        .map(|k| {
+            let a = start + k as f64 / 16.0 * 4.5;
+            c + egui::vec2(a.cos() as f32, a.sin() as f32) * r
+        })
+        .collect();
+    ui.painter().add(egui::Shape::line(
+        pts,
+        egui::Stroke::new(2.0, ui.visuals().strong_text_color()),
+    ));
+    ui.ctx()
+        .request_repaint_after(std::time::Duration::from_millis(33));
 }

@@ -11,7 +11,7 @@ use super::c1::{C1Data, C1Split, EdgeDatum, EdgeRule, sub_barycentric};
 use super::c2::{C2Data, C2Edge, C2Split};
 use super::{centroid, check_triangle};
 use crate::triangle::mesh::Triangulation;
-use crate::triangle::scattered::{Jet, Source};
+use crate::triangle::scattered::{Jet, Source, local_gradients, local_jets, min_energy_gradients};
 use crate::triangle::{Domain, TrianglePatch, ordinate_count};
 use crate::{Error, Result};
 use glam::{DVec2, DVec3};
@@ -198,7 +198,142 @@ fn other_triangle(tri: &Triangulation, e: usize, t: usize) -> Option<usize> {
     }
 }
 
+/// How [`CloughTocher::vertex_jets`] estimates C¹ vertex gradients that are not given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum GradientMethod {
+    /// The global minimum-energy gradients ([`min_energy_gradients`]; Nielson 1983).
+    #[default]
+    Global,
+    /// The local least-squares plane through each vertex ([`local_gradients`]).
+    Local,
+}
+
+/// How [`CloughTocher::vertex_jets`] obtained the vertex data.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VertexEstimate {
+    /// C¹ with every gradient given.
+    Given,
+    /// C¹, minimum-energy gradients: conjugate-gradient iterations and the final relative
+    /// residual.
+    Global {
+        /// Iterations used.
+        iterations: usize,
+        /// Final relative residual.
+        residual: f64,
+    },
+    /// C¹, local least-squares planes.
+    Local,
+    /// C², local cubic least-squares fits ([`local_jets`] of order 3); given gradients replace
+    /// the fitted first derivatives.
+    LocalCubic,
+}
+
+/// The neighbours of every point along the edges of `tri` (in edge order).
+fn adjacency(tri: &Triangulation) -> Vec<Vec<usize>> {
+    let mut adj = vec![Vec::new(); tri.points().len()];
+    for e in tri.edges() {
+        adj[e.a].push(e.b);
+        adj[e.b].push(e.a);
+    }
+    adj
+}
+
 impl CloughTocher {
+    /// The vertex jets of a Clough–Tocher interpolant of scattered `values` (one per point of
+    /// `tri`), the one home of this estimation for `blossom clough-tocher` and the editor:
+    ///
+    /// * C¹ (`scheme` [`Scheme::C1`]): order-1 jets (value, gradient); the gradients are
+    ///   `gradients` when given, else estimated by `method`;
+    /// * C²: order-3 jets from local cubic least-squares fits ([`local_jets`]), exact for cubic
+    ///   data where the fit is unique; given `gradients` replace the fitted first derivatives.
+    pub fn vertex_jets(
+        tri: &Triangulation,
+        values: &[f64],
+        gradients: Option<&[DVec2]>,
+        scheme: Scheme,
+        method: GradientMethod,
+    ) -> Result<(Vec<Jet>, VertexEstimate)> {
+        let pts = tri.points();
+        if values.len() != pts.len() {
+            return Err(Error::count(
+                "values (one per point)",
+                pts.len(),
+                values.len(),
+            ));
+        }
+        if let Some(g) = gradients {
+            if g.len() != pts.len() {
+                return Err(Error::count(
+                    "gradients (one per point)",
+                    pts.len(),
+                    g.len(),
+                ));
+            }
+            crate::error::check_finite("gradients", g.iter().flat_map(|g| [g.x, g.y]))?;
+        }
+        match scheme {
+            Scheme::C1(_) => {
+                let (grads, how) = match (gradients, method) {
+                    (Some(g), _) => (g.to_vec(), VertexEstimate::Given),
+                    (None, GradientMethod::Local) => (
+                        local_gradients(pts, values, &adjacency(tri))?,
+                        VertexEstimate::Local,
+                    ),
+                    (None, GradientMethod::Global) => {
+                        let edges: Vec<[usize; 2]> =
+                            tri.edges().iter().map(|e| [e.a, e.b]).collect();
+                        let g = min_energy_gradients(pts, values, &edges)?;
+                        let how = VertexEstimate::Global {
+                            iterations: g.iterations,
+                            residual: g.residual,
+                        };
+                        (g.gradients, how)
+                    }
+                };
+                let jets = values
+                    .iter()
+                    .zip(&grads)
+                    .map(|(v, g)| Jet::linear(*v, *g))
+                    .collect();
+                Ok((jets, how))
+            }
+            Scheme::C2 => {
+                let mut jets = local_jets(pts, values, &adjacency(tri), 3)?;
+                if let Some(g) = gradients {
+                    for (j, gr) in jets.iter_mut().zip(g) {
+                        let mut d = j.partials().to_vec();
+                        d[1] = gr.x;
+                        d[2] = gr.y;
+                        *j = Jet::new(3, d)?;
+                    }
+                }
+                Ok((jets, VertexEstimate::LocalCubic))
+            }
+        }
+    }
+
+    /// The interpolant of scattered `values` with the vertex data of [`Self::vertex_jets`]
+    /// and the edge data of the scheme: C¹ by the edge rule (which cannot be
+    /// [`EdgeRule::Data`]: there are no edge data), C² from the jets
+    /// ([`Self::edge_second_from_jets`]).
+    pub fn from_values(
+        tri: &Triangulation,
+        values: &[f64],
+        gradients: Option<&[DVec2]>,
+        scheme: Scheme,
+        method: GradientMethod,
+    ) -> Result<(Self, VertexEstimate)> {
+        let (jets, how) = Self::vertex_jets(tri, values, gradients, scheme, method)?;
+        let ct = match scheme {
+            Scheme::C1(rule) => Self::c1(tri, &jets, rule, None)?,
+            Scheme::C2 => {
+                let second = Self::edge_second_from_jets(tri, &jets)?;
+                Self::c2(tri, &jets, &second)?
+            }
+        };
+        Ok((ct, how))
+    }
+
     /// The C¹ interpolant (Fig. 9) over `tri` from vertex jets (order ≥ 1, one per point) and
     /// the edge rule; `edge_gradients` (one per edge of [`Triangulation::edges`], the
     /// gradient at the edge midpoint) is required for [`EdgeRule::Data`].

@@ -22,7 +22,7 @@ pub mod interp;
 
 pub use c1::{C1Data, C1Split, C1Step};
 pub use c2::{C2Data, C2Split, C2Step};
-pub use interp::{CloughTocher, Outside, Scheme};
+pub use interp::{CloughTocher, GradientMethod, Outside, Scheme, VertexEstimate};
 
 use super::scattered::Jet;
 use crate::bernstein::binomial;

@@ -552,3 +552,72 @@ fn c2_is_invariant_under_scaling_of_the_plane() {
         assert!((va - vb).abs() < 1e-8 * (1.0 + va.abs()), "{va} vs {vb}");
     }
 }
+
+#[test]
+fn from_values_estimates_the_vertex_data_with_the_precision_of_each_method() {
+    let tri = Triangulation::delaunay(scattered(40, 7)).unwrap();
+    let pts = tri.points();
+    let lin = Source::Polynomial(vec![(1.0, 0, 0), (-0.5, 1, 0), (2.0, 0, 1)]);
+    let vals: Vec<f64> = pts.iter().map(|p| lin.value(*p)).collect();
+    // C¹, both gradient estimates reproduce linear data (value and gradient).
+    for (method, tag) in [
+        (GradientMethod::Global, "global"),
+        (GradientMethod::Local, "local"),
+    ] {
+        let scheme = Scheme::C1(EdgeRule::CentroidLinear);
+        let (ct, how) = CloughTocher::from_values(&tri, &vals, None, scheme, method).unwrap();
+        match (method, how) {
+            (GradientMethod::Global, VertexEstimate::Global { residual, .. }) => {
+                assert!(residual < 1e-8, "{residual}")
+            }
+            (GradientMethod::Local, VertexEstimate::Local) => {}
+            (_, h) => panic!("{tag}: {h:?}"),
+        }
+        let (ev, eg) = max_error(&ct, &lin, 8);
+        assert!(ev < 1e-11 && eg < 1e-10, "{tag}: {ev} {eg}");
+    }
+    // C¹ with the exact gradients of a quadratic and the normal-linear edge rule: quadratic
+    // precision (the normal derivative of a quadratic is linear along each edge).
+    let q = quadratic();
+    let qv: Vec<f64> = pts.iter().map(|p| q.value(*p)).collect();
+    let qg: Vec<DVec2> = pts.iter().map(|p| q.gradient(*p)).collect();
+    let scheme = Scheme::C1(EdgeRule::NormalLinear);
+    let (ct, how) =
+        CloughTocher::from_values(&tri, &qv, Some(&qg), scheme, GradientMethod::Global).unwrap();
+    assert_eq!(how, VertexEstimate::Given);
+    let (ev, eg) = max_error(&ct, &q, 9);
+    assert!(ev < 1e-12 && eg < 1e-11, "{ev} {eg}");
+    // C²: local cubic fits reproduce cubic data; given gradients replace the fitted ones.
+    let s = cubic();
+    let cv: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+    let (ct, how) =
+        CloughTocher::from_values(&tri, &cv, None, Scheme::C2, GradientMethod::Global).unwrap();
+    assert_eq!(how, VertexEstimate::LocalCubic);
+    let (ev, _) = max_error(&ct, &s, 10);
+    assert!(ev < 1e-8, "{ev}");
+    let off: Vec<DVec2> = pts.iter().map(|p| s.gradient(*p) + DVec2::X).collect();
+    let (jets, _) =
+        CloughTocher::vertex_jets(&tri, &cv, Some(&off), Scheme::C2, GradientMethod::Global)
+            .unwrap();
+    for (j, p) in jets.iter().zip(pts) {
+        assert!((j.gradient() - (s.gradient(*p) + DVec2::X)).length() < 1e-12);
+        assert!((j.partial(2, 0) - s.partial(*p, 2, 0)).abs() < 1e-6);
+    }
+    // Errors name the mismatch.
+    let e = CloughTocher::from_values(&tri, &vals[1..], None, Scheme::C2, GradientMethod::Local)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("values"), "{e}");
+    let e = CloughTocher::from_values(
+        &tri,
+        &vals,
+        Some(&qg[1..]),
+        Scheme::C1(EdgeRule::CentroidLinear),
+        GradientMethod::Local,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("gradients"), "{e}");
+    let scheme = Scheme::C1(EdgeRule::Data);
+    assert!(CloughTocher::from_values(&tri, &vals, None, scheme, GradientMethod::Global).is_err());
+}

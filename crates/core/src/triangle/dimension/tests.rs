@@ -539,3 +539,47 @@ fn bad_spaces_are_errors() {
     let sp = SplineSpace::new(m, 2, 1).unwrap();
     assert!(sp.patches(&[0.0; 3]).is_err());
 }
+
+#[test]
+fn the_exact_size_limit_names_the_size_and_is_checked_before_any_work() {
+    // 76·77/2 = 2926 local ordinates on one triangle: accepted; 78·79/2 = 3081: refused.
+    assert_eq!(check_exact_size(1, 75).unwrap(), 2926);
+    let e = check_exact_size(1, 77).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::TooLarge {
+                got: 3081,
+                limit: 3000,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let msg = e.to_string();
+    assert!(
+        msg.contains("1 triangle(s) of degree 77")
+            && msg.contains("local ordinates 3081 exceeds the limit 3000"),
+        "{msg}"
+    );
+    // Many small triangles count too (301 · 10 = 3010); an absurd degree is the degree limit
+    // (no overflow in the count).
+    let e = check_exact_size(301, 3).unwrap_err().to_string();
+    assert!(
+        e.contains("301 triangle(s) of degree 3") && e.contains("3010"),
+        "{e}"
+    );
+    let e = check_exact_size(usize::MAX, 5000).unwrap_err().to_string();
+    assert!(
+        e.contains("spline degree 5000 exceeds the limit 1000"),
+        "{e}"
+    );
+    let e = check_exact_size(usize::MAX / 2, 3).unwrap_err().to_string();
+    assert!(e.contains(&format!("{}", usize::MAX)), "{e}");
+    // exact_report checks first: the Clough–Tocher cell at n = 6 is within the limit.
+    let ct = SplineSpace::new(clough_tocher_split(), 6, 2).unwrap();
+    assert_eq!(ct.exact_report().unwrap().dimension(), 37);
+    let big = SplineSpace::new(clough_tocher_split(), 44, 1).unwrap(); // 3 · 1035 = 3105
+    let e = big.exact_report().unwrap_err().to_string();
+    assert!(e.contains("3105 exceeds the limit 3000"), "{e}");
+}
