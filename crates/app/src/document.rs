@@ -335,6 +335,21 @@ pub struct CurveNet {
     pub spline: Option<(usize, Vec<f64>)>,
 }
 
+/// The points and the weights of a `tensor` or `bspline` surface, to edit.
+type SurfaceRowsMut<'a> = (&'a mut Vec<Vec<Num>>, &'a mut Option<Vec<Num>>);
+
+/// The control points of a `tensor` or `bspline` surface as written in the document
+/// ([`Document::surface_control`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceControl<'a> {
+    /// The points, row-major.
+    pub points: &'a [Vec<Num>],
+    /// The weights of a rational net.
+    pub weights: Option<&'a [Num]>,
+    /// Points per row (the second direction).
+    pub cols: usize,
+}
+
 /// A B-spline surface read from a document, in `f64` (points row-major as for tensors).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SplineSurfaceNet {
@@ -366,6 +381,25 @@ impl SplineSurfaceNet {
             d(&self.knots.0, self.degree.0)?,
             d(&self.knots.1, self.degree.1)?,
         ))
+    }
+
+    /// One line for the status bar and the inspector: "B-spline surface: degree (p, q),
+    /// nu×nv points, cu×cv cells" (cells between knot lines), with ", rational" when weighted.
+    pub fn summary(&self) -> String {
+        let (nu, nv) = self.counts();
+        let (ku, kv) = self.knot_lines();
+        format!(
+            "B-spline surface: degree ({}, {}), {nu}×{nv} points, {}×{} cells{}",
+            self.degree.0,
+            self.degree.1,
+            ku.len() + 1,
+            kv.len() + 1,
+            if self.weights.is_some() {
+                ", rational"
+            } else {
+                ""
+            }
+        )
     }
 
     /// The distinct interior knots (knot lines) in u and v.
@@ -667,19 +701,88 @@ impl Document {
         })
     }
 
+    /// The control points and weights of the `tensor` or `bspline` surface `i` as written in
+    /// the file (exact numbers kept), with the number of points per row (`b_{i,j}` is
+    /// `points[i*cols + j]`, DESIGN.md §3). `None` for a triangle or a missing surface.
+    pub fn surface_control(&self, i: usize) -> Option<SurfaceControl<'_>> {
+        let (points, weights, cols) = match &self.surfaces.get(i)?.object {
+            ObjectJson::Tensor(t) => (&t.points, &t.weights, *t.degree.get(1)? + 1),
+            ObjectJson::Bspline(b) => (
+                &b.points,
+                &b.weights,
+                b.knots.get(1)?.len().checked_sub(*b.degree.get(1)? + 1)?,
+            ),
+            ObjectJson::Triangle(_) => return None,
+        };
+        Some(SurfaceControl {
+            points,
+            weights: weights.as_deref(),
+            cols: cols.max(1),
+        })
+    }
+
+    /// The points and weights of surface `i`, to edit.
+    fn surface_rows_mut(&mut self, i: usize) -> Option<SurfaceRowsMut<'_>> {
+        match &mut self.surfaces.get_mut(i)?.object {
+            ObjectJson::Tensor(t) => Some((&mut t.points, &mut t.weights)),
+            ObjectJson::Bspline(b) => Some((&mut b.points, &mut b.weights)),
+            ObjectJson::Triangle(_) => None,
+        }
+    }
+
     /// Writes control point `k` of the `tensor` or `bspline` surface `i` (keeps its
     /// dimension).
     pub fn set_surface_point(&mut self, i: usize, k: usize, p: DVec3) -> bool {
-        let points = match self.surfaces.get_mut(i).map(|s| &mut s.object) {
-            Some(ObjectJson::Tensor(t)) => &mut t.points,
-            Some(ObjectJson::Bspline(b)) => &mut b.points,
-            _ => return false,
-        };
-        let Some(row) = points.get_mut(k) else {
+        let Some(row) = self.surface_rows_mut(i).and_then(|(pts, _)| pts.get_mut(k)) else {
             return false;
         };
         let dim = row.len();
         *row = [p.x, p.y, p.z].into_iter().take(dim).map(num).collect();
+        true
+    }
+
+    /// Sets coordinate `coord` (0 = x, 1 = y, 2 = z) of control point `k` of the `tensor` or
+    /// `bspline` surface `i` to `value`, kept exact (the inspector's numeric editing). False
+    /// when there is no such point or coordinate.
+    pub fn set_surface_coordinate(&mut self, i: usize, k: usize, coord: usize, value: Num) -> bool {
+        match self
+            .surface_rows_mut(i)
+            .and_then(|(pts, _)| pts.get_mut(k)?.get_mut(coord))
+        {
+            Some(slot) => {
+                *slot = value;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Sets the weight of control point `k` of the rational `tensor` or `bspline` surface
+    /// `i`. Refused (false) for a polynomial surface, a missing point or a weight that is not
+    /// positive: a rational net needs positive weights (Lasser §IV).
+    pub fn set_surface_weight(&mut self, i: usize, k: usize, value: Num) -> bool {
+        if value.to_f64().is_nan() || value.to_f64() <= 0.0 {
+            return false;
+        }
+        match self
+            .surface_rows_mut(i)
+            .and_then(|(_, w)| w.as_mut()?.get_mut(k))
+        {
+            Some(slot) => {
+                *slot = value;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Makes the `tensor` or `bspline` surface `i` rational with all weights 1 (the same
+    /// surface), or polynomial (weights dropped). False for a triangle or a missing surface.
+    pub fn set_surface_rational(&mut self, i: usize, rational: bool) -> bool {
+        let Some((pts, w)) = self.surface_rows_mut(i) else {
+            return false;
+        };
+        *w = rational.then(|| vec![Num::Float(1.0); pts.len()]);
         true
     }
 
@@ -973,6 +1076,30 @@ mod tests {
         assert_eq!(d.curve_net(0).unwrap().degree(), 4);
         d.validate().unwrap();
         assert!(!d.set_curve_net(9, &c));
+        // Exact coordinates and weights of surface points.
+        let third = Num::Exact(num_rational::BigRational::new(1.into(), 3.into()));
+        assert!(d.set_surface_coordinate(0, 5, 1, third.clone()));
+        assert_eq!(d.surface_control(0).unwrap().points[5][1], third);
+        assert_eq!(d.surface_control(0).unwrap().cols, 4);
+        assert!(
+            !d.set_surface_coordinate(0, 5, 3, third.clone()),
+            "no 4th coordinate"
+        );
+        assert!(
+            !d.set_surface_weight(0, 5, Num::Float(2.0)),
+            "polynomial net"
+        );
+        assert!(d.set_surface_rational(0, true));
+        assert!(d.set_surface_weight(0, 5, Num::Float(2.0)));
+        assert!(
+            !d.set_surface_weight(0, 5, Num::Float(0.0)),
+            "weights are positive"
+        );
+        assert!(!d.set_surface_weight(0, 5, Num::Float(f64::NAN)));
+        assert_eq!(d.surface_net(0).unwrap().weights.unwrap()[5], 2.0);
+        d.validate().unwrap();
+        assert!(d.set_surface_rational(0, false));
+        assert!(d.surface_net(0).unwrap().weights.is_none());
         assert!(!d.set_surface_point(0, 99, DVec3::ZERO));
         // A B-spline curve: adding a point refits clamped uniform knots.
         c.spline = Some((2, uniform_clamped_knots(2, 5)));

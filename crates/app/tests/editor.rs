@@ -3,6 +3,7 @@
 
 use blossom::glam::DVec2;
 use blossom_app::document::Document;
+use blossom_app::format::Num;
 use blossom_app::gui::{DomainMap, EditorApp, examples};
 use eframe::egui::{Key, Modifiers, Pos2};
 mod common;
@@ -342,8 +343,7 @@ fn export_png_and_svg_render_the_view_from_the_display_list() {
 /// A bicubic B-spline surface with knot lines u = 1/2 and v = 1/2 and a cubic Bézier domain
 /// curve crossing both: the editor composes it exactly (Lasser §V, Theorem 6) into a B-spline
 /// of degree (3 + 3)·3 = 18 with C² breakpoints where it crosses the knot lines.
-#[test]
-fn bspline_surface_domain_curve_composes_exactly() {
+fn spline_surface_doc() -> Document {
     let mut pts = Vec::new();
     for i in 0..5 {
         for j in 0..5 {
@@ -360,7 +360,12 @@ fn bspline_surface_domain_curve_composes_exactly() {
           "points":[[0.1,0.2],[0.35,0.9],[0.7,0.05],[0.9,0.7]]}}}}]}}"#,
         pts.join(",")
     );
-    let doc = Document::from_json(&text).unwrap();
+    Document::from_json(&text).unwrap()
+}
+
+#[test]
+fn bspline_surface_domain_curve_composes_exactly() {
+    let doc = spline_surface_doc();
     let mut h = harness();
     h.state_mut().set_document(doc, None);
     h.run();
@@ -383,4 +388,160 @@ fn bspline_surface_domain_curve_composes_exactly() {
     h.get_by_label_contains("composed degree 18");
     // The surface's control points are handles in the 3-D view (5 × 5).
     assert_eq!(app.composer.meshes[0].points.len(), 33 * 33);
+}
+
+/// Types `text` into the inspector field labelled `label` (replacing what it shows) and
+/// presses Enter.
+fn type_into(h: &mut Harness<'_, EditorApp>, label: &str, text: &str) {
+    let field = h.get_by_label(label);
+    field.focus();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.run();
+    h.get_by_label(label).type_text(text);
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+}
+
+/// Coordinate `c` of control point `k` of surface 0 as written in the document.
+fn coordinate(doc: &Document, k: usize, c: usize) -> Num {
+    doc.surface_control(0).unwrap().points[k][c].clone()
+}
+
+/// Exact numeric editing of a B-spline surface's control point (issue #7): a fraction typed
+/// into the inspector is kept exact in the document, the surface and the composed curve
+/// follow, and each edit is one undo step.
+#[test]
+fn bspline_surface_point_is_edited_exactly_in_the_inspector() {
+    use blossom_app::gui::Selection;
+    use num_rational::BigRational;
+    let mut h = harness();
+    h.state_mut().set_document(spline_surface_doc(), None);
+    h.state_mut().selection = Some(Selection::SurfacePoint {
+        surface: 0,
+        point: 12,
+    });
+    h.run();
+    let original = h.state().doc.clone();
+    let mesh0 = h.state().composer.meshes[0].clone();
+    let curve0 = h.state().composer.curves[0].clone().unwrap();
+    h.get_by_label_contains("B-spline surface · b22");
+
+    type_into(&mut h, "z", "1/3");
+    let third = Num::Exact(BigRational::new(1.into(), 3.into()));
+    assert_eq!(coordinate(&h.state().doc, 12, 2), third);
+    // Nothing else changed: x and y of that point, every other point.
+    let mut expect = original.clone();
+    assert!(expect.set_surface_coordinate(0, 12, 2, third.clone()));
+    assert_eq!(h.state().doc, expect);
+    // The surface and the composed curve follow (the curve passes over the moved point's
+    // support), still exact.
+    assert_ne!(h.state().composer.meshes[0], mesh0);
+    let k = h.state().composer.curves[0].as_ref().unwrap();
+    assert_ne!(k.points, curve0.points);
+    assert!(k.deviation < 1e-12, "{}", k.deviation);
+    // The value reads back exactly through a save.
+    let again = Document::from_json(&h.state().doc.to_json()).unwrap();
+    assert_eq!(coordinate(&again, 12, 2), third);
+
+    // A second edit, then undo twice: one step each.
+    type_into(&mut h, "x", "0.625");
+    assert_eq!(coordinate(&h.state().doc, 12, 0), Num::Float(0.625));
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, expect);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, original);
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, expect);
+
+    // Rational: the checkbox adds weights 1, then the weight is edited; a weight that is not
+    // positive is refused with a message.
+    h.get_by_label("Rational (weights)").click();
+    h.run();
+    let w = |doc: &Document| doc.surface_control(0).unwrap().weights.unwrap()[12].clone();
+    assert_eq!(w(&h.state().doc), Num::Float(1.0));
+    type_into(&mut h, "weight", "5/2");
+    assert_eq!(w(&h.state().doc), Num::Float(2.5));
+    let rational = h.state().doc.clone();
+    type_into(&mut h, "weight", "-1");
+    assert_eq!(h.state().doc, rational);
+    assert!(h.state().message.as_ref().unwrap().error);
+    type_into(&mut h, "y", "two");
+    assert_eq!(h.state().doc, rational);
+    let m = h.state().message.as_ref().unwrap();
+    assert!(m.error && m.text.contains("not a number"), "{m:?}");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(w(&h.state().doc), Num::Float(1.0));
+}
+
+/// The same fields edit a Bézier surface's point (Lasser's outer map F of the default scene).
+#[test]
+fn bezier_surface_point_is_edited_exactly_in_the_inspector() {
+    use blossom_app::gui::Selection;
+    let mut h = harness();
+    h.state_mut().selection = Some(Selection::SurfacePoint {
+        surface: 0,
+        point: 5,
+    });
+    h.run();
+    type_into(&mut h, "z", "1/4");
+    assert_eq!(h.state().doc.surface_net(0).unwrap().points[5].z, 0.25);
+    let k = h.state().composer.curves[0].as_ref().unwrap();
+    assert_eq!(k.degree, 18);
+    assert!(k.deviation < 1e-12);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, Document::default_scene());
+}
+
+/// The editor's teaching overlay is `render::teaching`'s (one home): at the last stage the
+/// chosen B_R is drawn where the composition put that control point (Lasser Corollary 1,
+/// checked against `blossom::compose::compose` through the composer), and the de Casteljau
+/// point at t lies on the composed curve.
+#[test]
+fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
+    use blossom_app::render::{Color, Item};
+    let mut h = harness();
+    h.get_by_label("Teaching view (Lasser Figs. 2c-2f)").click();
+    h.run();
+    let tv = h
+        .state_mut()
+        .doc
+        .view
+        .teaching
+        .as_mut()
+        .expect("teaching on");
+    tv.stage = 99; // clamped to the last stage
+    tv.combination = 7;
+    tv.t = 0.3;
+    h.run();
+    let app = h.state();
+    let list = app.view3d_list(&eframe::egui::Visuals::dark());
+    let k = app.composer.curves[0].as_ref().unwrap();
+    let b7 = k.points[7];
+    let rose: Vec<_> = list
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Point { pos, radius, color } if *radius == 5.5 && *color == Color::ROSE => {
+                Some(*pos)
+            }
+            _ => None,
+        })
+        .collect();
+    assert_eq!(rose.len(), 1, "one B_R");
+    assert!((rose[0] - b7).length() < 1e-12, "{} vs {b7}", rose[0]);
+    // The de Casteljau point C(0.3): the last level, a single point of radius 4.5.
+    let c = blossom::curve::BezierCurve::new(k.points.clone())
+        .unwrap()
+        .eval(0.3);
+    let found = list.items.iter().any(|i| {
+        matches!(i, Item::Point { pos, radius, .. } if *radius == 4.5 && (*pos - c).length() < 1e-12)
+    });
+    assert!(found, "de Casteljau point at t = 0.3");
 }

@@ -6,21 +6,37 @@
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
-use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement};
-use blossom::Hom;
-use blossom::compose::{InnerMap, Teaching, teaching};
-use blossom::curve::BezierCurve;
+use crate::render::display_list::DisplayList;
+use crate::render::teaching::{self, TeachingPicture};
+use blossom::compose::{InnerMap, Teaching};
 use blossom::glam::DVec3;
 use blossom::tensor::TensorMap;
 use eframe::egui;
 
 /// Cached data of the teaching view (its settings live in the document's view settings).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct TeachingState {
     /// Animate the de Casteljau parameter.
     pub play: bool,
+    /// What the overlay draws besides the auxiliary points (Fig. 2d nets, Fig. 2f
+    /// combination, de Casteljau at t).
+    pub picture: TeachingPicture,
     key: Option<(crate::document::SurfaceNet, CurveNet)>,
     data: Option<Result<Teaching<DVec3>, String>>,
+}
+
+impl Default for TeachingState {
+    fn default() -> Self {
+        TeachingState {
+            play: false,
+            picture: TeachingPicture {
+                de_casteljau: true,
+                ..TeachingPicture::default()
+            },
+            key: None,
+            data: None,
+        }
+    }
 }
 
 impl EditorApp {
@@ -83,7 +99,7 @@ impl EditorApp {
     fn surface_inspector(&mut self, ui: &mut egui::Ui) {
         ui.strong("Surface");
         let Some(net) = self.doc.surface_net(0) else {
-            ui.label("no Bézier surface in this scene");
+            self.spline_surface_inspector(ui);
             return;
         };
         ui.label(format!(
@@ -122,20 +138,40 @@ impl EditorApp {
                 self.record(before);
             }
         });
-        let mut rational = net.weights.is_some();
+        self.rational_toggle(ui, net.weights.is_some());
+    }
+
+    /// A B-spline surface (Lasser §V): its degrees, knots and cells, and the rational toggle.
+    /// Its control points are dragged in the 3-D view and edited exactly below.
+    fn spline_surface_inspector(&mut self, ui: &mut egui::Ui) {
+        let Some(sp) = self.doc.spline_surface(0) else {
+            ui.label("no tensor-product surface in this scene");
+            return;
+        };
+        ui.label(sp.summary());
+        let fmt = |k: &[f64]| {
+            k.iter()
+                .map(|x| format!("{x:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        ui.label(format!(
+            "knots u: {}\nknots v: {}",
+            fmt(&sp.knots.0),
+            fmt(&sp.knots.1)
+        ));
+        self.rational_toggle(ui, sp.weights.is_some());
+    }
+
+    /// The rational checkbox of surface 0 (one undo step).
+    fn rational_toggle(&mut self, ui: &mut egui::Ui, mut rational: bool) {
         if ui
             .checkbox(&mut rational, "Rational (weights)")
             .on_hover_text("turning weights on starts with all weights 1 (the same surface)")
             .changed()
         {
             let before = self.doc.clone();
-            if let Some(Surface {
-                object: ObjectJson::Tensor(t),
-                ..
-            }) = self.doc.surfaces.get_mut(0)
-            {
-                t.weights = rational.then(|| vec![Num::Float(1.0); t.points.len()]);
-            }
+            self.doc.set_surface_rational(0, rational);
             self.record(before);
         }
     }
@@ -343,43 +379,79 @@ impl EditorApp {
                 }
             }
             Some(Selection::SurfacePoint { surface, point }) => {
-                let Some(net) = self.doc.surface_net(surface) else {
-                    return;
-                };
-                let m = net.degree.1 + 1;
-                ui.label(format!("surface · b{}{}", point / m, point % m));
-                let mut p = net.points[point];
-                let mut changed = false;
-                ui.horizontal(|ui| {
-                    for (v, name) in [(&mut p.x, "x "), (&mut p.y, "y "), (&mut p.z, "z ")] {
-                        changed |= ui
-                            .add(egui::DragValue::new(v).speed(0.005).prefix(name))
-                            .changed();
-                    }
-                });
-                if changed {
-                    self.doc.set_surface_point(surface, point, p);
-                }
-                if let Some(mut w) = net.weights.clone()
-                    && ui
-                        .add(
-                            egui::DragValue::new(&mut w[point])
-                                .speed(0.01)
-                                .range(0.01..=100.0)
-                                .prefix("weight "),
-                        )
-                        .changed()
-                    && let Some(Surface {
-                        object: ObjectJson::Tensor(t),
-                        ..
-                    }) = self.doc.surfaces.get_mut(surface)
-                {
-                    t.weights = Some(w.into_iter().map(Num::Float).collect());
-                }
+                self.surface_point_inspector(ui, surface, point);
             }
             None => {
                 ui.label("click a control point (domain or 3-D view)");
             }
+        }
+    }
+
+    /// Exact numeric editing of control point `point` of the Bézier or B-spline surface
+    /// `surface`: one field per coordinate (and the weight of a rational net) that takes a
+    /// decimal or a fraction ("0.25", "1/3", "-2e-3") and keeps it exact in the document;
+    /// Enter (or leaving the field) makes one undo step. (Coarse changes: drag the point in
+    /// the 3-D view.)
+    fn surface_point_inspector(&mut self, ui: &mut egui::Ui, surface: usize, point: usize) {
+        let Some(ctl) = self.doc.surface_control(surface) else {
+            return;
+        };
+        let Some(row) = ctl.points.get(point).cloned() else {
+            return;
+        };
+        let weight = ctl.weights.and_then(|w| w.get(point)).cloned();
+        let kind = match self.doc.surfaces[surface].object {
+            ObjectJson::Bspline(_) => "B-spline surface",
+            _ => "surface",
+        };
+        ui.label(format!(
+            "{kind} · b{}{} (exact: decimals or fractions such as 1/3)",
+            point / ctl.cols,
+            point % ctl.cols
+        ));
+        let before = self.doc.clone();
+        let mut typed: Vec<(usize, String)> = Vec::new();
+        egui::Grid::new("blossom_point_fields")
+            .num_columns(2)
+            .show(ui, |ui| {
+                for (c, value) in row.iter().enumerate() {
+                    let name = ["x", "y", "z"].get(c).copied().unwrap_or("?");
+                    let id = egui::Id::unique(("blossom_surface_coord", surface, point, c));
+                    if let Some(t) = exact_field(ui, id, name, value) {
+                        typed.push((c, t));
+                    }
+                    ui.end_row();
+                }
+                if let Some(w) = &weight {
+                    let id = egui::Id::unique(("blossom_surface_weight", surface, point));
+                    if let Some(t) = exact_field(ui, id, "weight", w) {
+                        typed.push((3, t));
+                    }
+                    ui.end_row();
+                }
+            });
+        let set = |doc: &mut crate::document::Document, c: usize, n: Num| {
+            if c == 3 {
+                doc.set_surface_weight(surface, point, n)
+            } else {
+                doc.set_surface_coordinate(surface, point, c, n)
+            }
+        };
+        let mut edited = false;
+        for (c, text) in typed {
+            match parse_num(&text) {
+                Ok(n) => {
+                    if set(&mut self.doc, c, n) {
+                        edited = true;
+                    } else {
+                        self.error("a weight must be positive");
+                    }
+                }
+                Err(e) => self.error(format!("not a number: {e}")),
+            }
+        }
+        if edited {
+            self.record(before);
         }
     }
 
@@ -440,7 +512,7 @@ impl EditorApp {
             st.data = key.as_ref().map(|(s, c)| {
                 let outer = super::compute::surface_map(s)?;
                 let inner: InnerMap = super::compute::curve_inner(c)?;
-                teaching(&outer, &inner).map_err(|e| e.to_string())
+                blossom::compose::teaching(&outer, &inner).map_err(|e| e.to_string())
             });
             st.key = key;
         }
@@ -488,7 +560,12 @@ impl EditorApp {
                         if c.terms.len() > 8 { " + ..." } else { "" }
                     ));
                 }
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut st.picture.nets, "nets (Fig. 2d)");
+                    ui.checkbox(&mut st.picture.combination, "B_R (Fig. 2f, last stage)");
+                });
                 ui.separator();
+                ui.checkbox(&mut st.picture.de_casteljau, "de Casteljau at t");
                 ui.horizontal(|ui| {
                     ui.add(egui::Slider::new(&mut view.t, 0.0..=1.0).text("t"));
                     ui.checkbox(&mut st.play, "animate");
@@ -502,63 +579,71 @@ impl EditorApp {
         }
     }
 
-    /// Draws the teaching view's auxiliary points, the selected convex combination and the de
-    /// Casteljau construction of the composed curve in the 3-D view.
-    /// The teaching overlay of the 3-D view as display-list items: the auxiliary points of
-    /// the selected stage with their blossom labels (Figs. 2c–2e), the combination lines of
-    /// the selected B_R (Fig. 2f), and the de Casteljau levels of the composed curve at t.
+    /// The teaching overlay of the 3-D view: [`teaching::world_items`] (the one home of
+    /// Lasser's Figs. 2b–2f as display-list items, also drawn by `blossom render`) for the
+    /// active curve, with what the inspector's checkboxes chose.
     pub(super) fn teaching_items(&self, l: &mut DisplayList) {
         let (Some(st), Some(view)) = (&self.teaching, &self.doc.view.teaching) else {
             return;
         };
-        let Some(Ok(t)) = &st.data else { return };
-        let stage = &t.stages[view.stage.min(t.stages.len() - 1)];
-        let col = Color::rgb(120, 230, 200);
-        let labels = stage.nets.len() <= 40 && self.doc.view.show_labels;
-        for n in &stage.nets {
-            let pts = n.net.points();
-            for p in pts {
-                l.point(*p, 2.5, col);
-            }
-            if labels && let Some(p) = pts.first() {
-                l.push(Item::Label {
-                    pos: *p,
-                    text: n.label.clone(),
-                    size: 10.0,
-                    color: col,
-                    placement: LabelPlacement::default(),
-                });
-            }
-        }
-        // Fig. 2f: B_R as a convex combination of final-stage points.
-        let last = &t.stages[t.stages.len() - 1];
-        if let Some(c) = t.combinations.get(view.combination) {
-            let r = t.result.points();
-            if let Some(b) = r.get(view.combination) {
-                for (k, _) in &c.terms {
-                    if let Some(q) = last.nets[*k].net.points().first() {
-                        l.polyline(&[*q, *b], 0.8, col.with_alpha(150));
-                    }
-                }
-                l.point(*b, 6.0, Color::WHITE);
-            }
-        }
-        // de Casteljau on the composed curve (homogeneous for rational results).
-        let pts = t.result.points();
-        let ws = t.result.weights().unwrap_or_else(|| vec![1.0; pts.len()]);
-        let hom: Vec<Hom<DVec3>> = pts.iter().zip(&ws).map(|(p, w)| Hom::new(*p, *w)).collect();
-        let levels = BezierCurve::from_points_unchecked(hom).de_casteljau_levels(view.t);
-        let n = levels.len().max(1) as f32;
-        for (k, level) in levels.iter().enumerate() {
-            let line: Vec<DVec3> = level.iter().map(|h| h.project()).collect();
-            let c = Color::rgb(255, (120.0 + 120.0 * k as f32 / n) as u8, 60).with_alpha(180);
-            if line.len() > 1 {
-                l.polyline(&line, 0.8, c);
-            } else if let Some(&q) = line.first() {
-                l.point(q, 5.0, Color::rgb(255, 240, 80));
-            }
-        }
+        let (Some(Ok(t)), Some((surface, _))) = (&st.data, &st.key) else {
+            return;
+        };
+        teaching::world_items(
+            l,
+            t,
+            view,
+            &st.picture,
+            &surface.points,
+            surface.degree,
+            self.doc.view.show_labels,
+        );
     }
+}
+
+/// The text of a document number: an exact one as a fraction ("1/3", "5"), a float in the
+/// shortest form that reads back to the same `f64`.
+pub fn num_text(n: &Num) -> String {
+    match n {
+        Num::Float(x) => format!("{x}"),
+        Num::Exact(q) if num_traits::One::is_one(q.denom()) => q.numer().to_string(),
+        Num::Exact(q) => format!("{}/{}", q.numer(), q.denom()),
+    }
+}
+
+/// A typed number ("0.25", "1/3", "-2e-3"): a float where the value is one exactly (so files
+/// keep plain numbers), else the exact rational.
+pub fn parse_num(text: &str) -> Result<Num, String> {
+    let q = Num::parse_exact(text).map_err(|e| e.0)?;
+    let x = crate::format::rational_to_f64(&q);
+    Ok(match num_rational::BigRational::from_float(x) {
+        Some(back) if back == q => Num::Float(x),
+        _ => Num::Exact(q),
+    })
+}
+
+/// A labelled text field showing `value` ([`num_text`]); returns the typed text when the
+/// user leaves the field (Enter, Tab, a click elsewhere) after changing it.
+fn exact_field(ui: &mut egui::Ui, id: egui::Id, name: &str, value: &Num) -> Option<String> {
+    let shown = num_text(value);
+    let buf = id.with("text");
+    let mut text: String = ui
+        .data(|d| d.get_temp(buf))
+        .unwrap_or_else(|| shown.clone());
+    let label = ui.label(name);
+    let r = ui
+        .add(
+            egui::TextEdit::singleline(&mut text)
+                .id(id)
+                .desired_width(90.0),
+        )
+        .labelled_by(label.id);
+    if r.has_focus() {
+        ui.data_mut(|d| d.insert_temp(buf, text));
+        return None;
+    }
+    ui.data_mut(|d| d.remove::<String>(buf));
+    (r.lost_focus() && text.trim() != shown).then_some(text)
 }
 
 /// A flat (z = 0) net of degree (l, m) over the unit square.

@@ -217,20 +217,7 @@ impl EditorApp {
                 ui.separator();
             }
             if let Some(s) = doc.spline_surface(0) {
-                let (nu, nv) = s.counts();
-                let (ku, kv) = s.knot_lines();
-                ui.label(format!(
-                    "B-spline surface: degree ({}, {}), {nu}×{nv} points, {}×{} cells{}",
-                    s.degree.0,
-                    s.degree.1,
-                    ku.len() + 1,
-                    kv.len() + 1,
-                    if s.weights.is_some() {
-                        ", rational"
-                    } else {
-                        ""
-                    }
-                ));
+                ui.label(s.summary());
                 ui.separator();
             }
             if doc.view.workspace == Workspace::Ffd {

@@ -396,7 +396,7 @@ impl EditorApp {
                 doc.curve_net(curve).is_some_and(|c| point < c.points.len())
             }
             Selection::SurfacePoint { surface, point } => doc
-                .surface_net(surface)
+                .surface_control(surface)
                 .is_some_and(|s| point < s.points.len()),
         };
         if !self.selection.as_ref().is_some_and(valid) {
