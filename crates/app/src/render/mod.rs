@@ -8,6 +8,7 @@
 //! * [`compare`]: image comparison with a tolerance and a diff image, and golden-image
 //!   (screenshot) checks ([`check_golden`], `UPDATE_SNAPSHOTS=1`).
 //! * [`text`]: labels with the font shipped in `assets/fonts/` (no system fonts).
+//! * [`figures`]: construction figures of Farin's paper (de Casteljau schemes, Figs. 1, 5).
 //! * [`teaching`]: Lasser's construction stages (Figs. 2a–2f) for the teaching view.
 //! * [`triangles`]: triangulations — Bézier patches, C^r badges, Clough–Tocher splits.
 //!
@@ -26,6 +27,7 @@
 pub mod camera;
 pub mod compare;
 pub mod display_list;
+pub mod figures;
 pub mod frame;
 pub mod image;
 pub mod raster;

@@ -87,6 +87,9 @@ pub struct Scene {
     /// The scene file's own picture options (its `"render"` object, not part of the
     /// document model): used where the caller's options leave a choice open.
     pub options: SceneOptions,
+    /// A construction figure (`"render": {"figure": ...}`, [`super::figures`]) drawn
+    /// instead of the document picture.
+    pub figure: Option<super::figures::Figure>,
 }
 
 impl Scene {
@@ -104,10 +107,16 @@ impl Scene {
             None => SceneOptions::default(),
             Some(r) => render_options(r)?,
         };
+        let figure = value
+            .get("render")
+            .and_then(|r| r.get("figure"))
+            .map(super::figures::parse)
+            .transpose()?;
         Ok(Scene {
             document,
             caption,
             options,
+            figure,
         })
     }
 
@@ -128,7 +137,14 @@ impl Scene {
             shaded: opts.shaded.or(own.shaded),
             zoom: opts.zoom.or(own.zoom),
         };
-        let mut l = display_list_from_document(&self.document, &merged)?;
+        let mut l = match &self.figure {
+            Some(f) => {
+                let mut l = super::figures::display_list(f, &self.document)?;
+                l.title = Some(self.document.title.clone()).filter(|t| !t.is_empty());
+                l
+            }
+            None => display_list_from_document(&self.document, &merged)?,
+        };
         l.caption = self.caption.clone();
         Ok(l)
     }
