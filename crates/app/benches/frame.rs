@@ -1,25 +1,39 @@
-//! CPU time per editor frame while a control point is dragged (issue 7's benchmark).
+//! CPU time per editor frame while a control point is dragged (issue 7's benchmark, issue 10's
+//! 8 ms target).
 //!
-//! Runs the editor's frame function headless (an `egui::Context` at 1280×800, no GPU) and
-//! times each frame in three parts: the UI pass (`Context::run`: widgets, the composition
-//! cache, the 3-D projection and shape building), egui's tessellation of the shapes into
-//! triangles (`Context::tessellate`), and — measured separately on the same edits — the
-//! recomposition and surface tessellation alone (`Composer::update`). The GPU upload and
-//! draw are not included.
+//! Runs the editor's frame function headless (an `egui::Context` at 1280×800, no window) and
+//! times each frame in two parts: the UI pass (`Context::run`: widgets, the composition cache,
+//! the display list and the 3-D view's drawing data) and egui's tessellation of the shapes
+//! (`Context::tessellate`); and, separately on the same kind of edits, the recomposition and
+//! surface tessellation alone (`Composer::update`).
+//!
+//! Two drawing paths of the 3-D view, each measured in the same run:
+//! * **window**: what the eframe window does (`EditorApp::gpu` set, as `gpu::init` does with a
+//!   wgpu render state): meshes and solid lines become the GPU vertex stream
+//!   (`gui::gpu::vertices`, reused while the list and the view are unchanged), only points,
+//!   labels and dashed lines go through `Frame::build_with` and egui's painter. There is no
+//!   device here: the upload (`queue.write_buffer` in the callback's `prepare`) and the GPU draw
+//!   itself are NOT timed.
+//! * **painter**: the fallback without wgpu (kittest, `BLOSSOM_NO_GPU=1`): every triangle is
+//!   projected, shaded and depth-sorted on the CPU (`Frame::build_with`) and painted as egui
+//!   meshes.
 //!
 //! Scenes: the default scene (a domain point dragged with real pointer events), the FFD vase
 //! (an interior lattice point moved every frame: 8 bicubic patches recomposed to degree
 //! (18, 18)) and the FFD teapot (32 bicubic patches in a tricubic lattice, degree (27, 27)).
-//! The 3-D view goes through the display-list widget's painter path here (no GPU): display
-//! list, `Frame::build` (projection, shading, depth sort) and egui shapes are all in "UI".
-//! Baseline, measured in the same run: an idle frame of the same scene (nothing changed, the
-//! composition cached). The table prints medians and the ratio drag / idle.
+//! For the FFD scenes a third row, **window, full recomp.**, takes the full linear-map product
+//! on every frame (`Composer::with_full_recomposition`) instead of the rank-1 update.
 //!
-//! `cargo bench -p blossom-app --bench frame` (about 20 s).
+//! Baselines measured in the same run: the idle frame of the same scene and path (nothing
+//! changed); the painter path (column `painter/x`); and for the recomposition, the full
+//! product (column `full/rank-1`). Medians of 200 frames, with the 10th–90th percentile.
+//!
+//! `cargo bench -p blossom-app --bench frame` (about 30 s).
 
 use blossom::glam::DVec2;
 use blossom_app::document::Document;
 use blossom_app::format::{Num, ObjectJson};
+use blossom_app::gui::gpu::GpuAvailable;
 use blossom_app::gui::{Composer, DomainMap, EditorApp};
 use eframe::egui;
 use std::time::{Duration, Instant};
@@ -32,9 +46,30 @@ struct Times {
     tess: Vec<Duration>,
 }
 
-fn median(v: &mut [Duration]) -> f64 {
+impl Times {
+    fn total(&self) -> Vec<Duration> {
+        self.ui
+            .iter()
+            .zip(&self.tess)
+            .map(|(a, b)| *a + *b)
+            .collect()
+    }
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Median and 10th / 90th percentiles, ms.
+fn stats(v: &[Duration]) -> (f64, f64, f64) {
+    let mut v = v.to_vec();
     v.sort_unstable();
-    v[v.len() / 2].as_secs_f64() * 1e3
+    let at = |q: f64| ms(v[((v.len() - 1) as f64 * q).round() as usize]);
+    (at(0.5), at(0.1), at(0.9))
+}
+
+fn median(v: &[Duration]) -> f64 {
+    stats(v).0
 }
 
 fn input(events: Vec<egui::Event>, frame: usize) -> egui::RawInput {
@@ -72,10 +107,41 @@ fn load(path: &str) -> Document {
     Document::load(std::path::Path::new(&full)).expect("example scene")
 }
 
-fn new_app(doc: Document) -> (egui::Context, EditorApp) {
+/// The drawing path and recomposition of one row.
+#[derive(Clone, Copy, PartialEq)]
+enum Path {
+    /// The window's: GPU vertex stream (no device: the draw is not timed).
+    Window,
+    /// The window's, with the full linear-map product every frame.
+    WindowFull,
+    /// egui's painter for everything (CPU shading and depth sort).
+    Painter,
+}
+
+impl Path {
+    fn name(self) -> &'static str {
+        match self {
+            Path::Window => "window (GPU build)",
+            Path::WindowFull => "window, full recomp.",
+            Path::Painter => "painter fallback",
+        }
+    }
+
+    fn composer(self) -> Composer {
+        match self {
+            Path::WindowFull => Composer::with_full_recomposition(),
+            _ => Composer::default(),
+        }
+    }
+}
+
+fn new_app(doc: Document, path: Path) -> (egui::Context, EditorApp) {
     let ctx = egui::Context::default();
     let mut app = EditorApp::new(None);
     app.set_document(doc, None);
+    app.composer = path.composer();
+    // What `gpu::init` returns for a window with a wgpu render state.
+    app.gpu = (path != Path::Painter).then_some(GpuAvailable { srgb: true });
     // Warm up: fonts, layout caches, first composition.
     for n in 0..5 {
         let mut out = ctx.run_ui(input(vec![], n), |ui| app.show(ui));
@@ -85,8 +151,8 @@ fn new_app(doc: Document) -> (egui::Context, EditorApp) {
 }
 
 /// Drags control point 1 of curve 0 around a circle with pointer events.
-fn bench_default() -> (Times, Times, Vec<Duration>) {
-    let (ctx, mut app) = new_app(Document::default_scene());
+fn bench_default(path: Path) -> (Times, Times, Vec<Duration>) {
+    let (ctx, mut app) = new_app(Document::default_scene(), path);
     let mut idle = Times::default();
     for n in 0..FRAMES {
         frame(&ctx, &mut app, vec![], 10 + n, &mut idle);
@@ -139,7 +205,7 @@ fn bench_default() -> (Times, Times, Vec<Duration>) {
     );
     // Recomposition alone, on the same kind of edit.
     let mut doc = app.doc.clone();
-    let mut composer = Composer::default();
+    let mut composer = path.composer();
     composer.update(&doc);
     let mut compose = Vec::new();
     for k in 0..FRAMES {
@@ -178,8 +244,8 @@ fn interior_point(doc: &Document) -> (usize, [f64; 3]) {
 }
 
 /// Moves an interior lattice point every frame (as a drag does) in an FFD scene.
-fn bench_ffd(scene: &str) -> (Times, Times, Vec<Duration>) {
-    let (ctx, mut app) = new_app(load(scene));
+fn bench_ffd(scene: &str, path: Path) -> (Times, Times, Vec<Duration>) {
+    let (ctx, mut app) = new_app(load(scene), path);
     let (index, centre) = interior_point(&app.doc);
     let mut idle = Times::default();
     for n in 0..FRAMES {
@@ -191,7 +257,7 @@ fn bench_ffd(scene: &str) -> (Times, Times, Vec<Duration>) {
         frame(&ctx, &mut app, vec![], 1000 + k, &mut drag);
     }
     let mut doc = app.doc.clone();
-    let mut composer = Composer::default();
+    let mut composer = path.composer();
     composer.update(&doc);
     let mut compose = Vec::new();
     for k in 0..FRAMES {
@@ -204,43 +270,79 @@ fn bench_ffd(scene: &str) -> (Times, Times, Vec<Duration>) {
 }
 
 fn main() {
-    // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing useful: run once
-    // quickly in that case.
-    println!("editor frame CPU time at 1280x800 (median of {FRAMES} frames, ms)");
+    // `cargo bench` passes `--bench`; further arguments filter the rows: each must occur in
+    // "scene path" (e.g. `teapot 'window (GPU'`).
+    let filter: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    let want = |row: &str| filter.iter().all(|f| row.contains(f.as_str()));
     println!(
-        "{:<16} {:>10} {:>10} {:>10} {:>12} {:>12} {:>14}",
-        "scene", "idle", "drag", "drag UI", "drag tess.", "recompose", "drag/idle"
+        "editor frame CPU time at 1280x800, median of {FRAMES} frames [10th-90th percentile], ms"
     );
-    for (name, (mut idle, mut drag, mut compose)) in [
-        ("default", bench_default()),
-        ("ffd-vase", bench_ffd("ffd-vase.json")),
-        ("ffd-teapot", bench_ffd("ffd-teapot.json")),
-    ] {
-        let idle_total: Vec<Duration> = idle
-            .ui
-            .iter()
-            .zip(&idle.tess)
-            .map(|(a, b)| *a + *b)
-            .collect();
-        let mut idle_total = idle_total;
-        let mut drag_total: Vec<Duration> = drag
-            .ui
-            .iter()
-            .zip(&drag.tess)
-            .map(|(a, b)| *a + *b)
-            .collect();
-        let i = median(&mut idle_total);
-        let d = median(&mut drag_total);
-        println!(
-            "{:<16} {:>10.3} {:>10.3} {:>10.3} {:>12.3} {:>12.3} {:>13.2}x",
-            name,
-            i,
-            d,
-            median(&mut drag.ui),
-            median(&mut drag.tess),
-            median(&mut compose),
-            d / i
-        );
-        let _ = median(&mut idle.ui);
+    println!(
+        "window: the GPU vertex stream is built on the CPU (no device: upload and GPU draw not \
+         timed); painter: CPU shading + depth sort"
+    );
+    println!(
+        "{:<11} {:<21} {:>7} {:>7} {:>15} {:>7} {:>6} {:>9} {:>9} {:>10} {:>11}",
+        "scene",
+        "path",
+        "idle",
+        "drag",
+        "[p10-p90]",
+        "UI",
+        "tess",
+        "recomp.",
+        "drag/idle",
+        "painter/x",
+        "full/rank-1"
+    );
+    for scene in ["default", "ffd-vase", "ffd-teapot"] {
+        let paths: &[Path] = if scene == "default" {
+            &[Path::Painter, Path::Window]
+        } else {
+            &[Path::Painter, Path::WindowFull, Path::Window]
+        };
+        let mut painter_drag = f64::NAN;
+        let mut full_recompose = f64::NAN;
+        for &path in paths {
+            if !want(&format!("{scene} {}", path.name())) {
+                continue;
+            }
+            let (idle, drag, compose) = if scene == "default" {
+                bench_default(path)
+            } else {
+                bench_ffd(&format!("{scene}.json"), path)
+            };
+            let i = median(&idle.total());
+            let (d, lo, hi) = stats(&drag.total());
+            let c = median(&compose);
+            if path == Path::Painter {
+                painter_drag = d;
+            }
+            if path == Path::WindowFull {
+                full_recompose = c;
+            }
+            let rank = if path == Path::Window && full_recompose.is_finite() {
+                format!("{:.1}x", full_recompose / c)
+            } else {
+                "-".into()
+            };
+            println!(
+                "{:<11} {:<21} {:>7.3} {:>7.3} {:>15} {:>7.3} {:>6.3} {:>9.3} {:>8.2}x {:>9.2}x {:>11}",
+                scene,
+                path.name(),
+                i,
+                d,
+                format!("[{lo:.2}-{hi:.2}]"),
+                median(&drag.ui),
+                median(&drag.tess),
+                c,
+                d / i,
+                painter_drag / d,
+                rank
+            );
+        }
     }
 }

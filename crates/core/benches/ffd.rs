@@ -10,7 +10,10 @@
 //!   parallel) — what an editor pays per frame while the lattice is dragged;
 //! * `linear`: a [`Deformer::with_linear_maps`] (each patch's composition kept as a linear
 //!   map of the lattice points, applied as one matrix product per frame), on one thread and
-//!   on all; `lin.setup` is its first call (building the maps);
+//!   on all, with the rank-1 updates off (`incremental(false)`: the same outer net every
+//!   call, the full product each time); `lin.setup` is its first call (building the maps);
+//! * `rank-1`: the same deformer with rank-1 updates (the default) while ONE interior lattice
+//!   point moves every call, as in a drag — an O(S) update of each composed net;
 //! * baseline `sampling`: outer(inner(s, t)) at the 28 × 28 grid of every patch with an
 //!   allocation-free evaluator, on one thread and in parallel — what a fit-based method must at
 //!   least pay.
@@ -134,6 +137,7 @@ struct Row {
     lin_setup: f64,
     lin1: f64,
     lin: f64,
+    rank1: f64,
     sampling: f64,
     sampling_par: f64,
 }
@@ -154,7 +158,7 @@ fn case(name: &'static str, outer: &TensorMap<DVec3>, inners: &[InnerMap]) -> Ro
         black_box(&out);
     });
     let t0 = std::time::Instant::now();
-    let mut ld = Deformer::with_linear_maps();
+    let mut ld = Deformer::with_linear_maps().incremental(false);
     ld.points_into(outer, inners, &mut out).unwrap();
     let lin_setup = t0.elapsed().as_nanos() as f64;
     let lin = time_ns(|| {
@@ -170,6 +174,25 @@ fn case(name: &'static str, outer: &TensorMap<DVec3>, inners: &[InnerMap]) -> Ro
             ld.points_into(black_box(outer), inners, &mut out).unwrap();
             black_box(&out);
         })
+    });
+    // One interior point (index (1, 1, 1)) moved on a small circle every call.
+    let mut rd = Deformer::with_linear_maps();
+    rd.points_into(outer, inners, &mut out).unwrap();
+    let (deg, base, w) = (outer.degree().to_vec(), outer.points(), outer.weights());
+    let frames: Vec<TensorMap<DVec3>> = (0..16)
+        .map(|k| {
+            let mut p = base.clone();
+            let a = k as f64 * 0.4;
+            p[21] += DVec3::new(0.05 * a.cos(), 0.05 * a.sin(), 0.0);
+            TensorMap::new(deg.clone(), p, w.clone()).unwrap()
+        })
+        .collect();
+    let mut k = 0;
+    let rank1 = time_ns(|| {
+        k = (k + 1) % frames.len();
+        rd.points_into(black_box(&frames[k]), inners, &mut out)
+            .unwrap();
+        black_box(&out);
     });
     let ho = outer.homogeneous();
     let nets: Vec<TensorNet<DVec3>> = inners
@@ -205,6 +228,7 @@ fn case(name: &'static str, outer: &TensorMap<DVec3>, inners: &[InnerMap]) -> Ro
         lin_setup,
         lin1,
         lin,
+        rank1,
         sampling,
         sampling_par,
     }
@@ -228,7 +252,7 @@ fn main() {
         case("teapot (assets/ffd-teapot.json)", &tea_outer, &tea_inners),
     ];
     println!(
-        "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9}",
+        "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>9} {:>9}",
         "case",
         "serial",
         "parallel",
@@ -236,15 +260,17 @@ fn main() {
         "lin.setup",
         "linear 1t",
         "linear",
+        "rank-1",
         "sampling",
         "samp.par",
         "ser/par",
         "ser/samp",
-        "lin1/samp"
+        "lin1/samp",
+        "lin/rank1"
     );
     for r in rows {
         println!(
-            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7.2}x {:>8.2}x {:>8.2}x",
+            "{:<34} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7.2}x {:>8.2}x {:>8.2}x {:>8.1}x",
             r.name,
             fmt_ns(r.serial),
             fmt_ns(r.parallel),
@@ -252,17 +278,20 @@ fn main() {
             fmt_ns(r.lin_setup),
             fmt_ns(r.lin1),
             fmt_ns(r.lin),
+            fmt_ns(r.rank1),
             fmt_ns(r.sampling),
             fmt_ns(r.sampling_par),
             r.serial / r.parallel,
             r.serial / r.sampling,
             r.lin1 / r.sampling,
+            r.lin / r.rank1,
         );
     }
     println!(
         "serial: compose() patch by patch; parallel: compose_many (rayon); drag: Deformer with \
          per-patch cached tables, outputs reused; linear: Deformer::with_linear_maps (1t: on one \
-         thread), lin.setup its first call; sampling: the 28x28 grid per patch with an \
+         thread; rank-1 updates off), lin.setup its first call; rank-1: the same with rank-1 \
+         updates while one lattice point moves per call; sampling: the 28x28 grid per patch with an \
          allocation-free evaluator (samp.par: in parallel). Minima over short batches."
     );
 }

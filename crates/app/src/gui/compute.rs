@@ -99,7 +99,9 @@ pub struct Composer {
     volume_keys: Vec<Option<(ObjectJson, Vec<ObjectJson>)>>,
     /// Per volume: the deformed surfaces.
     pub deformed: Vec<Deformed>,
-    deformers: Vec<Deformer>,
+    ffd: Vec<FfdCache>,
+    /// Whether the FFD caches take the full matrix product every time (a benchmark baseline).
+    full_recomposition: bool,
 }
 
 /// What a surface's cached entries depend on.
@@ -342,7 +344,8 @@ pub fn tessellate_spline(s: &SplineSurfaceNet, g: usize) -> Result<Mesh, String>
             points.push(if h.w != 0.0 { h.project() } else { h.wp });
         }
     }
-    let normals = grid_normals(&points, n);
+    let mut normals = Vec::new();
+    grid_normals_into(&points, n, &mut normals);
     Ok(Mesh {
         grid: g,
         points,
@@ -388,59 +391,106 @@ pub fn compose_curve(s: &SurfaceNet, c: &CurveNet) -> Result<ComposedCurve, Stri
 /// direction at a time on the homogeneous points — O(g·(l+1)(m+1) + g²(l+1)) per patch instead
 /// of a de Casteljau evaluation per grid point.
 pub fn tessellate(map: &TensorMap<DVec3>, g: usize) -> Mesh {
-    let n = g + 1;
     let hom = map.homogeneous();
     let (l, m) = match hom.degree() {
         [l, m] => (*l, *m),
         _ => return Mesh::default(),
     };
     let pts = hom.points();
-    let basis = |deg: usize| -> Vec<Vec<f64>> {
-        (0..n)
-            .map(|i| bernstein_all(deg, i as f64 / g as f64))
-            .collect()
-    };
-    let (bu, bv) = (basis(l), basis(m));
-    // q[a][j] = Σ_b B_b^m(v_j) · P_{a,b}
-    let zero = Hom {
-        wp: DVec3::ZERO,
-        w: 0.0,
-    };
-    let mut q = vec![zero; (l + 1) * n];
+    let mut mesh = Mesh::default();
+    tessellate_into(
+        (l, m),
+        pts.len(),
+        |f| (pts[f].wp, pts[f].w),
+        g,
+        &mut TessScratch::default(),
+        &mut mesh,
+    );
+    mesh
+}
+
+/// What [`tessellate_into`] reuses across calls: the Bernstein rows of the grid parameters per
+/// degree (computed once per (degree, g)) and the partial contraction.
+#[derive(Debug, Clone, Default)]
+pub struct TessScratch {
+    /// (degree, g, rows: `rows[i*(deg+1) + a]` = B_a^deg(i/g)).
+    bases: Vec<(usize, usize, Vec<f64>)>,
+    q: Vec<[f64; 4]>,
+}
+
+impl TessScratch {
+    fn basis(&mut self, deg: usize, g: usize) -> usize {
+        if let Some(k) = self.bases.iter().position(|b| b.0 == deg && b.1 == g) {
+            return k;
+        }
+        let rows = (0..=g)
+            .flat_map(|i| bernstein_all(deg, i as f64 / g as f64))
+            .collect();
+        self.bases.push((deg, g, rows));
+        self.bases.len() - 1
+    }
+}
+
+/// [`tessellate`] of the degree-(l, m) net of `count` homogeneous points, `hom(f)` = (w·p, w)
+/// for control point f (row-major in u), into `mesh`, reusing its vectors and the tables of
+/// `scratch`: the same arithmetic in the same order as [`tessellate`] (the homogeneous
+/// contraction, then the projection).
+pub fn tessellate_into(
+    (l, m): (usize, usize),
+    count: usize,
+    hom: impl Fn(usize) -> (DVec3, f64),
+    g: usize,
+    scratch: &mut TessScratch,
+    mesh: &mut Mesh,
+) {
+    let n = g + 1;
+    mesh.grid = g;
+    mesh.points.clear();
+    mesh.normals.clear();
+    if g == 0 || count != (l + 1) * (m + 1) {
+        mesh.grid = 0;
+        return;
+    }
+    let (ku, kv) = (scratch.basis(l, g), scratch.basis(m, g));
+    let mut q = std::mem::take(&mut scratch.q);
+    q.clear();
+    q.resize((l + 1) * n, [0.0; 4]);
+    // q[a][j] = Σ_b B_b^m(v_j) · P_{a,b}, on homogeneous points (w·p, w).
+    let bv = &scratch.bases[kv].2;
     for a in 0..=l {
-        for (j, bj) in bv.iter().enumerate() {
-            let mut acc = zero;
-            for (b, &w) in bj.iter().enumerate() {
-                let p = pts[a * (m + 1) + b];
-                acc.wp += p.wp * w;
-                acc.w += p.w * w;
+        for (j, bj) in bv.chunks_exact(m + 1).enumerate() {
+            let mut acc = [0.0; 4];
+            for (b, &c) in bj.iter().enumerate() {
+                let (p, w) = hom(a * (m + 1) + b);
+                acc[0] += p.x * c;
+                acc[1] += p.y * c;
+                acc[2] += p.z * c;
+                acc[3] += w * c;
             }
             q[a * n + j] = acc;
         }
     }
-    let mut points = Vec::with_capacity(n * n);
-    for bi in &bu {
+    let bu = &scratch.bases[ku].2;
+    for bi in bu.chunks_exact(l + 1) {
         for j in 0..n {
-            let mut acc = zero;
-            for (a, &w) in bi.iter().enumerate() {
+            let mut acc = [0.0; 4];
+            for (a, &c) in bi.iter().enumerate() {
                 let p = q[a * n + j];
-                acc.wp += p.wp * w;
-                acc.w += p.w * w;
+                for k in 0..4 {
+                    acc[k] += p[k] * c;
+                }
             }
-            points.push(acc.project());
+            mesh.points
+                .push(DVec3::new(acc[0], acc[1], acc[2]) * (1.0 / acc[3]));
         }
     }
-    let normals = grid_normals(&points, n);
-    Mesh {
-        grid: g,
-        points,
-        normals,
-    }
+    scratch.q = q;
+    grid_normals_into(&mesh.points, n, &mut mesh.normals);
 }
 
-fn grid_normals(points: &[DVec3], n: usize) -> Vec<DVec3> {
+fn grid_normals_into(points: &[DVec3], n: usize, normals: &mut Vec<DVec3>) {
     let at = |i: usize, j: usize| points[i * n + j];
-    let mut normals = Vec::with_capacity(n * n);
+    normals.clear();
     for i in 0..n {
         for j in 0..n {
             let du = at((i + 1).min(n - 1), j) - at(i.saturating_sub(1), j);
@@ -453,7 +503,6 @@ fn grid_normals(points: &[DVec3], n: usize) -> Vec<DVec3> {
             });
         }
     }
-    normals
 }
 
 fn tensor_of(obj: &ObjectJson) -> Result<TensorMap<DVec3>, String> {
@@ -472,15 +521,65 @@ fn tensor_of(obj: &ObjectJson) -> Result<TensorMap<DVec3>, String> {
     TensorMap::new(t.degree.clone(), pts, w).map_err(|e| e.to_string())
 }
 
+/// What [`deform`] keeps across calls for one volume (a drag of its lattice): the
+/// [`Deformer`] (each patch's composition as a linear map of the lattice points, rank-1
+/// updates when one point moved), the embedded patches parsed once, the composed nets and the
+/// tessellation tables — so a drag frame parses nothing, allocates almost nothing and redoes
+/// only what depends on the lattice.
+#[derive(Debug, Clone)]
+pub struct FfdCache {
+    deformer: Deformer,
+    /// The embedded objects the parsed patches below belong to.
+    embedded: Option<Vec<ObjectJson>>,
+    maps: Result<Vec<TensorMap<DVec3>>, String>,
+    inners: Vec<InnerMap>,
+    nets: Vec<(Vec<DVec3>, Vec<f64>)>,
+    scratch: TessScratch,
+}
+
+impl Default for FfdCache {
+    fn default() -> Self {
+        FfdCache::new(true)
+    }
+}
+
+impl FfdCache {
+    /// An empty cache; `incremental`: whether the deformer may take rank-1 updates (see
+    /// [`Deformer`]; `false` gives the full matrix product every call, a baseline).
+    pub fn new(incremental: bool) -> Self {
+        FfdCache {
+            deformer: Deformer::with_linear_maps().incremental(incremental),
+            embedded: None,
+            maps: Ok(Vec::new()),
+            inners: Vec::new(),
+            nets: Vec::new(),
+            scratch: TessScratch::default(),
+        }
+    }
+
+    fn parse(&mut self, embedded: &[ObjectJson]) {
+        if self.embedded.as_deref() == Some(embedded) {
+            return;
+        }
+        self.maps = embedded.iter().map(tensor_of).collect();
+        self.inners = match &self.maps {
+            Ok(maps) => maps.iter().map(InnerMap::from_map).collect(),
+            Err(_) => Vec::new(),
+        };
+        self.embedded = Some(embedded.to_vec());
+    }
+}
+
 /// Deforms the embedded surfaces by the lattice: exactly (composition) and approximately.
-/// The exact compositions go through `deformer` (the editor's are
-/// `Deformer::with_linear_maps`: each patch's composition kept as a linear map of the lattice
-/// points, patches in parallel), so a drag of the lattice costs one matrix product per patch.
+/// The exact compositions go through the cache's [`Deformer`] (each patch's composition kept
+/// as a linear map of the lattice points; a drag of one lattice point is a rank-1 update of
+/// every composed net, O(S) per patch), then every composed net is tessellated on the
+/// (g+1)² grid with cached Bernstein rows.
 pub fn deform(
     lattice: &ObjectJson,
     embedded: &[ObjectJson],
     g: usize,
-    deformer: &mut Deformer,
+    cache: &mut FfdCache,
 ) -> Deformed {
     let mut out = Deformed::default();
     let lat = match tensor_of(lattice) {
@@ -490,29 +589,45 @@ pub fn deform(
             return out;
         }
     };
-    let mut maps = Vec::with_capacity(embedded.len());
-    for e in embedded {
-        match tensor_of(e) {
-            Ok(m) => maps.push(m),
-            Err(e) => {
-                out.error = Some(e);
-                return out;
-            }
-        }
-    }
-    let inners: Vec<InnerMap> = maps.iter().map(InnerMap::from_map).collect();
-    let t0 = Instant::now();
-    let composed = match deformer.compose(&lat, &inners) {
-        Ok(c) => maps.into_iter().zip(c).collect::<Vec<_>>(),
+    cache.parse(embedded);
+    let maps = match &cache.maps {
+        Ok(m) => m,
         Err(e) => {
-            out.error = Some(e.to_string());
+            out.error = Some(e.clone());
             return out;
         }
     };
+    let t0 = Instant::now();
+    if let Err(e) = cache
+        .deformer
+        .points_into(&lat, &cache.inners, &mut cache.nets)
+    {
+        out.error = Some(e.to_string());
+        return out;
+    }
     out.compose_ms = t0.elapsed().as_secs_f64() * 1e3;
-    for (m, c) in composed {
-        out.degrees.push((c.degree()[0], c.degree()[1]));
-        let exact = tessellate(&c, g);
+    // Lasser Theorem 2: a degree-N patch in a degree-(l, m, n) lattice has degree (l+m+n)·N.
+    let r: usize = lat.degree().iter().sum();
+    out.exact.resize_with(maps.len(), Mesh::default);
+    out.approx.resize_with(maps.len(), Mesh::default);
+    for (k, (m, (pts, w))) in maps.iter().zip(&cache.nets).enumerate() {
+        let [dl, dm] = *m.degree() else {
+            continue;
+        };
+        let deg = (r * dl, r * dm);
+        out.degrees.push(deg);
+        let hom = |f: usize| {
+            let wf = w.get(f).copied().unwrap_or(1.0);
+            (pts[f] * wf, wf)
+        };
+        tessellate_into(
+            deg,
+            pts.len(),
+            hom,
+            g,
+            &mut cache.scratch,
+            &mut out.exact[k],
+        );
         // The common approximation: move each control point of the embedded net by the
         // lattice, keep the net's degree.
         let moved: Vec<DVec3> = m
@@ -520,14 +635,23 @@ pub fn deform(
             .iter()
             .map(|p| lat.eval(&[p.x, p.y, p.z]).unwrap_or(*p))
             .collect();
-        let approx = TensorMap::new(m.degree().to_vec(), moved, m.weights())
-            .map(|a| tessellate(&a, g))
-            .unwrap_or_default();
+        let mw = m.weights();
+        let hom = |f: usize| {
+            let wf = mw.as_ref().map_or(1.0, |w| w[f]);
+            (moved[f] * wf, wf)
+        };
+        tessellate_into(
+            (dl, dm),
+            moved.len(),
+            hom,
+            g,
+            &mut cache.scratch,
+            &mut out.approx[k],
+        );
+        let (exact, approx) = (&out.exact[k], &out.approx[k]);
         for (a, b) in exact.points.iter().zip(&approx.points) {
             out.approx_error = out.approx_error.max((*a - *b).length());
         }
-        out.exact.push(exact);
-        out.approx.push(approx);
     }
     out
 }
@@ -578,14 +702,36 @@ impl Composer {
         let nv = doc.volumes.len();
         self.volume_keys.resize(nv, None);
         self.deformed.resize(nv, Deformed::default());
-        self.deformers.resize_with(nv, Deformer::with_linear_maps);
+        let incremental = !self.full_recomposition;
+        self.ffd.resize_with(nv, || FfdCache::new(incremental));
         for i in 0..nv {
             let v = &doc.volumes[i];
-            let key = Some((v.lattice.clone(), v.embedded.clone()));
-            if self.volume_keys[i] != key {
-                self.deformed[i] = deform(&v.lattice, &v.embedded, 10, &mut self.deformers[i]);
-                self.volume_keys[i] = key;
+            // Compare in place; clone only what changed (a drag changes the lattice only).
+            let same = matches!(&self.volume_keys[i],
+                Some((l, e)) if *l == v.lattice && *e == v.embedded);
+            if !same {
+                self.deformed[i] = deform(&v.lattice, &v.embedded, 10, &mut self.ffd[i]);
+                match &mut self.volume_keys[i] {
+                    Some((l, e)) => {
+                        if *l != v.lattice {
+                            l.clone_from(&v.lattice);
+                        }
+                        if *e != v.embedded {
+                            e.clone_from(&v.embedded);
+                        }
+                    }
+                    key => *key = Some((v.lattice.clone(), v.embedded.clone())),
+                }
             }
+        }
+    }
+
+    /// A cache whose free-form deformations take the full matrix product on every change
+    /// (no rank-1 updates): the baseline of the frame benchmark.
+    pub fn with_full_recomposition() -> Self {
+        Composer {
+            full_recomposition: true,
+            ..Composer::default()
         }
     }
 }
@@ -593,6 +739,7 @@ impl Composer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::format::Num;
 
     #[test]
     fn default_scene_composes_to_degree_18_on_the_surface() {
@@ -630,6 +777,126 @@ mod tests {
                 assert!((mesh.points[i * (g + 1) + j] - e).length() < 1e-12);
             }
         }
+    }
+
+    /// The FFD vase, optionally with a rational lattice (weights 1 + 0.3·|cos f|).
+    fn vase(rational: bool) -> Document {
+        let path = format!("{}/../../assets/ffd-vase.json", env!("CARGO_MANIFEST_DIR"));
+        let mut doc = Document::load(std::path::Path::new(&path)).unwrap();
+        if rational && let ObjectJson::Tensor(t) = &mut doc.volumes[0].lattice {
+            t.weights = Some(
+                (0..t.points.len())
+                    .map(|f| Num::Float(1.0 + 0.3 * (f as f64).cos().abs()))
+                    .collect(),
+            );
+        }
+        doc
+    }
+
+    fn max_diff(a: &[Mesh], b: &[Mesh]) -> (f64, f64) {
+        let mut d: f64 = 0.0;
+        let mut scale: f64 = 1.0;
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            assert_eq!(x.points.len(), y.points.len());
+            for (p, q) in x.points.iter().zip(&y.points) {
+                d = d.max((*p - *q).length());
+                scale = scale.max(q.length());
+            }
+        }
+        (d, scale)
+    }
+
+    #[test]
+    fn ffd_drag_by_rank_one_updates_equals_full_recomposition() {
+        for rational in [false, true] {
+            let mut doc = vase(rational);
+            let mut fast = Composer::default();
+            let mut full = Composer::with_full_recomposition();
+            fast.update(&doc);
+            let ObjectJson::Tensor(t) = &doc.volumes[0].lattice else {
+                unreachable!()
+            };
+            let (m, n) = (t.degree[1] + 1, t.degree[2] + 1);
+            let index = (m + 1) * n + 1; // lattice point (1, 1, 1)
+            let base: Vec<f64> = t.points[index].iter().map(Num::to_f64).collect();
+            for k in 0..24 {
+                let ObjectJson::Tensor(t) = &mut doc.volumes[0].lattice else {
+                    unreachable!()
+                };
+                let a = k as f64 * 0.3;
+                t.points[index] = vec![
+                    Num::Float(base[0] + 0.1 * a.cos()),
+                    Num::Float(base[1] + 0.1 * a.sin()),
+                    Num::Float(base[2] + 0.05 * a.cos()),
+                ];
+                fast.update(&doc);
+                full.update(&doc);
+                let (f, g) = (&fast.deformed[0], &full.deformed[0]);
+                assert!(f.error.is_none() && g.error.is_none());
+                assert_eq!(f.degrees, g.degrees);
+                let (d, scale) = max_diff(&f.exact, &g.exact);
+                assert!(
+                    d <= 1e-12 * scale,
+                    "exact mesh, step {k}: {d:e} (scale {scale})"
+                );
+                let (d, scale) = max_diff(&f.approx, &g.approx);
+                assert!(d <= 1e-12 * scale, "approx mesh, step {k}: {d:e}");
+                assert!((f.approx_error - g.approx_error).abs() <= 1e-12 * scale);
+            }
+            // Independently of the composition: a deformed grid point is lattice(patch(u, v)).
+            let d = &fast.deformed[0];
+            let lattice = tensor_of(&doc.volumes[0].lattice).unwrap();
+            for (e, mesh) in doc.volumes[0].embedded.iter().zip(&d.exact) {
+                let patch = tensor_of(e).unwrap();
+                let g = mesh.grid;
+                let r: usize = lattice.degree().iter().sum();
+                assert_eq!(d.degrees[0], (r * patch.degree()[0], r * patch.degree()[1]));
+                for (i, j) in [(0, 0), (3, 7), (g, 2), (5, g)] {
+                    let (u, v) = (i as f64 / g as f64, j as f64 / g as f64);
+                    let q = patch.eval(&[u, v]).unwrap();
+                    let want = lattice.eval(&[q.x, q.y, q.z]).unwrap();
+                    let got = mesh.points[i * (g + 1) + j];
+                    assert!((got - want).length() < 1e-10, "{got} vs {want}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn tessellate_into_reuses_buffers_and_equals_tessellate() {
+        let pts: Vec<DVec3> = (0..20)
+            .map(|k| DVec3::new((k / 5) as f64, (k % 5) as f64, ((k * 3) % 7) as f64 * 0.2))
+            .collect();
+        let w: Vec<f64> = (0..20).map(|k| 1.0 + 0.1 * (k % 3) as f64).collect();
+        let map = TensorMap::new(vec![3, 4], pts, Some(w)).unwrap();
+        let want = tessellate(&map, 6);
+        let hom = map.homogeneous();
+        let h = hom.points();
+        let mut scratch = TessScratch::default();
+        let mut mesh = Mesh::default();
+        for _ in 0..2 {
+            tessellate_into(
+                (3, 4),
+                h.len(),
+                |f| (h[f].wp, h[f].w),
+                6,
+                &mut scratch,
+                &mut mesh,
+            );
+            assert_eq!(mesh, want);
+        }
+        // A net of the wrong size gives an empty mesh, not a panic.
+        tessellate_into(
+            (3, 3),
+            h.len(),
+            |f| (h[f].wp, h[f].w),
+            6,
+            &mut scratch,
+            &mut mesh,
+        );
+        assert_eq!(mesh.grid, 0);
+        assert!(mesh.points.is_empty());
     }
 
     #[test]

@@ -37,12 +37,35 @@ pub fn compose_many<P: Point>(
 /// multiply-adds (measured 3× faster, see docs/PERFORMANCE.md). Its results equal
 /// [`compose`](super::compose) to rounding (a different order of the same sums, all terms
 /// non-negative for patches inside the lattice), not bit for bit.
+///
+/// **Rank-1 updates.** The composed net is linear in the outer points, c = M·b, so when only
+/// a few outer points moved since the last call (a drag moves one), the linear-map deformer
+/// updates the composed net it kept instead of redoing the product:
+/// c' = c + Σ_{I moved} M[·, I]·(b'_I − b_I) (homogeneous points for rational maps) — S·(DIM+1)
+/// multiply-adds per moved point and patch instead of S·(DIM+1)·(l+1)(m+1)(n+1). It is used
+/// while at most a quarter of the outer points changed; after [`REFRESH`] such updates in a
+/// row the full product is taken again, so that the rounding of the updates cannot build up
+/// (the tests check the updated net against the full product to 1e-12 relative). The
+/// updates run on the calling thread (a few microseconds per patch: waking rayon's workers
+/// would cost more); full products run in parallel. [`Deformer::incremental`] turns the
+/// updates off (every call then takes the full product, as a baseline).
 #[derive(Debug, Clone, Default)]
 pub struct Deformer {
     composers: Vec<Composer>,
     linear: bool,
+    full_only: bool,
     maps: Vec<LinearPatch>,
+    /// The outer points of the last call, homogeneous and interleaved ((DIM + 1) numbers
+    /// each: the points and 1 for a polynomial net), and the scratch of this call's.
+    last: Vec<f64>,
+    next: Vec<f64>,
+    /// Outer points moved since the last call: (flat index, offset into `deltas`).
+    moved: Vec<usize>,
+    deltas: Vec<f64>,
 }
+
+/// How many rank-1 updates a linear patch takes before the full product is taken again.
+pub const REFRESH: usize = 64;
 
 /// A patch's composition as a linear map, with what it was built for.
 #[derive(Debug, Clone, Default)]
@@ -50,26 +73,60 @@ struct LinearPatch {
     inner: Option<InnerMap>,
     outer_degree: Vec<usize>,
     m: Vec<f64>,
+    /// The composed coordinates (`dim` each, interleaved) for the outer points `Deformer::last`
+    /// when `synced`.
     buf: Vec<f64>,
+    dim: usize,
+    synced: bool,
+    /// Rank-1 updates since the last full product.
+    updates: usize,
 }
 
 impl LinearPatch {
+    /// Whether the kept map and composed net fit `outer ∘ inner`, so that a rank-1 update of
+    /// `moved` outer points is possible.
+    fn can_update<P: Point>(&self, outer: &TensorMap<P>, inner: &InnerMap, moved: usize) -> bool {
+        self.synced
+            && self.updates + moved <= REFRESH
+            && self.outer_degree == outer.degree()
+            && self.dim == P::DIM + usize::from(outer.is_rational() || inner.is_rational())
+            && self.inner.as_ref() == Some(inner)
+    }
+
     /// The composed homogeneous (or, when both maps are polynomial, Euclidean) coordinates
     /// of `outer ∘ inner` into `self.buf`, interleaved; returns (points, coordinates each).
+    /// `update`: the moved outer points and their displacements (homogeneous, DIM + 1 each)
+    /// when a rank-1 update is to be taken ([`LinearPatch::can_update`]).
     fn apply<P: Point>(
         &mut self,
         c: &mut Composer,
         outer: &TensorMap<P>,
         inner: &InnerMap,
+        update: Option<(&[usize], &[f64])>,
     ) -> Result<(usize, usize)> {
+        let rational = outer.is_rational() || inner.is_rational();
+        let dim = P::DIM + usize::from(rational);
+        if let Some((moved, deltas)) = update {
+            let sz = self.buf.len() / dim;
+            for (k, &i) in moved.iter().enumerate() {
+                let d = &deltas[k * (P::DIM + 1)..k * (P::DIM + 1) + dim];
+                let col = &self.m[i * sz..(i + 1) * sz];
+                for (o, &a) in self.buf.chunks_exact_mut(dim).zip(col) {
+                    for (oc, &dc) in o.iter_mut().zip(d) {
+                        *oc += a * dc;
+                    }
+                }
+            }
+            self.updates += moved.len();
+            return Ok((sz, dim));
+        }
+        self.synced = false;
         if self.inner.as_ref() != Some(inner) || self.outer_degree != outer.degree() {
             self.inner = None;
             c.linear_map(outer.degree(), inner, &mut self.m)?;
             self.inner = Some(inner.clone());
             self.outer_degree = outer.degree().to_vec();
         }
-        let rational = outer.is_rational() || inner.is_rational();
-        let dim = P::DIM + usize::from(rational);
         match outer {
             TensorMap::Polynomial(o) => {
                 let pts = o.points();
@@ -94,12 +151,77 @@ impl LinearPatch {
                 );
             }
         }
+        self.dim = dim;
+        self.updates = 0;
         Ok((self.buf.len() / dim, dim))
     }
 }
 
 fn linear_ok<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> bool {
     fast(inner, outer.params()) && P::DIM < MAX_STACK_DIM
+}
+
+/// The homogeneous coordinates of `outer`'s points, interleaved, into `out`.
+fn lift<P: Point>(outer: &TensorMap<P>, out: &mut Vec<f64>) {
+    out.clear();
+    match outer {
+        TensorMap::Polynomial(o) => {
+            for p in o.points() {
+                out.extend((0..P::DIM).map(|k| p.coord(k)));
+                out.push(1.0);
+            }
+        }
+        TensorMap::Rational(r) => {
+            for p in r.homogeneous().points() {
+                out.extend((0..=P::DIM).map(|k| p.coord(k)));
+            }
+        }
+    }
+}
+
+/// One patch's composed net as a `TensorMap` from its coordinates.
+fn to_map<P: Point>(b: &[f64], sz: usize, dim: usize, deg: Vec<usize>) -> TensorMap<P> {
+    if dim == P::DIM {
+        let pts = (0..sz)
+            .map(|f| P::from_coords(&b[f * dim..(f + 1) * dim]))
+            .collect();
+        TensorMap::Polynomial(TensorNet::from_parts(deg, pts))
+    } else {
+        let pts = (0..sz)
+            .map(|f| Hom::<P>::from_coords(&b[f * dim..(f + 1) * dim]))
+            .collect();
+        TensorMap::Rational(RationalTensorNet::from_homogeneous(TensorNet::from_parts(
+            deg, pts,
+        )))
+    }
+}
+
+/// One patch's Euclidean points and weights from its coordinates.
+fn to_points<P: Point>(
+    b: &[f64],
+    sz: usize,
+    dim: usize,
+    pts: &mut Vec<P>,
+    w: &mut Vec<f64>,
+) -> Result<()> {
+    pts.clear();
+    w.clear();
+    if dim == P::DIM {
+        pts.extend((0..sz).map(|f| P::from_coords(&b[f * dim..(f + 1) * dim])));
+        return Ok(());
+    }
+    for f in 0..sz {
+        let h = Hom::<P>::from_coords(&b[f * dim..(f + 1) * dim]);
+        if h.w == 0.0 || !h.w.is_finite() {
+            return Err(Error::Weight(format!(
+                "composed weight {} of control point {f} (a point at infinity)",
+                h.w
+            )));
+        }
+        pts.push(h.project());
+        w.push(h.w);
+    }
+    Ok(())
 }
 
 impl Deformer {
@@ -110,6 +232,7 @@ impl Deformer {
 
     /// A deformer that keeps each patch's composition as a linear map of the outer control
     /// points (see the type's documentation): the fastest choice for a drag of the outer net.
+    /// Rank-1 updates are on.
     pub fn with_linear_maps() -> Self {
         Deformer {
             linear: true,
@@ -117,11 +240,50 @@ impl Deformer {
         }
     }
 
+    /// Whether a linear-map deformer may update the composed nets it kept by rank-1 updates
+    /// when few outer points moved (default `true`; `false`: the full matrix product on every
+    /// call). No effect without linear maps.
+    pub fn incremental(mut self, on: bool) -> Self {
+        self.full_only = !on;
+        self
+    }
+
     fn prepare(&mut self, n: usize) {
         self.composers.resize_with(n, Composer::new);
         if self.linear {
             self.maps.resize_with(n, LinearPatch::default);
         }
+    }
+
+    /// For linear maps: lifts `outer`, finds the points moved since the last call, and says
+    /// whether every patch can take a rank-1 update (then no patch needs a product). Ends
+    /// with `self.last` holding the new points.
+    fn diff<P: Point>(&mut self, outer: &TensorMap<P>, inners: &[InnerMap]) -> bool {
+        lift(outer, &mut self.next);
+        self.moved.clear();
+        self.deltas.clear();
+        let w = P::DIM + 1;
+        let comparable = !self.full_only && self.last.len() == self.next.len();
+        if comparable {
+            for (i, (a, b)) in self
+                .next
+                .chunks_exact(w)
+                .zip(self.last.chunks_exact(w))
+                .enumerate()
+            {
+                if a != b {
+                    self.moved.push(i);
+                    self.deltas.extend(a.iter().zip(b).map(|(x, y)| x - y));
+                }
+            }
+        }
+        std::mem::swap(&mut self.last, &mut self.next);
+        let npts = self.last.len() / w;
+        comparable
+            && self.moved.len() * 4 <= npts
+            && self.maps.iter().zip(inners).all(|(lp, inner)| {
+                linear_ok(outer, inner) && lp.can_update(outer, inner, self.moved.len())
+            })
     }
 
     /// `outer ∘ inner` for every inner map (patch i uses composer i, whose tables are reused
@@ -141,31 +303,33 @@ impl Deformer {
                 .map(|(c, inner)| c.compose(outer, inner))
                 .collect();
         }
+        let cheap = self.diff(outer, inners);
+        let (moved, deltas) = (&self.moved[..], &self.deltas[..]);
+        let one = |c: &mut Composer, lp: &mut LinearPatch, inner: &InnerMap| {
+            if !linear_ok(outer, inner) {
+                return c.compose(outer, inner);
+            }
+            let update = cheap.then_some((moved, deltas));
+            let (sz, dim) = lp.apply(c, outer, inner, update)?;
+            lp.synced = true;
+            let deg = composed_degree(outer.degree(), inner.degree())?;
+            Ok(to_map(&lp.buf, sz, dim, deg))
+        };
+        if cheap {
+            return self
+                .composers
+                .iter_mut()
+                .zip(self.maps.iter_mut())
+                .zip(inners)
+                .map(|((c, lp), inner)| one(c, lp, inner))
+                .collect();
+        }
+        self.maps.iter_mut().for_each(|lp| lp.synced = false);
         self.composers
             .par_iter_mut()
             .zip(self.maps.par_iter_mut())
             .zip(inners.par_iter())
-            .map(|((c, lp), inner)| {
-                if !linear_ok(outer, inner) {
-                    return c.compose(outer, inner);
-                }
-                let (sz, dim) = lp.apply(c, outer, inner)?;
-                let deg = composed_degree(outer.degree(), inner.degree())?;
-                let b = &lp.buf;
-                Ok(if dim == P::DIM {
-                    let pts = (0..sz)
-                        .map(|f| P::from_coords(&b[f * dim..(f + 1) * dim]))
-                        .collect();
-                    TensorMap::Polynomial(TensorNet::from_parts(deg, pts))
-                } else {
-                    let pts = (0..sz)
-                        .map(|f| Hom::<P>::from_coords(&b[f * dim..(f + 1) * dim]))
-                        .collect();
-                    TensorMap::Rational(RationalTensorNet::from_homogeneous(TensorNet::from_parts(
-                        deg, pts,
-                    )))
-                })
-            })
+            .map(|((c, lp), inner)| one(c, lp, inner))
             .collect()
     }
 
@@ -188,36 +352,36 @@ impl Deformer {
                 .zip(out.par_iter_mut())
                 .try_for_each(|((c, inner), (pts, w))| c.points_into(outer, inner, pts, w));
         }
+        let cheap = self.diff(outer, inners);
+        let (moved, deltas) = (&self.moved[..], &self.deltas[..]);
+        let one = |c: &mut Composer,
+                   lp: &mut LinearPatch,
+                   inner: &InnerMap,
+                   (pts, w): &mut (Vec<P>, Vec<f64>)| {
+            if !linear_ok(outer, inner) {
+                return c.points_into(outer, inner, pts, w);
+            }
+            let update = cheap.then_some((moved, deltas));
+            let (sz, dim) = lp.apply(c, outer, inner, update)?;
+            lp.synced = true;
+            to_points(&lp.buf, sz, dim, pts, w)
+        };
+        if cheap {
+            return self
+                .composers
+                .iter_mut()
+                .zip(self.maps.iter_mut())
+                .zip(inners)
+                .zip(out.iter_mut())
+                .try_for_each(|(((c, lp), inner), o)| one(c, lp, inner, o));
+        }
+        self.maps.iter_mut().for_each(|lp| lp.synced = false);
         self.composers
             .par_iter_mut()
             .zip(self.maps.par_iter_mut())
             .zip(inners.par_iter())
             .zip(out.par_iter_mut())
-            .try_for_each(|(((c, lp), inner), (pts, w))| {
-                if !linear_ok(outer, inner) {
-                    return c.points_into(outer, inner, pts, w);
-                }
-                let (sz, dim) = lp.apply(c, outer, inner)?;
-                pts.clear();
-                w.clear();
-                let b = &lp.buf;
-                if dim == P::DIM {
-                    pts.extend((0..sz).map(|f| P::from_coords(&b[f * dim..(f + 1) * dim])));
-                    return Ok(());
-                }
-                for f in 0..sz {
-                    let h = Hom::<P>::from_coords(&b[f * dim..(f + 1) * dim]);
-                    if h.w == 0.0 || !h.w.is_finite() {
-                        return Err(Error::Weight(format!(
-                            "composed weight {} of control point {f} (a point at infinity)",
-                            h.w
-                        )));
-                    }
-                    pts.push(h.project());
-                    w.push(h.w);
-                }
-                Ok(())
-            })
+            .try_for_each(|(((c, lp), inner), o)| one(c, lp, inner, o))
     }
 }
 
@@ -322,6 +486,130 @@ mod tests {
                 let y = moved.eval(&inner.eval(t).unwrap()).unwrap();
                 assert!((x - y).length() < 1e-12, "{x} vs {y}");
             }
+        }
+    }
+
+    /// The lattice with points `moved` displaced (and, if rational, their weights changed);
+    /// the other points keep their coordinates exactly (homogeneous ones if rational).
+    fn nudge(outer: &TensorMap<DVec3>, moved: &[usize], step: usize) -> TensorMap<DVec3> {
+        let shift = |i: usize| {
+            let a = (step * 7 + i) as f64 * 0.37;
+            (
+                DVec3::new(0.05 * a.cos(), 0.04 * a.sin(), 0.03 * (1.3 * a).cos()),
+                1.0 + 0.05 * (0.9 * a).sin(),
+            )
+        };
+        match outer {
+            TensorMap::Polynomial(n) => {
+                let mut pts = n.points().to_vec();
+                for &i in moved {
+                    pts[i] += shift(i).0;
+                }
+                TensorMap::Polynomial(TensorNet::from_parts(n.degree().to_vec(), pts))
+            }
+            TensorMap::Rational(r) => {
+                let h = r.homogeneous();
+                let mut pts = h.points().to_vec();
+                for &i in moved {
+                    let (d, s) = shift(i);
+                    let p = pts[i].project() + d;
+                    let w = pts[i].w * s;
+                    pts[i] = Hom { wp: p * w, w };
+                }
+                TensorMap::Rational(RationalTensorNet::from_homogeneous(TensorNet::from_parts(
+                    h.degree().to_vec(),
+                    pts,
+                )))
+            }
+        }
+    }
+
+    fn assert_close(got: &[TensorMap<DVec3>], want: &[TensorMap<DVec3>], what: &str) {
+        for (g, w) in got.iter().zip(want) {
+            assert_eq!(g.degree(), w.degree());
+            assert_eq!(g.is_rational(), w.is_rational());
+            let (gp, wp) = (g.points(), w.points());
+            let scale = wp.iter().map(|p| p.length()).fold(1.0, f64::max);
+            for (a, b) in gp.iter().zip(&wp) {
+                assert!((*a - *b).length() <= 1e-12 * scale, "{what}: {a} vs {b}");
+            }
+            for (a, b) in g
+                .weights()
+                .unwrap_or_default()
+                .iter()
+                .zip(&w.weights().unwrap_or_default())
+            {
+                assert!(
+                    (a - b).abs() <= 1e-12 * b.abs(),
+                    "{what}: weight {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn rank_one_updates_equal_full_recomposition() {
+        for rational in [false, true] {
+            let mut outer = lattice(rational);
+            let inners = patches();
+            let mut upd = Deformer::with_linear_maps();
+            let mut full = Deformer::with_linear_maps().incremental(false);
+            let mut out = Vec::new();
+            upd.compose(&outer, &inners).unwrap();
+            let mut updates = 0;
+            // A drag of one interior point, then of two points, a move of the whole lattice
+            // (full product again), and long enough to pass REFRESH.
+            for step in 0..3 * REFRESH {
+                let moved: Vec<usize> = match (step, step % 50) {
+                    (140, _) => (0..64).collect(),
+                    (_, 0..=29) => vec![21],
+                    (_, 30..=39) => vec![5, 42],
+                    _ => vec![(step * 13) % 64],
+                };
+                outer = nudge(&outer, &moved, step);
+                // The reference: the full product (itself checked against `compose` here
+                // every 16 steps and in `many_patches_equal_one_by_one`).
+                let want = full.compose(&outer, &inners).unwrap();
+                assert_eq!(full.maps[0].updates, 0);
+                if step % 16 == 0 {
+                    let direct: Vec<_> =
+                        inners.iter().map(|i| compose(&outer, i).unwrap()).collect();
+                    assert_close(&want, &direct, &format!("full, step {step}"));
+                }
+                let before = upd.maps[0].updates;
+                let got = if step % 2 == 0 {
+                    upd.compose(&outer, &inners).unwrap()
+                } else {
+                    upd.points_into(&outer, &inners, &mut out).unwrap();
+                    out.iter()
+                        .zip(&want)
+                        .map(|((p, w), m)| {
+                            let w = (!w.is_empty()).then(|| w.clone());
+                            TensorMap::new(m.degree().to_vec(), p.clone(), w).unwrap()
+                        })
+                        .collect()
+                };
+                let after = upd.maps[0].updates;
+                // The update path was taken exactly when few points moved and REFRESH allows.
+                if moved.len() <= 16 && before + moved.len() <= REFRESH {
+                    assert_eq!(after, before + moved.len(), "step {step}");
+                    updates += 1;
+                } else {
+                    assert_eq!(after, 0, "step {step}: full product");
+                }
+                assert_close(&got, &want, &format!("rank-1, step {step}"));
+            }
+            assert!(updates > 2 * REFRESH, "{updates} updates");
+            // Unchanged outer net: nothing to do, the same result.
+            let a = upd.compose(&outer, &inners).unwrap();
+            assert_eq!(upd.compose(&outer, &inners).unwrap(), a);
+            // A changed patch set: its maps are rebuilt, never updated from stale ones.
+            let fewer = &inners[1..4];
+            let want: Vec<_> = fewer.iter().map(|i| compose(&outer, i).unwrap()).collect();
+            assert_close(&upd.compose(&outer, fewer).unwrap(), &want, "fewer patches");
+            outer = nudge(&outer, &[21], 999);
+            let want: Vec<_> = fewer.iter().map(|i| compose(&outer, i).unwrap()).collect();
+            assert_close(&upd.compose(&outer, fewer).unwrap(), &want, "after rebuild");
         }
     }
 
