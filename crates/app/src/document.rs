@@ -47,6 +47,7 @@ use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+pub mod compose;
 pub mod triangulation;
 pub use triangulation::{
     CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, TriangleDisplay, Triangulation,
@@ -381,6 +382,35 @@ impl SplineSurfaceNet {
             d(&self.knots.0, self.degree.0)?,
             d(&self.knots.1, self.degree.1)?,
         ))
+    }
+
+    /// The surface as a B-spline tensor on homogeneous points (weights 1 for a polynomial
+    /// net): what de Boor evaluates for rational nets (Lasser §IV).
+    pub fn homogeneous(
+        &self,
+    ) -> blossom::Result<blossom::spline::BSplineTensor<blossom::Hom<DVec3>>> {
+        let ws = self
+            .weights
+            .clone()
+            .unwrap_or_else(|| vec![1.0; self.points.len()]);
+        if ws.len() != self.points.len() {
+            return Err(blossom::Error::Count {
+                what: "weights of the B-spline surface".into(),
+                expected: self.points.len(),
+                got: ws.len(),
+            });
+        }
+        let hom = self
+            .points
+            .iter()
+            .zip(&ws)
+            .map(|(p, w)| blossom::Hom::new(*p, *w))
+            .collect();
+        blossom::spline::BSplineTensor::new(
+            vec![self.degree.0, self.degree.1],
+            vec![self.knots.0.clone(), self.knots.1.clone()],
+            hom,
+        )
     }
 
     /// One line for the status bar and the inspector: "B-spline surface: degree (p, q),

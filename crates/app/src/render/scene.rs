@@ -7,6 +7,8 @@
 //!   [`blossom::compose::compose`] (tensor surfaces) or [`blossom::compose::compose_triangle`]
 //!   (Bézier triangles, Lasser's Remark 1) and drawn through points of that exact composed net;
 //!   with `show_composed_nets` its control polygon (degree (l+m)N) is drawn too;
+//! * a B-spline domain curve, or any curve on a B-spline surface, is composed by the spline
+//!   composition of Lasser §V ([`crate::document::compose`], shared with the editor);
 //! * a free-form deformation (Theorems 2/4) is the exact composed surface lattice ∘ embedded;
 //! * surfaces are tessellated by evaluating their own nets (`TensorMap::eval`, de Boor for
 //!   B-splines, de Casteljau for triangles).
@@ -24,6 +26,7 @@
 use super::camera::Camera;
 use super::display_list::{Color, DisplayList, LabelPlacement, View, segments_for_degree};
 use super::teaching::TeachingPicture;
+use crate::document::compose::{ComposedCurve, compose_curve, compose_on_spline_surface};
 use crate::document::{CurveNet, Document};
 use crate::format::{BsplineJson, ObjectJson, TensorJson, TriangleJson, nums_f64, rows_f64};
 use blossom::compose::{InnerMap, Method, TriangleMap, compose, compose_triangle};
@@ -434,41 +437,19 @@ fn draw_composed(
     l.polyline(&pts, 2.5, color);
 }
 
-/// Draws the spline composition (Lasser §V, Theorems 5–6) of a polynomial B-spline domain
-/// curve of degree p with a polynomial Bézier surface: the minimal composed B-spline from
-/// [`blossom::spline::compose_bspline_curve`], drawn through points of that exact spline.
-fn draw_spline_composition(
-    l: &mut DisplayList,
-    net: &crate::document::SurfaceNet,
-    p: usize,
-    knots: &[f64],
-    points: &[DVec2],
-    color: Color,
-    with_net: bool,
-) -> blossom::Result<()> {
-    use blossom::spline::{BSplineCurve, SplineComposeOptions, compose::bezier_as_bspline};
-    let surface =
-        blossom::tensor::TensorNet::new(vec![net.degree.0, net.degree.1], net.points.clone())?;
-    let outer = bezier_as_bspline(&surface)?;
-    let inner = BSplineCurve::new(p, knots.to_vec(), points.to_vec())?;
-    let parts =
-        blossom::spline::compose_bspline_curve(&outer, &inner, &SplineComposeOptions::default())?;
-    for part in parts {
-        let sp = &part.spline;
-        let (a, b) = sp.domain();
-        let n = (segments_for_degree(sp.degree()) * (1 + part.breakpoints.len())).min(4096);
-        let pts: Vec<DVec3> = (0..=n)
-            .map(|k| sp.eval(a + (b - a) * k as f64 / n as f64))
-            .collect();
-        if with_net {
-            l.dashed(sp.points(), 1.0, color.with_alpha(170));
-        }
-        l.polyline(&pts, 2.5, color);
-        for bp in &part.breakpoints {
-            l.point(sp.eval(bp.t), 3.0, Color::ORANGE);
-        }
+/// Draws a spline composition (Lasser §V, Theorems 5–6; rational nets through the
+/// homogeneous form, §IV) from [`crate::document::compose`] — the minimal composed B-spline,
+/// drawn through points of that exact spline, its control polygon dashed with `with_net`,
+/// and its breakpoints (the knots left, where the attained continuity is reported) as orange
+/// dots. The editor draws the same [`ComposedCurve`].
+fn draw_spline_composition(l: &mut DisplayList, k: &ComposedCurve, color: Color, with_net: bool) {
+    if with_net {
+        l.dashed(&k.points, 1.0, color.with_alpha(170));
     }
-    Ok(())
+    l.polyline(&k.samples, 2.5, color);
+    for bp in &k.breakpoints {
+        l.point(bp.point, 3.0, Color::ORANGE);
+    }
 }
 
 /// Builds the display list of a document (see the module documentation).
@@ -528,20 +509,10 @@ pub fn display_list_from_document(
                     let Some(cn) = doc.curve_net(*ci) else {
                         continue;
                     };
-                    if let Some((p, knots)) = &cn.spline {
-                        // Lasser §V: the minimal composed B-spline (polynomial case).
-                        if net.weights.is_none() && cn.weights.is_none() {
-                            draw_spline_composition(
-                                &mut world,
-                                &net,
-                                *p,
-                                knots,
-                                &cn.points,
-                                curve_color(*ci, c),
-                                composed_nets,
-                            )
-                            .map_err(|e| err(&cw, e))?;
-                        }
+                    if cn.spline.is_some() {
+                        // Lasser §V: the minimal composed B-spline.
+                        let k = compose_curve(&net, &cn).map_err(|e| err(&cw, e))?;
+                        draw_spline_composition(&mut world, &k, curve_color(*ci, c), composed_nets);
                         continue;
                     }
                     {
@@ -610,8 +581,19 @@ pub fn display_list_from_document(
                         world.control_net(&pts, counts[0], counts[1]);
                     }
                 }
-                // Spline composition (Lasser §V) is drawn once `blossom` provides it; until
-                // then domain curves on B-spline surfaces appear in the domain only.
+                // Spline composition (Lasser §V, Theorem 6): every domain curve (Bézier or
+                // B-spline) composed exactly into the B-spline surface, split at its knot
+                // lines.
+                if let Some(sn) = doc.spline_surface(si) {
+                    for (ci, c) in &curves {
+                        let cw = format!("curves[{ci}].object");
+                        let Some(cn) = doc.curve_net(*ci) else {
+                            continue;
+                        };
+                        let k = compose_on_spline_surface(&sn, &cn).map_err(|e| err(&cw, e))?;
+                        draw_spline_composition(&mut world, &k, curve_color(*ci, c), composed_nets);
+                    }
+                }
                 SurfaceGeom {
                     domain: ParamDomain::Rect(DVec2::new(u0, v0), DVec2::new(u1, v1)),
                     planar,
@@ -715,6 +697,18 @@ pub fn display_list_from_document(
                 let grey = Color::rgb(215, 215, 222);
                 dom.polyline(&[DVec2::new(x, a.y), DVec2::new(x, b.y)], 0.7, grey);
                 dom.polyline(&[DVec2::new(a.x, y), DVec2::new(b.x, y)], 0.7, grey);
+            }
+        }
+        // A B-spline surface's knot lines: the cells where it is one polynomial piece and
+        // where composed curves get their breakpoints (Lasser §V).
+        if let (Some(sn), ParamDomain::Rect(a, b)) = (doc.spline_surface(si), &geom.domain) {
+            let (ku, kv) = sn.knot_lines();
+            let ink = Color::rgb(120, 120, 140);
+            for u in ku {
+                dom.polyline(&[DVec2::new(u, a.y), DVec2::new(u, b.y)], 1.0, ink);
+            }
+            for v in kv {
+                dom.polyline(&[DVec2::new(a.x, v), DVec2::new(b.x, v)], 1.0, ink);
             }
         }
         for (ci, c) in &curves {
@@ -1052,6 +1046,70 @@ mod tests {
             let q = f.eval(&[uv.x, uv.y]).unwrap();
             assert!((*p - q).length() < 1e-12, "t = {i}/{n}");
         }
+    }
+
+    /// Curves on a B-spline surface are drawn in 3-D (Lasser §V, Theorem 6): every point of
+    /// the drawn composed curves is F(K(t)), F evaluated here by de Boor on the surface net
+    /// and K by de Casteljau / de Boor, and the knot-line crossings are marked.
+    #[test]
+    fn curves_on_a_bspline_surface_are_composed_in_3d() {
+        use blossom::spline::{BSplineCurve, BSplineTensor};
+        let scene =
+            Scene::from_json(include_str!("../../../../assets/bspline-surface.json")).unwrap();
+        let doc = &scene.document;
+        let sn = doc.spline_surface(0).unwrap();
+        let f = BSplineTensor::new(
+            vec![sn.degree.0, sn.degree.1],
+            vec![sn.knots.0.clone(), sn.knots.1.clone()],
+            sn.points.clone(),
+        )
+        .unwrap();
+        let l = display_list_from_document(doc, &SceneOptions::default()).unwrap();
+        let curve_of = |rgb: [u8; 3]| {
+            l.items
+                .iter()
+                .find_map(|i| match i {
+                    Item::Polyline {
+                        points,
+                        width,
+                        color,
+                        ..
+                    } if *width == 2.5
+                        && [color.r, color.g, color.b] == rgb
+                        && points[0].z > -0.1 =>
+                    {
+                        Some(points.clone())
+                    }
+                    _ => None,
+                })
+                .unwrap()
+        };
+        let bezier = doc.curve_net(0).unwrap();
+        let k0 = TensorMap::new(vec![3], bezier.points.clone(), None).unwrap();
+        let spline = doc.curve_net(1).unwrap();
+        let (p, knots) = spline.spline.clone().unwrap();
+        let k1 = BSplineCurve::new(p, knots, spline.points.clone()).unwrap();
+        let kk: [&dyn Fn(f64) -> DVec2; 2] = [&|t| k0.eval(&[t]).unwrap(), &|t| k1.eval(t)];
+        for (ci, k) in kk.iter().enumerate() {
+            let c = doc.curves[ci].color.unwrap();
+            let pts = curve_of(c);
+            let n = pts.len() - 1;
+            assert!(n >= 200, "{n} samples");
+            for (i, q) in pts.iter().enumerate() {
+                let uv = k(i as f64 / n as f64);
+                let want = f.eval(&[uv.x, uv.y]).unwrap();
+                assert!((*q - want).length() < 1e-12, "curve {ci}, t = {i}/{n}");
+            }
+        }
+        // Knots of the composed splines: orange dots on the surface (z ≥ 0 here).
+        let marks = l
+            .items
+            .iter()
+            .filter(|i| {
+                matches!(i, Item::Point { color, pos, .. } if *color == Color::ORANGE && pos.z > -0.1)
+            })
+            .count();
+        assert!(marks >= 3, "{marks} breakpoints");
     }
 
     #[test]
