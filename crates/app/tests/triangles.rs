@@ -248,6 +248,104 @@ fn the_dimension_arrives_from_the_worker_and_a_too_large_space_names_the_limit()
     ));
 }
 
+/// f(x, y) = 1 + x − 2y + 0.7x² − 1.3xy + 0.4y², a quadratic, and its degree-3 blossom
+/// F(p1, p2, p3) = c + g·(p1 + p2 + p3)/3 + (p1ᵀAp2 + p1ᵀAp3 + p2ᵀAp3)/3, whose values at the
+/// vertices (Pa^i, Pb^j, Pc^k) are the degree-3 Bézier ordinates of f over (Pa, Pb, Pc).
+fn quadratic(p: DVec2) -> f64 {
+    1.0 + p.x - 2.0 * p.y + 0.7 * p.x * p.x - 1.3 * p.x * p.y + 0.4 * p.y * p.y
+}
+
+fn quadratic_blossom(q: [DVec2; 3]) -> f64 {
+    let a = |u: DVec2, v: DVec2| 0.7 * u.x * v.x - 0.65 * (u.x * v.y + u.y * v.x) + 0.4 * u.y * v.y;
+    let s = q[0] + q[1] + q[2];
+    1.0 + (s.x - 2.0 * s.y) / 3.0 + (a(q[0], q[1]) + a(q[0], q[2]) + a(q[1], q[2])) / 3.0
+}
+
+#[test]
+fn moving_a_vertex_refits_and_keeps_a_global_quadratic_exactly() {
+    // A square with an interior vertex, four cubic triangles carrying the quadratic f: it lies
+    // in every S_3^r, so refitting to the moved triangles and projecting onto C¹ keeps it.
+    let v = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(1.0, 0.0),
+        DVec2::new(1.0, 1.0),
+        DVec2::new(0.0, 1.0),
+        DVec2::new(0.45, 0.55),
+    ];
+    let tris = [[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
+    let ords: Vec<String> = tris
+        .iter()
+        .map(|tr| {
+            let row: Vec<String> = blossom::triangle::multi_indices(3)
+                .into_iter()
+                .map(|[i, j, k]| {
+                    let mut q = Vec::new();
+                    q.extend(std::iter::repeat_n(v[tr[0]], i));
+                    q.extend(std::iter::repeat_n(v[tr[1]], j));
+                    q.extend(std::iter::repeat_n(v[tr[2]], k));
+                    format!("{:?}", quadratic_blossom([q[0], q[1], q[2]]))
+                })
+                .collect();
+            format!("[{}]", row.join(","))
+        })
+        .collect();
+    let text = format!(
+        r#"{{"version":1,"triangulations":[{{"points":{:?},"triangles":{:?},"degree":3,
+            "smoothness":1,"ordinates":[{}]}}]}}"#,
+        v.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
+        tris,
+        ords.join(",")
+    );
+    let doc = blossom_app::document::Document::from_json(&text).unwrap();
+    let mut h = harness();
+    h.state_mut().set_document(doc, None);
+    h.state_mut().doc.view.workspace = Workspace::Triangles;
+    h.state_mut().triangles.auto_delaunay = false;
+    h.run();
+    h.run();
+    let surface_error = |app: &EditorApp| {
+        let t = app.tri().unwrap();
+        let mesh = t.mesh().unwrap();
+        let patches = t.patches(&mesh).unwrap().unwrap();
+        let mut s = 11u64;
+        let mut rnd = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for _ in 0..300 {
+            let p = DVec2::new(rnd(), rnd());
+            let (tr, u) = mesh.locate(p).expect("inside the square");
+            worst = worst.max((patches[tr].eval(u) - quadratic(p)).abs());
+        }
+        worst
+    };
+    assert!(surface_error(h.state()) < 1e-12, "the ordinates are f's");
+    let before = h.state().doc.clone();
+    // Drag the interior vertex in the plane view.
+    let from = plane_pos(&h, v[4]);
+    let to = plane_pos(&h, DVec2::new(0.6, 0.35));
+    drag(&mut h, from, to);
+    let moved = h.state().tri().unwrap().vertices()[4];
+    assert!((moved - DVec2::new(0.6, 0.35)).length() < 0.02, "{moved}");
+    let e = surface_error(h.state());
+    assert!(e < 1e-9, "the quadratic is kept after the move: {e}");
+    assert!(min_order(h.state()).unwrap() >= 1);
+    // One undo step restores the document.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, before);
+    // The same through the operation, and a folding move is refused.
+    assert!(h.state_mut().tri_move_vertex(4, DVec2::new(0.3, 0.7)));
+    let e = surface_error(h.state());
+    assert!(e < 1e-9, "{e}");
+    let kept = h.state().doc.clone();
+    assert!(!h.state_mut().tri_move_vertex(4, DVec2::new(1.5, 0.5)));
+    assert_eq!(h.state().doc, kept);
+}
+
 #[test]
 fn refused_edits_keep_the_document_and_say_why() {
     let mut h = with_example("Cubic C¹ patches");

@@ -40,6 +40,7 @@ use crate::document::{DocumentError, Rgb, SurfaceShading, err};
 use crate::format::{Num, ObjectJson, nums_f64, rows_f64};
 use blossom::glam::DVec2;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
+use blossom::triangle::interpolate::LatticeInterpolator;
 use blossom::triangle::mesh::{self, delaunay_triangles};
 use blossom::triangle::scattered::Source;
 use blossom::triangle::{TrianglePatch, multi_indices, ordinate_count};
@@ -373,6 +374,57 @@ impl Triangulation {
             })
             .collect::<Result<Vec<_>, _>>()
             .map(Some)
+    }
+
+    /// Refits the patches onto this triangulation's (changed) vertices or triangles from the
+    /// piecewise surface of `old` (issue 8): each new triangle's ordinates interpolate the old
+    /// surface at the new triangle's domain points (i·P1 + j·P2 + k·P3)/n
+    /// ([`LatticeInterpolator`]); a domain point outside the old mesh takes the linear
+    /// interpolant of this triangulation's vertex `values` instead (the behaviour before the
+    /// refit). A surface that is one polynomial of degree ≤ n inside the old mesh is thus kept
+    /// exactly wherever the new triangles lie inside it. The result is not projected onto C^r
+    /// (the editor does that next, with the least-change projector). Returns whether it
+    /// refitted: not without patches in both, nor when the degrees differ.
+    pub fn refit_from(&mut self, old: &Triangulation) -> Result<bool, DocumentError> {
+        let (Some(n), Some(on)) = (self.degree, old.degree) else {
+            return Ok(false);
+        };
+        if n != on {
+            return Ok(false);
+        }
+        let old_mesh = old.mesh()?;
+        let Some(old_patches) = old.patches(&old_mesh)? else {
+            return Ok(false);
+        };
+        let mesh = self.mesh()?;
+        let heights = self.values_f64();
+        let it = LatticeInterpolator::new(n).map_err(|e| err(format!("refit: {e}")))?;
+        let lattice = it.points();
+        let pts = mesh.points();
+        let mut ords = Vec::with_capacity(mesh.triangles().len());
+        for tri in mesh.triangles() {
+            let p = tri.map(|v| pts[v]);
+            let h = tri.map(|v| {
+                heights
+                    .as_ref()
+                    .and_then(|h| h.get(v).copied())
+                    .unwrap_or(0.0)
+            });
+            let vals: Vec<f64> = lattice
+                .iter()
+                .map(|u| {
+                    let q = p[0] * u.x + p[1] * u.y + p[2] * u.z;
+                    match old_mesh.locate(q) {
+                        Some((t, b)) => old_patches[t].eval(b),
+                        None => h[0] * u.x + h[1] * u.y + h[2] * u.z,
+                    }
+                })
+                .collect();
+            let patch = it.patch(&vals).map_err(|e| err(format!("refit: {e}")))?;
+            ords.push(patch.into_points());
+        }
+        self.set_ordinates(&ords);
+        Ok(true)
     }
 
     /// Stores per-triangle ordinates (as binary floats).

@@ -66,6 +66,7 @@ pub mod clough_tocher;
 pub mod continuity;
 pub mod dimension;
 pub mod exact;
+pub mod interpolate;
 pub mod join;
 pub mod mesh;
 pub mod scattered;

@@ -241,10 +241,13 @@ impl EditorApp {
         }
     }
 
-    /// After a change of the mesh: the heights at the vertices (of the surface before the
-    /// change, `heights`) become the values, the patches their linear interpolant raised to
-    /// degree n and projected onto C^r.
-    fn tri_remesh(&mut self, heights: Vec<f64>) -> Result<(), String> {
+    /// After a change of the mesh (`before`: the document before it): the heights at the
+    /// vertices (of the surface before the change, `heights`) become the values; the patches
+    /// are refitted to the old surface at the new triangles' domain points
+    /// ([`Triangulation::refit_from`]; outside the old mesh: the linear interpolant of the
+    /// heights) and projected onto C^r. Clough–Tocher vertex gradients stay when there is
+    /// still one per vertex.
+    fn tri_remesh(&mut self, heights: Vec<f64>, before: &Document) -> Result<(), String> {
         let Some(t) = self.tri_mut() else {
             return Ok(());
         };
@@ -254,9 +257,12 @@ impl EditorApp {
         } else if t.values.is_some() {
             t.values = Some(heights.into_iter().map(crate::format::Num::Float).collect());
         }
+        let np = t.points.len();
         if let Some(ct) = t.clough_tocher.as_mut() {
             ct.split = None;
-            ct.gradients = None;
+            if ct.gradients.as_ref().is_some_and(|g| g.len() != np) {
+                ct.gradients = None;
+            }
         }
         t.display.join = None;
         if self.triangles.auto_delaunay
@@ -268,6 +274,48 @@ impl EditorApp {
             }
         }
         self.doc.validate().map_err(|e| e.to_string())?;
+        self.tri_refit(before)?;
+        self.tri_project()
+    }
+
+    /// Refits the active triangulation's patches from its state in `before` (not projected).
+    fn tri_refit(&mut self, before: &Document) -> Result<(), String> {
+        let active = self.triangles.active;
+        if let Some(old) = before.triangulations.get(active)
+            && let Some(t) = self.doc.triangulations.get_mut(active)
+        {
+            t.refit_from(old).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    /// Moves vertex i to p: the patches are refitted to the surface before the move and
+    /// projected onto C^r; one undo step. Refused (document kept) when the mesh becomes
+    /// invalid, e.g. a triangle folds over.
+    pub fn tri_move_vertex(&mut self, i: usize, p: DVec2) -> bool {
+        let before = self.doc.clone();
+        let Some(t) = self.tri_mut() else {
+            return false;
+        };
+        let Some(pt) = t.points.get_mut(i) else {
+            return false;
+        };
+        *pt = vec![
+            crate::format::Num::Float(p.x),
+            crate::format::Num::Float(p.y),
+        ];
+        if let Err(e) = self.tri_finish_vertex_move(&before) {
+            self.doc = before;
+            self.error(format!("cannot move the vertex there: {e}"));
+            return false;
+        }
+        self.tri_commit(before, "cannot move the vertex there")
+    }
+
+    /// After vertices moved (from `before`): check the mesh, refit, project.
+    fn tri_finish_vertex_move(&mut self, before: &Document) -> Result<(), String> {
+        self.doc.validate().map_err(|e| e.to_string())?;
+        self.tri_refit(before)?;
         self.tri_project()
     }
 
@@ -295,11 +343,17 @@ impl EditorApp {
     pub fn tri_add_vertex(&mut self, p: DVec2) -> bool {
         let before = self.doc.clone();
         let mut heights = self.tri_heights();
-        let h = self
-            .tri_model()
-            .cloned()
-            .and_then(|m| self.tri().and_then(|t| height_at(&m, t, p)))
+        let model = self.tri_model().cloned();
+        let h = model
+            .as_ref()
+            .and_then(|m| self.tri().and_then(|t| height_at(m, t, p)))
             .unwrap_or(0.0);
+        // Edited Clough–Tocher gradients stay; the new vertex gets the interpolant's.
+        let g = model
+            .as_ref()
+            .and_then(|m| m.ct.as_ref())
+            .and_then(|c| c.interp.eval(p))
+            .map_or(DVec2::ZERO, |x| x.1);
         heights.push(h);
         let Some(t) = self.tri_mut() else {
             return false;
@@ -311,7 +365,13 @@ impl EditorApp {
         if let Some(v) = t.values.as_mut() {
             v.push(crate::format::Num::Float(h));
         }
-        if let Err(e) = self.tri_remesh(heights) {
+        if let Some(gr) = t.clough_tocher.as_mut().and_then(|c| c.gradients.as_mut()) {
+            gr.push(vec![
+                crate::format::Num::Float(g.x),
+                crate::format::Num::Float(g.y),
+            ]);
+        }
+        if let Err(e) = self.tri_remesh(heights, &before) {
             self.doc = before;
             self.error(format!("cannot add the vertex: {e}"));
             return false;
@@ -352,7 +412,7 @@ impl EditorApp {
         {
             g.remove(i);
         }
-        if let Err(e) = self.tri_remesh(heights) {
+        if let Err(e) = self.tri_remesh(heights, &before) {
             self.doc = before;
             self.error(format!("cannot delete the vertex: {e}"));
             return false;
@@ -400,7 +460,7 @@ impl EditorApp {
     fn tri_remesh_kept(&mut self, before: Document, heights: Vec<f64>, what: &str) -> bool {
         let auto = self.triangles.auto_delaunay;
         self.triangles.auto_delaunay = false;
-        let r = self.tri_remesh(heights);
+        let r = self.tri_remesh(heights, &before);
         self.triangles.auto_delaunay = auto;
         if let Err(e) = r {
             self.doc = before;
@@ -684,6 +744,13 @@ impl EditorApp {
                             crate::format::Num::Float(w.y),
                         ];
                     }
+                    // The surface follows: refitted to the one before the drag (projected
+                    // onto C^r when the drag ends); skipped while the mesh is invalid.
+                    if let Some(b) = self.triangles.drag_before.clone()
+                        && self.doc.validate().is_ok()
+                    {
+                        let _ = self.tri_refit(&b);
+                    }
                 }
                 Some(Drag::CurvePoint(c, j)) => {
                     if let Some(t) = self.tri_mut()
@@ -704,11 +771,9 @@ impl EditorApp {
             && let Some(d) = self.triangles.drag.take()
         {
             let before = self.triangles.drag_before.take();
-            if let Drag::Vertex(_) = d {
-                // A moved vertex changes the domains: check the mesh, then re-project.
-                let valid = self.doc.validate().map_err(|e| e.to_string());
-                let ok = valid.clone().and_then(|_| self.tri_project());
-                if let (Err(e), Some(b)) = (ok, before) {
+            if let (Drag::Vertex(_), Some(b)) = (d, before) {
+                // A moved vertex changes the domains: check the mesh, refit, re-project.
+                if let Err(e) = self.tri_finish_vertex_move(&b) {
                     self.doc = b;
                     self.error(format!("cannot move the vertex there: {e}"));
                 }
