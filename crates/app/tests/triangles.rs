@@ -4,7 +4,7 @@
 
 use blossom::glam::DVec2;
 use blossom_app::document::Workspace;
-use blossom_app::gui::{EditorApp, Tool};
+use blossom_app::gui::{EditorApp, HandleKind, Tool};
 use blossom_app::render::triangles::TriangleModel;
 use eframe::egui::{Key, Modifiers, Pos2, accesskit::Role};
 mod common;
@@ -344,6 +344,100 @@ fn moving_a_vertex_refits_and_keeps_a_global_quadratic_exactly() {
     let kept = h.state().doc.clone();
     assert!(!h.state_mut().tri_move_vertex(4, DVec2::new(1.5, 0.5)));
     assert_eq!(h.state().doc, kept);
+}
+
+#[test]
+fn dragging_gradient_arrow_tips_and_the_value_handle_edits_the_clough_tocher_data() {
+    // Five vertices with values, a C¹ Clough–Tocher interpolant, gradients estimated.
+    let text = r#"{"version":1,"triangulations":[{
+        "points":[[0,0],[1,0],[1,1],[0,1],[0.45,0.55]],
+        "values":[0.2,0.5,0.9,0.1,0.6],
+        "clough_tocher":{"scheme":"c1"}}]}"#;
+    let doc = blossom_app::document::Document::from_json(text).unwrap();
+    let mut h = harness();
+    h.state_mut().set_document(doc, None);
+    h.state_mut().doc.view.workspace = Workspace::Triangles;
+    h.state_mut().fit_camera();
+    h.run();
+    h.run();
+    let before = h.state().doc.clone();
+    let hs = h.state().triangles.handles.clone();
+    assert_eq!(hs.len(), 15, "a value handle and two arrow tips per vertex");
+    let find = |k: HandleKind, v: usize| *hs.iter().find(|x| x.kind == k && x.vertex == v).unwrap();
+    let tip = find(HandleKind::GradX, 4);
+    // The arrow is the tangent (1, 0, fx) scaled to the plan length L.
+    let l = (tip.pos - tip.base).truncate().length();
+    assert!((tip.pos - tip.base).y.abs() < 1e-15 && l > 0.0);
+    let slope = |x: &blossom_app::gui::CtHandle| (x.pos - x.base).z / l;
+    let old: Vec<(f64, f64)> = (0..5)
+        .map(|v| {
+            (
+                slope(&find(HandleKind::GradX, v)),
+                slope(&find(HandleKind::GradY, v)),
+            )
+        })
+        .collect();
+    // Drag the x-tip of vertex 4 to where the screen shows the point of its vertical line at
+    // height z: the new fx is (z − f)/L, computed from the geometry alone.
+    let z = tip.pos.z + 1.5 * l;
+    let proj = h.state().triangles.view_projector.unwrap();
+    let from = proj.project(tip.pos).unwrap().0;
+    let to = proj
+        .project(DVec2::new(tip.pos.x, tip.pos.y).extend(z))
+        .unwrap()
+        .0;
+    assert!(
+        (to - from).length() > 20.0,
+        "a visible drag: {from:?} → {to:?}"
+    );
+    drag(&mut h, from, to);
+    let t = h.state().tri().unwrap().clone();
+    let g = t.clough_tocher.as_ref().unwrap().gradients.clone().unwrap();
+    let g: Vec<(f64, f64)> = g.iter().map(|r| (r[0].to_f64(), r[1].to_f64())).collect();
+    let want = (z - tip.base.z) / l;
+    assert!(
+        (g[4].0 - want).abs() < 1e-3 * want.abs().max(1.0),
+        "fx {} vs {want}",
+        g[4].0
+    );
+    assert!((g[4].1 - old[4].1).abs() < 1e-12, "fy kept");
+    for v in 0..4 {
+        assert!((g[v].0 - old[v].0).abs() < 1e-12 && (g[v].1 - old[v].1).abs() < 1e-12);
+    }
+    // The interpolant takes the new gradient at the vertex.
+    let m = TriangleModel::new(&t).unwrap();
+    let (_, grad) = m.ct.as_ref().unwrap().interp.eval(t.vertices()[4]).unwrap();
+    assert!((grad.x - g[4].0).abs() < 1e-9, "{grad}");
+    // One undo step restores the document (gradients estimated again).
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, before);
+    // The value handle: up to height z0 + 0.2 on the vertical line through the vertex.
+    h.run();
+    let val = *h
+        .state()
+        .triangles
+        .handles
+        .iter()
+        .find(|x| x.kind == HandleKind::Value && x.vertex == 4)
+        .unwrap();
+    let proj = h.state().triangles.view_projector.unwrap();
+    let from = proj.project(val.pos).unwrap().0;
+    let to = proj
+        .project(val.pos + blossom::glam::DVec3::Z * 0.2)
+        .unwrap()
+        .0;
+    drag(&mut h, from, to);
+    let v = h.state().tri().unwrap().values_f64().unwrap();
+    assert!(
+        (v[4] - (val.pos.z + 0.2)).abs() < 1e-3,
+        "{} vs {}",
+        v[4],
+        val.pos.z + 0.2
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, before);
 }
 
 #[test]

@@ -25,7 +25,9 @@ pub use dl_view::{
 };
 pub use domain::DomainMap;
 pub use files::{Autosave, FileDialog, FileDialogKind, examples};
-pub use triangles::{Example, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState};
+pub use triangles::{
+    CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState,
+};
 
 use crate::document::{Document, Theme, Workspace};
 use crate::history::History;

@@ -18,6 +18,7 @@
 //! the patches to their linear interpolant projected onto C^r; raising the degree is exact
 //! (degree elevation), lowering it keeps the heights at the vertices.
 
+mod handles;
 mod panel;
 mod worker;
 
@@ -30,6 +31,7 @@ use blossom::glam::{DVec2, DVec3};
 use blossom::triangle::dimension::{Projector, SplineSpace};
 use eframe::egui::{self, Rect};
 
+pub use handles::{CtHandle, HandleKind};
 pub use panel::{Example, TEST_FUNCTIONS};
 pub use worker::{ReportEntry, ReportView};
 
@@ -51,8 +53,8 @@ enum Drag {
     CurvePoint(usize, usize),
     /// A global ordinate of the spline space.
     Ordinate(usize),
-    /// A vertex value (Clough–Tocher data handle).
-    Value(usize),
+    /// A Clough–Tocher data handle (value or gradient arrow tip) of a vertex.
+    Handle(handles::HandleKind, usize),
 }
 
 /// The derived data of the active triangulation, rebuilt when it changes.
@@ -83,6 +85,8 @@ pub struct TrianglesState {
     pub view_rect: Option<Rect>,
     /// What the 3-D view drew in the last frame (ordinate positions for picking).
     pub drawn: Drawn,
+    /// The Clough–Tocher data handles drawn in the last frame (see [`handles`]).
+    pub handles: Vec<CtHandle>,
     /// Number of scattered points to generate.
     pub scatter_count: usize,
     /// Path field for loading points.
@@ -90,6 +94,8 @@ pub struct TrianglesState {
     plane: PlaneNav,
     drag: Option<Drag>,
     drag_before: Option<Document>,
+    /// Pointer minus handle position on screen when a handle was grabbed.
+    grab: egui::Vec2,
     model: Option<ModelCache>,
     report: worker::DimensionWorker,
     projector: Option<(ReportKey, Projector)>,
@@ -114,11 +120,13 @@ impl Default for TrianglesState {
             plane_rect: None,
             view_rect: None,
             drawn: Drawn::default(),
+            handles: Vec::new(),
             scatter_count: 40,
             load_path: String::new(),
             plane: PlaneNav::default(),
             drag: None,
             drag_before: None,
+            grab: egui::Vec2::ZERO,
             model: None,
             report: worker::DimensionWorker::default(),
             projector: None,
@@ -175,11 +183,14 @@ impl EditorApp {
 
     /// The exact dimension report of the active space S_n^r: cached on (mesh, n, r), else
     /// requested from a worker thread (then the last result is returned, not current, until
-    /// the new one arrives; see [`worker`]). `None` without patches.
+    /// the new one arrives; see [`worker`]; not requested while a vertex is dragged). `None`
+    /// without patches.
     pub fn tri_report(&mut self) -> Option<ReportView> {
         let t = self.tri()?.clone();
         let key = report_key(&t)?;
-        Some(self.triangles.report.get(key, &t))
+        // While a vertex is dragged the mesh changes every frame: ask when it is let go.
+        let request = !matches!(self.triangles.drag, Some(Drag::Vertex(_)));
+        Some(self.triangles.report.get(key, &t, request))
     }
 
     /// Whether an exact dimension is being computed on a worker thread.
@@ -566,6 +577,56 @@ impl EditorApp {
         Ok(())
     }
 
+    /// One frame of a handle drag in the 3-D view (`proj`: the view's projector): the handle
+    /// of `kind` of vertex i goes to the height of its vertical line under the screen position
+    /// `target` (see [`handles`]); a gradient tip sets fx = (z − f)/L (resp. fy), the value
+    /// handle sets f. Estimated gradients are written for every vertex first.
+    pub fn tri_drag_handle(
+        &mut self,
+        proj: &dl_view::ScreenProjector,
+        kind: HandleKind,
+        i: usize,
+        target: egui::Pos2,
+    ) -> Result<(), String> {
+        let t = self.tri().cloned().ok_or("no triangulation")?;
+        let model = self.tri_model().cloned();
+        let (values, mut grads, l) =
+            handles::vertex_data(&t, model.as_ref()).ok_or("no vertex data to edit")?;
+        let (f, g) = (
+            *values.get(i).ok_or("no such vertex")?,
+            *grads.get(i).ok_or("no such vertex")?,
+        );
+        let p = t.vertices()[i];
+        let (foot, z0) = match kind {
+            HandleKind::Value => (p, f),
+            HandleKind::GradX => (p + DVec2::new(l, 0.0), f + l * g.x),
+            HandleKind::GradY => (p + DVec2::new(0.0, l), f + l * g.y),
+        };
+        let z = handles::height_under(proj, foot, z0, 0.05 * l, target)
+            .ok_or("the handle's line is not visible")?;
+        let num = crate::format::Num::Float;
+        let tm = self.tri_mut().ok_or("no triangulation")?;
+        match kind {
+            HandleKind::Value => {
+                if let Some(v) = tm.values.as_mut().and_then(|v| v.get_mut(i)) {
+                    *v = num(z);
+                }
+            }
+            HandleKind::GradX | HandleKind::GradY => {
+                let s = (z - f) / l;
+                if kind == HandleKind::GradX {
+                    grads[i].x = s;
+                } else {
+                    grads[i].y = s;
+                }
+                if let Some(ct) = tm.clough_tocher.as_mut() {
+                    ct.gradients = Some(grads.iter().map(|g| vec![num(g.x), num(g.y)]).collect());
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Draws the triangles workspace into the central panel.
     pub(super) fn triangles_workspace(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
@@ -895,20 +956,15 @@ impl EditorApp {
                 .and_then(|k| ords[k].global)
                 .map(Drag::Ordinate);
             if self.triangles.drag.is_none() {
-                // Clough–Tocher data handles: the vertex values.
-                let t = self.tri().cloned();
-                if let Some(t) = t
-                    && t.degree.is_none()
-                    && t.clough_tocher.as_ref().is_some_and(|c| c.source.is_none())
-                    && let Some(v) = t.values_f64()
-                {
-                    let pts: Vec<DVec3> = t
-                        .vertices()
-                        .iter()
-                        .zip(&v)
-                        .map(|(p, z)| p.extend(*z))
-                        .collect();
-                    self.triangles.drag = before.pick(&pts, pos, 10.0).map(Drag::Value);
+                // Clough–Tocher data handles: vertex values and gradient arrow tips.
+                let hs = self.triangles.handles.clone();
+                let pts: Vec<DVec3> = hs.iter().map(|h| h.pos).collect();
+                if let Some(k) = before.pick(&pts, pos, 10.0) {
+                    self.triangles.drag = Some(Drag::Handle(hs[k].kind, hs[k].vertex));
+                    self.triangles.selected_vertex = Some(hs[k].vertex);
+                    self.triangles.grab = before
+                        .project(hs[k].pos)
+                        .map_or(egui::Vec2::ZERO, |(q, _)| pos - q);
                 }
             }
             if self.triangles.drag.is_some() {
@@ -937,20 +993,11 @@ impl EditorApp {
                         }
                     }
                 }
-                Some(Drag::Value(i)) => {
-                    let t = self.tri().cloned();
-                    if let Some(t) = t
-                        && let Some(v) = t.values_f64()
-                        && let Some(&z) = v.get(i)
-                    {
-                        let p = t.vertices()[i].extend(z);
-                        if let Some((_, depth)) = before.project(p) {
-                            let dz = before.unproject_delta(d, depth, false).z;
-                            if let Some(t) = self.tri_mut()
-                                && let Some(vals) = t.values.as_mut()
-                            {
-                                vals[i] = crate::format::Num::Float(z + dz);
-                            }
+                Some(Drag::Handle(kind, i)) => {
+                    if let Some(p) = resp.interact_pointer_pos() {
+                        let target = p - self.triangles.grab;
+                        if let Err(e) = self.tri_drag_handle(&before, kind, i, target) {
+                            self.error(format!("cannot move the handle: {e}"));
                         }
                     }
                 }
@@ -960,7 +1007,7 @@ impl EditorApp {
         if resp.drag_stopped()
             && matches!(
                 self.triangles.drag,
-                Some(Drag::Ordinate(_) | Drag::Value(_))
+                Some(Drag::Ordinate(_) | Drag::Handle(..))
             )
         {
             self.triangles.drag = None;
@@ -968,7 +1015,7 @@ impl EditorApp {
         }
         let orbit = !matches!(
             self.triangles.drag,
-            Some(Drag::Ordinate(_) | Drag::Value(_))
+            Some(Drag::Ordinate(_) | Drag::Handle(..))
         );
         {
             let mut nav = Navigation::Orbit(&mut self.doc.view.camera);
@@ -999,6 +1046,11 @@ impl EditorApp {
                 model.as_ref(),
                 &DrawOptions { nets, labels, free },
             );
+            self.triangles.handles =
+                handles::handles(t, model.as_ref(), self.triangles.selected_vertex);
+            handles::draw_handles(&mut list, &self.triangles.handles);
+        } else {
+            self.triangles.handles.clear();
         }
         it.paint(ui, &list);
         let painter = ui.painter_at(rect);

@@ -630,13 +630,18 @@ impl EditorApp {
             let mut gr = g.unwrap_or([0.0, 0.0]);
             let mut given = g.is_some();
             ui.horizontal(|ui| {
-                ui.label(format!("P{v}: value"));
-                ui.add(egui::DragValue::new(&mut value).speed(0.01));
+                let name = ui.label(format!("P{v}: value"));
+                ui.add(egui::DragValue::new(&mut value).speed(0.01))
+                    .labelled_by(name.id);
             });
             ui.horizontal(|ui| {
                 ui.checkbox(&mut given, "gradient");
-                ui.add_enabled(given, egui::DragValue::new(&mut gr[0]).speed(0.01));
-                ui.add_enabled(given, egui::DragValue::new(&mut gr[1]).speed(0.01));
+                let fx = ui.label("fx");
+                ui.add_enabled(given, egui::DragValue::new(&mut gr[0]).speed(0.01))
+                    .labelled_by(fx.id);
+                let fy = ui.label("fy");
+                ui.add_enabled(given, egui::DragValue::new(&mut gr[1]).speed(0.01))
+                    .labelled_by(fy.id);
             });
             let before = self.doc.clone();
             let np = t.points.len();

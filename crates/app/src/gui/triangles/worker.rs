@@ -101,9 +101,9 @@ impl DimensionWorker {
         !self.running.is_empty()
     }
 
-    /// The result for `key` (of triangulation `t`): cached, or requested from a worker (the
-    /// last shown result is returned as stale meanwhile).
-    pub fn get(&mut self, key: ReportKey, t: &Triangulation) -> ReportView {
+    /// The result for `key` (of triangulation `t`): cached, or (with `request`) requested
+    /// from a worker; the last shown result is returned as stale meanwhile.
+    pub fn get(&mut self, key: ReportKey, t: &Triangulation, request: bool) -> ReportView {
         self.poll();
         if let Some((_, e)) = self.cache.iter().find(|(k, _)| *k == key) {
             self.shown = Some(e.clone());
@@ -112,7 +112,7 @@ impl DimensionWorker {
                 current: true,
             };
         }
-        if !self.running.contains(&key) && self.running.len() < PARALLEL {
+        if request && !self.running.contains(&key) && self.running.len() < PARALLEL {
             self.running.push(key.clone());
             let tx = self.tx.clone();
             let t = t.clone();
