@@ -258,6 +258,12 @@ pub struct FfdCache {
     inners: Vec<InnerMap>,
     nets: Vec<(Vec<DVec3>, Vec<f64>)>,
     scratch: TessScratch,
+    /// For the approximate FFD: the lattice degrees the weights below are for, and per
+    /// embedded control point the tensor Bernstein values Π_d B_{I_d}^{l_d}(p_d) of every
+    /// lattice point I (so that moving the control point by the lattice is one dot product).
+    approx_degree: Vec<usize>,
+    approx_basis: Vec<Vec<f64>>,
+    moved: Vec<DVec3>,
 }
 
 impl Default for FfdCache {
@@ -277,7 +283,38 @@ impl FfdCache {
             inners: Vec::new(),
             nets: Vec::new(),
             scratch: TessScratch::default(),
+            approx_degree: Vec::new(),
+            approx_basis: Vec::new(),
+            moved: Vec::new(),
         }
+    }
+
+    /// The tensor Bernstein values of the lattice (degrees `deg`, three directions) at every
+    /// control point of every embedded patch, when not cached yet.
+    fn approx_tables(&mut self, deg: &[usize]) {
+        if self.approx_degree == deg {
+            return;
+        }
+        self.approx_basis.clear();
+        if let (Ok(maps), [l, m, n]) = (&self.maps, deg) {
+            for map in maps {
+                let mut b = Vec::new();
+                for p in map.points() {
+                    let (bx, by, bz) = (
+                        bernstein_all(*l, p.x),
+                        bernstein_all(*m, p.y),
+                        bernstein_all(*n, p.z),
+                    );
+                    for x in &bx {
+                        for y in &by {
+                            b.extend(bz.iter().map(|z| x * y * z));
+                        }
+                    }
+                }
+                self.approx_basis.push(b);
+            }
+        }
+        self.approx_degree = deg.to_vec();
     }
 
     fn parse(&mut self, embedded: &[ObjectJson]) {
@@ -290,6 +327,8 @@ impl FfdCache {
             Err(_) => Vec::new(),
         };
         self.embedded = Some(embedded.to_vec());
+        self.approx_degree.clear();
+        self.approx_basis.clear();
     }
 }
 
@@ -313,6 +352,7 @@ pub fn deform(
         }
     };
     cache.parse(embedded);
+    cache.approx_tables(lat.degree());
     let maps = match &cache.maps {
         Ok(m) => m,
         Err(e) => {
@@ -331,6 +371,7 @@ pub fn deform(
     out.compose_ms = t0.elapsed().as_secs_f64() * 1e3;
     // Lasser Theorem 2: a degree-N patch in a degree-(l, m, n) lattice has degree (l+m+n)·N.
     let r: usize = lat.degree().iter().sum();
+    let hom_lat = lat.homogeneous().points().to_vec();
     out.exact.resize_with(maps.len(), Mesh::default);
     out.approx.resize_with(maps.len(), Mesh::default);
     for (k, (m, (pts, w))) in maps.iter().zip(&cache.nets).enumerate() {
@@ -352,12 +393,27 @@ pub fn deform(
             &mut out.exact[k],
         );
         // The common approximation: move each control point of the embedded net by the
-        // lattice, keep the net's degree.
-        let moved: Vec<DVec3> = m
-            .points()
-            .iter()
-            .map(|p| lat.eval(&[p.x, p.y, p.z]).unwrap_or(*p))
-            .collect();
+        // lattice (Σ_I B_I(p)·(w_I b_I, w_I), projected: the lattice at p), keep the net's
+        // degree.
+        let moved = &mut cache.moved;
+        moved.clear();
+        match cache.approx_basis.get(k) {
+            Some(basis) if basis.len() == m.points().len() * hom_lat.len() => {
+                for row in basis.chunks_exact(hom_lat.len()) {
+                    let (mut wp, mut w) = (DVec3::ZERO, 0.0);
+                    for (b, h) in row.iter().zip(&hom_lat) {
+                        wp += h.wp * *b;
+                        w += h.w * *b;
+                    }
+                    moved.push(wp * (1.0 / w));
+                }
+            }
+            _ => moved.extend(
+                m.points()
+                    .iter()
+                    .map(|p| lat.eval(&[p.x, p.y, p.z]).unwrap_or(*p)),
+            ),
+        }
         let mw = m.weights();
         let hom = |f: usize| {
             let wf = mw.as_ref().map_or(1.0, |w| w[f]);
@@ -581,6 +637,18 @@ mod tests {
                     let want = lattice.eval(&[q.x, q.y, q.z]).unwrap();
                     let got = mesh.points[i * (g + 1) + j];
                     assert!((got - want).length() < 1e-10, "{got} vs {want}");
+                }
+            }
+            // The approximation interpolates the moved corner control points: the lattice at
+            // the embedded net's corners (de Casteljau, independently of the cached basis).
+            for (e, mesh) in doc.volumes[0].embedded.iter().zip(&d.approx) {
+                let patch = tensor_of(e).unwrap();
+                let (g, pts) = (mesh.grid, patch.points());
+                let last = pts.len() - 1;
+                for (f, at) in [(0, 0), (last, (g + 1) * (g + 1) - 1)] {
+                    let want = lattice.eval(&[pts[f].x, pts[f].y, pts[f].z]).unwrap();
+                    let got = mesh.points[at];
+                    assert!((got - want).length() < 1e-12, "{got} vs {want}");
                 }
             }
         }

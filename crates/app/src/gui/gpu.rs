@@ -12,6 +12,12 @@
 //!   tiny-skia raster evaluates them per triangle).
 //! * Solid polylines become screen-space quads of their pixel width, depth-tested with the
 //!   bias of [`crate::render::frame::DEPTH_BIAS`] so that lines lying on a surface stay visible.
+//! * Cost: each mesh vertex is transformed once (not once per triangle using it), then the
+//!   triangles copy their vertices' records; and the stream of a view is kept (in egui's
+//!   memory, per view) with a fingerprint of what it depends on — the meshes and solid lines of
+//!   the list, the list's bounds, the projector, the viewport size and the target's encoding —
+//!   so that a frame where none of them changed (idle, a hover, a label) reuses it instead of
+//!   rebuilding it ([`paint`]). No CPU depth sort or shading is done for what the GPU draws.
 //!
 //! The pipeline is created once from the window's render state ([`init`]); without one (the
 //! kittest tests, a GL or software fallback without wgpu) the widget paints everything with
@@ -216,7 +222,10 @@ impl egui_wgpu::CallbackTrait for MeshCallback {
         let Some(res) = resources.get_mut::<GpuResources>() else {
             return Vec::new();
         };
-        let bytes: Vec<u8> = self.vertices.iter().flat_map(|f| f.to_ne_bytes()).collect();
+        let mut bytes: Vec<u8> = Vec::with_capacity(self.vertices.len() * 4);
+        for f in self.vertices.iter() {
+            bytes.extend_from_slice(&f.to_ne_bytes());
+        }
         let need = (bytes.len() as u64).max(16);
         let entry = res.buffers.entry(self.key);
         let (buf, cap) = entry.or_insert_with(|| {
@@ -282,6 +291,20 @@ fn clip_of(proj: &Projector, c: DVec3, size: DVec2, n: f64, f: f64) -> [f32; 4] 
 /// The vertex stream of the meshes and solid polylines of `list` seen by `proj` in a
 /// viewport of `size` pixels (see the module documentation). `srgb`: the target converts.
 pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -> Vec<f32> {
+    let mut out = Vec::new();
+    vertices_into(list, proj, size, srgb, &mut out);
+    out
+}
+
+/// [`vertices`] into `out` (cleared first; its capacity is reused).
+pub fn vertices_into(
+    list: &DisplayList,
+    proj: &Projector,
+    size: DVec2,
+    srgb: bool,
+    out: &mut Vec<f32>,
+) {
+    out.clear();
     // Depth range of everything drawn.
     let mut dmin = f64::INFINITY;
     let mut dmax: f64 = 0.0;
@@ -300,7 +323,7 @@ pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -
         }
     }
     if !dmin.is_finite() || dmax <= 0.0 {
-        return Vec::new();
+        return;
     }
     let near = (dmin * 0.5).max(dmax * 1e-4);
     let far = dmax * 1.5 + 1e-9;
@@ -311,14 +334,23 @@ pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -
     let light4 = [light.x as f32, light.y as f32, light.z as f32, 0.0];
     let ambient = proj.ambient() as f32;
     let srgb_flag = if srgb { 1.0 } else { 0.0 };
-    let mut out: Vec<f32> = Vec::new();
-    let mut push = |clip: [f32; 4], normal: DVec3, color: [f32; 4], params: [f32; 4]| {
+    let push = |out: &mut Vec<f32>,
+                clip: [f32; 4],
+                normal: [f32; 4],
+                color: [f32; 4],
+                params: [f32; 4]| {
         out.extend_from_slice(&clip);
-        out.extend_from_slice(&[normal.x as f32, normal.y as f32, normal.z as f32, 0.0]);
+        out.extend_from_slice(&normal);
         out.extend_from_slice(&color);
         out.extend_from_slice(&params);
         out.extend_from_slice(&light4);
     };
+    let normal4 = |n: DVec3| {
+        let c = proj.normal_to_camera(n);
+        [c.x as f32, c.y as f32, c.z as f32, 0.0]
+    };
+    // Per mesh vertex: clip coordinates and camera normal (None: not finite).
+    let mut per_vertex: Vec<Option<([f32; 4], [f32; 4])>> = Vec::new();
     for item in &list.items {
         match item {
             Item::Mesh {
@@ -342,27 +374,29 @@ pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -
                     color.a as f32 / 255.0,
                 ];
                 let normals = normals.as_ref().filter(|n| n.len() == positions.len());
+                per_vertex.clear();
+                per_vertex.extend(positions.iter().enumerate().map(|(i, p)| {
+                    p.is_finite().then(|| {
+                        let clip = clip_of(proj, proj.to_camera(*p), size, near, far);
+                        (clip, normals.map_or([0.0; 4], |ns| normal4(ns[i])))
+                    })
+                }));
+                out.reserve(triangles.len() * 3 * VERTEX_FLOATS);
                 for t in triangles {
-                    let Some(v) = t
-                        .iter()
-                        .map(|&i| positions.get(i as usize).copied())
-                        .collect::<Option<Vec<DVec3>>>()
-                    else {
+                    let v = t.map(|i| per_vertex.get(i as usize).copied().flatten());
+                    let [Some(a), Some(b), Some(c)] = v else {
                         continue;
                     };
-                    if v.iter().any(|p| !p.is_finite()) {
-                        continue;
-                    }
-                    let face = (v[1] - v[0]).cross(v[2] - v[0]);
-                    for (k, p) in v.iter().enumerate() {
-                        let n = normals.map_or(face, |ns| ns[t[k] as usize]);
-                        let c = proj.to_camera(*p);
-                        push(
-                            clip_of(proj, c, size, near, far),
-                            proj.normal_to_camera(n),
-                            col,
-                            params,
-                        );
+                    if normals.is_some() {
+                        for (clip, n) in [a, b, c] {
+                            push(out, clip, n, col, params);
+                        }
+                    } else {
+                        let p = t.map(|i| positions[i as usize]);
+                        let face = normal4((p[1] - p[0]).cross(p[2] - p[0]));
+                        for (clip, _) in [a, b, c] {
+                            push(out, clip, face, col, params);
+                        }
                     }
                 }
             }
@@ -381,6 +415,7 @@ pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -
                     a,
                 ];
                 let params = [0.0, 0.0, ambient, srgb_flag];
+                let z4 = [0.0, 0.0, 1.0, 0.0];
                 let half = (width.max(1.0) * 0.5) as f64;
                 let n = points.len();
                 let pairs = if *closed && n > 2 {
@@ -415,17 +450,113 @@ pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -
                         ndc(pb - perp, db),
                     ];
                     for k in [0, 1, 2, 2, 1, 3] {
-                        push(corners[k], DVec3::Z, col, params);
+                        push(out, corners[k], z4, col, params);
                     }
                 }
             }
             _ => {}
         }
     }
-    out
 }
 
-/// Adds the paint callback drawing `list`'s meshes and solid lines into `rect`.
+/// A fingerprint of everything [`vertices`] reads: the meshes and solid polylines of `list`,
+/// its bounds (the line depth bias), the projector, the viewport size and `srgb` (FNV-1a-style
+/// mixing of the bit patterns; a collision only reuses a stale stream for a frame, the next
+/// change rebuilds it).
+pub fn fingerprint(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -> u64 {
+    let mut h = Fx(0xcbf2_9ce4_8422_2325);
+    let v3 = |h: &mut Fx, p: &DVec3| {
+        h.add(p.x.to_bits());
+        h.add(p.y.to_bits());
+        h.add(p.z.to_bits());
+    };
+    h.add(u64::from(srgb));
+    h.add(size.x.to_bits());
+    h.add(size.y.to_bits());
+    for b in format!("{proj:?}").bytes() {
+        h.add(u64::from(b));
+    }
+    if let Some((lo, hi)) = list.bounds() {
+        v3(&mut h, &lo);
+        v3(&mut h, &hi);
+    }
+    for item in &list.items {
+        match item {
+            Item::Mesh {
+                positions,
+                normals,
+                triangles,
+                color,
+                shading,
+            } => {
+                h.add(1);
+                h.add(positions.len() as u64);
+                positions.iter().for_each(|p| v3(&mut h, p));
+                if let Some(ns) = normals {
+                    h.add(ns.len() as u64);
+                    ns.iter().for_each(|p| v3(&mut h, p));
+                }
+                h.add(triangles.len() as u64);
+                for t in triangles {
+                    h.add(u64::from(t[0]) | u64::from(t[1]) << 21 | u64::from(t[2]) << 42);
+                }
+                h.add(u64::from(u32::from_ne_bytes([
+                    color.r, color.g, color.b, color.a,
+                ])));
+                let (mode, param) = match shading {
+                    Shading::Flat => (0, 0),
+                    Shading::Lambert => (1, 0),
+                    Shading::Zebra { stripes } => (2, *stripes as u64),
+                    Shading::Isophote { bands } => (3, *bands as u64),
+                };
+                h.add(mode);
+                h.add(param);
+            }
+            Item::Polyline {
+                points,
+                width,
+                color,
+                closed,
+                dashed: false,
+            } => {
+                h.add(2);
+                h.add(points.len() as u64);
+                points.iter().for_each(|p| v3(&mut h, p));
+                h.add(u64::from(width.to_bits()));
+                h.add(u64::from(u32::from_ne_bytes([
+                    color.r, color.g, color.b, color.a,
+                ])));
+                h.add(u64::from(*closed));
+            }
+            _ => {}
+        }
+    }
+    h.0
+}
+
+/// Multiply-xor mixing of 64-bit words.
+struct Fx(u64);
+
+impl Fx {
+    fn add(&mut self, x: u64) {
+        self.0 = (self.0 ^ x)
+            .wrapping_mul(0x0000_0100_0000_01b3)
+            .rotate_left(5);
+    }
+}
+
+/// A view's vertex stream kept across frames with its [`fingerprint`].
+#[derive(Clone, Default)]
+struct StreamCache {
+    key: u64,
+    vertices: Arc<Vec<f32>>,
+    /// How many frames in a row reused the stream.
+    hits: u64,
+}
+
+/// Adds the paint callback drawing `list`'s meshes and solid lines into `rect`; the vertex
+/// stream is rebuilt only when its [`fingerprint`] changed since the last frame of this view
+/// (`key`).
 pub fn paint(
     painter: &egui::Painter,
     rect: egui::Rect,
@@ -434,12 +565,42 @@ pub fn paint(
     proj: &Projector,
     gpu: GpuAvailable,
 ) {
-    let size = DVec2::new(rect.width() as f64, rect.height() as f64);
-    let vertices = Arc::new(vertices(list, proj, size, gpu.srgb));
+    let vertices = stream(painter.ctx(), key, list, proj, rect, gpu);
     painter.add(egui_wgpu::Callback::new_paint_callback(
         rect,
         MeshCallback { key, vertices },
     ));
+}
+
+/// The vertex stream of view `key` for this frame: the kept one when nothing it depends on
+/// changed, else a new one (kept for the next frame).
+fn stream(
+    ctx: &egui::Context,
+    key: u64,
+    list: &DisplayList,
+    proj: &Projector,
+    rect: egui::Rect,
+    gpu: GpuAvailable,
+) -> Arc<Vec<f32>> {
+    let size = DVec2::new(rect.width() as f64, rect.height() as f64);
+    let print = fingerprint(list, proj, size, gpu.srgb);
+    let id = egui::Id::unique(("blossom_gpu_stream", key));
+    let mut kept: StreamCache = ctx.data_mut(|d| d.remove_temp(id)).unwrap_or_default();
+    if kept.key == print && !kept.vertices.is_empty() {
+        kept.hits += 1;
+    } else {
+        // Reuse the old allocation when no callback of an earlier frame still holds it.
+        let mut buf = Arc::try_unwrap(std::mem::take(&mut kept.vertices)).unwrap_or_default();
+        vertices_into(list, proj, size, gpu.srgb, &mut buf);
+        kept = StreamCache {
+            key: print,
+            vertices: Arc::new(buf),
+            hits: 0,
+        };
+    }
+    let out = kept.vertices.clone();
+    ctx.data_mut(|d| d.insert_temp(id, kept));
+    out
 }
 
 #[cfg(test)]
@@ -492,5 +653,107 @@ mod tests {
         let v = vertices(&l, &proj, size, false);
         // Two segments, six vertices each.
         assert_eq!(v.len(), 12 * VERTEX_FLOATS);
+    }
+
+    /// Two triangles of a quad with vertex normals, one triangle with an index out of range
+    /// and one touching a non-finite vertex.
+    fn quad_list(cam: &Camera) -> DisplayList {
+        let mut l = DisplayList::with_camera(*cam);
+        let pos = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.1),
+            DVec3::new(0.0, 1.0, 0.2),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(f64::NAN, 0.0, 0.0),
+        ];
+        let normals: Vec<DVec3> = (0..5)
+            .map(|k| DVec3::new(0.1 * k as f64, 0.05, 1.0).normalize())
+            .collect();
+        l.push(Item::Mesh {
+            positions: pos,
+            normals: Some(normals),
+            triangles: vec![[0, 1, 2], [2, 1, 3], [0, 1, 9], [0, 4, 3]],
+            color: Color::ROSE,
+            shading: Shading::Zebra { stripes: 6 },
+        });
+        l
+    }
+
+    #[test]
+    fn mesh_vertices_carry_their_own_normals_and_bad_triangles_are_skipped() {
+        let cam = Camera::orbit(DVec3::new(0.5, 0.5, 0.0), 4.0, 30.0, 25.0, 35.0);
+        let size = DVec2::new(300.0, 200.0);
+        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let l = quad_list(&cam);
+        let v = vertices(&l, &proj, size, true);
+        assert_eq!(v.len(), 6 * VERTEX_FLOATS, "two good triangles");
+        let Item::Mesh {
+            positions, normals, ..
+        } = &l.items[0]
+        else {
+            unreachable!()
+        };
+        let ns = normals.as_ref().unwrap();
+        for (k, &i) in [0usize, 1, 2, 2, 1, 3].iter().enumerate() {
+            let r = &v[k * VERTEX_FLOATS..(k + 1) * VERTEX_FLOATS];
+            let (px, _) = proj.project(positions[i]).unwrap();
+            let (x, y, w) = (r[0] as f64, r[1] as f64, r[3] as f64);
+            let got = DVec2::new((1.0 + x / w) * 0.5 * size.x, (1.0 - y / w) * 0.5 * size.y);
+            assert!((got - px).length() < 1e-3, "vertex {k}: {got} vs {px}");
+            let n = proj.normal_to_camera(ns[i]);
+            assert!((r[4] as f64 - n.x).abs() < 1e-6 && (r[6] as f64 - n.z).abs() < 1e-6);
+            // Zebra with 6 stripes, sRGB target.
+            assert_eq!([r[12], r[13], r[15]], [2.0, 6.0, 1.0]);
+        }
+        // Without vertex normals every vertex of a triangle carries the face normal.
+        let mut flat = l.clone();
+        if let Item::Mesh { normals, .. } = &mut flat.items[0] {
+            *normals = None;
+        }
+        let v = vertices(&flat, &proj, size, false);
+        assert_eq!(v.len(), 6 * VERTEX_FLOATS);
+        let face =
+            proj.normal_to_camera((positions[1] - positions[0]).cross(positions[2] - positions[0]));
+        for k in 0..3 {
+            let r = &v[k * VERTEX_FLOATS..];
+            assert!((r[4] as f64 - face.x).abs() < 1e-6 && (r[5] as f64 - face.y).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn the_stream_is_reused_until_the_list_or_the_view_changes() {
+        let ctx = egui::Context::default();
+        let cam = Camera::orbit(DVec3::new(0.5, 0.5, 0.0), 4.0, 30.0, 25.0, 35.0);
+        let rect = egui::Rect::from_min_size(egui::pos2(10.0, 20.0), egui::vec2(300.0, 200.0));
+        let size = DVec2::new(300.0, 200.0);
+        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let gpu = GpuAvailable { srgb: true };
+        let l = quad_list(&cam);
+        let a = stream(&ctx, 7, &l, &proj, rect, gpu);
+        assert_eq!(*a, vertices(&l, &proj, size, true));
+        let b = stream(&ctx, 7, &l, &proj, rect, gpu);
+        assert!(Arc::ptr_eq(&a, &b), "unchanged: the kept stream");
+        // A moved vertex, another camera, another size, another view key: rebuilt.
+        let mut moved = l.clone();
+        if let Item::Mesh { positions, .. } = &mut moved.items[0] {
+            positions[3].z += 0.25;
+        }
+        let c = stream(&ctx, 7, &moved, &proj, rect, gpu);
+        assert!(!Arc::ptr_eq(&b, &c));
+        assert_eq!(*c, vertices(&moved, &proj, size, true));
+        assert_ne!(*c, *b);
+        let cam2 = Camera::orbit(DVec3::new(0.5, 0.5, 0.0), 4.0, 31.0, 25.0, 35.0);
+        let proj2 = Projector::new(&cam2, DVec2::ZERO, size);
+        let d = stream(&ctx, 7, &moved, &proj2, rect, gpu);
+        assert_eq!(*d, vertices(&moved, &proj2, size, true));
+        let e = stream(&ctx, 8, &moved, &proj2, rect, gpu);
+        assert!(!Arc::ptr_eq(&d, &e), "each view keeps its own stream");
+        let f = stream(&ctx, 7, &moved, &proj2, rect, gpu);
+        assert!(Arc::ptr_eq(&d, &f));
+        // A label or a handle (drawn by the painter) does not touch the stream.
+        let mut labelled = moved.clone();
+        labelled.point(DVec3::new(0.5, 0.5, 0.1), 3.0, Color::BLACK);
+        let g = stream(&ctx, 7, &labelled, &proj2, rect, gpu);
+        assert!(Arc::ptr_eq(&f, &g));
     }
 }

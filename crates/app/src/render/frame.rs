@@ -329,6 +329,8 @@ impl Frame {
         // Triangles first, depth-sorted (far first) in 3D; the sort is stable, so 2D meshes
         // keep list order.
         let mut tris: Vec<(f64, Prim)> = Vec::new();
+        // Each mesh vertex is mapped once (not once per triangle that uses it).
+        let mut mapped_vertices: Vec<Option<(DVec2, f64)>> = Vec::new();
         for item in list.items.iter().filter(|_| flags.meshes) {
             if let Item::Mesh {
                 positions,
@@ -338,19 +340,16 @@ impl Frame {
                 shading,
             } = item
             {
+                mapped_vertices.clear();
+                mapped_vertices.extend(positions.iter().map(|&p| mapper.map(p)));
+                tris.reserve(triangles.len());
                 for t in triangles {
-                    let Some(v) = t
-                        .iter()
-                        .map(|&i| positions.get(i as usize).copied())
-                        .collect::<Option<Vec<DVec3>>>()
-                    else {
+                    let idx = t.map(|i| i as usize);
+                    if idx.iter().any(|&i| i >= positions.len()) {
                         continue;
-                    };
-                    let Some(m) = v
-                        .iter()
-                        .map(|&p| mapper.map(p))
-                        .collect::<Option<Vec<(DVec2, f64)>>>()
-                    else {
+                    }
+                    let v = idx.map(|i| positions[i]);
+                    let [Some(m0), Some(m1), Some(m2)] = idx.map(|i| mapped_vertices[i]) else {
                         continue;
                     };
                     let shaded = match projector {
@@ -358,9 +357,9 @@ impl Frame {
                             let n = normals
                                 .as_ref()
                                 .and_then(|ns| {
-                                    let s = t
+                                    let s = idx
                                         .iter()
-                                        .map(|&i| ns.get(i as usize).copied())
+                                        .map(|&i| ns.get(i).copied())
                                         .sum::<Option<DVec3>>()?;
                                     s.try_normalize()
                                 })
@@ -370,11 +369,11 @@ impl Frame {
                         }
                         _ => *color,
                     };
-                    let depth = (m[0].1 + m[1].1 + m[2].1) / 3.0;
+                    let depth = (m0.1 + m1.1 + m2.1) / 3.0;
                     tris.push((
                         depth,
                         Prim::Triangle {
-                            p: [m[0].0, m[1].0, m[2].0],
+                            p: [m0.0, m1.0, m2.0],
                             color: shaded,
                         },
                     ));
@@ -489,8 +488,17 @@ impl Frame {
                 Item::Mesh { .. } => {}
             }
         }
-        tris.sort_by(|a, b| b.0.total_cmp(&a.0));
-        prims.extend(tris.into_iter().map(|(_, p)| p));
+        // Sort the (depth, index) keys, not the primitives (stable: equal depths keep their
+        // order, as a stable sort of the primitives would).
+        let mut order: Vec<(f64, u32)> = tris
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (t.0, i as u32))
+            .collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut slots: Vec<Option<Prim>> = tris.into_iter().map(|(_, p)| Some(p)).collect();
+        prims.reserve(order.len());
+        prims.extend(order.iter().filter_map(|&(_, i)| slots[i as usize].take()));
         prims.extend(overlay);
         prims.extend(on_top);
         prims.extend(labels);
