@@ -728,7 +728,18 @@ mod tests {
         let size = DVec2::new(300.0, 200.0);
         let proj = Projector::new(&cam, DVec2::ZERO, size);
         let gpu = GpuAvailable { srgb: true };
-        let l = quad_list(&cam);
+        // Finite vertices only (a NaN vertex would make the list's bounds depend on the
+        // order of the items after it).
+        let mut l = quad_list(&cam);
+        if let Item::Mesh {
+            positions,
+            triangles,
+            ..
+        } = &mut l.items[0]
+        {
+            positions[4] = DVec3::new(0.5, 0.5, 0.0);
+            triangles.truncate(2);
+        }
         let a = stream(&ctx, 7, &l, &proj, rect, gpu);
         assert_eq!(*a, vertices(&l, &proj, size, true));
         let b = stream(&ctx, 7, &l, &proj, rect, gpu);
