@@ -346,3 +346,640 @@ fn farin_fig5_points_are_the_explicit_triangle_de_casteljau_values() {
     }
     assert!((label_at(&l, "[B₃φ](u)").z - fq(&sum)).abs() < 1e-15);
 }
+
+// ---------------------------------------------------------------------------------------
+// An independent exact model of C^r splines over a triangulation, for the figure and
+// dimension scenes: each triangle carries its own Bézier ordinates (no sharing assumed), the
+// pieces are expanded into monomials x^a y^b over ℚ, and C^r across each interior edge is
+// imposed as ∂^α(p_T − p_T') = 0 for every |α| ≤ r at n + 1 distinct points of the edge (a
+// polynomial of degree ≤ n on a line vanishes there iff it vanishes at n + 1 points). Nothing
+// of `blossom`'s Theorem 5 conditions, global numbering or echelon form is used.
+
+/// A bivariate polynomial over ℚ of degree ≤ `n`: `c[a][b]` is the coefficient of x^a y^b.
+#[derive(Clone, Debug)]
+struct Poly {
+    c: Vec<Vec<Q>>,
+}
+
+impl Poly {
+    fn zero(n: usize) -> Poly {
+        Poly {
+            c: vec![vec![Q::zero(); n + 1]; n + 1],
+        }
+    }
+    fn deg(&self) -> usize {
+        self.c.len() - 1
+    }
+    /// a + b·x + c·y, stored with room for degree n.
+    fn affine(n: usize, a: Q, bx: Q, cy: Q) -> Poly {
+        let mut p = Poly::zero(n);
+        p.c[0][0] = a;
+        if n >= 1 {
+            p.c[1][0] = bx;
+            p.c[0][1] = cy;
+        }
+        p
+    }
+    fn one(n: usize) -> Poly {
+        let mut p = Poly::zero(n);
+        p.c[0][0] = Q::one();
+        p
+    }
+    /// The product, truncated to degree n (the callers never exceed it).
+    fn mul(&self, o: &Poly) -> Poly {
+        let n = self.deg();
+        let mut p = Poly::zero(n);
+        for a in 0..=n {
+            for b in 0..=n - a {
+                if self.c[a][b].is_zero() {
+                    continue;
+                }
+                for c in 0..=n - a - b {
+                    for d in 0..=n - a - b - c {
+                        if !o.c[c][d].is_zero() {
+                            p.c[a + c][b + d] += &self.c[a][b] * &o.c[c][d];
+                        }
+                    }
+                }
+            }
+        }
+        p
+    }
+    fn scale(&self, s: &Q) -> Poly {
+        Poly {
+            c: self
+                .c
+                .iter()
+                .map(|r| r.iter().map(|x| x * s).collect())
+                .collect(),
+        }
+    }
+    /// ∂^{da}_x ∂^{db}_y at (x, y).
+    fn deriv_at(&self, da: usize, db: usize, x: &Q, y: &Q) -> Q {
+        let n = self.deg();
+        let ff = |k: usize, d: usize| -> Q {
+            // k (k−1) … (k−d+1)
+            (0..d).fold(Q::one(), |acc, s| acc * q(k as i64 - s as i64, 1))
+        };
+        let mut s = Q::zero();
+        for a in da..=n {
+            for b in db..=n - a {
+                if self.c[a][b].is_zero() {
+                    continue;
+                }
+                s += &self.c[a][b] * ff(a, da) * ff(b, db) * pow(x, a - da) * pow(y, b - db);
+            }
+        }
+        s
+    }
+}
+
+/// An exact triangulation (vertices, triangles) with degree n and smoothness r, and its
+/// Bernstein basis polynomials: `basis[t][(i, j, k)]` over triangle t = (P_a, P_b, P_c), the
+/// exponents of the barycentric coordinates of P_a, P_b, P_c.
+struct ExactSplines {
+    pts: Vec<[Q; 2]>,
+    tris: Vec<[usize; 3]>,
+    n: usize,
+    r: usize,
+    basis: Vec<Vec<([usize; 3], Poly)>>,
+}
+
+impl ExactSplines {
+    fn new(pts: Vec<[Q; 2]>, tris: Vec<[usize; 3]>, n: usize, r: usize) -> Self {
+        let mut basis = Vec::new();
+        for t in &tris {
+            let [p1, p2, p3] = t.map(|v| pts[v].clone());
+            // λ_m(x, y) = det(P_{m+1} − X, P_{m+2} − X) / det(P2 − P1, P3 − P1): affine.
+            let area =
+                (&p2[0] - &p1[0]) * (&p3[1] - &p1[1]) - (&p2[1] - &p1[1]) * (&p3[0] - &p1[0]);
+            let lam = |a: &[Q; 2], b: &[Q; 2]| {
+                Poly::affine(
+                    n,
+                    (&a[0] * &b[1] - &a[1] * &b[0]) / &area,
+                    (&a[1] - &b[1]) / &area,
+                    (&b[0] - &a[0]) / &area,
+                )
+            };
+            let l = [lam(&p2, &p3), lam(&p3, &p1), lam(&p1, &p2)];
+            let mut b = Vec::new();
+            for i in 0..=n {
+                for j in 0..=n - i {
+                    let k = n - i - j;
+                    let mut p = Poly::one(n);
+                    for (m, e) in [i, j, k].into_iter().enumerate() {
+                        for _ in 0..e {
+                            p = p.mul(&l[m]);
+                        }
+                    }
+                    let c = factorial(n) / (factorial(i) * factorial(j) * factorial(k));
+                    b.push(([i, j, k], p.scale(&c)));
+                }
+            }
+            basis.push(b);
+        }
+        ExactSplines {
+            pts,
+            tris,
+            n,
+            r,
+            basis,
+        }
+    }
+
+    /// Number of unknowns: every triangle's own ordinates.
+    fn unknowns(&self) -> usize {
+        self.tris.len() * self.basis[0].len()
+    }
+
+    fn col(&self, t: usize, q: usize) -> usize {
+        t * self.basis[0].len() + q
+    }
+
+    /// The linear functional f ↦ ∂^α p_t(x, y) as a row.
+    fn deriv_row(&self, t: usize, da: usize, db: usize, x: &Q, y: &Q) -> Vec<Q> {
+        let mut row = vec![Q::zero(); self.unknowns()];
+        for (qi, (_, p)) in self.basis[t].iter().enumerate() {
+            row[self.col(t, qi)] = p.deriv_at(da, db, x, y);
+        }
+        row
+    }
+
+    /// The unit functional of ordinate (i, j, k) of triangle t.
+    fn ordinate_row(&self, t: usize, ijk: [usize; 3]) -> Vec<Q> {
+        let mut row = vec![Q::zero(); self.unknowns()];
+        let qi = self.basis[t].iter().position(|(e, _)| *e == ijk).unwrap();
+        row[self.col(t, qi)] = Q::one();
+        row
+    }
+
+    /// The triangle and exponents of an ordinate at the domain point `p` (the first triangle
+    /// that has one there).
+    fn ordinate_at(&self, p: DVec2) -> (usize, [usize; 3]) {
+        for (t, tri) in self.tris.iter().enumerate() {
+            for (e, _) in &self.basis[t] {
+                let a = self.abscissa(tri, *e);
+                if (a - p).length() < 1e-9 {
+                    return (t, *e);
+                }
+            }
+        }
+        panic!("no ordinate at {p}")
+    }
+
+    fn abscissa(&self, tri: &[usize; 3], e: [usize; 3]) -> DVec2 {
+        let mut s = DVec2::ZERO;
+        for m in 0..3 {
+            let v = &self.pts[tri[m]];
+            s += DVec2::new(fq(&v[0]), fq(&v[1])) * e[m] as f64;
+        }
+        s / self.n as f64
+    }
+
+    /// The C^r conditions of every interior edge.
+    fn conditions(&self) -> Vec<Vec<Q>> {
+        let mut rows = Vec::new();
+        for t in 0..self.tris.len() {
+            for u in t + 1..self.tris.len() {
+                let shared: Vec<usize> = self.tris[t]
+                    .iter()
+                    .copied()
+                    .filter(|v| self.tris[u].contains(v))
+                    .collect();
+                if shared.len() != 2 {
+                    continue;
+                }
+                let (a, b) = (&self.pts[shared[0]], &self.pts[shared[1]]);
+                for m in 0..=self.n {
+                    let s = q(m as i64, self.n as i64);
+                    let x = &a[0] + (&b[0] - &a[0]) * &s;
+                    let y = &a[1] + (&b[1] - &a[1]) * &s;
+                    for da in 0..=self.r {
+                        for db in 0..=self.r - da {
+                            let mut row = self.deriv_row(t, da, db, &x, &y);
+                            for (c, v) in self.deriv_row(u, da, db, &x, &y).into_iter().enumerate()
+                            {
+                                row[c] -= v;
+                            }
+                            rows.push(row);
+                        }
+                    }
+                }
+            }
+        }
+        rows
+    }
+
+    /// The span of the C^r conditions (to which functionals are added).
+    fn space(&self) -> Span {
+        let mut s = Span::default();
+        for row in self.conditions() {
+            s.insert(row);
+        }
+        s
+    }
+
+    /// dim S_n^r: unknowns − rank of the conditions.
+    fn dimension(&self) -> usize {
+        self.unknowns() - self.space().rank()
+    }
+}
+
+/// The span of rows over ℚ (dense elimination; each stored row has a unit pivot and zeros
+/// at the pivots of the rows stored before it).
+#[derive(Clone, Default)]
+struct Span {
+    rows: Vec<(usize, Vec<Q>)>,
+}
+
+impl Span {
+    fn reduce(&self, mut v: Vec<Q>) -> Vec<Q> {
+        for (p, row) in &self.rows {
+            if !v[*p].is_zero() {
+                let f = v[*p].clone();
+                for (x, y) in v.iter_mut().zip(row) {
+                    if !y.is_zero() {
+                        *x -= &f * y;
+                    }
+                }
+            }
+        }
+        v
+    }
+    /// Adds v; whether it was independent of the span.
+    fn insert(&mut self, v: Vec<Q>) -> bool {
+        let v = self.reduce(v);
+        match v.iter().position(|x| !x.is_zero()) {
+            None => false,
+            Some(p) => {
+                let inv = Q::one() / &v[p];
+                self.rows
+                    .push((p, v.into_iter().map(|x| x * &inv).collect()));
+                true
+            }
+        }
+    }
+    fn contains(&self, v: Vec<Q>) -> bool {
+        self.reduce(v).iter().all(Zero::is_zero)
+    }
+    fn rank(&self) -> usize {
+        self.rows.len()
+    }
+}
+
+/// The exact vertices and triangles of an asset's first triangulation.
+fn asset_triangulation(name: &str) -> (Vec<[Q; 2]>, Vec<[usize; 3]>, usize, usize) {
+    let j = asset_json(name);
+    let t = &j["triangulations"][0];
+    let pts = t["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [json_q(&p[0]), json_q(&p[1])])
+        .collect();
+    let tris = t["triangles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| {
+            let a: Vec<usize> = v
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_u64().unwrap() as usize)
+                .collect();
+            [a[0], a[1], a[2]]
+        })
+        .collect();
+    let n = t["degree"].as_u64().unwrap() as usize;
+    let r = t["smoothness"].as_u64().unwrap() as usize;
+    (pts, tris, n, r)
+}
+
+/// ρ(n, r) from its definition (44), dim τ_n^r − (n+1)‾, by exact rank on the Clough–Tocher
+/// split of (0, 0), (3, 0), (0, 3) at its centroid (1, 1).
+fn rho_exact(n: usize, r: usize) -> usize {
+    let pts = vec![
+        [q(0, 1), q(0, 1)],
+        [q(3, 1), q(0, 1)],
+        [q(0, 1), q(3, 1)],
+        [q(1, 1), q(1, 1)],
+    ];
+    let ct = ExactSplines::new(pts, vec![[0, 1, 3], [1, 2, 3], [2, 0, 3]], n, r);
+    ct.dimension() - (n + 1) * (n + 2) / 2
+}
+
+/// The anchors of the scene's markers drawn for the marks of a figure, from the figure's own
+/// classification, as (position, mark) pairs.
+fn marks_of(marks: &[figures::Marked]) -> Vec<(DVec2, figures::Mark)> {
+    marks.iter().map(|m| (m.pos, m.mark)).collect()
+}
+
+/// ρ(n, r) from the definition (44) by independent exact rank: ρ(3,1) = 2, ρ(2,1) = 0,
+/// ρ(5,2) = 4, ρ(6,2) = 9 (the values behind Farin's dim τ_3^1 = 12 and dim τ_6^2 = 37).
+#[test]
+fn rho_by_independent_exact_rank() {
+    assert_eq!(rho_exact(3, 1), 2);
+    assert_eq!(rho_exact(2, 1), 0);
+    assert_eq!(rho_exact(5, 2), 4);
+}
+
+/// Farin Fig. 8 / Example 5: adding the scene's two cubic triangles at once to its two built
+/// C¹ patches raises the exact dimension by ρ(3,1) = 2 (independent rank: 13 → 15), and the
+/// scene's markers say the same: the 5 "•" and the 1 "plane quadrilateral" ordinate lie in
+/// the span of the built ordinates and the C¹ conditions, the 2 free ones are independent of
+/// it, and the 1 "O" is determined by the built and the free ones.
+#[test]
+fn farin_fig8_adds_rho_3_1_degrees_of_freedom() {
+    let name = "farin-fig8-rho-3-1";
+    let (pts, tris, n, r) = asset_triangulation(name);
+    assert_eq!((n, r), (3, 1));
+    let json = asset_json(name);
+    let built: Vec<usize> = json["render"]["figure"]["built"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap() as usize)
+        .collect();
+    let all = ExactSplines::new(pts.clone(), tris.clone(), n, r);
+    let before = ExactSplines::new(pts.clone(), built.iter().map(|&b| tris[b]).collect(), n, r);
+    let (d_all, d_before) = (all.dimension(), before.dimension());
+    assert_eq!((d_before, d_all), (13, 15));
+    assert_eq!(d_all - d_before, rho_exact(3, 1));
+
+    let doc = scene(name);
+    let fig = figures::added_triangles(&doc.triangulations[0], &built).unwrap();
+    use figures::Mark::*;
+    let counts = [Given, Fixed, Plane, Free, Determined].map(|m| fig.count(m));
+    assert_eq!(counts, [16, 5, 1, 2, 1], "given, •, plane, free, O");
+    assert_eq!((fig.dim_built, fig.dim_all), (d_before, d_all));
+    // The built ordinates span, with the conditions, what the built patches fix.
+    let mut span = all.space();
+    for &b in &built {
+        for (e, _) in &all.basis[b] {
+            span.insert(all.ordinate_row(b, *e));
+        }
+    }
+    let row_at = |p: DVec2| {
+        let (t, e) = all.ordinate_at(p);
+        all.ordinate_row(t, e)
+    };
+    let marks = marks_of(&fig.marks);
+    for (p, m) in &marks {
+        if matches!(m, Fixed | Plane) {
+            assert!(
+                span.contains(row_at(*p)),
+                "{m:?} at {p} is not fixed by the built patches"
+            );
+        }
+    }
+    let free: Vec<DVec2> = marks.iter().filter(|x| x.1 == Free).map(|x| x.0).collect();
+    for p in &free {
+        assert!(
+            span.insert(row_at(*p)),
+            "free ordinate at {p} is determined"
+        );
+    }
+    for (p, m) in &marks {
+        if *m == Determined {
+            assert!(span.contains(row_at(*p)), "O at {p} is not determined");
+        }
+    }
+    // Built + free determine the whole spline: rank = number of unknowns.
+    assert_eq!(span.rank(), all.unknowns());
+    // The picture names ρ(3,1) = 2 and draws a marker for every ordinate.
+    let l = figures::AddedTriangles::display_list(&fig);
+    label_at(&l, "ρ(3,1) = 15 − 13 = 2");
+}
+
+/// The data functionals of the interpolation problem on a Clough–Tocher split (our reading of
+/// the cut-off statement, m = n − 2r − 1, Q^k_{i,j} = j/(k+1)·P_i + (1 − j/(k+1))·P_{i+1}):
+/// (V_r) all partials of order ≤ r at the corners; (E_ρ), ρ = 1..r, the ρ-th derivative in
+/// the direction from the edge's midpoint to the split point at the m + ρ points
+/// Q^{m+ρ}_{i,j}, j = 1..m+ρ.
+fn ct_data(
+    s: &ExactSplines,
+    corners: &[usize; 3],
+    c: usize,
+    upto: usize,
+) -> (Vec<Vec<Q>>, Vec<Vec<Q>>) {
+    let (n, r) = (s.n, s.r);
+    let tri_with = |a: usize, b: Option<usize>| {
+        s.tris
+            .iter()
+            .position(|t| t.contains(&a) && b.is_none_or(|b| t.contains(&b)))
+            .unwrap()
+    };
+    let mut v = Vec::new();
+    for &p in corners {
+        let t = tri_with(p, None);
+        for da in 0..=r {
+            for db in 0..=r - da {
+                v.push(s.deriv_row(t, da, db, &s.pts[p][0], &s.pts[p][1]));
+            }
+        }
+    }
+    let m = n as i64 - 2 * r as i64 - 1;
+    let mut e = Vec::new();
+    for i in 0..3 {
+        let (a, b) = (corners[i], corners[(i + 1) % 3]);
+        let t = tri_with(a, Some(b));
+        let (pa, pb, pc) = (&s.pts[a], &s.pts[b], &s.pts[c]);
+        let d = [
+            &pc[0] - (&pa[0] + &pb[0]) / q(2, 1),
+            &pc[1] - (&pa[1] + &pb[1]) / q(2, 1),
+        ];
+        for rho in 1..=upto {
+            let k = m + rho as i64;
+            for j in 1..=k {
+                let w = q(j, k + 1);
+                let x = &w * &pa[0] + (Q::one() - &w) * &pb[0];
+                let y = &w * &pa[1] + (Q::one() - &w) * &pb[1];
+                // (d·∇)^ρ = Σ_a C(ρ, a) d_x^a d_y^(ρ−a) ∂x^a ∂y^(ρ−a).
+                let mut row = vec![Q::zero(); s.unknowns()];
+                for da in 0..=rho {
+                    let c = factorial(rho) / (factorial(da) * factorial(rho - da))
+                        * pow(&d[0], da)
+                        * pow(&d[1], rho - da);
+                    for (col, val) in s.deriv_row(t, da, rho - da, &x, &y).into_iter().enumerate() {
+                        row[col] += &c * val;
+                    }
+                }
+                e.push(row);
+            }
+        }
+    }
+    (v, e)
+}
+
+/// Farin Fig. 10 / Theorem 9 by independent exact rank on the scene's split, (n, r) = (5, 2):
+/// dim τ_5^2 = 25; the 21 data of (V2) + (E1) are independent and carry exactly the
+/// information of the scene's 30 "•"; each pair of "□" next to a corner adds only one
+/// degree of freedom (one fixes the other, through the fat butterfly), and with (E2) the 27
+/// data have rank 24 — for data in general position the problem has no solution.
+#[test]
+fn farin_fig10_interpolation_problem_is_overdetermined() {
+    let name = "farin-fig10-ct-incompatibility";
+    let (pts, tris, n, r) = asset_triangulation(name);
+    assert_eq!((n, r), (5, 2));
+    let s = ExactSplines::new(pts, tris, n, r);
+    let space = s.space();
+    assert_eq!(s.unknowns() - space.rank(), 25, "dim τ_5^2");
+    assert_eq!(s.unknowns() - space.rank(), 21 + rho_exact(5, 2));
+    let (corners, c) = ([0, 1, 2], 3);
+    let (v2, e1) = ct_data(&s, &corners, c, 1);
+    let (_, e12) = ct_data(&s, &corners, c, 2);
+    assert_eq!((v2.len(), e1.len(), e12.len()), (18, 3, 9));
+    let rank_with = |rows: &[Vec<Q>]| {
+        let mut sp = space.clone();
+        rows.iter().filter(|r| sp.insert((*r).clone())).count()
+    };
+    let data: Vec<Vec<Q>> = v2.iter().chain(&e1).cloned().collect();
+    assert_eq!(rank_with(&data), 21, "(V2) + (E1) are independent");
+    let all: Vec<Vec<Q>> = v2.iter().chain(&e12).cloned().collect();
+    assert_eq!(all.len(), 27);
+    assert_eq!(rank_with(&all), 24, "(V2) + (E2): 27 data of rank 24");
+
+    let doc = scene(name);
+    let fig = figures::ct_incompatibility(&doc.triangulations[0], 0).unwrap();
+    use figures::Mark::*;
+    assert_eq!((fig.count(Fixed), fig.count(Prescribed)), (30, 6));
+    let row_at = |p: DVec2| {
+        let (t, e) = s.ordinate_at(p);
+        s.ordinate_row(t, e)
+    };
+    let marks = marks_of(&fig.marks);
+    let dots: Vec<Vec<Q>> = marks
+        .iter()
+        .filter(|x| x.1 == Fixed)
+        .map(|x| row_at(x.0))
+        .collect();
+    // The • carry the information of (V2) + (E1): same rank, and together no more.
+    assert_eq!(rank_with(&dots), 21);
+    let both: Vec<Vec<Q>> = dots.iter().chain(&data).cloned().collect();
+    assert_eq!(rank_with(&both), 21);
+    // The □: 6 of them, of rank 3 over the •; the two next to each corner are tied.
+    let squares: Vec<DVec2> = marks
+        .iter()
+        .filter(|x| x.1 == Prescribed)
+        .map(|x| x.0)
+        .collect();
+    let with_sq: Vec<Vec<Q>> = dots
+        .iter()
+        .cloned()
+        .chain(squares.iter().map(|p| row_at(*p)))
+        .collect();
+    assert_eq!(rank_with(&with_sq), 24);
+    for &k in &corners {
+        let pk = DVec2::new(fq(&s.pts[k][0]), fq(&s.pts[k][1]));
+        let mut near: Vec<DVec2> = squares.clone();
+        near.sort_by(|a, b| (*a - pk).length().total_cmp(&(*b - pk).length()));
+        let pair: Vec<Vec<Q>> = dots
+            .iter()
+            .cloned()
+            .chain(near[..2].iter().map(|p| row_at(*p)))
+            .collect();
+        let one: Vec<Vec<Q>> = dots
+            .iter()
+            .cloned()
+            .chain(std::iter::once(row_at(near[0])))
+            .collect();
+        assert_eq!((rank_with(&one), rank_with(&pair)), (22, 22), "corner {k}");
+    }
+    // The drawn butterfly at P1 holds both □ of that corner and the edge ordinate between.
+    let bf: Vec<figures::Mark> = fig.butterfly.iter().map(|&i| fig.marks[i].mark).collect();
+    assert_eq!(bf, vec![Fixed, Prescribed, Determined, Prescribed, Fixed]);
+}
+
+/// The independent dimension of an asset's triangulation, and Farin's count (48) and
+/// Schumaker's lower bound computed here from the counts of the triangulation.
+fn theorem11_numbers(name: &str) -> (usize, i64, i64) {
+    let (pts, tris, n, r) = asset_triangulation(name);
+    let s = ExactSplines::new(pts.clone(), tris.clone(), n, r);
+    let dim = s.dimension();
+    // Edges with the triangles on each side.
+    let mut edges: std::collections::BTreeMap<(usize, usize), usize> = Default::default();
+    for t in &tris {
+        for m in 0..3 {
+            let (a, b) = (t[m], t[(m + 1) % 3]);
+            *edges.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let boundary: std::collections::BTreeSet<usize> = edges
+        .iter()
+        .filter(|(_, c)| **c == 1)
+        .flat_map(|((a, b), _)| [*a, *b])
+        .collect();
+    let interior: Vec<usize> = (0..pts.len()).filter(|v| !boundary.contains(v)).collect();
+    let e_i = edges.values().filter(|c| **c == 2).count() as i64;
+    let bar = |k: i64| if k <= 0 { 0 } else { k * (k + 1) / 2 };
+    let (ni, ri) = (n as i64, r as i64);
+    let farin = bar(ni + 1)
+        + interior.len() as i64 * rho_exact(n, r) as i64
+        + (boundary.len() as i64 - 3) * bar(ni - ri);
+    // Schumaker: (n+2 choose 2) + (n−r+1 choose 2)·E_I − [(n+2 choose 2) − (r+2 choose 2)]·V_I + Σ σ_v.
+    let c2 = |k: i64| if k < 2 { 0 } else { k * (k - 1) / 2 };
+    let mut sigma = 0;
+    for &v in &interior {
+        let nb: Vec<usize> = edges
+            .keys()
+            .filter_map(|&(a, b)| {
+                if a == v {
+                    Some(b)
+                } else if b == v {
+                    Some(a)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let mut slopes: Vec<[Q; 2]> = Vec::new();
+        for w in nb {
+            let d = [&pts[w][0] - &pts[v][0], &pts[w][1] - &pts[v][1]];
+            if !slopes
+                .iter()
+                .any(|s| &s[0] * &d[1] - &s[1] * &d[0] == Q::zero())
+            {
+                slopes.push(d);
+            }
+        }
+        let e = slopes.len() as i64;
+        sigma += (1..=ni - ri)
+            .map(|j| (ri + j + 1 - j * e).max(0))
+            .sum::<i64>();
+    }
+    let lower = c2(ni + 2) + c2(ni - ri + 1) * e_i
+        - (c2(ni + 2) - c2(ri + 2)) * interior.len() as i64
+        + sigma;
+    (dim, farin, lower)
+}
+
+/// Theorem 11 scenes, by independent exact rank: Morgan–Scott at its symmetric position has
+/// dim S_2^1 = 7 where eq. (48) and the lower bound say 6 (and a perturbed copy has 6); the
+/// convex quadrilateral with both diagonals has 8 where eq. (48) says 7 (the lower bound,
+/// counting the two slopes at the centre, says 8). The scenes' labels show these numbers.
+#[test]
+fn theorem11_scenes_show_the_exact_dimension_beside_farins_count() {
+    for (name, want) in [
+        ("theorem11-morgan-scott", (7, 6, 6)),
+        ("theorem11-quadrilateral-diagonals", (8, 7, 8)),
+    ] {
+        let got = theorem11_numbers(name);
+        assert_eq!(got, want, "{name}: (exact, Theorem 11, lower bound)");
+        let (_, l) = scene_list(name);
+        label_at(&l, &format!("exact dim S₂¹ = {}", want.0));
+        label_at(&l, &format!("Theorem 11 (48): {}", want.1));
+        label_at(&l, &format!("lower bound: {}", want.2));
+        // One blue (free) marker per degree of freedom.
+        let blue = l
+            .items
+            .iter()
+            .filter(|i| matches!(i, Item::Point { color, radius, .. } if *color == blossom_app::render::Color::BLUE && *radius > 4.0))
+            .count();
+        assert_eq!(blue, want.0 + 1, "{name}: determining set + legend marker");
+    }
+    // Morgan–Scott moved off its symmetric position: the generic dimension 6.
+    let (mut pts, tris, n, r) = asset_triangulation("theorem11-morgan-scott");
+    pts[3][0] += q(1, 50);
+    assert_eq!(ExactSplines::new(pts, tris, n, r).dimension(), 6);
+}

@@ -20,11 +20,16 @@ use super::camera::Camera;
 use super::display_list::{Color, DisplayList, Item, LabelPlacement, Shading};
 use super::scene::SceneError;
 use super::triangles::net_lines;
-use crate::document::Document;
+use crate::document::{Document, Triangulation};
 use crate::format::{Num, ObjectJson, nums_f64, rows_f64};
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
+use blossom::triangle::dimension::SplineSpace;
+use blossom::triangle::exact::Echelon;
+use blossom::triangle::mesh;
 use blossom::triangle::{Bary, Domain, TrianglePatch, multi_indices};
+use num_rational::BigRational;
+use num_traits::One;
 use serde::Deserialize;
 
 /// A construction figure (the `"figure"` object of a scene file's `"render"`).
@@ -46,6 +51,30 @@ pub enum Figure {
         surface: usize,
         /// Barycentric coordinates (u, v, w), u + v + w = 1.
         at: [Num; 3],
+    },
+    /// Farin Fig. 8 / Example 5: the triangles of `triangulations[triangulation]` that are not
+    /// in `built` are added at once to the already built patches; their ordinates are marked
+    /// by what fixes them ([`added_triangles`]).
+    AddedTriangles {
+        /// Index of a triangulation with a degree and a smoothness.
+        triangulation: usize,
+        /// The already built triangles.
+        built: Vec<usize>,
+    },
+    /// Farin Fig. 10 / Theorem 9: the ordinates of τ_n^r on a Clough–Tocher split fixed by
+    /// (V_r) and (E_{r−1}), the ones (E_r) prescribes besides, and the fat butterfly at the
+    /// boundary vertex `vertex` ([`ct_incompatibility`]).
+    CtIncompatibility {
+        /// Index of a triangulation: one triangle split at an interior point.
+        triangulation: usize,
+        /// The vertex (index into the triangulation's points) whose butterfly is drawn.
+        vertex: usize,
+    },
+    /// Theorem 11: the exact dimension of S_n^r over `triangulations[triangulation]` beside
+    /// Farin's count (48) and Schumaker's lower bound, with a minimal determining set.
+    Dimension {
+        /// Index of a triangulation with a degree and a smoothness.
+        triangulation: usize,
     },
 }
 
@@ -148,6 +177,24 @@ pub fn display_list(fig: &Figure, doc: &Document) -> Result<DisplayList, SceneEr
                 cam.yaw.to_degrees(),
                 cam.pitch.to_degrees(),
             ))
+        }
+        Figure::AddedTriangles {
+            triangulation,
+            built,
+        } => {
+            let t = triangulation_of(doc, *triangulation)?;
+            Ok(added_triangles(t, built)?.display_list())
+        }
+        Figure::CtIncompatibility {
+            triangulation,
+            vertex,
+        } => {
+            let t = triangulation_of(doc, *triangulation)?;
+            Ok(ct_incompatibility(t, *vertex)?.display_list())
+        }
+        Figure::Dimension { triangulation } => {
+            let t = triangulation_of(doc, *triangulation)?;
+            dimension_figure(t)
         }
     }
 }
@@ -468,6 +515,597 @@ pub fn triangle_de_casteljau_figure(
     camera.eye = camera.target + (camera.eye - camera.target) / 1.15;
     l.view = super::display_list::View::Camera(camera);
     l
+}
+
+// ---------------------------------------------------------------------------------------
+// Ordinate figures on triangulations: Figs. 8 and 10, Theorem 11.
+
+/// What fixes an ordinate in the ordinate figures (each drawn with its own marker).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mark {
+    /// An ordinate of an already built patch (small grey dot).
+    Given,
+    /// Farin's "•": fixed by C^r across an edge with a built patch (Fig. 8), or by the data
+    /// (V_r) and (E_{r−1}) (Fig. 10) — a black dot.
+    Fixed,
+    /// Fixed by the built patches only through a C^r condition across a new edge: the
+    /// quadrilateral of Example 5 that "must be plane" (a black dot in a ring).
+    Plane,
+    /// Farin's "↗": specified arbitrarily (a blue dot).
+    Free,
+    /// Farin's "O": determined by the others (a ring).
+    Determined,
+    /// Farin's "□" of Fig. 10: prescribed a second time by (E_r) (an orange square).
+    Prescribed,
+    /// Any other ordinate (a small light dot).
+    Other,
+}
+
+/// One marked ordinate: its domain point, its mark and its global ordinate in the spline
+/// space (`SplineSpace` numbering).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Marked {
+    /// The abscissa (domain point).
+    pub pos: DVec2,
+    /// What fixes it.
+    pub mark: Mark,
+    /// The global ordinate.
+    pub global: usize,
+}
+
+fn triangulation_of(doc: &Document, k: usize) -> Result<&Triangulation, SceneError> {
+    doc.triangulations.get(k).ok_or_else(|| {
+        SceneError(format!(
+            "render.figure.triangulation: no triangulations[{k}]"
+        ))
+    })
+}
+
+fn space_of(
+    t: &Triangulation,
+    what: &str,
+) -> Result<(mesh::Triangulation, SplineSpace), SceneError> {
+    let m = t
+        .exact_mesh()
+        .map_err(|e| SceneError(format!("{what}: {e}")))?;
+    let n = t
+        .degree
+        .ok_or_else(|| SceneError(format!("{what} needs a degree")))?;
+    let space = SplineSpace::new(m.clone(), n, t.smoothness)
+        .map_err(|e| SceneError(format!("{what}: {e}")))?;
+    Ok((m, space))
+}
+
+fn unit(id: usize) -> Vec<(usize, BigRational)> {
+    vec![(id, BigRational::one())]
+}
+
+/// The echelon form of the C^r conditions of a space.
+fn conditions_echelon(space: &SplineSpace) -> Echelon {
+    let mut e = Echelon::new(space.ordinate_count());
+    for row in space.conditions_exact() {
+        e.insert_rational(&row);
+    }
+    e
+}
+
+/// Farin Fig. 8 / Example 5 on a triangulation: the triangles not in `built` added at once.
+#[derive(Debug, Clone)]
+pub struct AddedTriangles {
+    /// Degree n.
+    pub n: usize,
+    /// Smoothness r.
+    pub r: usize,
+    /// Every global ordinate with its mark.
+    pub marks: Vec<Marked>,
+    /// dim S_n^r over the built triangles (exact rank).
+    pub dim_built: usize,
+    /// dim S_n^r over all triangles (exact rank).
+    pub dim_all: usize,
+    mesh: mesh::Triangulation,
+    built: Vec<usize>,
+}
+
+/// The marks of Fig. 8 (Farin's Example 5 read on the configuration of `t`):
+///
+/// * [`Mark::Given`]: ordinates of the built triangles;
+/// * [`Mark::Fixed`] ("•"): ordinates of a new triangle at distance 1, …, r from an edge it
+///   shares with a built triangle — fixed by Theorem 5 across that edge;
+/// * [`Mark::Plane`]: the other ordinates that the built patches determine (exact rank: the
+///   unit functional lies in the span of the C^r conditions and the built ordinates) — in
+///   Example 5 the one fixed "because the quadrilateral must be plane";
+/// * [`Mark::Free`] ("↗") and [`Mark::Determined`] ("O"): the rest, taken in the order of
+///   their distance from the built triangles ("proceeding from left to right"): free when
+///   independent of the built ordinates and the ones chosen before, else determined. The
+///   number of free ordinates is dim S(all) − dim S(built), ρ(n, r) in Farin's setting.
+pub fn added_triangles(t: &Triangulation, built: &[usize]) -> Result<AddedTriangles, SceneError> {
+    let what = "render.figure";
+    let (m, space) = space_of(t, "render.figure.triangulation")?;
+    let (n, r) = (space.degree(), space.smoothness());
+    let tris = m.triangles().to_vec();
+    if built.is_empty() || built.iter().any(|&b| b >= tris.len()) {
+        return Err(SceneError(format!(
+            "{what}.built must name some of the {} triangles",
+            tris.len()
+        )));
+    }
+    let count = space.ordinate_count();
+    let abs = space.abscissae();
+    let mut mark = vec![Mark::Other; count];
+    let mut ech = conditions_echelon(&space);
+    for &b in built {
+        for &id in space.triangle_ordinates(b) {
+            if mark[id] != Mark::Given {
+                mark[id] = Mark::Given;
+                ech.insert_rational(&unit(id));
+            }
+        }
+    }
+    // "•": rows at distance 1..r from an edge shared with a built triangle.
+    for (ti, tri) in tris.iter().enumerate() {
+        if built.contains(&ti) {
+            continue;
+        }
+        for &b in built {
+            let shared: Vec<usize> = (0..3).filter(|&c| tris[b].contains(&tri[c])).collect();
+            if shared.len() != 2 {
+                continue;
+            }
+            let opposite = 3 - shared[0] - shared[1];
+            for (local, ijk) in multi_indices(n).into_iter().enumerate() {
+                let id = space.triangle_ordinates(ti)[local];
+                if mark[id] == Mark::Other && ijk[opposite] <= r {
+                    mark[id] = Mark::Fixed;
+                }
+            }
+        }
+    }
+    let centre = {
+        let ids: Vec<usize> = (0..count).filter(|&i| mark[i] == Mark::Given).collect();
+        ids.iter().map(|&i| abs[i]).sum::<DVec2>() / ids.len().max(1) as f64
+    };
+    let mut rest: Vec<usize> = (0..count).filter(|&i| mark[i] == Mark::Other).collect();
+    rest.sort_by(|&a, &b| {
+        (abs[a] - centre)
+            .length()
+            .total_cmp(&(abs[b] - centre).length())
+            .then(a.cmp(&b))
+    });
+    for &id in &rest {
+        if !ech.clone().insert_rational(&unit(id)) {
+            mark[id] = Mark::Plane;
+        }
+    }
+    for &id in &rest {
+        if mark[id] == Mark::Other {
+            mark[id] = if ech.insert_rational(&unit(id)) {
+                Mark::Free
+            } else {
+                Mark::Determined
+            };
+        }
+    }
+    // The built part on its own, for its dimension.
+    let used: Vec<usize> = {
+        let mut v: Vec<usize> = built.iter().flat_map(|&b| tris[b]).collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let exact: Vec<_> = used.iter().map(|&v| m.exact_point(v)).collect();
+    let sub_tris = built
+        .iter()
+        .map(|&b| tris[b].map(|v| used.binary_search(&v).unwrap_or(0)))
+        .collect();
+    let sub = mesh::Triangulation::new_exact(exact, sub_tris)
+        .map_err(|e| SceneError(format!("{what}.built: {e}")))?;
+    let dim_built = SplineSpace::new(sub, n, r)
+        .map_err(|e| SceneError(format!("{what}.built: {e}")))?
+        .analyze()
+        .dimension;
+    let dim_all = space.analyze().dimension;
+    Ok(AddedTriangles {
+        n,
+        r,
+        marks: (0..count)
+            .map(|i| Marked {
+                pos: abs[i],
+                mark: mark[i],
+                global: i,
+            })
+            .collect(),
+        dim_built,
+        dim_all,
+        mesh: m,
+        built: built.to_vec(),
+    })
+}
+
+/// A marker of `mark` at `p`; `s` is the picture's world size (for the squares).
+fn draw_mark(l: &mut DisplayList, p: DVec2, mark: Mark, s: f64) {
+    let ink = Color::INK;
+    match mark {
+        Mark::Given => {
+            l.point(p, 2.3, Color::GREY);
+        }
+        Mark::Fixed => {
+            l.point(p, 4.0, ink);
+        }
+        Mark::Plane => {
+            l.point(p, 5.5, Color::WHITE);
+            l.point(p, 2.2, ink);
+        }
+        Mark::Free => {
+            l.point(p, 4.5, Color::BLUE);
+        }
+        Mark::Determined => {
+            l.point(p, 4.5, Color::WHITE);
+        }
+        Mark::Prescribed => {
+            let h = 0.014 * s;
+            let sq = [
+                p + DVec2::new(-h, -h),
+                p + DVec2::new(h, -h),
+                p + DVec2::new(h, h),
+                p + DVec2::new(-h, h),
+            ];
+            l.push(Item::Mesh {
+                positions: sq.iter().map(|q| q.extend(0.0)).collect(),
+                normals: None,
+                triangles: vec![[0, 1, 2], [0, 2, 3]],
+                color: Color::ORANGE,
+                shading: Shading::Flat,
+            });
+            l.push(Item::Polyline {
+                points: sq.iter().map(|q| q.extend(0.0)).collect(),
+                width: 1.2,
+                color: ink,
+                closed: true,
+                dashed: false,
+            });
+        }
+        Mark::Other => {
+            l.point(p, 2.0, Color::rgb(200, 200, 210));
+        }
+    }
+}
+
+/// The mesh in the plane: edges, the given triangles filled light grey, and thin net lines.
+fn draw_mesh(l: &mut DisplayList, m: &mesh::Triangulation, n: usize, filled: &[usize]) {
+    let pts = m.points();
+    for &t in filled {
+        let tri = m.triangles()[t];
+        l.push(Item::Mesh {
+            positions: tri.iter().map(|&v| pts[v].extend(0.0)).collect(),
+            normals: None,
+            triangles: vec![[0, 1, 2]],
+            color: Color::rgb(232, 233, 240),
+            shading: Shading::Flat,
+        });
+    }
+    for tri in m.triangles() {
+        let [a, b, c] = tri.map(|v| pts[v]);
+        let net: Vec<DVec3> = multi_indices(n)
+            .into_iter()
+            .map(|[i, j, k]| ((a * i as f64 + b * j as f64 + c * k as f64) / n as f64).extend(0.0))
+            .collect();
+        net_lines(l, &net, n, Color::rgb(215, 215, 225));
+    }
+    for e in m.edges() {
+        l.polyline(&[pts[e.a], pts[e.b]], 1.3, Color::rgb(60, 60, 75));
+    }
+}
+
+/// A legend column left of the picture's geometry: (mark, text) rows, then plain text rows.
+fn legend(l: &mut DisplayList, lo: DVec2, hi: DVec2, rows: &[(Option<Mark>, String)]) {
+    let (w, h) = (hi.x - lo.x, hi.y - lo.y);
+    let s = w.max(h);
+    let x = lo.x - 0.62 * w.max(1.2 * h);
+    for (k, (mark, text)) in rows.iter().enumerate() {
+        let p = DVec2::new(x, hi.y - h * 0.1 * k as f64);
+        if let Some(m) = mark {
+            draw_mark(l, p, *m, s);
+        }
+        l.push(Item::Label {
+            pos: p.extend(0.0),
+            text: text.clone(),
+            size: 11.5,
+            color: Color::INK,
+            placement: LabelPlacement {
+                offset: (if mark.is_some() { 10.0 } else { -4.0 }, 4.0),
+                align: 0.0,
+            },
+        });
+    }
+}
+
+fn bounds2(m: &mesh::Triangulation) -> (DVec2, DVec2) {
+    let p = m.points();
+    p.iter()
+        .fold((p[0], p[0]), |(a, b), q| (a.min(*q), b.max(*q)))
+}
+
+fn space_name(n: usize, r: usize) -> String {
+    format!(
+        "S{}{}",
+        script(&n.to_string(), true),
+        script(&r.to_string(), false)
+    )
+}
+
+impl AddedTriangles {
+    /// The number of ordinates with this mark.
+    pub fn count(&self, mark: Mark) -> usize {
+        self.marks.iter().filter(|m| m.mark == mark).count()
+    }
+
+    /// The 2D picture: the built triangles shaded, every ordinate with its marker, a legend.
+    pub fn display_list(&self) -> DisplayList {
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        draw_mesh(&mut l, &self.mesh, self.n, &self.built);
+        let (lo, hi) = bounds2(&self.mesh);
+        let s = (hi - lo).max_element();
+        for m in &self.marks {
+            draw_mark(&mut l, m.pos, m.mark, s);
+        }
+        for v in self.mesh.interior_vertices() {
+            label(
+                &mut l,
+                self.mesh.points()[v].extend(0.0),
+                "V".into(),
+                12.0,
+                Color::INK,
+                (-9.0, -7.0),
+            );
+        }
+        let rc = script(&self.r.to_string(), false);
+        let rows = vec![
+            (Some(Mark::Given), "built patches".to_string()),
+            (Some(Mark::Fixed), format!("• C{rc} across the built edges")),
+            (Some(Mark::Plane), "fixed: a plane quadrilateral".into()),
+            (
+                Some(Mark::Free),
+                format!("free (Farin's arrows): {}", self.count(Mark::Free)),
+            ),
+            (Some(Mark::Determined), "O determined".into()),
+            (
+                None,
+                format!(
+                    "ρ({},{}) = {} − {} = {}",
+                    self.n,
+                    self.r,
+                    self.dim_all,
+                    self.dim_built,
+                    self.dim_all as i64 - self.dim_built as i64
+                ),
+            ),
+            (
+                None,
+                format!("(dim {} after − before)", space_name(self.n, self.r)),
+            ),
+        ];
+        legend(&mut l, lo, hi, &rows);
+        l.fit_plane(0.04);
+        l
+    }
+}
+
+/// Farin Fig. 10 on a Clough–Tocher split (see [`ct_incompatibility`]).
+#[derive(Debug, Clone)]
+pub struct CtIncompatibility {
+    /// Degree n.
+    pub n: usize,
+    /// Smoothness r.
+    pub r: usize,
+    /// Every global ordinate with its mark.
+    pub marks: Vec<Marked>,
+    /// The ordinates of the fat butterfly at the chosen vertex, in order around it.
+    pub butterfly: Vec<usize>,
+    mesh: mesh::Triangulation,
+}
+
+/// The marks of Fig. 10 (Theorem 9's proof, our reading of the lost figure and of the cut-off
+/// problem statement (V_r), (E_r)): in each subtriangle (P, P', C) with boundary edge PP' and
+/// the split point C, an ordinate b with exponents (e_P, e_P', e_C)
+///
+/// * is [`Mark::Fixed`] ("•") when e_P ≥ n − r or e_P' ≥ n − r — fixed by the r-jets (V_r)
+///   at the vertices — or e_C ≤ r − 1 — the rows next to the boundary, whose remaining
+///   ordinates the cross-boundary derivatives of order 1, …, r − 1 (E_{r−1}) fix;
+/// * is [`Mark::Prescribed`] ("□") when e_C = r and it is not fixed: (E_r) prescribes the
+///   r-th cross-boundary derivative and with it these ordinates as well.
+///
+/// The fat butterfly at the boundary vertex P is the layer e_P = n − r − 1 within distance r
+/// of the interior edge PC in the two subtriangles at P: the C^r condition across PC there
+/// ties the two □ of that layer together (eqs. (41), (42) for r = 2).
+pub fn ct_incompatibility(
+    t: &Triangulation,
+    vertex: usize,
+) -> Result<CtIncompatibility, SceneError> {
+    let what = "render.figure";
+    let (m, space) = space_of(t, "render.figure.triangulation")?;
+    let (n, r) = (space.degree(), space.smoothness());
+    let inner = m.interior_vertices();
+    if inner.len() != 1 || m.triangles().len() != 3 {
+        return Err(SceneError(format!(
+            "{what}.triangulation must be one Clough–Tocher split: 3 triangles around one \
+             interior point"
+        )));
+    }
+    if r == 0 || r >= n {
+        return Err(SceneError(format!("{what}: the figure needs 1 ≤ r < n")));
+    }
+    let c = inner[0];
+    if vertex >= m.points().len() || vertex == c {
+        return Err(SceneError(format!(
+            "{what}.vertex must be a corner of the split triangle"
+        )));
+    }
+    let count = space.ordinate_count();
+    let abs = space.abscissae();
+    let mut mark = vec![Mark::Other; count];
+    let mut layer: Vec<(usize, usize, usize)> = Vec::new(); // (triangle, distance, id)
+    for (ti, tri) in m.triangles().iter().enumerate() {
+        let mc = (0..3).find(|&k| tri[k] == c).unwrap_or(2);
+        let (ma, mb) = ((mc + 1) % 3, (mc + 2) % 3);
+        for (local, e) in multi_indices(n).into_iter().enumerate() {
+            let id = space.triangle_ordinates(ti)[local];
+            let v_r = e[ma] >= n - r || e[mb] >= n - r;
+            let new = if v_r || e[mc] < r {
+                Mark::Fixed
+            } else if e[mc] == r {
+                Mark::Prescribed
+            } else {
+                Mark::Other
+            };
+            if mark[id] != Mark::Fixed {
+                mark[id] = new;
+            }
+            // The butterfly layer at `vertex`.
+            if let Some(mp) = (0..3).find(|&k| tri[k] == vertex) {
+                let other = 3 - mp - mc;
+                if e[mp] == n - r - 1 && e[other] <= r {
+                    layer.push((ti, e[other], id));
+                }
+            }
+        }
+    }
+    // Order the layer around the vertex: one triangle from far to the edge, the other back.
+    let first = layer.first().map_or(0, |x| x.0);
+    let mut a: Vec<(usize, usize)> = layer
+        .iter()
+        .filter(|x| x.0 == first)
+        .map(|x| (x.1, x.2))
+        .collect();
+    let mut b: Vec<(usize, usize)> = layer
+        .iter()
+        .filter(|x| x.0 != first)
+        .map(|x| (x.1, x.2))
+        .collect();
+    a.sort_by_key(|x| std::cmp::Reverse(x.0));
+    b.sort();
+    let mut butterfly: Vec<usize> = a.into_iter().map(|x| x.1).collect();
+    for (_, id) in b {
+        if !butterfly.contains(&id) {
+            butterfly.push(id);
+        }
+    }
+    for &id in &butterfly {
+        if mark[id] == Mark::Other {
+            mark[id] = Mark::Determined;
+        }
+    }
+    Ok(CtIncompatibility {
+        n,
+        r,
+        marks: (0..count)
+            .map(|i| Marked {
+                pos: abs[i],
+                mark: mark[i],
+                global: i,
+            })
+            .collect(),
+        butterfly,
+        mesh: m,
+    })
+}
+
+impl CtIncompatibility {
+    /// The number of ordinates with this mark.
+    pub fn count(&self, mark: Mark) -> usize {
+        self.marks.iter().filter(|m| m.mark == mark).count()
+    }
+
+    /// The 2D picture: the split, the butterfly as a band, the marked ordinates, a legend.
+    pub fn display_list(&self) -> DisplayList {
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        draw_mesh(&mut l, &self.mesh, self.n, &[]);
+        let (lo, hi) = bounds2(&self.mesh);
+        let s = (hi - lo).max_element();
+        let band: Vec<DVec2> = self.butterfly.iter().map(|&i| self.marks[i].pos).collect();
+        l.polyline(&band, 9.0, Color::ORANGE.with_alpha(90));
+        for m in &self.marks {
+            draw_mark(&mut l, m.pos, m.mark, s);
+        }
+        let (n, r) = (self.n, self.r);
+        let rows = vec![
+            (Some(Mark::Fixed), format!("• by (V{r}) and (E{})", r - 1)),
+            (
+                Some(Mark::Prescribed),
+                format!("prescribed by (E{r}): {}", self.count(Mark::Prescribed)),
+            ),
+            (Some(Mark::Determined), "O on the butterfly's edge".into()),
+            (None, "fat butterfly (41), (42): one".into()),
+            (None, "square fixes the other".into()),
+            (
+                None,
+                format!(
+                    "τ{}{}: (V{r}) + (E{r}) overdetermined",
+                    script(&n.to_string(), true),
+                    script(&r.to_string(), false)
+                ),
+            ),
+        ];
+        legend(&mut l, lo, hi, &rows);
+        l.fit_plane(0.04);
+        l
+    }
+}
+
+/// Theorem 11: the triangulation in the plane with a minimal determining set of S_n^r (exact
+/// rank) in blue, and the exact dimension beside Farin's count (48) and Schumaker's lower
+/// bound (`SplineSpace::report`).
+pub fn dimension_figure(t: &Triangulation) -> Result<DisplayList, SceneError> {
+    let (m, space) = space_of(t, "render.figure.triangulation")?;
+    let (n, r) = (space.degree(), space.smoothness());
+    let rep = space.report();
+    let abs = space.abscissae();
+    let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+    draw_mesh(&mut l, &m, n, &[]);
+    let (lo, hi) = bounds2(&m);
+    let s = (hi - lo).max_element();
+    let free = &rep.analysis.determining_set;
+    for (i, p) in abs.iter().enumerate() {
+        let mark = if free.contains(&i) {
+            Mark::Free
+        } else {
+            Mark::Other
+        };
+        draw_mark(&mut l, *p, mark, s);
+    }
+    for &v in &rep.topology.interior_vertices {
+        let c = if rep.topology.excluded_vertices.contains(&v) {
+            Color::ORANGE
+        } else {
+            Color::ROSE
+        };
+        l.point(m.points()[v], 6.5, c.with_alpha(120));
+    }
+    let opt = |x: Option<i64>| x.map_or("—".to_string(), |v| v.to_string());
+    let sp = space_name(n, r);
+    let mut rows = vec![
+        (
+            Some(Mark::Free),
+            format!("exact dim {sp} = {}", rep.dimension()),
+        ),
+        (None, format!("Theorem 11 (48): {}", opt(rep.farin))),
+        (None, format!("lower bound: {}", opt(rep.lower_bound))),
+        (
+            None,
+            format!(
+                "i = {}, b = {}, ρ({n},{r}) = {}",
+                rep.topology.interior_vertices.len(),
+                rep.topology.boundary_vertices,
+                rep.rho
+            ),
+        ),
+    ];
+    rows.push((None, "rings: interior vertices".into()));
+    if !rep.topology.excluded_vertices.is_empty() {
+        rows.push((None, "orange: a star Farin excludes".into()));
+    }
+    legend(&mut l, lo, hi, &rows);
+    l.fit_plane(0.04);
+    Ok(l)
 }
 
 #[cfg(test)]
