@@ -95,3 +95,24 @@ fn svg_differs_when_the_picture_differs() {
     };
     assert!(!compare_images(&from_svg, &png, tol).unwrap().matches());
 }
+
+/// The 2D construction figures of `assets/` (Farin Figs. 1, 8, 10 and the Theorem 11 scenes)
+/// export to SVG that parses and resembles their PNG.
+#[test]
+fn svg_of_the_2d_figure_scenes_resembles_the_png() {
+    use blossom_app::render::scene::{Scene, SceneOptions};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
+    for name in [
+        "farin-fig1-de-casteljau",
+        "farin-fig8-rho-3-1",
+        "farin-fig10-ct-incompatibility",
+        "theorem11-morgan-scott",
+    ] {
+        let text = std::fs::read_to_string(root.join(format!("{name}.json"))).unwrap();
+        let list = Scene::from_json(&text)
+            .unwrap()
+            .display_list(&SceneOptions::default())
+            .unwrap();
+        check_svg_resembles_png(&list, 480, 320);
+    }
+}

@@ -1,5 +1,6 @@
-//! Construction figures of Farin (1980) that are not pictures of a document: the de Casteljau
-//! schemes of Figs. 1 and 5 (issue 9).
+//! Construction figures of Farin (1980) that are not pictures of a document (issue 9): the de
+//! Casteljau schemes of Figs. 1 and 5, the degrees of freedom of Fig. 8 / Example 5, the
+//! incompatibility of Fig. 10 / Theorem 9, and the dimension scenes of Theorem 11.
 //!
 //! A scene file may carry a `"render": {"figure": {...}}` object ([`Figure`], parsed by
 //! [`parse`]); the scene is then drawn by [`display_list`] instead of the document picture.
@@ -15,6 +16,16 @@
 //!   triangle of the document (`surfaces[surface]`): the net, the intermediate nets of degree
 //!   n − 1, …, 1 with labels, and the point [B_nφ](u) = b_0^n(u) above the domain point
 //!   u·P1 + v·P2 + w·P3. The abscissa of b^r_{ijk}(u) is (i·P1 + j·P2 + k·P3 + r·X(u))/n.
+//! * [`Figure::AddedTriangles`] — Fig. 8 / Example 5 ([`added_triangles`]): triangles added at
+//!   once to built C^r patches; each new ordinate is marked by what fixes it (exact rank with
+//!   `blossom::triangle::exact::Echelon` over the space's C^r conditions), the free ones
+//!   numbering ρ(n, r).
+//! * [`Figure::CtIncompatibility`] — Fig. 10 / Theorem 9 ([`ct_incompatibility`]): the
+//!   ordinates of τ_n^r on a Clough–Tocher split that (V_r) and (E_{r−1}) fix, the ones (E_r)
+//!   prescribes besides, and the fat butterfly that ties two of them together. The figure and
+//!   the problem statement are lost in the OCR; the reading taken is documented there.
+//! * [`Figure::Dimension`] — Theorem 11 ([`dimension_figure`]): a minimal determining set and
+//!   the exact dimension beside eq. (48) and Schumaker's lower bound.
 
 use super::camera::Camera;
 use super::display_list::{Color, DisplayList, Item, LabelPlacement, Shading};
@@ -571,6 +582,10 @@ fn space_of(
     let n = t
         .degree
         .ok_or_else(|| SceneError(format!("{what} needs a degree")))?;
+    // The figures compute exact ranks: refuse, before any work, what the exact dimension
+    // refuses everywhere else.
+    blossom::triangle::dimension::check_exact_size(m.triangles().len(), n)
+        .map_err(|e| SceneError(format!("{what}: {e}")))?;
     let space = SplineSpace::new(m.clone(), n, t.smoothness)
         .map_err(|e| SceneError(format!("{what}: {e}")))?;
     Ok((m, space))
