@@ -1123,6 +1123,23 @@ pub fn dimension_figure(t: &Triangulation) -> Result<DisplayList, SceneError> {
     Ok(l)
 }
 
+/// The Theorem 11 example triangulations, whose one home is their scene file:
+/// `assets/theorem11-morgan-scott.json` (Morgan–Scott at its symmetric position, exact
+/// coordinates) or, with `quadrilateral`, `assets/theorem11-quadrilateral-diagonals.json`
+/// (a convex quadrilateral with both diagonals); n = 2, r = 1. The editor's examples use them.
+pub fn theorem11_example(quadrilateral: bool) -> Option<Triangulation> {
+    let text = if quadrilateral {
+        include_str!("../../../../assets/theorem11-quadrilateral-diagonals.json")
+    } else {
+        include_str!("../../../../assets/theorem11-morgan-scott.json")
+    };
+    Document::from_json(text)
+        .ok()?
+        .triangulations
+        .into_iter()
+        .next()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1134,6 +1151,15 @@ mod tests {
         for c in "₀₁₂₃₄₅⁰¹²³⁴⁵φ½¼¾⅓⅔[]()=•".chars() {
             assert_ne!(f.glyph_id(c).0, 0, "the shipped font lacks {c:?}");
         }
+    }
+
+    #[test]
+    fn theorem11_examples_load_from_their_scene_files() {
+        let ms = theorem11_example(false).unwrap();
+        assert_eq!((ms.points.len(), ms.triangles.len()), (6, 7));
+        let q = theorem11_example(true).unwrap();
+        assert_eq!((q.points.len(), q.triangles.len()), (5, 4));
+        assert_eq!((q.degree, q.smoothness), (Some(2), 1));
     }
 
     #[test]

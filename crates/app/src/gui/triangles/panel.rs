@@ -55,10 +55,6 @@ impl Example {
     ];
 }
 
-fn exact(s: &str) -> Num {
-    Num::Exact(Num::parse_exact(s).unwrap_or_default())
-}
-
 fn source(i: usize) -> serde_json::Value {
     serde_json::from_str(TEST_FUNCTIONS[i % TEST_FUNCTIONS.len()].1).unwrap_or_default()
 }
@@ -111,47 +107,11 @@ impl EditorApp {
                 });
                 t
             }
-            Example::MorganScott => {
-                let p = |x: &str, y: &str| vec![exact(x), exact(y)];
-                let mut t = Triangulation::from_points(&[]);
-                t.name = "Morgan–Scott (symmetric)".into();
-                t.points = vec![
-                    p("0", "0"),
-                    p("1", "0"),
-                    p("0", "1"),
-                    p("5/12", "5/12"),
-                    p("1/6", "5/12"),
-                    p("5/12", "1/6"),
-                ];
-                t.triangles = vec![
-                    [0, 1, 5],
-                    [1, 2, 3],
-                    [2, 0, 4],
-                    [0, 5, 4],
-                    [1, 3, 5],
-                    [2, 4, 3],
-                    [3, 4, 5],
-                ];
-                t.degree = Some(2);
-                t.smoothness = 1;
-                t
-            }
-            Example::Quadrilateral => {
-                let p = |x: &str, y: &str| vec![exact(x), exact(y)];
-                let mut t = Triangulation::from_points(&[]);
-                t.name = "quadrilateral with both diagonals".into();
-                t.points = vec![
-                    p("0", "0"),
-                    p("1", "0"),
-                    p("1", "1"),
-                    p("1/3", "4/3"),
-                    p("2/3", "2/3"),
-                ];
-                t.triangles = vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
-                t.degree = Some(2);
-                t.smoothness = 1;
-                t
-            }
+            // The data's one home is the scene file of each (assets/theorem11-*.json).
+            Example::MorganScott => crate::render::figures::theorem11_example(false)
+                .unwrap_or_else(|| Triangulation::from_points(&[])),
+            Example::Quadrilateral => crate::render::figures::theorem11_example(true)
+                .unwrap_or_else(|| Triangulation::from_points(&[])),
             Example::CloughTocher => {
                 let pts = [
                     DVec2::new(0.05, 0.05),
