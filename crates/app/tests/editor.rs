@@ -545,3 +545,194 @@ fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
     });
     assert!(found, "de Casteljau point at t = 0.3");
 }
+
+/// The domain view is drawn from a display list (issue #7/#9): File ▸ Export view ▸ Domain
+/// writes exactly the tiny-skia rendering of that list, and an SVG that parses; "Both side
+/// by side" puts the domain left of the 3-D view in one picture.
+#[test]
+fn export_of_the_domain_view_and_of_both_views_side_by_side() {
+    use blossom_app::gui::{ExportView, FileDialogKind};
+    use blossom_app::render::{RgbaImage, render, to_svg};
+    let dir = std::env::temp_dir().join(format!("blossom-kittest-dom-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (png, svg) = (dir.join("domain.png"), dir.join("domain.svg"));
+    let mut h = harness();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Export view").hover();
+    h.run();
+    h.get_by_label("Domain (parameter square)").click();
+    h.run();
+    assert_eq!(h.state().export_view, ExportView::Domain);
+    assert!(
+        h.state_mut()
+            .file_action(FileDialogKind::ExportPng, png.clone())
+    );
+    let img = RgbaImage::decode_png(&std::fs::read(&png).unwrap()).unwrap();
+    let (list, opts) = h.state_mut().domain_export_list();
+    let r = h.state().domain_rect.unwrap();
+    assert_eq!(
+        (img.width(), img.height()),
+        (
+            (2.0 * r.width()).round() as u32,
+            (2.0 * r.height()).round() as u32
+        )
+    );
+    assert_eq!(img, render(&list, &opts).unwrap());
+    // The list holds the domain curve exactly: K(t) through its control points' polygon
+    // ends, and the four control points as handles.
+    let k = h.state().doc.curve_net(0).unwrap();
+    let points: Vec<_> = list
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            blossom_app::render::Item::Point { pos, radius, .. } if *radius == 5.5 => Some(*pos),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(points.len(), 4);
+    for (p, q) in points.iter().zip(&k.points) {
+        assert!((p.truncate() - *q).length() < 1e-15);
+    }
+    assert!(
+        h.state_mut()
+            .file_action(FileDialogKind::ExportSvg, svg.clone())
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(text, to_svg(&list, &opts));
+    let tree = resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default())
+        .expect("the domain SVG parses");
+    assert_eq!(tree.size().to_int_size().width(), opts.width);
+
+    // Both: domain (left) and 3-D view (right) at one height.
+    h.state_mut().export_view = ExportView::Both;
+    let both = dir.join("both.png");
+    assert!(
+        h.state_mut()
+            .file_action(FileDialogKind::ExportPng, both.clone())
+    );
+    let img = RgbaImage::decode_png(&std::fs::read(&both).unwrap()).unwrap();
+    let (mut d, mut od) = h.state_mut().domain_export_list();
+    let (mut v, mut ov) = h.state_mut().export_list();
+    let height = od.height.max(ov.height);
+    (od.height, ov.height) = (height, height);
+    d.caption = None;
+    v.title = None;
+    assert_eq!((img.width(), img.height()), (od.width + ov.width, height));
+    let (left, right) = (render(&d, &od).unwrap(), render(&v, &ov).unwrap());
+    for (x, y) in [
+        (5, 5),
+        (od.width / 2, height / 2),
+        (od.width - 1, height - 1),
+    ] {
+        assert_eq!(img.pixel(x, y), left.pixel(x, y), "({x}, {y})");
+    }
+    for (x, y) in [
+        (0, 0),
+        (ov.width / 2, height / 2),
+        (ov.width - 1, height / 3),
+    ] {
+        assert_eq!(img.pixel(od.width + x, y), right.pixel(x, y), "({x}, {y})");
+    }
+    let both_svg = dir.join("both.svg");
+    assert!(
+        h.state_mut()
+            .file_action(FileDialogKind::ExportSvg, both_svg.clone())
+    );
+    let text = std::fs::read_to_string(&both_svg).unwrap();
+    let tree = resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default())
+        .expect("the side-by-side SVG parses");
+    let size = tree.size().to_int_size();
+    assert_eq!((size.width(), size.height()), (od.width + ov.width, height));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Domain-view gestures through the display-list widget: a B-spline curve with weights,
+/// Shift+click inserts into the nearest leg, a second curve gets its own colour.
+#[test]
+fn domain_insert_and_a_second_curve_through_the_display_list_view() {
+    let mut h = harness();
+    let map = domain_map(&h);
+    let k = h.state().doc.curve_net(0).unwrap();
+    // Shift+click near the middle of leg k1–k2 inserts there (index 2).
+    let mid = (k.points[1] + k.points[2]) * 0.5;
+    h.hover_at(map.to_screen(mid));
+    h.run();
+    h.event(eframe::egui::Event::ModifiersChanged(Modifiers::SHIFT));
+    h.drag_at(map.to_screen(mid));
+    h.run();
+    h.drop_at(map.to_screen(mid));
+    h.run();
+    h.event(eframe::egui::Event::ModifiersChanged(Modifiers::NONE));
+    h.run();
+    let net = h.state().doc.curve_net(0).unwrap();
+    assert_eq!(net.points.len(), 5);
+    assert!(
+        (net.points[2] - mid).length() < tol(&map),
+        "{:?}",
+        net.points
+    );
+    // A new curve: its first point, its own colour, drawn in the domain list.
+    h.state_mut().new_curve_pending = true;
+    click(&mut h, map.to_screen(DVec2::new(0.8, 0.15)));
+    let app = h.state();
+    assert_eq!(app.doc.curves.len(), 2);
+    assert_ne!(app.doc.curves[0].color, app.doc.curves[1].color);
+    let list = app.domain_list(&eframe::egui::Visuals::dark());
+    let [r, g, b] = app.doc.curves[1].color.unwrap();
+    let found = list.items.iter().any(|i| {
+        matches!(i, blossom_app::render::Item::Point { pos, color, .. }
+            if (color.r, color.g, color.b) == (r, g, b)
+                && (pos.truncate() - DVec2::new(0.8, 0.15)).length() < tol(&map))
+    });
+    assert!(found, "the new curve's point is in the domain list");
+}
+
+/// A surface that maps into R² (Lasser's "2D solid", Fig. 1) is shown in a 2D view: its
+/// control points are dragged in the plane, one undo step per drag.
+#[test]
+fn planar_surface_gets_a_2d_view_with_draggable_points() {
+    use blossom::glam::DVec3;
+    use blossom_app::render::{View, frame::ViewMapper};
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/lasser-fig1.json");
+    let mut h = harness();
+    assert!(h.state_mut().open_path(path));
+    h.run();
+    let original = h.state().doc.clone();
+    let view = h
+        .state()
+        .planar_view()
+        .expect("a planar surface has a 2D view");
+    let list = h.state().view3d_list(&eframe::egui::Visuals::dark());
+    let (View::Plane { min, max }, View::Plane { min: a, max: b }) = (&view, &list.view) else {
+        panic!("{:?}", list.view)
+    };
+    assert!((*min - *a).length() < 1e-12 && (*max - *b).length() < 1e-12);
+    // Drag control point b11 by (+40, −30) pixels.
+    let net = original.surface_net(0).unwrap();
+    let k = net.degree.1 + 2; // b_{1,1}
+    let rect = h.state().view_rect.unwrap();
+    let View::Plane { min, max } = view else {
+        unreachable!()
+    };
+    let mapper = ViewMapper::new(
+        &View::Plane { min, max },
+        blossom::glam::DVec2::ZERO,
+        blossom::glam::DVec2::new(rect.width() as f64, rect.height() as f64),
+    );
+    let (q, _) = mapper.map(net.points[k]).unwrap();
+    let from = rect.min + eframe::egui::vec2(q.x as f32, q.y as f32);
+    let to = from + eframe::egui::vec2(40.0, -30.0);
+    drag(&mut h, from, to);
+    let moved = h.state().doc.surface_net(0).unwrap().points[k];
+    let ViewMapper::Plane { scale, .. } = mapper else {
+        unreachable!()
+    };
+    let want = net.points[k] + DVec3::new(40.0, 30.0, 0.0) / scale;
+    assert!((moved - want).length() < 1.5 / scale, "{moved} vs {want}");
+    assert_eq!(moved.z, 0.0);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, original);
+}

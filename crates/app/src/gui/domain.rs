@@ -2,13 +2,24 @@
 //! curves K(t) (Lasser's inner maps). Click adds a control point to the active curve (its degree
 //! follows the number of points), Shift+click inserts one into the nearest polygon leg, drag
 //! moves one (one undo step per drag), Delete removes the selected one.
+//!
+//! The view is drawn from a display list ([`EditorApp::domain_list`]) through the
+//! [`super::dl_view`] widget (a fixed 2D plane view, [`DOMAIN_MARGIN`] pixels inside the
+//! rectangle, so that it maps the square exactly as [`DomainMap::fit`]); File ▸ Export renders
+//! the same list with tiny-skia or as SVG. The teaching view's Fig. 2a overlay is
+//! [`crate::render::teaching::domain_items`], the one `blossom render` draws.
 
+use super::dl_view::{DlView, from_color32};
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, DomainCurve, Rgb, curve_object};
+use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement};
 use blossom::curve::{BezierCurve, RationalCurve};
 use blossom::glam::DVec2;
 use blossom::spline::BSplineCurve;
-use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
+use eframe::egui::{self, Color32, Pos2, Rect};
+
+/// Pixels between the domain view's rectangle and its square (on the smaller side).
+pub const DOMAIN_MARGIN: f32 = 30.0;
 
 /// Palette for new curves.
 pub const PALETTE: [Rgb; 6] = [
@@ -36,7 +47,7 @@ pub struct DomainMap {
 impl DomainMap {
     /// The largest square inside `rect` with a margin.
     pub fn fit(rect: Rect) -> Self {
-        let side = (rect.width().min(rect.height()) - 60.0).max(10.0);
+        let side = (rect.width().min(rect.height()) - 2.0 * DOMAIN_MARGIN).max(10.0);
         DomainMap {
             square: Rect::from_center_size(rect.center(), egui::vec2(side, side)),
         }
@@ -174,17 +185,13 @@ impl EditorApp {
     }
 
     pub(super) fn domain_view(&mut self, ui: &mut egui::Ui, rect: Rect) {
-        let resp = ui.interact(
-            rect,
-            egui::Id::unique("blossom_domain"),
-            Sense::click_and_drag(),
-        );
-        resp.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Domain"));
+        let it = DlView::new("domain")
+            .label("Domain")
+            .margin(DOMAIN_MARGIN)
+            .interact(ui, rect);
+        let resp = it.response.clone();
         self.domain_rect = Some(rect);
         let map = DomainMap::fit(rect);
-        let painter = ui.painter_at(rect);
-        let visuals = ui.visuals().clone();
-        painter.rect_filled(rect, 4.0, visuals.extreme_bg_color);
         let nets: Vec<Option<CurveNet>> = (0..self.doc.curves.len())
             .map(|i| self.doc.curve_net(i))
             .collect();
@@ -239,83 +246,13 @@ impl EditorApp {
             }
         }
 
-        // --- drawing
-        let grid_col = visuals.widgets.noninteractive.bg_stroke.color;
-        // A B-spline surface shows its knot grid (the cells where it is one polynomial
-        // piece, Lasser §V); a Bézier surface a plain 10×10 grid.
-        let spline = (0..self.doc.surfaces.len()).find_map(|i| self.doc.spline_surface(i));
-        if let Some(sp) = &spline {
-            let (ku, kv) = sp.knot_lines();
-            let s = Stroke::new(1.2, visuals.text_color().gamma_multiply(0.6));
-            for u in ku.iter().filter(|u| (0.0..=1.0).contains(*u)) {
-                painter.line_segment(
-                    [
-                        map.to_screen(DVec2::new(*u, 0.0)),
-                        map.to_screen(DVec2::new(*u, 1.0)),
-                    ],
-                    s,
-                );
-            }
-            for v in kv.iter().filter(|v| (0.0..=1.0).contains(*v)) {
-                painter.line_segment(
-                    [
-                        map.to_screen(DVec2::new(0.0, *v)),
-                        map.to_screen(DVec2::new(1.0, *v)),
-                    ],
-                    s,
-                );
-            }
-        }
-        if self.doc.view.show_grid && spline.is_none() {
-            for k in 1..10 {
-                let t = k as f64 / 10.0;
-                let s = Stroke::new(if k == 5 { 1.0 } else { 0.5 }, grid_col);
-                painter.line_segment(
-                    [
-                        map.to_screen(DVec2::new(t, 0.0)),
-                        map.to_screen(DVec2::new(t, 1.0)),
-                    ],
-                    s,
-                );
-                painter.line_segment(
-                    [
-                        map.to_screen(DVec2::new(0.0, t)),
-                        map.to_screen(DVec2::new(1.0, t)),
-                    ],
-                    s,
-                );
-            }
-        }
-        painter.rect_stroke(
-            map.square,
-            0.0,
-            Stroke::new(1.5, visuals.text_color()),
-            egui::StrokeKind::Middle,
-        );
-        let text = visuals.text_color();
-        let font = egui::FontId::proportional(12.0);
-        painter.text(
-            map.square.left_bottom() + egui::vec2(0.0, 4.0),
-            egui::Align2::LEFT_TOP,
-            "0",
-            font.clone(),
-            text,
-        );
-        painter.text(
-            map.square.right_bottom() + egui::vec2(0.0, 4.0),
-            egui::Align2::RIGHT_TOP,
-            "u = 1",
-            font.clone(),
-            text,
-        );
-        painter.text(
-            map.square.left_top() - egui::vec2(0.0, 3.0),
-            egui::Align2::LEFT_BOTTOM,
-            "v = 1",
-            font.clone(),
-            text,
-        );
-        painter.text(
+        // --- drawing: the display list (what Export renders), then the hint line.
+        let visuals = ui.visuals().clone();
+        let mut list = self.domain_list(&visuals);
+        list.title = None;
+        list.caption = None;
+        it.paint(ui, &list);
+        ui.painter_at(rect).text(
             rect.left_top() + egui::vec2(8.0, 6.0),
             egui::Align2::LEFT_TOP,
             if self.new_curve_pending {
@@ -323,107 +260,118 @@ impl EditorApp {
             } else {
                 "Domain — click: add point · Shift+click: insert · drag: move · Del: delete"
             },
-            font.clone(),
-            text,
+            egui::FontId::proportional(12.0),
+            visuals.text_color(),
         );
-        // Teaching view (Lasser Fig. 2a): the parameter lines u = u_I, v = v_I through the
-        // active curve's control points k_I = (u_I, v_I) and their intersections (u_I, v_J),
-        // the arguments of the auxiliary blossom values.
+    }
+
+    /// The display list of the domain view as it is now (theme colours of `visuals`): the
+    /// parameter square [0,1]² with its grid (or a B-spline surface's knot lines, Lasser §V),
+    /// the teaching view's parameter lines (Fig. 2a), every domain curve in its colour with
+    /// its control polygon, points (the selected one ringed, the active curve's larger) and
+    /// the breakpoints of its composition with their continuity C^e. What the window draws
+    /// and what File ▸ Export renders for the domain.
+    pub fn domain_list(&self, visuals: &egui::Visuals) -> DisplayList {
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        l.background = from_color32(visuals.extreme_bg_color);
+        let text = from_color32(visuals.text_color());
+        let grid = from_color32(visuals.widgets.noninteractive.bg_stroke.color);
+        let label = |l: &mut DisplayList, pos: DVec2, s: String, color, offset, align| {
+            l.push(Item::Label {
+                pos: pos.extend(0.0),
+                text: s,
+                size: 12.0,
+                color,
+                placement: LabelPlacement { offset, align },
+            });
+        };
+        let line = |l: &mut DisplayList, a: DVec2, b: DVec2, w: f32, c: Color| {
+            l.polyline(&[a, b], w, c);
+        };
+        // A B-spline surface shows its knot grid (the cells where it is one polynomial
+        // piece, Lasser §V); a Bézier surface a plain 10×10 grid.
+        let spline = (0..self.doc.surfaces.len()).find_map(|i| self.doc.spline_surface(i));
+        if let Some(sp) = &spline {
+            let (ku, kv) = sp.knot_lines();
+            let c = text.with_alpha(150);
+            for u in ku.iter().filter(|u| (0.0..=1.0).contains(*u)) {
+                line(&mut l, DVec2::new(*u, 0.0), DVec2::new(*u, 1.0), 1.2, c);
+            }
+            for v in kv.iter().filter(|v| (0.0..=1.0).contains(*v)) {
+                line(&mut l, DVec2::new(0.0, *v), DVec2::new(1.0, *v), 1.2, c);
+            }
+        }
+        if self.doc.view.show_grid && spline.is_none() {
+            for k in 1..10 {
+                let t = k as f64 / 10.0;
+                let w = if k == 5 { 1.0 } else { 0.5 };
+                line(&mut l, DVec2::new(t, 0.0), DVec2::new(t, 1.0), w, grid);
+                line(&mut l, DVec2::new(0.0, t), DVec2::new(1.0, t), w, grid);
+            }
+        }
+        let square = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y, DVec2::ZERO];
+        l.polyline(&square, 1.5, text);
+        label(&mut l, DVec2::ZERO, "0".into(), text, (0.0, 16.0), 0.0);
+        label(&mut l, DVec2::X, "u = 1".into(), text, (0.0, 16.0), 1.0);
+        label(&mut l, DVec2::Y, "v = 1".into(), text, (0.0, -4.0), 0.0);
+        let nets: Vec<Option<CurveNet>> = (0..self.doc.curves.len())
+            .map(|i| self.doc.curve_net(i))
+            .collect();
+        // Teaching view (Lasser Fig. 2a): the parameter lines through the active curve's
+        // control points and their intersections, the arguments of the blossom values.
         if self.doc.view.teaching.is_some()
             && let Some(Some(n)) = self.active_curve.and_then(|i| nets.get(i))
         {
-            let col = Color32::from_rgb(120, 230, 200);
-            let dash = Stroke::new(1.0, col.gamma_multiply(0.7));
-            for (k, p) in n.points.iter().enumerate() {
-                let a = map.to_screen(DVec2::new(p.x, 0.0));
-                let b = map.to_screen(DVec2::new(p.x, 1.0));
-                painter.extend(egui::Shape::dashed_line(&[a, b], dash, 4.0, 4.0));
-                let c = map.to_screen(DVec2::new(0.0, p.y));
-                let d = map.to_screen(DVec2::new(1.0, p.y));
-                painter.extend(egui::Shape::dashed_line(&[c, d], dash, 4.0, 4.0));
-                painter.text(
-                    a + egui::vec2(0.0, 16.0),
-                    egui::Align2::CENTER_TOP,
-                    format!("u{k}"),
-                    font.clone(),
-                    col,
-                );
-                painter.text(
-                    c - egui::vec2(4.0, 0.0),
-                    egui::Align2::RIGHT_CENTER,
-                    format!("v{k}"),
-                    font.clone(),
-                    col,
-                );
-                for q in &n.points {
-                    let x = map.to_screen(DVec2::new(p.x, q.y));
-                    painter.rect_stroke(
-                        Rect::from_center_size(x, egui::vec2(6.0, 6.0)),
-                        0.0,
-                        Stroke::new(1.0, col),
-                        egui::StrokeKind::Middle,
-                    );
-                }
-            }
+            crate::render::teaching::domain_items(
+                &mut l,
+                &n.points,
+                DVec2::ZERO,
+                DVec2::ONE,
+                self.doc.view.show_labels,
+            );
         }
         for (i, n) in nets.iter().enumerate() {
             let Some(n) = n else { continue };
-            let col = curve_color(&self.doc.curves[i], i);
+            let col = from_color32(curve_color(&self.doc.curves[i], i));
             let active = self.active_curve == Some(i);
             if self.doc.view.show_nets {
-                let poly: Vec<Pos2> = n.points.iter().map(|&p| map.to_screen(p)).collect();
-                painter.add(egui::Shape::line(
-                    poly,
-                    Stroke::new(1.0, col.gamma_multiply(0.6)),
-                ));
+                l.polyline(&n.points, 1.0, col.with_alpha(150));
             }
-            let curve: Vec<Pos2> = curve_polyline(n, 160)
-                .into_iter()
-                .map(|p| map.to_screen(p))
-                .collect();
-            painter.add(egui::Shape::line(
-                curve,
-                Stroke::new(if active { 3.0 } else { 2.0 }, col),
-            ));
+            l.polyline(&curve_polyline(n, 160), if active { 3.0 } else { 2.0 }, col);
             if let Some(Ok(k)) = self.composer.curves.get(i) {
                 for b in &k.breakpoints {
-                    let q = map.to_screen(b.param);
-                    painter.circle_stroke(q, 3.5, Stroke::new(1.5, text));
+                    l.point(b.param, 3.5, text);
                     if self.doc.view.show_labels || active {
-                        painter.text(
-                            q + egui::vec2(5.0, 5.0),
-                            egui::Align2::LEFT_TOP,
+                        label(
+                            &mut l,
+                            b.param,
                             format!("C{}", b.continuity),
-                            font.clone(),
                             text,
+                            (5.0, 16.0),
+                            0.0,
                         );
                     }
                 }
             }
             for (k, &p) in n.points.iter().enumerate() {
-                let q = map.to_screen(p);
                 let selected = self.selection == Some(Selection::CurvePoint { curve: i, point: k });
                 let r = if active { 5.5 } else { 4.0 };
-                painter.circle_filled(q, r, col);
                 if selected {
-                    painter.circle_stroke(q, r + 3.0, Stroke::new(2.0, text));
+                    l.point(p, r + 3.0, text);
                 }
+                l.point(p, r, col);
                 if self.doc.view.show_labels {
                     let w = n
                         .weights
                         .as_ref()
                         .map(|w| format!(" w={:.3}", w[k]))
                         .unwrap_or_default();
-                    painter.text(
-                        q + egui::vec2(7.0, -7.0),
-                        egui::Align2::LEFT_BOTTOM,
-                        format!("k{k}{w}"),
-                        font.clone(),
-                        text,
-                    );
+                    label(&mut l, p, format!("k{k}{w}"), text, (7.0, -7.0), 0.0);
                 }
             }
         }
-        let _ = &self.composer;
+        l.title = (!self.doc.title.is_empty()).then(|| self.doc.title.clone());
+        l.caption = (!self.doc.caption.is_empty()).then(|| self.doc.caption.clone());
+        l
     }
 }

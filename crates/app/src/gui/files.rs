@@ -157,44 +157,82 @@ impl EditorApp {
         }
     }
 
-    /// The picture that File ▸ Export writes: the 3-D view's display list
+    /// The 3-D picture that File ▸ Export writes: the 3-D view's display list
     /// ([`EditorApp::view3d_list`]) with the document's camera, in the light theme, with the
     /// title and caption, and its size in pixels (twice the view's size on screen, so the
     /// framing matches the window; 1280×800 before the view was first drawn).
     pub fn export_list(&mut self) -> (crate::render::DisplayList, crate::render::RenderOptions) {
         self.composer.update(&self.doc);
         let list = self.view3d_list(&egui::Visuals::light());
-        let (w, h) = self
-            .view_rect
-            .map(|r| {
-                (
-                    (2.0 * r.width()).round().clamp(64.0, 4096.0) as u32,
-                    (2.0 * r.height()).round().clamp(64.0, 4096.0) as u32,
-                )
-            })
-            .unwrap_or((1280, 800));
-        (list, crate::render::RenderOptions::new(w, h))
+        (list, export_size(self.view_rect, (1280, 800)))
     }
 
-    /// Renders the current view from its display list (tiny-skia for PNG, the SVG back end
-    /// for SVG) and writes it atomically; errors go to the status bar.
-    pub fn export_picture(&mut self, path: PathBuf, svg: bool) -> bool {
-        let (list, opts) = self.export_list();
-        let bytes = if svg {
-            Ok(crate::render::to_svg(&list, &opts).into_bytes())
+    /// The domain picture that File ▸ Export writes ([`ExportView::Domain`]): the domain
+    /// view's display list ([`EditorApp::domain_list`]) in the light theme, with the title and
+    /// caption, at twice the view's size on screen (800×800 before it was first drawn).
+    pub fn domain_export_list(
+        &mut self,
+    ) -> (crate::render::DisplayList, crate::render::RenderOptions) {
+        self.composer.update(&self.doc);
+        let list = self.domain_list(&egui::Visuals::light());
+        (list, export_size(self.domain_rect, (800, 800)))
+    }
+
+    /// What File ▸ Export writes for [`EditorApp::export_view`], as PNG or SVG bytes, and the
+    /// picture's size. Outside the composition workspace it is the 3-D view. "Both" puts the
+    /// domain (with the title) left of the 3-D view (with the caption), at one height.
+    pub fn export_bytes(&mut self, svg: bool) -> Result<(Vec<u8>, u32, u32), String> {
+        let view = if self.doc.view.workspace == crate::document::Workspace::Composition {
+            self.export_view
         } else {
-            crate::render::render(&list, &opts)
-                .map_err(|e| e.to_string())
-                .and_then(|img| img.encode_png().map_err(|e| e.to_string()))
+            ExportView::View3d
         };
-        match bytes.and_then(|b| write_atomic(&path, &b).map_err(|e| e.to_string())) {
-            Ok(()) => {
-                self.info(format!(
-                    "exported {} ({}×{})",
-                    path.display(),
-                    opts.width,
-                    opts.height
-                ));
+        let mut parts = match view {
+            ExportView::View3d => vec![self.export_list()],
+            ExportView::Domain => vec![self.domain_export_list()],
+            ExportView::Both => {
+                let (mut d, mut od) = self.domain_export_list();
+                let (mut v, mut ov) = self.export_list();
+                d.caption = None;
+                v.title = None;
+                let h = od.height.max(ov.height);
+                (od.height, ov.height) = (h, h);
+                vec![(d, od), (v, ov)]
+            }
+        };
+        let w: u32 = parts.iter().map(|p| p.1.width).sum();
+        let h = parts[0].1.height;
+        let bytes = if svg {
+            let svgs: Vec<(String, u32)> = parts
+                .iter()
+                .map(|(l, o)| (crate::render::to_svg(l, o), o.width))
+                .collect();
+            side_by_side_svg(&svgs, h).into_bytes()
+        } else {
+            let mut images = Vec::new();
+            for (l, o) in parts.drain(..) {
+                images.push(crate::render::render(&l, &o).map_err(|e| e.to_string())?);
+            }
+            side_by_side_png(&images)
+                .ok_or("the pictures do not fit together")?
+                .encode_png()
+                .map_err(|e| e.to_string())?
+        };
+        Ok((bytes, w, h))
+    }
+
+    /// Renders the chosen view from its display list ([`EditorApp::export_bytes`]: tiny-skia
+    /// for PNG, the SVG back end for SVG) and writes it atomically; errors go to the status
+    /// bar.
+    pub fn export_picture(&mut self, path: PathBuf, svg: bool) -> bool {
+        let written = self.export_bytes(svg).and_then(|(b, w, h)| {
+            write_atomic(&path, &b)
+                .map(|()| (w, h))
+                .map_err(|e| e.to_string())
+        });
+        match written {
+            Ok((w, h)) => {
+                self.info(format!("exported {} ({w}×{h})", path.display()));
                 true
             }
             Err(e) => {
@@ -263,6 +301,67 @@ impl EditorApp {
             self.file_dialog = Some(dlg);
         }
     }
+}
+
+/// Which view File ▸ Export PNG / SVG writes (File ▸ Export view).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ExportView {
+    /// The 3-D view.
+    #[default]
+    View3d,
+    /// The domain view (composition workspace).
+    Domain,
+    /// The domain left of the 3-D view, one picture.
+    Both,
+}
+
+/// Twice the size of a view on screen (64 to 4096 pixels a side), or `fallback` before it
+/// was drawn.
+fn export_size(rect: Option<egui::Rect>, fallback: (u32, u32)) -> crate::render::RenderOptions {
+    let (w, h) = rect
+        .map(|r| {
+            let px = |x: f32| (2.0 * x).round().clamp(64.0, 4096.0) as u32;
+            (px(r.width()), px(r.height()))
+        })
+        .unwrap_or(fallback);
+    crate::render::RenderOptions::new(w, h)
+}
+
+/// Images of one height placed left to right in one image; `None` when the heights differ
+/// or there is none.
+pub fn side_by_side_png(images: &[crate::render::RgbaImage]) -> Option<crate::render::RgbaImage> {
+    let h = images.first()?.height();
+    if images.iter().any(|i| i.height() != h) {
+        return None;
+    }
+    let w: u32 = images.iter().map(|i| i.width()).sum();
+    let mut pixels = Vec::with_capacity(4 * (w * h) as usize);
+    for y in 0..h as usize {
+        for img in images {
+            let row = 4 * img.width() as usize;
+            pixels.extend_from_slice(&img.as_raw()[y * row..(y + 1) * row]);
+        }
+    }
+    crate::render::RgbaImage::from_raw(w, h, pixels)
+}
+
+/// SVG documents (each with its width) of height `h` placed left to right as nested `<svg>`
+/// elements of one document.
+pub fn side_by_side_svg(parts: &[(String, u32)], h: u32) -> String {
+    if let [(one, _)] = parts {
+        return one.clone();
+    }
+    let w: u32 = parts.iter().map(|p| p.1).sum();
+    let mut out = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n"
+    );
+    let mut x = 0;
+    for (svg, pw) in parts {
+        out.push_str(&svg.replacen("<svg ", &format!("<svg x=\"{x}\" y=\"0\" "), 1));
+        x += pw;
+    }
+    out.push_str("</svg>\n");
+    out
 }
 
 /// Periodic autosave to a recovery file, removed on a clean exit; a recovery file present at

@@ -1,7 +1,7 @@
 //! Menu bar, keyboard shortcuts, status bar and the small windows (shortcuts, About,
 //! recovery offer).
 
-use super::{EditorApp, FileDialogKind, Selection, files};
+use super::{EditorApp, ExportView, FileDialogKind, Selection, files};
 use crate::document::{Document, Theme, Workspace};
 use eframe::egui::{self, Key, KeyboardShortcut, Modifiers};
 
@@ -124,6 +124,13 @@ impl EditorApp {
                 if ui.button("Export SVG…").clicked() {
                     self.open_file_dialog(FileDialogKind::ExportSvg);
                 }
+                ui.menu_button("Export view", |ui| {
+                    let v = &mut self.export_view;
+                    ui.radio_value(v, ExportView::View3d, "3-D");
+                    ui.radio_value(v, ExportView::Domain, "Domain (parameter square)")
+                        .on_hover_text("the parameter square with the domain curves (composition)");
+                    ui.radio_value(v, ExportView::Both, "Both side by side");
+                });
                 ui.separator();
                 ui.menu_button("Examples", |ui| {
                     let examples = self.examples.get_or_insert_with(files::examples).clone();
@@ -150,7 +157,11 @@ impl EditorApp {
                 if ui
                     .add_enabled(
                         self.history.can_redo(),
-                        egui::Button::new("Redo").shortcut_text(sc(&REDO)),
+                        egui::Button::new("Redo").shortcut_text(format!(
+                            "{} / {}",
+                            sc(&REDO),
+                            sc(&REDO_Y)
+                        )),
                     )
                     .clicked()
                 {
@@ -164,6 +175,13 @@ impl EditorApp {
                     .clicked()
                 {
                     self.delete_selected();
+                }
+                if ui
+                    .add(egui::Button::new("Clear selection").shortcut_text(sc(&ESCAPE)))
+                    .clicked()
+                {
+                    self.selection = None;
+                    self.new_curve_pending = false;
                 }
             });
             ui.menu_button("View", |ui| {

@@ -24,7 +24,9 @@ pub use dl_view::{
     DlInteraction, DlResponse, DlView, Navigation, PlaneNav, ScreenProjector, orbit_camera,
 };
 pub use domain::DomainMap;
-pub use files::{Autosave, FileDialog, FileDialogKind, examples};
+pub use files::{
+    Autosave, ExportView, FileDialog, FileDialogKind, examples, side_by_side_png, side_by_side_svg,
+};
 pub use triangles::{
     CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState,
 };
@@ -250,6 +252,8 @@ pub struct EditorApp {
     smoke: SmokeControl,
     /// Show the control-point-only approximation of FFD instead of the exact one.
     pub show_approx_ffd: bool,
+    /// Which view File ▸ Export PNG / SVG writes.
+    pub export_view: ExportView,
     /// The wgpu mesh pipeline of the window (`None`: painter only, as in kittest).
     pub gpu: Option<gpu::GpuAvailable>,
     examples: Option<Vec<(String, PathBuf)>>,
@@ -285,6 +289,7 @@ impl EditorApp {
             domain: domain::DomainState::default(),
             smoke: SmokeControl::none(),
             show_approx_ffd: false,
+            export_view: ExportView::default(),
             gpu: None,
             examples: None,
             window_title: String::new(),

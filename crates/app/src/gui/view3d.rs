@@ -9,19 +9,25 @@
 //! interpenetrate).
 //!
 //! Handles are dragged in the plane facing the camera, with Shift along the view direction.
+//!
+//! A surface that maps into R² (Lasser's "2D solid": control points with two coordinates) is
+//! shown in a 2D view instead ([`EditorApp::planar_view`]): the plane fitted to the surface,
+//! panned by a primary or secondary drag and zoomed by the wheel; export draws the same.
 
-use super::dl_view::{self, DlView, Navigation, ScreenProjector, from_color32};
+use super::dl_view::{self, DlView, Navigation, PlaneNav, ScreenProjector, from_color32};
 use super::{EditorApp, Selection};
 use crate::document::{Camera, SurfaceShading, Workspace};
 use crate::format::{Num, ObjectJson};
 use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement, Shading, View};
-use blossom::glam::DVec3;
+use blossom::glam::{DVec2, DVec3};
 use eframe::egui::{self, Rect};
 
 /// Interaction state of the 3-D view.
 #[derive(Debug, Default)]
 pub struct ViewState {
     dragging: Option<Handle>,
+    /// Pan and zoom of the 2D view of a planar surface.
+    plane_nav: PlaneNav,
 }
 
 /// A draggable 3-D control point.
@@ -92,6 +98,49 @@ impl EditorApp {
         }
     }
 
+    /// The 2D view of the composition workspace when every surface maps into R² (control
+    /// points with two coordinates, Lasser's "2D solid"): the rectangle around the surfaces
+    /// and their control points with a 6 % margin, before pan and zoom. `None` for a 3-D scene.
+    pub fn planar_view(&self) -> Option<View> {
+        if self.doc.view.workspace != Workspace::Composition || self.doc.surfaces.is_empty() {
+            return None;
+        }
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for (i, m) in self.composer.meshes.iter().enumerate() {
+            let ctl = self.doc.surface_control(i)?;
+            if ctl.points.first().is_none_or(|r| r.len() != 2) {
+                return None;
+            }
+            let pts = ctl
+                .points
+                .iter()
+                .map(|r| DVec2::new(r[0].to_f64(), r[1].to_f64()))
+                .chain(m.points.iter().map(|p| p.truncate()));
+            for p in pts {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        if !(lo.is_finite() && hi.is_finite()) {
+            return None;
+        }
+        let pad = (hi - lo).max_element().max(1e-9) * 0.06;
+        Some(View::Plane {
+            min: lo - DVec2::splat(pad),
+            max: hi + DVec2::splat(pad),
+        })
+    }
+
+    /// The view the 3-D panel draws: the 2D view (panned and zoomed) of a planar surface, else
+    /// the document's orbit camera.
+    fn panel_view(&self) -> View {
+        match self.planar_view() {
+            Some(v) => self.view3d.plane_nav.apply(&v),
+            None => View::Camera(dl_view::orbit_camera(&self.doc.view.camera)),
+        }
+    }
+
     /// The draggable control points of the 3-D view.
     fn handles(&self) -> Vec<(Handle, DVec3)> {
         let mut handles: Vec<(Handle, DVec3)> = Vec::new();
@@ -128,6 +177,8 @@ impl EditorApp {
     pub fn view3d_list(&self, visuals: &egui::Visuals) -> DisplayList {
         let ffd = self.doc.view.workspace == Workspace::Ffd;
         let mut l = DisplayList::with_camera(dl_view::orbit_camera(&self.doc.view.camera));
+        let planar = self.planar_view().is_some();
+        l.view = self.panel_view();
         l.background = from_color32(visuals.extreme_bg_color);
         let text = from_color32(visuals.text_color());
         let shading = self.surface_shading();
@@ -249,12 +300,15 @@ impl EditorApp {
         }
         // Teaching overlay: auxiliary points of the selected stage.
         self.teaching_items(&mut l);
-        // Axes.
+        // Axes (x and y only in the 2D view).
         for (axis, col, name) in [
             (DVec3::X, Color::rgb(220, 80, 80), "x"),
             (DVec3::Y, Color::rgb(80, 200, 80), "y"),
             (DVec3::Z, Color::rgb(90, 130, 240), "z"),
-        ] {
+        ]
+        .into_iter()
+        .take(if planar { 2 } else { 3 })
+        {
             l.polyline(&[DVec3::ZERO, axis * 0.2], 1.5, col);
             l.push(Item::Label {
                 pos: axis * 0.2,
@@ -279,7 +333,8 @@ impl EditorApp {
             .points_on_top(true)
             .gpu(self.gpu)
             .interact(ui, rect);
-        let cam_view = View::Camera(dl_view::orbit_camera(&self.doc.view.camera));
+        let plane = self.planar_view();
+        let cam_view = self.panel_view();
         let before: ScreenProjector = it.projector_for(&cam_view);
         let handles = self.handles();
 
@@ -312,10 +367,16 @@ impl EditorApp {
             }
         }
         let orbit = self.view3d.dragging.is_none();
-        {
-            let list_view = cam_view.clone();
-            let mut nav = Navigation::Orbit(&mut self.doc.view.camera);
-            it.navigate(ui, &mut nav, &list_view, orbit);
+        match &plane {
+            Some(base) => {
+                let mut nav = Navigation::Plane(&mut self.view3d.plane_nav);
+                it.navigate(ui, &mut nav, base, orbit);
+            }
+            None => {
+                let list_view = cam_view.clone();
+                let mut nav = Navigation::Orbit(&mut self.doc.view.camera);
+                it.navigate(ui, &mut nav, &list_view, orbit);
+            }
         }
         if resp.drag_stopped() && self.view3d.dragging.take().is_some() {
             self.history.commit(&self.doc);
@@ -338,6 +399,8 @@ impl EditorApp {
             egui::Align2::LEFT_TOP,
             if ffd {
                 "Free-form deformation — drag lattice points; drag: orbit · right-drag: pan · wheel: zoom"
+            } else if plane.is_some() {
+                "Surface in R² (2-D view) — drag control points; drag: pan · wheel: zoom"
             } else {
                 "Surface — drag control points (Shift: depth); drag: orbit · right-drag: pan · wheel: zoom"
             },
@@ -358,6 +421,7 @@ impl EditorApp {
                 };
                 if ui.small_button("Reset").clicked() {
                     *cam = Camera::default();
+                    self.view3d.plane_nav = PlaneNav::default();
                 }
                 if ui.small_button("Top").clicked() {
                     preset(cam, -std::f64::consts::FRAC_PI_2, 1.55);
