@@ -526,4 +526,20 @@ fn write_example_scenes() {
         app.doc.caption = String::new();
         app.doc.save(&dir.join(file)).unwrap();
     }
+    // Clough–Tocher data handles: five vertices with values, arrows shown at every vertex.
+    let text = r#"{"version":1,"title":"Clough–Tocher data handles","triangulations":[{
+        "name":"Clough–Tocher data handles",
+        "points":[[0,0],[1,0],[1,1],[0,1],[0.45,0.55]],
+        "values":[0.2,0.5,0.9,0.1,0.6],
+        "clough_tocher":{"scheme":"c1"}}]}"#;
+    let mut h = harness();
+    let mut doc = blossom_app::document::Document::from_json(text).unwrap();
+    doc.view.workspace = Workspace::Triangles;
+    h.state_mut().set_document(doc, None);
+    h.state_mut().doc.view.workspace = Workspace::Triangles;
+    h.state_mut().fit_camera();
+    h.state()
+        .doc
+        .save(&dir.join("triangles-handles.json"))
+        .unwrap();
 }

@@ -14,9 +14,14 @@
 //! Every edit is validated as a document ([`Document::validate`]); an edit that would make it
 //! invalid (overlapping triangles, a vertex on top of another, …) is refused with the message
 //! in the status bar and the document stays as it was. Changing the mesh (adding, moving,
-//! deleting vertices, new triangles) keeps the surface's heights at the vertices and resets
-//! the patches to their linear interpolant projected onto C^r; raising the degree is exact
-//! (degree elevation), lowering it keeps the heights at the vertices.
+//! deleting vertices, new triangles) refits the patches: the surface before the change is
+//! evaluated at the new triangles' domain points and interpolated there
+//! ([`Triangulation::refit_from`]; outside the old mesh the linear interpolant of the vertex
+//! heights), then projected onto C^r — a polynomial of degree ≤ n is kept exactly. Raising
+//! the degree is exact (degree elevation), lowering it keeps the heights at the vertices.
+//! A Clough–Tocher interpolant of vertex values shows its data as 3-D handles (a value
+//! handle and two tangent arrows per vertex, see [`handles`]). The exact dimension is
+//! computed on a worker thread ([`worker`]).
 
 mod handles;
 mod panel;
