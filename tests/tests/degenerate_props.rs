@@ -342,8 +342,9 @@ fn leaf_mut<'a>(v: &'a mut Value, steps: &[PathStep]) -> &'a mut Value {
 
 /// NaN and infinity in every numeric field of every README example and example scene, in
 /// every spelling that gets past the JSON parser (`"NaN"`, `"-Infinity"`, `"1e400"`, which is
-/// exact but not a finite f64): each must be refused with a one-line message that names the
-/// field (its path, or the list it sits in), never accepted, never a panic.
+/// exact but not a finite f64, so even `dimension`'s exact input refuses it): each must be
+/// refused with a one-line message that names the field (its path, or the list it sits in),
+/// never accepted, never a panic.
 #[test]
 fn nan_and_infinity_in_every_numeric_field_are_refused_by_name() {
     type Run = Box<dyn Fn(&str) -> Result<(), String>>;
@@ -377,10 +378,8 @@ fn nan_and_infinity_in_every_numeric_field_are_refused_by_name() {
         numeric_leaves(&base, String::new(), &mut leaves);
         for (path, steps) in leaves {
             for bad in ["NaN", "-Infinity", "1e400"] {
-                // `dimension` computes with exact rationals: 10⁴⁰⁰ is a valid exact coordinate.
-                if bad == "1e400" && file.contains("dimension") {
-                    continue;
-                }
+                // `dimension` computes with exact rationals, but its output positions are f64:
+                // 10⁴⁰⁰ is refused there too, by name.
                 let mut v = base.clone();
                 *leaf_mut(&mut v, &steps) = Value::String(bad.into());
                 let t = v.to_string();

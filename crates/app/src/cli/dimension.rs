@@ -12,7 +12,7 @@
 //! not hold); `notes` lists every disagreement with the exact dimension.
 
 use super::{CliError, timed, with_timing};
-use crate::format::{FormatError, Num, parse};
+use crate::format::{FormatError, Num, parse, rational_to_f64};
 use blossom::triangle::dimension::{DimensionReport, SplineSpace, check_exact_size};
 use blossom::triangle::mesh::Triangulation;
 use serde::Deserialize;
@@ -47,7 +47,20 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
         let x = p[0].to_rational();
         let y = p[1].to_rational();
         match (x, y) {
-            (Some(x), Some(y)) => pts.push([x, y]),
+            (Some(x), Some(y)) => {
+                // The computation is exact, but the output (the determining set's positions)
+                // is f64: a coordinate beyond f64's range would come out as `null`.
+                for (k, q) in [&x, &y].into_iter().enumerate() {
+                    if !rational_to_f64(q).is_finite() {
+                        return Err(FormatError(format!(
+                            "points[{i}][{k}] is outside the range of f64 (about ±1.8e308), \
+                             which the output positions use"
+                        ))
+                        .into());
+                    }
+                }
+                pts.push([x, y])
+            }
             _ => {
                 return Err(
                     FormatError(format!("points[{i}] contains a non-finite number")).into(),
