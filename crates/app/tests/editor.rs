@@ -548,7 +548,8 @@ fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
 
 /// The domain view is drawn from a display list (issue #7/#9): File ▸ Export view ▸ Domain
 /// writes exactly the tiny-skia rendering of that list, and an SVG that parses; "Both side
-/// by side" puts the domain left of the 3-D view in one picture.
+/// by side" puts the domain left of the 3-D view in one picture, under one title and over one
+/// caption.
 #[test]
 fn export_of_the_domain_view_and_of_both_views_side_by_side() {
     use blossom_app::gui::{ExportView, FileDialogKind};
@@ -612,27 +613,46 @@ fn export_of_the_domain_view_and_of_both_views_side_by_side() {
             .file_action(FileDialogKind::ExportPng, both.clone())
     );
     let img = RgbaImage::decode_png(&std::fs::read(&both).unwrap()).unwrap();
-    let (mut d, mut od) = h.state_mut().domain_export_list();
-    let (mut v, mut ov) = h.state_mut().export_list();
-    let height = od.height.max(ov.height);
-    (od.height, ov.height) = (height, height);
-    d.caption = None;
-    v.title = None;
-    assert_eq!((img.width(), img.height()), (od.width + ov.width, height));
-    let (left, right) = (render(&d, &od).unwrap(), render(&v, &ov).unwrap());
+    let layout = h.state_mut().both_export().unwrap();
+    let (od, ov) = (layout.parts[0].1, layout.parts[1].1);
+    let (width, height) = layout.size();
+    assert_eq!(img, layout.png().unwrap());
+    // One title band over both views and one caption band under both: the views sit at the
+    // same height, below the title, with neither title nor caption of their own.
+    let (d, od_alone) = h.state_mut().domain_export_list();
+    let (v, _) = h.state_mut().export_list();
+    assert_eq!((width, od.height), (od_alone.width + ov.width, ov.height));
+    assert!(layout.top > 0 && height > layout.top + od.height);
+    assert_eq!(layout.bands.0.title, d.title.clone().or(v.title.clone()));
+    assert_eq!(
+        layout.bands.0.caption,
+        d.caption.clone().or(v.caption.clone())
+    );
+    assert!(layout.bands.0.title.is_some() && layout.bands.0.caption.is_some());
+    assert!(
+        layout
+            .parts
+            .iter()
+            .all(|p| p.0.title.is_none() && p.0.caption.is_none())
+    );
+    let (left, right) = (
+        render(&layout.parts[0].0, &od).unwrap(),
+        render(&layout.parts[1].0, &ov).unwrap(),
+    );
     for (x, y) in [
         (5, 5),
-        (od.width / 2, height / 2),
-        (od.width - 1, height - 1),
+        (od.width / 2, od.height / 2),
+        (od.width - 1, od.height - 1),
     ] {
-        assert_eq!(img.pixel(x, y), left.pixel(x, y), "({x}, {y})");
+        assert_eq!(img.pixel(x, layout.top + y), left.pixel(x, y), "({x}, {y})");
     }
     for (x, y) in [
         (0, 0),
-        (ov.width / 2, height / 2),
-        (ov.width - 1, height / 3),
+        (ov.width / 2, ov.height / 2),
+        (ov.width - 1, ov.height / 3),
     ] {
-        assert_eq!(img.pixel(od.width + x, y), right.pixel(x, y), "({x}, {y})");
+        let px = img.pixel(od.width + x, layout.top + y);
+        assert_eq!(px, right.pixel(x, y), "({x}, {y})");
     }
     let both_svg = dir.join("both.svg");
     assert!(
@@ -643,7 +663,7 @@ fn export_of_the_domain_view_and_of_both_views_side_by_side() {
     let tree = resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default())
         .expect("the side-by-side SVG parses");
     let size = tree.size().to_int_size();
-    assert_eq!((size.width(), size.height()), (od.width + ov.width, height));
+    assert_eq!((size.width(), size.height()), (width, height));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

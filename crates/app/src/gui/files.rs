@@ -179,46 +179,43 @@ impl EditorApp {
     }
 
     /// What File ▸ Export writes for [`EditorApp::export_view`], as PNG or SVG bytes, and the
-    /// picture's size. Outside the composition workspace it is the 3-D view. "Both" puts the
-    /// domain (with the title) left of the 3-D view (with the caption), at one height.
+    /// picture's size. Outside the composition workspace it is the 3-D view. "Both" is
+    /// [`EditorApp::both_export`].
     pub fn export_bytes(&mut self, svg: bool) -> Result<(Vec<u8>, u32, u32), String> {
         let view = if self.doc.view.workspace == crate::document::Workspace::Composition {
             self.export_view
         } else {
             ExportView::View3d
         };
-        let mut parts = match view {
-            ExportView::View3d => vec![self.export_list()],
-            ExportView::Domain => vec![self.domain_export_list()],
+        let (list, opts) = match view {
+            ExportView::View3d => self.export_list(),
+            ExportView::Domain => self.domain_export_list(),
             ExportView::Both => {
-                let (mut d, mut od) = self.domain_export_list();
-                let (mut v, mut ov) = self.export_list();
-                d.caption = None;
-                v.title = None;
-                let h = od.height.max(ov.height);
-                (od.height, ov.height) = (h, h);
-                vec![(d, od), (v, ov)]
+                let both = self.both_export().ok_or("there is no view to export")?;
+                let (w, h) = both.size();
+                let bytes = if svg {
+                    both.svg().into_bytes()
+                } else {
+                    let img = both.png().map_err(|e| e.to_string())?;
+                    img.encode_png().map_err(|e| e.to_string())?
+                };
+                return Ok((bytes, w, h));
             }
         };
-        let w: u32 = parts.iter().map(|p| p.1.width).sum();
-        let h = parts[0].1.height;
         let bytes = if svg {
-            let svgs: Vec<(String, u32)> = parts
-                .iter()
-                .map(|(l, o)| (crate::render::to_svg(l, o), o.width))
-                .collect();
-            side_by_side_svg(&svgs, h).into_bytes()
+            crate::render::to_svg(&list, &opts).into_bytes()
         } else {
-            let mut images = Vec::new();
-            for (l, o) in parts.drain(..) {
-                images.push(crate::render::render(&l, &o).map_err(|e| e.to_string())?);
-            }
-            side_by_side_png(&images)
-                .ok_or("the pictures do not fit together")?
-                .encode_png()
-                .map_err(|e| e.to_string())?
+            let img = crate::render::render(&list, &opts).map_err(|e| e.to_string())?;
+            img.encode_png().map_err(|e| e.to_string())?
         };
-        Ok((bytes, w, h))
+        Ok((bytes, opts.width, opts.height))
+    }
+
+    /// File ▸ Export view ▸ Both: the domain left of the 3-D view at one height, under the
+    /// document's title and over its caption, both spanning the whole width.
+    pub fn both_export(&mut self) -> Option<crate::render::SideBySide> {
+        let parts = vec![self.domain_export_list(), self.export_list()];
+        crate::render::SideBySide::new(parts)
     }
 
     /// Renders the chosen view from its display list ([`EditorApp::export_bytes`]: tiny-skia
@@ -325,43 +322,6 @@ fn export_size(rect: Option<egui::Rect>, fallback: (u32, u32)) -> crate::render:
         })
         .unwrap_or(fallback);
     crate::render::RenderOptions::new(w, h)
-}
-
-/// Images of one height placed left to right in one image; `None` when the heights differ
-/// or there is none.
-pub fn side_by_side_png(images: &[crate::render::RgbaImage]) -> Option<crate::render::RgbaImage> {
-    let h = images.first()?.height();
-    if images.iter().any(|i| i.height() != h) {
-        return None;
-    }
-    let w: u32 = images.iter().map(|i| i.width()).sum();
-    let mut pixels = Vec::with_capacity(4 * (w * h) as usize);
-    for y in 0..h as usize {
-        for img in images {
-            let row = 4 * img.width() as usize;
-            pixels.extend_from_slice(&img.as_raw()[y * row..(y + 1) * row]);
-        }
-    }
-    crate::render::RgbaImage::from_raw(w, h, pixels)
-}
-
-/// SVG documents (each with its width) of height `h` placed left to right as nested `<svg>`
-/// elements of one document.
-pub fn side_by_side_svg(parts: &[(String, u32)], h: u32) -> String {
-    if let [(one, _)] = parts {
-        return one.clone();
-    }
-    let w: u32 = parts.iter().map(|p| p.1).sum();
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n"
-    );
-    let mut x = 0;
-    for (svg, pw) in parts {
-        out.push_str(&svg.replacen("<svg ", &format!("<svg x=\"{x}\" y=\"0\" "), 1));
-        x += pw;
-    }
-    out.push_str("</svg>\n");
-    out
 }
 
 /// Periodic autosave to a recovery file, removed on a clean exit; a recovery file present at

@@ -24,9 +24,7 @@ pub use dl_view::{
     DlInteraction, DlResponse, DlView, Navigation, PlaneNav, ScreenProjector, orbit_camera,
 };
 pub use domain::DomainMap;
-pub use files::{
-    Autosave, ExportView, FileDialog, FileDialogKind, examples, side_by_side_png, side_by_side_svg,
-};
+pub use files::{Autosave, ExportView, FileDialog, FileDialogKind, examples};
 pub use triangles::{
     CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState,
 };

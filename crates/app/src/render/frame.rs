@@ -142,6 +142,9 @@ pub struct Frame {
     pub prims: Vec<Prim>,
     /// The mapping from world to pixel coordinates that was used (for picking).
     pub mapper: ViewMapper,
+    /// The drawing area between the title band and the caption band: top-left corner and
+    /// size, in pixels.
+    pub area: (DVec2, DVec2),
 }
 
 /// How the view maps world points into the drawing area.
@@ -509,6 +512,7 @@ impl Frame {
             background: list.background,
             prims,
             mapper,
+            area: (origin, size),
         }
     }
 }

@@ -7,6 +7,7 @@
 //! * [`svg`]: SVG export from the same projected [`frame::Frame`] ([`to_svg`]).
 //! * [`compare`]: image comparison with a tolerance and a diff image, and golden-image
 //!   (screenshot) checks ([`check_golden`], `UPDATE_SNAPSHOTS=1`).
+//! * [`side_by_side`]: several views in one picture under one title and one caption.
 //! * [`text`]: labels with the font shipped in `assets/fonts/` (no system fonts).
 //! * [`figures`]: construction figures of Farin's paper (de Casteljau schemes, Figs. 1, 5).
 //! * [`teaching`]: Lasser's construction stages (Figs. 2a–2f) for the teaching view.
@@ -32,6 +33,7 @@ pub mod frame;
 pub mod image;
 pub mod raster;
 pub mod scene;
+pub mod side_by_side;
 pub mod svg;
 pub mod teaching;
 pub mod text;
@@ -45,4 +47,5 @@ pub use display_list::{Color, DisplayList, Item, LabelPlacement, Shading, ToWorl
 pub use frame::RenderOptions;
 pub use image::RgbaImage;
 pub use raster::{RenderError, render};
+pub use side_by_side::SideBySide;
 pub use svg::to_svg;
