@@ -722,13 +722,7 @@ pub fn added_triangles(t: &Triangulation, built: &[usize]) -> Result<AddedTriang
     Ok(AddedTriangles {
         n,
         r,
-        marks: (0..count)
-            .map(|i| Marked {
-                pos: abs[i],
-                mark: mark[i],
-                global: i,
-            })
-            .collect(),
+        marks: marked(&abs[..count], &mark[..count]),
         dim_built,
         dim_all,
         mesh: m,
@@ -1012,16 +1006,19 @@ pub fn ct_incompatibility(
     Ok(CtIncompatibility {
         n,
         r,
-        marks: (0..count)
-            .map(|i| Marked {
-                pos: abs[i],
-                mark: mark[i],
-                global: i,
-            })
-            .collect(),
+        marks: marked(&abs[..count], &mark[..count]),
         butterfly,
         mesh: m,
     })
+}
+
+/// Each global ordinate (its abscissa and mark), in global order.
+fn marked(abs: &[DVec2], mark: &[Mark]) -> Vec<Marked> {
+    abs.iter()
+        .zip(mark)
+        .enumerate()
+        .map(|(global, (&pos, &mark))| Marked { pos, mark, global })
+        .collect()
 }
 
 impl CtIncompatibility {
