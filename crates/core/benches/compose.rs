@@ -1,4 +1,4 @@
-//! Speed of exact composition (issue 3): `product` against `direct` and against merely
+//! Speed of exact composition: `product` against `direct` and against merely
 //! *sampling* outer(inner(·)) at the result's (degree + 1)^J grid points — what any fit-based
 //! method must at least pay. All three are measured in the same run and the ratios printed.
 //!

@@ -1,4 +1,4 @@
-//! Free-form deformation of many patches (issue 10): 32 bicubic patches through a tricubic
+//! Free-form deformation of many patches: 32 bicubic patches through a tricubic
 //! lattice, each composed exactly into a TP surface of degree (27, 27) (Lasser Theorem 2).
 //! Two models: 32 patches generated here (a closed blob of 4 × 8 patches inside the unit cube,
 //! deterministic) and the Utah teapot of `assets/ffd-teapot.json` (32 patches, its lattice).

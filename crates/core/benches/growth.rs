@@ -1,4 +1,4 @@
-//! How the cost of exact composition grows (issue 10): `product` time against output size
+//! How the cost of exact composition grows: `product` time against output size
 //! (number of composed control points) for degrees d = 1..8, in two families:
 //!
 //! * curve of degree d into a surface of degree (d, d): output 2d² + 1 points;

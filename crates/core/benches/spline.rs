@@ -1,4 +1,4 @@
-//! Speed of spline composition with breakpoints (issue 4): a cubic B-spline curve on a bicubic
+//! Speed of spline composition with breakpoints: a cubic B-spline curve on a bicubic
 //! B-spline surface with several knot lines crossed. Measured in the same run and printed as
 //! ratios:
 //!
@@ -13,7 +13,7 @@
 //! Run briefly: `cargo bench -p blossom --bench spline` (`BENCH_MS`, default 150, sets the
 //! time per measurement).
 
-use blossom::compose::{InnerMap, product::product_net};
+use blossom::compose::{InnerMap, product_net};
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
 use blossom::spline::compose::{SplineComposeOptions, compose_bspline_curve};

@@ -41,6 +41,18 @@ pub enum Error {
     /// A parameter or point outside the domain where the operation is defined.
     #[error("outside the domain: {0}")]
     OutOfDomain(String),
+    /// Barycentric coordinates (u, v, w) of an inner control point whose sum is not 1 (within
+    /// [`crate::compose::BARYCENTRIC_SUM_TOLERANCE`]).
+    #[error(
+        "inner control point {index} has barycentric coordinates summing to {sum}, not 1 \
+         (barycentric coordinates must sum to 1)"
+    )]
+    BarycentricSum {
+        /// The index of the inner control point.
+        index: usize,
+        /// The sum u + v + w found.
+        sum: f64,
+    },
     /// An argument that is invalid for another reason; the message says which and why.
     #[error("invalid input: {0}")]
     Invalid(String),

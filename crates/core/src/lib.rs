@@ -13,7 +13,7 @@
 //!   of piecewise C^r spaces (Theorems 6, 7, 11), Clough–Tocher C¹ and C² splits (Theorems 9–10).
 //!   See [`triangle`].
 //!
-//! Conventions (fixed, see `DESIGN.md`): scalars are `f64`; points implement [`Point`]
+//! Conventions (fixed, see `docs/FORMATS.md` §3): scalars are `f64`; points implement [`Point`]
 //! (`f64`, [`glam::DVec2`], [`glam::DVec3`], [`glam::DVec4`]); rational objects are held in
 //! homogeneous form ([`Hom`]); tensor nets are row-major with the last parameter fastest;
 //! triangle ordinates are ordered `for k in 0..=n { for j in 0..=n-k { i = n-j-k } }`.

@@ -5,7 +5,7 @@
 //! X(u_1, …, u_K) = Σ_{i_1=0}^{n_1} ⋯ Σ_{i_K=0}^{n_K} b_{i_1…i_K} B_{i_1}^{n_1}(u_1) ⋯ B_{i_K}^{n_K}(u_K),
 //!
 //! a curve for K = 1, a TPB-surface for K = 2 and a TPB-volume for K = 3 (Lasser §II). The
-//! control points are stored **row-major, the last parameter's index fastest** (DESIGN.md §3):
+//! control points are stored **row-major, the last parameter's index fastest** (docs/FORMATS.md §3.1):
 //! `points[(i_1·(n_2+1) + i_2)·(n_3+1) + i_3] = b_{i_1,i_2,i_3}`.
 //!
 //! Every algorithm is the univariate one of [`crate::curve`] applied to the *fibers* of the net

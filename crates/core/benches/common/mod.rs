@@ -1,4 +1,4 @@
-//! Timing helpers shared by the core benchmarks (included with `mod common;`).
+//! Timing functions shared by the core benchmarks (included with `mod common;`).
 
 use blossom::Point;
 use blossom::bernstein::bernstein_all_into;

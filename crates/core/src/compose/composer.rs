@@ -26,11 +26,12 @@
 //! * a rational outer net is read in place (no homogeneous copy), a polynomial outer net with a
 //!   rational inner map is lifted to (b, 1) on the fly.
 //!
-//! [`super::product::product_net`] and [`super::compose`] use a per-thread [`Composer`] without
+//! [`super::product_net`] and [`super::compose`] use a per-thread [`Composer`] without
 //! the inner cache, so they take the fast path too (allocating only the result).
 
 use super::InnerMap;
-use super::product::{composed_degree, product_net_general};
+use super::product::product_net_general;
+use super::shape::{check_shapes, composed_degree};
 use crate::bernstein::{MAX_DEGREE, binomial};
 use crate::point::{Hom, Point};
 use crate::tensor::{RationalTensorNet, TensorMap, TensorNet};
@@ -268,7 +269,7 @@ impl Composer {
         }
     }
 
-    /// The composed net's control points of `outer ∘ inner` ([`super::product::product_net`])
+    /// The composed net's control points of `outer ∘ inner` ([`super::product_net`])
     /// written into `out` (cleared first; no allocation once its capacity suffices, for J ≤ 2). Run it on `Hom<P>` points for rational cases. Returns nothing; the
     /// degree is (Σ l_d)·N per inner direction.
     pub fn net_into<T: Point>(
@@ -505,7 +506,7 @@ impl Composer {
         coord: impl Fn(usize, usize) -> f64,
     ) -> Result<Deg> {
         let dim = T::DIM;
-        super::product::check_shapes(l.len(), inner)?;
+        check_shapes(l.len(), inner)?;
         debug_assert!(fast(inner, l.len()) && dim <= MAX_STACK_DIM);
         let r: usize = l.iter().sum();
         if inner
@@ -633,7 +634,7 @@ impl Composer {
     /// becomes one matrix product, which is what a drag of the outer net repeats.
     /// `m` is resized. Errors as [`super::compose`], and J ≥ 3 is refused.
     pub fn linear_map(&mut self, l: &[usize], inner: &InnerMap, m: &mut Vec<f64>) -> Result<()> {
-        super::product::check_shapes(l.len(), inner)?;
+        check_shapes(l.len(), inner)?;
         if !fast(inner, l.len()) {
             return Err(Error::Invalid(format!(
                 "the linear map of a composition needs a curve or a surface as inner map, \

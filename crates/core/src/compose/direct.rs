@@ -14,7 +14,8 @@
 //!
 //! (Lasser's C_R when all β = 1), and b_0^l(…) the blossom of the outer net with the u
 //! coordinates of the inner points I^u_1, …, I^u_{l_1} as its u arguments, and so on. The
-//! seed prints the upper index of B^r_R in (1) as r; it must read rN (seeds/README.md), which
+//! scan of the paper prints the upper index of B^r_R in (1) as r; it must read rN
+//! (docs/MATH.md §2.2), which
 //! is what the degree count and our tests confirm.
 //!
 //! **Multisets.** The blossom is symmetric in the arguments of one direction, so all
@@ -29,7 +30,7 @@
 //! auxiliary nets.
 
 use super::InnerMap;
-use super::product::{check_shapes, composed_degree};
+use super::shape::{check_shapes, composed_degree};
 use crate::bernstein::binomial;
 use crate::point::{Hom, Point};
 use crate::tensor::{RationalTensorNet, TensorMap, TensorNet};
@@ -177,7 +178,7 @@ fn for_each_combination(
 }
 
 /// The composed net by the Corollary formula, for any point type `T` (`Hom<P>` for the
-/// rational cases; see [`super::product::product_net`] for the meaning of the result).
+/// rational cases; see [`super::product_net`] for the meaning of the result).
 pub fn direct_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<TensorNet<T>> {
     check_shapes(outer.params(), inner)?;
     let deg = composed_degree(outer.degree(), inner.degree())?;

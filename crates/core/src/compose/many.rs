@@ -5,7 +5,7 @@
 //! over the worker threads, each with its own scratch [`Composer`].
 
 use super::composer::{MAX_STACK_DIM, apply_linear, fast};
-use super::product::composed_degree;
+use super::shape::composed_degree;
 use super::{Composer, InnerMap};
 use crate::point::{Hom, Point};
 use crate::tensor::{RationalTensorNet, TensorMap, TensorNet};
@@ -525,10 +525,17 @@ mod tests {
     }
 
     fn assert_close(got: &[TensorMap<DVec3>], want: &[TensorMap<DVec3>], what: &str) {
+        assert_eq!(got.len(), want.len(), "{what}: number of nets");
         for (g, w) in got.iter().zip(want) {
             assert_eq!(g.degree(), w.degree());
             assert_eq!(g.is_rational(), w.is_rational());
             let (gp, wp) = (g.points(), w.points());
+            assert_eq!(gp.len(), wp.len(), "{what}: number of points");
+            assert_eq!(
+                g.weights().map(|w| w.len()),
+                w.weights().map(|w| w.len()),
+                "{what}: number of weights"
+            );
             let scale = wp.iter().map(|p| p.length()).fold(1.0, f64::max);
             for (a, b) in gp.iter().zip(&wp) {
                 assert!((*a - *b).length() <= 1e-12 * scale, "{what}: {a} vs {b}");

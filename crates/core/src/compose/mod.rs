@@ -21,7 +21,7 @@
 //! compose<P: Point>(outer: &TensorMap<P>, inner: &InnerMap) -> Result<TensorMap<P>>   // product
 //! compose_with<P: Point>(outer, inner, Method::Product | Method::Direct) -> Result<TensorMap<P>>
 //! compose_polynomial<P: Point, Q: Point>(outer: &TensorNet<P>, inner: &TensorNet<Q>) -> Result<TensorNet<P>>
-//! product::product_net<T: Point>(&TensorNet<T>, &InnerMap) -> Result<TensorNet<T>>   // T = P or Hom<P>
+//! product_net<T: Point>(&TensorNet<T>, &InnerMap) -> Result<TensorNet<T>>   // T = P or Hom<P>
 //! product::product_net_general<T: Point>(..)   // any J; the reference of the curve fast path
 //!
 //! // reusable scratch space, kept across a drag (no allocation once warm, for curves)
@@ -85,6 +85,7 @@ pub mod composer;
 pub mod direct;
 pub mod many;
 pub mod product;
+mod shape;
 pub mod triangle;
 
 pub use composer::Composer;
@@ -92,7 +93,9 @@ pub use direct::{
     AuxNet, Combination, DIRECT_TERM_LIMIT, Stage, TEACHING_LIMIT, Teaching, teaching,
 };
 pub use many::{Deformer, compose_many};
-pub use triangle::{TriangleMap, compose_triangle};
+pub use triangle::{
+    BARYCENTRIC_SUM_TOLERANCE, TriangleMap, compose_triangle, normalized_barycentric,
+};
 
 use crate::point::Point;
 use crate::tensor::{RationalTensorNet, TensorMap, TensorNet, net_size};
@@ -302,14 +305,33 @@ pub fn compose_with<P: Point>(
                 return composer::with_scratch(|c| c.compose(outer, inner));
             }
             if let (TensorMap::Polynomial(o), false) = (outer, inner.is_rational()) {
-                return Ok(TensorMap::Polynomial(product::product_net(o, inner)?));
+                return Ok(TensorMap::Polynomial(product_net(o, inner)?));
             }
-            let h = product::product_net(&outer.homogeneous(), inner)?;
+            let h = product_net(&outer.homogeneous(), inner)?;
             Ok(TensorMap::Rational(RationalTensorNet::from_homogeneous(h)))
         }
     }
 }
 
+/// The composed net of `outer ∘ inner` by Bernstein arithmetic, for any point type `T` (run
+/// it on `Hom<P>` for the rational cases). For a polynomial inner map and a polynomial `T`
+/// this is the polynomial composition; with a rational inner map the result is the
+/// homogeneous numerator Σ_I b_I Π C U^I (W−U)^{l−I} (its weight part, for `T = Hom<P>`, is the
+/// composed denominator).
+///
+/// A curve or a surface as inner map (J ∈ {1, 2}) takes the allocation-free path of
+/// [`composer`] (a per-thread [`Composer`] without the inner cache: the same
+/// arithmetic in the same order, so the same result as [`product::product_net_general`]); J ≥ 3 takes
+/// the general path.
+pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<TensorNet<T>> {
+    if !matches!(inner.params(), 1 | 2) || outer.params() == 0 {
+        return product::product_net_general(outer, inner);
+    }
+    let mut out = Vec::new();
+    composer::with_scratch(|c| c.net_into(outer, inner, &mut out))?;
+    let deg = shape::composed_degree(outer.degree(), inner.degree())?;
+    Ok(TensorNet::from_parts(deg, out))
+}
 /// The polynomial case with the inner map as a net of points (`Q::DIM` = K): e.g. a planar
 /// curve (`TensorNet<DVec2>` of degree [N]) into a surface (`TensorNet<DVec3>` of degree
 /// [l, m]) gives the curve of degree [(l+m)N] (Theorem 1, Corollary 1).
@@ -317,7 +339,7 @@ pub fn compose_polynomial<P: Point, Q: Point>(
     outer: &TensorNet<P>,
     inner: &TensorNet<Q>,
 ) -> Result<TensorNet<P>> {
-    product::product_net(outer, &InnerMap::from_net(inner))
+    product_net(outer, &InnerMap::from_net(inner))
 }
 
 #[cfg(test)]

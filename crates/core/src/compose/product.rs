@@ -31,10 +31,11 @@
 //! polynomially, against the exponential term count of [`super::direct`].
 
 use super::InnerMap;
-use crate::bernstein::{binomial, check_degree};
+use super::shape::{check_shapes, composed_degree};
+use crate::Result;
+use crate::bernstein::binomial;
 use crate::point::Point;
-use crate::tensor::{TensorNet, binomial_weights, convolve_acc, net_size};
-use crate::{Error, Result};
+use crate::tensor::{TensorNet, binomial_weights, convolve_acc};
 
 /// Scaled-basis coefficients of U_d (numerator of coordinate d) and of W − U_d.
 struct HomInner {
@@ -92,56 +93,10 @@ pub(crate) fn multiples(n: &[usize], k: usize) -> Vec<Vec<usize>> {
     (0..=k).map(|i| times_deg(n, i)).collect()
 }
 
-/// The composed degree (Σ_d l_d)·N_j per inner direction j, checked against the limits.
-pub(crate) fn composed_degree(
-    outer_degree: &[usize],
-    inner_degree: &[usize],
-) -> Result<Vec<usize>> {
-    let r: usize = outer_degree.iter().sum();
-    let deg: Vec<usize> = inner_degree.iter().map(|&n| r.saturating_mul(n)).collect();
-    for (j, &d) in deg.iter().enumerate() {
-        if d > crate::bernstein::MAX_DEGREE {
-            check_degree(&format!("composed degree in inner direction {j}"), d)?;
-        }
-    }
-    net_size(&deg)?;
-    Ok(deg)
-}
-
-pub(crate) fn check_shapes(outer_params: usize, inner: &InnerMap) -> Result<()> {
-    if inner.dim() != outer_params {
-        return Err(Error::Shape(format!(
-            "the inner map has {}-dimensional points but the outer map has {} parameters",
-            inner.dim(),
-            outer_params
-        )));
-    }
-    Ok(())
-}
-
-/// The composed net of `outer ∘ inner` by Bernstein arithmetic, for any point type `T` (run
-/// it on `Hom<P>` for the rational cases). For a polynomial inner map and a polynomial `T`
-/// this is the polynomial composition; with a rational inner map the result is the
-/// homogeneous numerator Σ_I b_I Π C U^I (W−U)^{l−I} (its weight part, for `T = Hom<P>`, is the
-/// composed denominator).
-///
-/// A curve or a surface as inner map (J ∈ {1, 2}) takes the allocation-free path of
-/// [`super::composer`] (a per-thread [`super::Composer`] without the inner cache: the same
-/// arithmetic in the same order, so the same result as [`product_net_general`]); J ≥ 3 takes
-/// the general path.
-pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<TensorNet<T>> {
-    if !matches!(inner.params(), 1 | 2) || outer.params() == 0 {
-        return product_net_general(outer, inner);
-    }
-    let mut out = Vec::new();
-    super::composer::with_scratch(|c| c.net_into(outer, inner, &mut out))?;
-    let deg = composed_degree(outer.degree(), inner.degree())?;
-    Ok(TensorNet::from_parts(deg, out))
-}
-
-/// The general path of [`product_net`], for any number J of inner parameters: the same
-/// algorithm with multi-parameter degree bookkeeping and fresh buffers. [`product_net`] uses it
-/// for J ≥ 3; for curves and surfaces it is the reference the fast path is tested against.
+/// The composed net of `outer ∘ inner` by Bernstein arithmetic for any number J of inner
+/// parameters, with multi-parameter degree bookkeeping and fresh buffers.
+/// [`super::product_net`] uses it for J ≥ 3; for curves and surfaces it is the reference the
+/// allocation-free path of [`super::composer`] is tested against.
 pub fn product_net_general<T: Point>(
     outer: &TensorNet<T>,
     inner: &InnerMap,

@@ -468,6 +468,80 @@ mod triangle_outer {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// Barycentric inner control points summing to 1 (w = 1 − u − v in floating point,
+        /// points inside and outside the triangle): unit inner weights never change the
+        /// result, and both agree with evaluating the patch at the inner map's points.
+        #[test]
+        fn unit_weights_never_change_a_barycentric_composition(
+            n in 0usize..5, big_n in 0usize..4, rational_outer in any::<bool>(),
+            uv in proptest::collection::vec((-0.5f64..1.5, -0.5f64..1.5), 4),
+            w in proptest::collection::vec(0.3f64..3.0, 15),
+            direct in any::<bool>(),
+        ) {
+            let pts = patch_points(n);
+            let cnt = pts.len();
+            let outer = TriangleMap::new(n, pts, rational_outer.then(|| w[..cnt].to_vec()), None).unwrap();
+            let g = big_n + 1;
+            let coords = vec![
+                uv[..g].iter().map(|&(u, v)| 1.0 - u - v).collect::<Vec<f64>>(),
+                uv[..g].iter().map(|p| p.0).collect(),
+                uv[..g].iter().map(|p| p.1).collect(),
+            ];
+            let plain = InnerMap::new(vec![big_n], coords.clone(), None).unwrap();
+            let unit = InnerMap::new(vec![big_n], coords, Some(vec![1.0; g])).unwrap();
+            let method = if direct { Method::Direct } else { Method::Product };
+            let a = compose_triangle(&outer, &plain, method).unwrap();
+            let b = compose_triangle(&outer, &unit, method).unwrap();
+            prop_assert!(b.is_rational());
+            for s in 0..=8 {
+                let t = s as f64 / 8.0;
+                let k = plain.eval(&[t]).unwrap();
+                let want = outer.eval(DVec3::new(k[0], k[1], k[2])).unwrap();
+                let scale = 1.0 + want.length();
+                let (x, y) = (a.eval(&[t]).unwrap(), b.eval(&[t]).unwrap());
+                prop_assert!((x - y).length() < 1e-12 * scale, "{x} vs {y}");
+                prop_assert!((x - want).length() < 1e-11 * scale, "{x} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn barycentric_inner_points_must_sum_to_one() {
+        // b_{002} = 1, all other ordinates 0: the patch is w² at (u, v, w).
+        let pts: Vec<f64> = multi_indices(2)
+            .into_iter()
+            .map(|[_, _, k]| if k == 2 { 1.0 } else { 0.0 })
+            .collect();
+        let outer = TriangleMap::new(2, pts, None, None).unwrap();
+        let refused = |c: [f64; 3], index: usize, sum: f64| {
+            for weights in [None, Some(vec![1.0; 2])] {
+                let mut coords = vec![vec![1.0, 0.0], vec![0.0, 1.0], vec![0.0, 0.0]];
+                for a in 0..3 {
+                    coords[a][index] = c[a];
+                }
+                let inner = InnerMap::new(vec![1], coords, weights.clone()).unwrap();
+                for method in [Method::Product, Method::Direct] {
+                    let e = compose_triangle(&outer, &inner, method).unwrap_err();
+                    assert_eq!(e, Error::BarycentricSum { index, sum }, "{c:?} {weights:?}");
+                    assert!(e.to_string().contains(&format!("point {index}")), "{e}");
+                }
+            }
+        };
+        refused([0.5, 0.5, 0.5], 0, 1.5);
+        refused([0.0, 0.0, 2.0], 1, 2.0);
+        refused([1.0, -2.0, 1.0], 1, 0.0);
+        refused([0.0, 0.0, 0.0], 0, 0.0);
+        // Within the stated tolerance the point is accepted (and normalised); beyond, refused.
+        let ok =
+            InnerMap::new(vec![0], vec![vec![0.0], vec![0.0], vec![1.0 + 1e-13]], None).unwrap();
+        let c = compose_triangle(&outer, &ok, Method::Product).unwrap();
+        assert_eq!(c.eval(&[0.5]).unwrap(), 1.0);
+        refused([0.0, 1e-11, 1.0], 0, 1.0 + 1e-11);
+    }
+
     #[test]
     fn surface_into_triangle_and_barycentric_input() {
         // A bilinear surface given in barycentric coordinates (3 per point) into a cubic patch.

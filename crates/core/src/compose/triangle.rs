@@ -20,7 +20,13 @@
 //!
 //! Inner maps with 2 coordinates are cartesian points of the domain plane (the patch's domain,
 //! or the unit triangle (0,0), (1,0), (0,1) when it has none); with 3 coordinates they are
-//! barycentric coordinates (u, v, w) directly.
+//! barycentric coordinates (u, v, w) directly, which must sum to 1: a point with
+//! |u + v + w − 1| > [`BARYCENTRIC_SUM_TOLERANCE`]·(|u| + |v| + |w|) is refused
+//! ([`Error::BarycentricSum`], naming the point and its sum), and the accepted ones are divided
+//! by their sum. Barycentric coordinates are affine, not homogeneous: (½, ½, ½) is not the
+//! point (⅓, ⅓, ⅓), and reading it either way would make a polynomial inner map and the same
+//! map with unit weights (whose denominator is W = Σ β(u + v + w)) disagree. With the sums
+//! equal to 1, adding unit weights never changes a result.
 
 use super::direct::{DIRECT_TERM_LIMIT, multisets_of, orderings_of};
 use super::product::{add_deg, len_of, multiples, powers_of, times_deg};
@@ -44,7 +50,7 @@ pub enum TriangleMap<P> {
 }
 
 impl<P: Point> TriangleMap<P> {
-    /// A patch of degree n from its ordinates (DESIGN.md §3 order), optional positive weights
+    /// A patch of degree n from its ordinates (docs/FORMATS.md §3.2 order), optional positive weights
     /// and optional domain.
     pub fn new(
         degree: usize,
@@ -156,6 +162,21 @@ fn unit_triangle() -> Domain {
     Domain::new(DVec2::ZERO, DVec2::X, DVec2::Y).expect("the unit triangle is valid")
 }
 
+/// The relative tolerance on the sum of the barycentric coordinates of an inner control point
+/// (see the module documentation): |u + v + w − 1| ≤ 10⁻¹²·(|u| + |v| + |w|).
+pub const BARYCENTRIC_SUM_TOLERANCE: f64 = 1e-12;
+
+/// Checks that barycentric coordinates sum to 1 within [`BARYCENTRIC_SUM_TOLERANCE`] and
+/// divides them by their sum; `index` names the inner control point in the error.
+pub fn normalized_barycentric(index: usize, b: Bary) -> Result<Bary> {
+    let sum = b.x + b.y + b.z;
+    let size = b.x.abs() + b.y.abs() + b.z.abs();
+    if !sum.is_finite() || (sum - 1.0).abs() > BARYCENTRIC_SUM_TOLERANCE * size {
+        return Err(Error::BarycentricSum { index, sum });
+    }
+    Ok(b / sum)
+}
+
 /// The inner map rewritten in barycentric coordinates (3 coordinate lists, same weights).
 fn barycentric_inner<P: Point>(outer: &TriangleMap<P>, inner: &InnerMap) -> Result<InnerMap> {
     let k = inner.dim();
@@ -167,7 +188,10 @@ fn barycentric_inner<P: Point>(outer: &TriangleMap<P>, inner: &InnerMap) -> Resu
     let mut coords: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(inner.len())).collect();
     for g in 0..inner.len() {
         let x: Vec<f64> = (0..k).map(|d| inner.coord(d)[g]).collect();
-        let b = outer.barycentric(&x)?;
+        let mut b = outer.barycentric(&x)?;
+        if k == 3 {
+            b = normalized_barycentric(g, b)?;
+        }
         coords[0].push(b.x);
         coords[1].push(b.y);
         coords[2].push(b.z);
@@ -297,7 +321,8 @@ fn direct_tri<T: Point>(outer: &TrianglePatch<T>, bary: &InnerMap) -> Result<Ten
 
 /// `outer ∘ inner` for a Bézier triangle `outer` of degree n and a J-parameter inner map of
 /// degree N: a J-parameter TP map of degree n·N (polynomial when both are, else rational).
-/// Errors: inner points with other than 2 or 3 coordinates, a composed degree over the limit,
+/// Errors: inner points with other than 2 or 3 coordinates, barycentric inner points whose
+/// coordinates do not sum to 1 ([`Error::BarycentricSum`]), a composed degree over the limit,
 /// too many terms for `direct`.
 pub fn compose_triangle<P: Point>(
     outer: &TriangleMap<P>,

@@ -23,7 +23,6 @@ use crate::curve::{
     BezierCurve, blossom_slice, de_casteljau, falling_factorial, forward_differences,
 };
 use crate::point::Point;
-use crate::spline::bspline::BSplineCurve;
 use crate::{Error, Result};
 
 /// A piecewise Bézier curve of one degree with a stated continuity at each interior breakpoint.
@@ -280,87 +279,6 @@ impl<P: Point> BezierSpline<P> {
         let (a, b) = (self.breaks[k], self.breaks[k + 1]);
         let local: Vec<f64> = args.iter().map(|&x| (x - a) / (b - a)).collect();
         blossom_slice(&self.pieces[k], &local)
-    }
-
-    /// The B-spline with knot multiplicity n − c_k at x_k and n + 1 at the ends (clamped), using
-    /// the stated continuity; see the module doc. Refuses with an error naming the breakpoint
-    /// when the pieces do not join with the stated continuity within
-    /// [`DEFAULT_JOIN_TOL`] · [`Self::scale`].
-    pub fn to_bspline(&self) -> Result<BSplineCurve<P>> {
-        self.to_bspline_tol(DEFAULT_JOIN_TOL)
-    }
-
-    /// [`Self::to_bspline`] with a relative tolerance of your choice.
-    pub fn to_bspline_tol(&self, tol: f64) -> Result<BSplineCurve<P>> {
-        let n = self.degree;
-        if n == 0 {
-            return Err(Error::Invalid(
-                "a degree-0 Bézier spline has no continuous B-spline form".into(),
-            ));
-        }
-        let l = self.pieces.len();
-        let mut knots = vec![self.breaks[0]; n + 1];
-        // span_piece[k] = the piece over the knot span [knots[k], knots[k+1]] (nonempty spans).
-        for k in 1..l {
-            let mult = n - self.continuity[k - 1];
-            knots.extend(std::iter::repeat_n(self.breaks[k], mult));
-        }
-        knots.extend(std::iter::repeat_n(self.breaks[l], n + 1));
-        let npts = knots.len() - n - 1;
-        let eps = tol * self.scale();
-        let mut points = Vec::with_capacity(npts);
-        for i in 0..npts {
-            let args = &knots[i + 1..=i + n];
-            // Candidates: the pieces inside the support [t_i, t_{i+n+1}] of N_i; the one that
-            // needs the least extrapolation (distance of the arguments outside its interval,
-            // in units of its length) gives the value.
-            let (sa, sb) = (knots[i], knots[i + n + 1]);
-            let mut best: Option<(f64, usize)> = None;
-            let first = self.breaks[..l].partition_point(|&x| x < sa);
-            let mut cands = Vec::new();
-            for piece in first..l {
-                let (a, b) = (self.breaks[piece], self.breaks[piece + 1]);
-                if b > sb {
-                    break;
-                }
-                let reach = args
-                    .iter()
-                    .map(|&x| (a - x).max(x - b).max(0.0))
-                    .fold(0.0, f64::max)
-                    / (b - a);
-                if best.is_none_or(|(d, _)| reach < d) {
-                    best = Some((reach, piece));
-                }
-                cands.push(piece);
-            }
-            let best = best.map(|(d, piece)| (d, self.piece_blossom(piece, args)));
-            let vals: Vec<P> = if eps.is_finite() {
-                cands.iter().map(|&c| self.piece_blossom(c, args)).collect()
-            } else {
-                Vec::new()
-            };
-            let (_, v) = best.ok_or_else(|| {
-                Error::Invalid(format!(
-                    "B-spline control point {i} influences no knot span"
-                ))
-            })?;
-            for w in &vals {
-                let d = (*w - v).norm();
-                if d > eps {
-                    let x = knots[i + 1..=i + n]
-                        .iter()
-                        .copied()
-                        .find(|x| self.breaks[1..l].contains(x))
-                        .unwrap_or(knots[i + 1]);
-                    return Err(Error::Invalid(format!(
-                        "the pieces do not join with the stated continuity near t = {x} \
-                         (blossom mismatch {d:.3e} for B-spline point {i})"
-                    )));
-                }
-            }
-            points.push(v);
-        }
-        BSplineCurve::new(n, knots, points)
     }
 }
 

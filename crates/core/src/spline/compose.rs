@@ -2,7 +2,7 @@
 //! B-splines), built on the Bézier composition engine [`crate::compose`].
 //!
 //! **Inner spline curve, outer Bézier net (Theorem 5).** F∘K is composed piece by piece
-//! (Theorem 1/3 per piece, [`crate::compose::product::product_net`]); every piece has degree
+//! (Theorem 1/3 per piece, [`crate::compose::product_net`]); every piece has degree
 //! N·D with D = Σ_d l_d the sum of the outer degrees (N(l+m) for a surface).
 //!
 //! **Outer B-spline (Theorem 6).** The inner curve is split wherever it meets a knot line
@@ -20,7 +20,7 @@
 //!   pieces differ by (u_d − ξ)^{b+1}·G, so the two composed pieces differ by
 //!   (u_d(t) − ξ)^{b+1}·G(K(t)); if u_d(t) − ξ has a root of odd multiplicity k there, that
 //!   vanishes to order k(b+1) and e = k(b+1) − 1 (e = b for a transversal crossing — the
-//!   statement of the issue); through a corner of the knot grid, the minimum over the
+//!   statement of Lasser's Theorem 6); through a corner of the knot grid, the minimum over the
 //!   directions crossed;
 //! * at an inner knot on a knot line: e = min(a, k(b+1) − 1) — Lasser's e = min{a, b}
 //!   (Theorem 6) is the transversal case;
@@ -63,7 +63,7 @@
 //! use either. Tolerances for rational results are in homogeneous space.
 
 use crate::bernstein::check_degree;
-use crate::compose::{InnerMap, Method, direct::direct_net, product::product_net};
+use crate::compose::{InnerMap, Method, direct::direct_net, product_net};
 use crate::curve::BezierCurve;
 use crate::point::{Hom, Point};
 use crate::spline::bezier_spline::BezierSpline;
