@@ -2,7 +2,7 @@
 //!
 //! A patch with ordinates b over T1 = (P1, P2, P3) and a fourth vertex P4 = u0·P1 + v0·P2 +
 //! w0·P3 across the edge P1P2 (w0 < 0) are given. The neighbour is written over T2 = (P1, P2,
-//! P4) **in that vertex order** (DESIGN.md §3), so the shared edge is the k = 0 row of both.
+//! P4) **in that vertex order** (docs/FORMATS.md §3.3), so the shared edge is the k = 0 row of both.
 //! Theorem 5 (relabelled from Farin's vertex order (P4, P2, P1)): the two patches join in C^r
 //! along P1P2 if and only if
 //!
@@ -195,7 +195,7 @@ mod tests {
     use glam::DVec3;
 
     fn example3() -> (TrianglePatch<f64>, DVec2) {
-        // Example 3: P2 is the centroid of P1, P4, P3, so P4 = 3P2 − P1 − P3. The seed's table
+        // Example 3: P2 is the centroid of P1, P4, P3, so P4 = 3P2 − P1 − P3. Farin's table
         // of ordinates is lost in the scan: any cubic shows the construction.
         let (p1, p2, p3) = (
             DVec2::new(0.0, 0.0),

@@ -9,7 +9,10 @@
 //! rational coordinates ([`Triangulation::new_exact`]) decides every predicate exactly, so a
 //! special configuration such as Morgan–Scott's is recognised as it is.
 //!
-//! [`Triangulation::delaunay`] triangulates a point set with the `spade` crate.
+//! [`Triangulation::delaunay`] triangulates a point set with the `spade` crate and removes the
+//! hull slivers that points collinear only up to rounding produce ([`delaunay_triangles`]:
+//! every point stays a vertex, every triangle's smallest altitude exceeds
+//! [`SLIVER_TOLERANCE`] times the largest coordinate), as Qhull merges such facets by default.
 //! The topology (edges, interior/boundary vertices and edges, boundary loops, neighbours) is
 //! what Farin's counts (Theorem 11: i interior and b boundary vertices) and the C^r
 //! conditions of the [`super::dimension`] module are built from.
@@ -114,8 +117,9 @@ impl Triangulation {
         Ok(t)
     }
 
-    /// The Delaunay triangulation of `points` (via `spade`); an error for non-finite or
-    /// coinciding points, and when all points are collinear (no triangle).
+    /// The Delaunay triangulation of `points` (via `spade`) without rounding slivers, as
+    /// [`delaunay_triangles`] documents; an error for non-finite or coinciding points, and
+    /// when all points are collinear, exactly or up to rounding (no triangle).
     pub fn delaunay(points: Vec<DVec2>) -> Result<Self> {
         let triangles = delaunay_triangles(&points)?;
         // spade's triangles are valid by construction: only the topology is built.
@@ -499,26 +503,99 @@ pub fn rational_f64(q: &BigRational) -> f64 {
     q.to_f64().unwrap_or(f64::NAN)
 }
 
+/// The relative altitude below which [`delaunay_triangles`] counts a triangle as a rounding
+/// sliver: τ = 256ε = 2⁻⁴⁴ ≈ 5.7·10⁻¹⁴, applied as `h ≤ τ·M` with h the triangle's smallest
+/// altitude and M the largest coordinate magnitude of the point set.
+pub const SLIVER_TOLERANCE: f64 = 256.0 * f64::EPSILON;
+
+/// The smallest altitude 2A/L_max of the triangle (a, b, c) (0 for coinciding vertices).
+fn smallest_altitude(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    let twice_area = (b - a).perp_dot(c - a).abs();
+    let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+    if longest > 0.0 {
+        twice_area / longest
+    } else {
+        0.0
+    }
+}
+
 /// Delaunay triangles of a point set (vertex index triples, counter-clockwise) via `spade`:
-/// the shared helper of every module that needs a triangulation it was not given. An error for
-/// non-finite or coinciding points, and when all points are collinear.
+/// shared by every module that needs a triangulation it was not given.
+///
+/// `spade` decides its predicates exactly, so points that are collinear only up to rounding
+/// (four hull points at y = 0.1 ± 3·10⁻¹⁶, say) yield hull triangles of area ~10⁻¹⁶ that no
+/// interpolation scheme can use. Like Qhull's default merging of such facets, these slivers
+/// are removed: a triangle whose smallest altitude h = 2A/L_max is at most
+/// [`SLIVER_TOLERANCE`]·M (M = max |coordinate| over the points, so h is within a few
+/// hundred units of rounding of the coordinates) is peeled off the boundary, one at a time,
+/// when it has exactly one boundary edge and its third vertex is interior (so the boundary
+/// stays one manifold curve and no vertex loses its last triangle); a peeled triangle can
+/// expose the next sliver. The union is then no longer exactly convex (it misses regions of
+/// width ≤ τ·M along the hull).
+///
+/// Guarantees of a successful result: **every input point is a vertex** (no point is ever
+/// dropped), every triangle is counter-clockwise with smallest altitude h > τ·M, hence
+/// 2A/L_max² > τ/(2√2) ≈ 2·10⁻¹⁴ (the diameter is at most 2√2·M), and the triangles form a
+/// valid triangulation ([`Triangulation::new`] accepts them). Errors: non-finite or
+/// coinciding points; all points collinear, exactly or up to rounding; and a sliver that
+/// cannot be peeled (inside the point set, or two points within τ·M of each other), named by
+/// its vertices.
 pub fn delaunay_triangles(points: &[DVec2]) -> Result<Vec<[usize; 3]>> {
-    use spade::{DelaunayTriangulation, Point2, Triangulation as _};
-    let mut dt: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
-    let mut map: Vec<usize> = Vec::with_capacity(points.len());
+    let scaled = scaled_to_unit(points)?;
+    peel_slivers(&scaled, spade_triangles(points, &scaled)?)
+}
+
+/// The points times 2^−e, e = ⌈log₂ M⌉ (M = max |coordinate|), so that the largest magnitude
+/// lies in [½, 1]: exact (below the subnormal range) and harmless to every predicate and to the
+/// relative sliver test, while areas and lengths neither overflow nor underflow. An error for
+/// non-finite points.
+fn scaled_to_unit(points: &[DVec2]) -> Result<Vec<DVec2>> {
     for (i, p) in points.iter().enumerate() {
         if !p.is_finite() {
             return Err(Error::NonFinite(format!("point {i} ({p})")));
         }
+    }
+    let scale = points
+        .iter()
+        .map(|p| p.x.abs().max(p.y.abs()))
+        .fold(0.0f64, f64::max);
+    let e = if scale > 0.0 {
+        scale.log2().ceil() as i32
+    } else {
+        0
+    };
+    // Applied in two halves so that neither factor overflows.
+    let (s1, s2) = (2f64.powi(-(e / 2)), 2f64.powi(-(e - e / 2)));
+    Ok(points.iter().map(|p| *p * s1 * s2).collect())
+}
+
+/// The exact Delaunay triangles of `spade`, slivers included. `spade` accepts coordinates of
+/// magnitude 0 or within [2⁻¹⁴², 2²⁰¹]: the points are first scaled by a power of two (exact,
+/// and Delaunay triangulations are invariant under scaling) so that the largest magnitude lies
+/// in [½, 1), and a scaled coordinate below 2⁻¹⁴² is then set to 0 (a move far below the
+/// rounding tolerance of [`delaunay_triangles`]).
+fn spade_triangles(points: &[DVec2], scaled: &[DVec2]) -> Result<Vec<[usize; 3]>> {
+    use spade::{DelaunayTriangulation, MIN_ALLOWED_VALUE, Point2, Triangulation as _};
+    let fit = |x: f64| if x.abs() < MIN_ALLOWED_VALUE { 0.0 } else { x };
+    let mut dt: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
+    let mut map: Vec<usize> = Vec::with_capacity(points.len());
+    for (i, p) in points.iter().enumerate() {
         let before = dt.num_vertices();
-        let h = dt.insert(Point2::new(p.x, p.y)).map_err(|e| {
+        let q = scaled[i];
+        let h = dt.insert(Point2::new(fit(q.x), fit(q.y))).map_err(|e| {
             Error::Invalid(format!("point {i} ({p}) cannot be triangulated: {e:?}"))
         })?;
         if dt.num_vertices() == before {
-            return Err(Error::Degenerate(format!(
-                "points {} and {i} coincide",
-                map[h.index()]
-            )));
+            let j = map[h.index()];
+            return Err(Error::Degenerate(if points[j] == *p {
+                format!("points {j} and {i} coincide")
+            } else {
+                format!(
+                    "points {j} and {i} coincide up to 2^-142 times the largest coordinate \
+                     ({} and {p})",
+                    points[j]
+                )
+            }));
         }
         debug_assert_eq!(h.index(), map.len());
         map.push(i);
@@ -536,9 +613,99 @@ pub fn delaunay_triangles(points: &[DVec2]) -> Result<Vec<[usize; 3]>> {
     Ok(tris)
 }
 
+/// Removes the rounding slivers of a Delaunay triangulation from its boundary (see
+/// [`delaunay_triangles`]).
+fn peel_slivers(points: &[DVec2], tris: Vec<[usize; 3]>) -> Result<Vec<[usize; 3]>> {
+    let scale = points
+        .iter()
+        .map(|p| p.x.abs().max(p.y.abs()))
+        .fold(0.0f64, f64::max);
+    let tol = SLIVER_TOLERANCE * scale;
+    let altitude = |t: &[usize; 3]| smallest_altitude(points[t[0]], points[t[1]], points[t[2]]);
+    let sliver: Vec<bool> = tris.iter().map(|t| altitude(t) <= tol).collect();
+    if !sliver.iter().any(|&s| s) {
+        return Ok(tris);
+    }
+    if sliver.iter().all(|&s| s) {
+        return Err(Error::Degenerate(format!(
+            "the {} points are collinear up to rounding: every Delaunay triangle has an \
+             altitude of at most {SLIVER_TOLERANCE:.1e} times the largest coordinate",
+            points.len()
+        )));
+    }
+    let key = |p: usize, q: usize| (p.min(q), p.max(q));
+    let edge = |t: &[usize; 3], m: usize| key(t[(m + 1) % 3], t[(m + 2) % 3]);
+    // Triangles per edge (one or two) and boundary edges per vertex.
+    let mut on_edge: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
+    for (t, tri) in tris.iter().enumerate() {
+        for m in 0..3 {
+            on_edge.entry(edge(tri, m)).or_default().push(t);
+        }
+    }
+    let mut boundary_edges = vec![0usize; points.len()];
+    for (&(a, b), ts) in &on_edge {
+        if ts.len() == 1 {
+            boundary_edges[a] += 1;
+            boundary_edges[b] += 1;
+        }
+    }
+    let mut alive = vec![true; tris.len()];
+    let mut queue: Vec<usize> = (0..tris.len()).filter(|&t| sliver[t]).collect();
+    while let Some(t) = queue.pop() {
+        if !alive[t] {
+            continue;
+        }
+        let tri = tris[t];
+        let open: Vec<usize> = (0..3)
+            .filter(|&m| on_edge.get(&edge(&tri, m)).is_some_and(|ts| ts.len() == 1))
+            .collect();
+        // Exactly one boundary edge, opposite an interior vertex.
+        if open.len() != 1 || boundary_edges[tri[open[0]]] > 0 {
+            continue;
+        }
+        alive[t] = false;
+        let (a, b) = edge(&tri, open[0]);
+        on_edge.remove(&(a, b));
+        boundary_edges[a] -= 1;
+        boundary_edges[b] -= 1;
+        for m in (0..3).filter(|&m| m != open[0]) {
+            let e = edge(&tri, m);
+            boundary_edges[e.0] += 1;
+            boundary_edges[e.1] += 1;
+            if let Some(ts) = on_edge.get_mut(&e) {
+                ts.retain(|&u| u != t);
+                // The neighbour across a newly exposed edge may be the next sliver.
+                if let Some(&u) = ts.first()
+                    && sliver[u]
+                {
+                    queue.push(u);
+                }
+            }
+        }
+    }
+    if let Some(t) = (0..tris.len()).find(|&t| alive[t] && sliver[t]) {
+        let [a, b, c] = tris[t];
+        return Err(Error::Degenerate(format!(
+            "the Delaunay triangle [{a}, {b}, {c}] has an altitude of {:.1e} times the largest \
+             coordinate, at most the rounding tolerance {SLIVER_TOLERANCE:.1e}, and cannot be \
+             removed without losing a point: points {a}, {b} and {c} are collinear up to \
+             rounding (or two of them nearly coincide)",
+            altitude(&tris[t]) / scale
+        )));
+    }
+    Ok(tris
+        .into_iter()
+        .zip(alive)
+        .filter_map(|(t, a)| a.then_some(t))
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::triangle::clough_tocher::c1::EdgeRule;
+    use crate::triangle::clough_tocher::{CloughTocher, GradientMethod, Scheme};
+    use proptest::prelude::*;
 
     fn square_with_centre() -> (Vec<DVec2>, Vec<[usize; 3]>) {
         let pts = vec![
@@ -657,5 +824,224 @@ mod tests {
         );
         let line = vec![DVec2::ZERO, DVec2::X, DVec2::X * 2.0];
         assert!(delaunay_triangles(&line).is_err());
+    }
+
+    /// Checks the guarantees of [`delaunay_triangles`] independently of it: every point a
+    /// vertex, every triangle counter-clockwise (exact predicate) with smallest altitude above
+    /// τ·M, and the full validation of [`Triangulation::new`] (no overlaps, no hanging
+    /// vertices).
+    pub(crate) fn assert_valid_delaunay(points: &[DVec2], tris: &[[usize; 3]]) {
+        Triangulation::new(points.to_vec(), tris.to_vec()).unwrap_or_else(|e| panic!("{e}"));
+        // Areas of tiny or huge points under- or overflow: measure them scaled by 2^-k.
+        let m = points
+            .iter()
+            .map(|p| p.x.abs().max(p.y.abs()))
+            .fold(0.0, f64::max);
+        let half = 2f64.powi(-(m.log2() as i32) / 2);
+        let points: Vec<DVec2> = points.iter().map(|p| *p * half * half).collect();
+        let m = m * half * half;
+        let mut used = vec![false; points.len()];
+        for t in tris {
+            let [a, b, c] = t.map(|v| points[v]);
+            assert_eq!(
+                orient_sign(a, b, c),
+                1,
+                "triangle {t:?} is not counter-clockwise"
+            );
+            let l = (b - a).length().max((c - b).length()).max((a - c).length());
+            let h = (b - a).perp_dot(c - a) / l;
+            assert!(h > SLIVER_TOLERANCE * m, "triangle {t:?}: altitude {h:e}");
+            // The relative area bound stated in the documentation.
+            assert!(h / l > SLIVER_TOLERANCE / 8f64.sqrt(), "triangle {t:?}");
+            for &v in t {
+                used[v] = true;
+            }
+        }
+        assert!(used.iter().all(|&u| u), "a point was dropped: {used:?}");
+    }
+
+    /// Whether some raw Delaunay triangle is a rounding sliver.
+    fn has_raw_sliver(points: &[DVec2]) -> bool {
+        let s = scaled_to_unit(points).unwrap();
+        let m = s
+            .iter()
+            .map(|p| p.x.abs().max(p.y.abs()))
+            .fold(0.0, f64::max);
+        spade_triangles(points, &s)
+            .unwrap()
+            .iter()
+            .any(|t| smallest_altitude(s[t[0]], s[t[1]], s[t[2]]) <= SLIVER_TOLERANCE * m)
+    }
+
+    #[test]
+    fn nearly_collinear_hull_points_leave_no_sliver() {
+        // Four hull points at y = 0.1 ± 3·10⁻¹⁶ under three points above.
+        let pts = vec![
+            DVec2::new(0.0, 0.1 + 3e-16),
+            DVec2::new(0.3, 0.1 - 3e-16),
+            DVec2::new(0.7, 0.1 + 3e-16),
+            DVec2::new(1.0, 0.1 - 3e-16),
+            DVec2::new(0.0, 1.0),
+            DVec2::new(0.5, 0.8),
+            DVec2::new(1.0, 1.0),
+        ];
+        assert!(
+            has_raw_sliver(&pts),
+            "the input no longer exercises the peeling"
+        );
+        let tris = delaunay_triangles(&pts).unwrap();
+        assert_valid_delaunay(&pts, &tris);
+        // matplotlib's test_delaunay_robust points: all 7, and the first 6.
+        let mpl = [
+            DVec2::new(0.8660254037844384, -0.5000000000000004),
+            DVec2::new(0.7577722283113836, -0.5000000000000004),
+            DVec2::new(0.6495190528383288, -0.5000000000000003),
+            DVec2::new(0.5412658773652739, -0.5000000000000003),
+            DVec2::new(0.811898816047911, -0.40625000000000044),
+            DVec2::new(0.7036456405748561, -0.4062500000000004),
+            DVec2::new(0.5953924651018013, -0.40625000000000033),
+        ];
+        for n in [7, 6] {
+            let p = &mpl[..n];
+            assert!(has_raw_sliver(p), "{n} points");
+            let tris = delaunay_triangles(p).unwrap();
+            assert_valid_delaunay(p, &tris);
+            // Two rows of 4 and n − 4 points: a strip of 2 + (n − 4) − 2 + ... triangles,
+            // V − 2 = n − 2 for a triangulated strip whose vertices all lie on its boundary.
+            assert_eq!(tris.len(), n - 2, "{n} points: {tris:?}");
+        }
+        // With the rows at y = −0.5 and y = −0.40625 exactly nothing is peeled.
+        let exact: Vec<DVec2> = mpl
+            .iter()
+            .map(|p| DVec2::new(p.x, if p.y < -0.45 { -0.5 } else { -0.40625 }))
+            .collect();
+        assert!(!has_raw_sliver(&exact));
+        let tris = delaunay_triangles(&exact).unwrap();
+        assert_valid_delaunay(&exact, &tris);
+        assert_eq!(tris.len(), 5);
+    }
+
+    #[test]
+    fn tiny_and_huge_coordinates_triangulate() {
+        // spade refuses magnitudes outside [2^-142, 2^201] (other than 0).
+        for s in [1e-300, 1e-100, 1.0, 1e100, 1e300] {
+            let mut pts: Vec<DVec2> = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [0.3, 0.6]]
+                .iter()
+                .map(|&[x, y]| DVec2::new(x, y) * s)
+                .collect();
+            pts[0].x = f64::from_bits(1); // the smallest subnormal, 5e-324
+            let tris = delaunay_triangles(&pts).unwrap_or_else(|e| panic!("scale {s:e}: {e}"));
+            assert_valid_delaunay(&pts, &tris);
+            assert_eq!(tris.len(), 4, "scale {s:e}");
+        }
+        // Points closer than 2^-142 of the largest coordinate are refused by name.
+        let pts = [DVec2::ZERO, DVec2::new(1e-300, 0.0), DVec2::X, DVec2::Y];
+        let e = delaunay_triangles(&pts).unwrap_err();
+        assert!(
+            e.to_string().contains("points 0 and 1 coincide up to"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn points_collinear_up_to_rounding_are_an_error() {
+        let pts: Vec<DVec2> = (0..5)
+            .map(|i| {
+                DVec2::new(
+                    0.1 * i as f64,
+                    if i % 2 == 0 { 0.3f64.next_up() } else { 0.3 },
+                )
+            })
+            .collect();
+        let e = delaunay_triangles(&pts).unwrap_err();
+        assert!(
+            matches!(e, Error::Degenerate(_)) && e.to_string().contains("collinear up to rounding"),
+            "{e}"
+        );
+    }
+
+    /// Moves x by `d` units in the last place.
+    fn ulps(mut x: f64, d: i32) -> f64 {
+        for _ in 0..d.unsigned_abs() {
+            x = if d > 0 { x.next_up() } else { x.next_down() };
+        }
+        x
+    }
+
+    /// A random subset of a k × k grid (spacing `step`, offset `origin`; many collinear
+    /// subsets), every coordinate then moved by up to 4 ulps; with the grid indices.
+    fn snapped_points() -> impl Strategy<Value = (Vec<DVec2>, Vec<(i64, i64)>)> {
+        (
+            2i64..7,
+            prop::sample::select(vec![1.0, 0.1, 1e-3, 1e3]),
+            prop::sample::select(vec![0.0, 0.5, -3.0, 100.0]),
+            prop::collection::vec((0i64..49, -4i32..=4, -4i32..=4), 3..40),
+        )
+            .prop_map(|(k, step, origin, picks)| {
+                let mut seen = std::collections::BTreeSet::new();
+                let mut pts = Vec::new();
+                let mut idx = Vec::new();
+                for (c, dx, dy) in picks {
+                    let (i, j) = (c % k, (c / k) % k);
+                    if seen.insert((i, j)) {
+                        let x = origin + step * i as f64;
+                        let y = origin - 0.5 * step + step * j as f64;
+                        pts.push(DVec2::new(ulps(x, dx), ulps(y, dy)));
+                        idx.push((i, j));
+                    }
+                }
+                (pts, idx)
+            })
+    }
+
+    /// Whether grid points are collinear, decided exactly on their integer indices.
+    fn grid_collinear(idx: &[(i64, i64)]) -> bool {
+        let (a, b) = (idx[0], idx[1]);
+        idx.iter()
+            .all(|c| (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0) == 0)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// Every result is a valid triangulation, and every Clough–Tocher interpolant of
+        /// values at its points reproduces them there. (About half of the cases have raw
+        /// `spade` slivers to peel, counted when this test was written.)
+        #[test]
+        fn perturbed_grid_points_triangulate_and_interpolate((pts, idx) in snapped_points()) {
+            prop_assume!(pts.len() >= 3);
+            let result = delaunay_triangles(&pts);
+            if grid_collinear(&idx) {
+                prop_assert!(result.is_err(), "collinear grid points gave {result:?}");
+                return Ok(());
+            }
+            let tris = match result {
+                Ok(t) => t,
+                Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
+            };
+            assert_valid_delaunay(&pts, &tris);
+            let tri = Triangulation::delaunay(pts.clone()).unwrap();
+            prop_assert_eq!(tri.triangles(), &tris[..]);
+            // Values from the grid indices: independent of the spacing and offset.
+            let values: Vec<f64> = idx
+                .iter()
+                .map(|&(i, j)| (0.7 * i as f64).sin() + (1.3 * j as f64).cos() + 0.1 * (i * j) as f64)
+                .collect();
+            for (scheme, method) in [
+                (Scheme::C1(EdgeRule::CentroidLinear), GradientMethod::Global),
+                (Scheme::C1(EdgeRule::NormalLinear), GradientMethod::Local),
+                (Scheme::C2, GradientMethod::Global),
+            ] {
+                let (ct, _) = CloughTocher::from_values(&tri, &values, None, scheme, method)
+                    .map_err(|e| TestCaseError::fail(format!("{scheme:?}: {e}")))?;
+                for (p, v) in pts.iter().zip(&values) {
+                    let got = ct.value(*p);
+                    prop_assert!(
+                        got.is_some_and(|g| (g - v).abs() < 1e-9 * (1.0 + v.abs())),
+                        "{scheme:?} at {p}: {got:?} vs {v}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -6,7 +6,7 @@
 //! The ordinates `b_{ijk}` may be scalars (Farin's *functional* patches, the graph over the
 //! plane) or points of any [`Point`] type.
 //!
-//! **Index order (fixed, DESIGN.md §3):** `b_{i,j,k}` sits at (i·P1 + j·P2 + k·P3)/n and the
+//! **Index order (fixed, docs/FORMATS.md §3.2):** `b_{i,j,k}` sits at (i·P1 + j·P2 + k·P3)/n and the
 //! list is ordered `for k in 0..=n { for j in 0..=n-k { i = n-j-k } }`: first the row on the
 //! edge P1P2 (k = 0) from P1 to P2, then the rows parallel to it, ending at b_{0,0,n}. See
 //! [`index`], [`multi_index`], [`multi_indices`].
@@ -89,7 +89,7 @@ pub const fn ordinate_count(n: usize) -> usize {
     (n + 1) * (n + 2) / 2
 }
 
-/// Position of `b_{i,j,k}` (i = n − j − k) in the fixed order of DESIGN.md §3:
+/// Position of `b_{i,j,k}` (i = n − j − k) in the fixed order of docs/FORMATS.md §3.2:
 /// `k(n+1) − k(k−1)/2 + j`. Only j and k are needed; the caller guarantees j + k ≤ n.
 #[inline]
 pub const fn index(n: usize, j: usize, k: usize) -> usize {
@@ -282,7 +282,7 @@ impl Domain {
 }
 
 /// A Bézier polynomial of degree n over a triangle (Farin's `B_n φ`, eq. (24)), with
-/// ordinates of any [`Point`] type in the fixed order of DESIGN.md §3, and an optional planar
+/// ordinates of any [`Point`] type in the fixed order of docs/FORMATS.md §3.2, and an optional planar
 /// [`Domain`] (needed only for cartesian queries).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrianglePatch<P> {

@@ -496,63 +496,113 @@ pub fn local_jets(
             adjacency.len(),
         ));
     }
-    let unknowns = jet_len(order) - 1;
-    let mut out = Vec::with_capacity(points.len());
+    (0..points.len())
+        .map(|v| local_jet(points, values, adjacency, v, order))
+        .collect()
+}
+
+/// [`local_jets`] with a per-point fallback: at every point the jet of the highest order
+/// ≤ `order` whose least-squares fit is determined (too few neighbours, or neighbours that
+/// do not determine the fit, e.g. all on one line, lower the order down to 1), padded with
+/// zero partials up to `order`. Returns the jets and, per point, the order actually fitted.
+/// Errors as [`local_jets`] when not even the plane (order 1) is determined at some point.
+pub fn local_jets_up_to(
+    points: &[DVec2],
+    values: &[f64],
+    adjacency: &[Vec<usize>],
+    order: usize,
+) -> Result<(Vec<Jet>, Vec<usize>)> {
+    check_points_values(points, values)?;
+    if !(1..=6).contains(&order) {
+        return Err(Error::Invalid(format!(
+            "local jet order {order} (use 1 to 6)"
+        )));
+    }
+    if adjacency.len() != points.len() {
+        return Err(Error::count(
+            "adjacency lists (one per point)",
+            points.len(),
+            adjacency.len(),
+        ));
+    }
+    let mut jets = Vec::with_capacity(points.len());
+    let mut orders = Vec::with_capacity(points.len());
     for v in 0..points.len() {
-        let nb = ring_neighbours(adjacency, v, 2 * unknowns);
-        if nb.len() < unknowns {
-            return Err(Error::Degenerate(format!(
-                "point {v} has only {} neighbours, a degree-{order} fit needs {unknowns}",
-                nb.len()
-            )));
-        }
-        let scale = nb
-            .iter()
-            .map(|&u| (points[u] - points[v]).length())
-            .fold(f64::INFINITY, f64::min);
-        if scale == 0.0 {
-            return Err(Error::Degenerate(format!("point {v} is repeated")));
-        }
-        let mut a = DMatrix::zeros(nb.len(), unknowns);
-        let mut rhs = DVector::zeros(nb.len());
-        for (row, &u) in nb.iter().enumerate() {
-            let h = (points[u] - points[v]) / scale;
-            let w = 1.0 / h.length_squared();
-            let sw = w.sqrt();
-            let mut col = 0;
-            for t in 1..=order {
-                for b in 0..=t {
-                    let aa = t - b;
-                    let fact: f64 = (1..=aa).chain(1..=b).map(|m| m as f64).product();
-                    a[(row, col)] = sw * h.x.powi(aa as i32) * h.y.powi(b as i32) / fact;
-                    col += 1;
-                }
+        let mut fitted = order;
+        let jet = loop {
+            match local_jet(points, values, adjacency, v, fitted) {
+                Ok(j) => break j,
+                Err(Error::Degenerate(_)) if fitted > 1 => fitted -= 1,
+                Err(e) => return Err(e),
             }
-            rhs[row] = sw * (values[u] - values[v]);
-        }
-        let svd = a.svd(true, true);
-        let smax = svd.singular_values.max();
-        let smin = svd.singular_values.min();
-        if smin <= 1e-10 * smax {
-            return Err(Error::Degenerate(format!(
-                "the neighbours of point {v} do not determine a degree-{order} fit"
-            )));
-        }
-        let sol = svd
-            .solve(&rhs, 0.0)
-            .map_err(|e| Error::Degenerate(format!("least squares at point {v}: {e}")))?;
-        let mut d = vec![values[v]];
+        };
+        jets.push(jet.truncated(order));
+        orders.push(fitted);
+    }
+    Ok((jets, orders))
+}
+
+/// The weighted least-squares jet of order `order` at point v (see [`local_jets`]).
+fn local_jet(
+    points: &[DVec2],
+    values: &[f64],
+    adjacency: &[Vec<usize>],
+    v: usize,
+    order: usize,
+) -> Result<Jet> {
+    let unknowns = jet_len(order) - 1;
+    let nb = ring_neighbours(adjacency, v, 2 * unknowns);
+    if nb.len() < unknowns {
+        return Err(Error::Degenerate(format!(
+            "point {v} has only {} neighbours, a degree-{order} fit needs {unknowns}",
+            nb.len()
+        )));
+    }
+    let scale = nb
+        .iter()
+        .map(|&u| (points[u] - points[v]).length())
+        .fold(f64::INFINITY, f64::min);
+    if scale == 0.0 {
+        return Err(Error::Degenerate(format!("point {v} is repeated")));
+    }
+    let mut a = DMatrix::zeros(nb.len(), unknowns);
+    let mut rhs = DVector::zeros(nb.len());
+    for (row, &u) in nb.iter().enumerate() {
+        let h = (points[u] - points[v]) / scale;
+        let w = 1.0 / h.length_squared();
+        let sw = w.sqrt();
         let mut col = 0;
         for t in 1..=order {
-            let f = scale.powi(t as i32);
-            for _ in 0..=t {
-                d.push(sol[col] / f);
+            for b in 0..=t {
+                let aa = t - b;
+                let fact: f64 = (1..=aa).chain(1..=b).map(|m| m as f64).product();
+                a[(row, col)] = sw * h.x.powi(aa as i32) * h.y.powi(b as i32) / fact;
                 col += 1;
             }
         }
-        out.push(Jet { order, d });
+        rhs[row] = sw * (values[u] - values[v]);
     }
-    Ok(out)
+    let svd = a.svd(true, true);
+    let smax = svd.singular_values.max();
+    let smin = svd.singular_values.min();
+    if smin <= 1e-10 * smax {
+        return Err(Error::Degenerate(format!(
+            "the neighbours of point {v} do not determine a degree-{order} fit"
+        )));
+    }
+    let sol = svd
+        .solve(&rhs, 0.0)
+        .map_err(|e| Error::Degenerate(format!("least squares at point {v}: {e}")))?;
+    let mut d = vec![values[v]];
+    let mut col = 0;
+    for t in 1..=order {
+        let f = scale.powi(t as i32);
+        for _ in 0..=t {
+            d.push(sol[col] / f);
+            col += 1;
+        }
+    }
+    Ok(Jet { order, d })
 }
 
 /// The cheap local gradient estimate: [`local_jets`] of order 1 (weighted least-squares plane

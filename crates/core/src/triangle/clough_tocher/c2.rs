@@ -1,8 +1,8 @@
 //! A C² Clough–Tocher scheme in τ_6^2 (Farin 1980, §IV.2, Fig. 11, eqs. (41'), (42'), (46),
-//! Theorem 10) — a **reconstruction**: the seed's statement of (V3') and the solution of
+//! Theorem 10) — a **reconstruction**: the paper's statement of (V3') and the solution of
 //! (46) are cut off in the scan, and the figure is lost.
 //!
-//! # What the seed fixes, and the reading taken here
+//! # What the paper fixes, and the reading taken here
 //!
 //! Degree 6 on the centroid split, C² across the three interior edges; dim τ_6^2 = 37, the
 //! data fix 33 ordinates and "four additional Bézier ordinates" s1…s4 are free. The
@@ -21,7 +21,7 @@
 //! (41'), (42') on every interior edge and the system (46) — except that (46)'s fifth row,
 //! printed `−3x3 + 3x4 = g3 + g4 − g1 − g2`, must read `−3x2 + 3x4 = g3 + g4 − g1 − g2`
 //! (the C² condition across E2 between T_0 and T_1, like the sixth row for E3; as printed it
-//! fails, checked in the tests; the corrected 6×6 system is nonsingular). The seed's
+//! fails, checked in the tests; the corrected 6×6 system is nonsingular). The paper's
 //! solution of (46) is lost; here steps 2–3 are solved together as one constant linear map.
 //!
 //! Step 1 must fill the three rows k = 0, 1, 2 along each boundary edge (45 ordinates) and
@@ -33,7 +33,7 @@
 //! the C¹ condition at the butterfly of row 2 and the C² condition of row 1 across the
 //! interior edge PC (2 conditions, one unknown b_{3,0,3}), while each boundary edge's
 //! middle ordinate b_{3,3,0} is wanted by both of its ends (8 conditions for 7 ordinates of
-//! the boundary sextic). (V3') resolves both, as the seed says ("third derivatives parallel
+//! the boundary sextic). (V3') resolves both, as the paper says ("third derivatives parallel
 //! to edges are organised so as to determine seven (instead of eight) ordinates per boundary
 //! curve; this does not maintain C³ at the vertices, but retains C²"):
 //!
@@ -60,7 +60,7 @@
 //!   (checked numerically).
 //! * (E2): one datum per edge, the second derivative across the edge at its midpoint, D_N²f(M)
 //!   with N the unit normal; it fixes b_{2,2,2}, the only row-0–2 ordinate farther than 3
-//!   from both vertices. (The seed's (E2) prescribes five numbers per edge, first cross
+//!   from both vertices. (Farin's (E2) prescribes five numbers per edge, first cross
 //!   derivatives at two points and second ones at three; with (V3') all but this one are
 //!   implied, and prescribing them independently is exactly what Theorem 9 shows to be
 //!   overdetermined.)
@@ -147,10 +147,13 @@ pub struct C2Split {
 }
 
 /// Coefficients (x³, x²y, xy², y³) of the cube of the linear form vanishing on the line
-/// through the origin with direction v: (v_x y − v_y x)³.
+/// through the origin with direction v: (v_x y − v_y x)³. A component of the unit direction
+/// below 10⁻¹⁰⁰ is taken as 0 (a turn of less than 10⁻¹⁰⁰ rad): its cube would be subnormal,
+/// and subnormal pivots poison the 4 × 4 minors of [`ring_form`].
 fn cube_of_line(v: DVec2) -> [f64; 4] {
     let v = v.normalize();
-    let (a, b) = (-v.y, v.x);
+    let flush = |x: f64| if x.abs() < 1e-100 { 0.0 } else { x };
+    let (a, b) = (flush(-v.y), flush(v.x));
     [a * a * a, 3.0 * a * a * b, 3.0 * a * b * b, b * b * b]
 }
 

@@ -11,7 +11,9 @@ use super::c1::{C1Data, C1Split, EdgeDatum, EdgeRule, sub_barycentric};
 use super::c2::{C2Data, C2Edge, C2Split};
 use super::{centroid, check_triangle};
 use crate::triangle::mesh::Triangulation;
-use crate::triangle::scattered::{Jet, Source, local_gradients, local_jets, min_energy_gradients};
+use crate::triangle::scattered::{
+    Jet, Source, local_gradients, local_jets_up_to, min_energy_gradients,
+};
 use crate::triangle::{Domain, TrianglePatch, ordinate_count};
 use crate::{Error, Result};
 use glam::{DVec2, DVec3};
@@ -146,7 +148,8 @@ pub struct CloughTocher {
     jets: Vec<Jet>,
     data: Vec<TriData>,
     ords: Vec<f64>,
-    /// Barycentric maps: λ0 = a0·p + c0, λ1 = a1·p + c1 as (a0x, a0y, c0, a1x, a1y, c1).
+    /// Barycentric maps relative to the first vertex p0 (so that offset coordinates do not
+    /// cancel): λ0 = 1 + a0·(p − p0), λ1 = a1·(p − p0), as (a0x, a0y, p0x, a1x, a1y, p0y).
     bary: Vec<[f64; 6]>,
     grid: Grid,
 }
@@ -223,9 +226,14 @@ pub enum VertexEstimate {
     },
     /// C¹, local least-squares planes.
     Local,
-    /// C², local cubic least-squares fits ([`local_jets`] of order 3); given gradients replace
-    /// the fitted first derivatives.
-    LocalCubic,
+    /// C², local cubic least-squares fits ([`local_jets_up_to`] of order 3); given gradients
+    /// replace the fitted first derivatives.
+    LocalCubic {
+        /// The points whose neighbours do not determine a cubic fit (too few of them, or
+        /// too many on one line), where a quadratic or linear fit was used instead, its
+        /// higher partials set to zero.
+        reduced: Vec<usize>,
+    },
 }
 
 /// The neighbours of every point along the edges of `tri` (in edge order).
@@ -244,8 +252,11 @@ impl CloughTocher {
     ///
     /// * C¹ (`scheme` [`Scheme::C1`]): order-1 jets (value, gradient); the gradients are
     ///   `gradients` when given, else estimated by `method`;
-    /// * C²: order-3 jets from local cubic least-squares fits ([`local_jets`]), exact for cubic
-    ///   data where the fit is unique; given `gradients` replace the fitted first derivatives.
+    /// * C²: order-3 jets from local cubic least-squares fits ([`local_jets_up_to`]), exact for
+    ///   cubic data where the fit is unique; where the neighbours of a point do not determine a
+    ///   cubic (small or collinear point sets), a quadratic or linear fit with zero higher
+    ///   partials (listed in [`VertexEstimate::LocalCubic`]); given `gradients` replace the
+    ///   fitted first derivatives.
     pub fn vertex_jets(
         tri: &Triangulation,
         values: &[f64],
@@ -298,7 +309,8 @@ impl CloughTocher {
                 Ok((jets, how))
             }
             Scheme::C2 => {
-                let mut jets = local_jets(pts, values, &adjacency(tri), 3)?;
+                let (mut jets, orders) = local_jets_up_to(pts, values, &adjacency(tri), 3)?;
+                let reduced = (0..orders.len()).filter(|&v| orders[v] < 3).collect();
                 if let Some(g) = gradients {
                     for (j, gr) in jets.iter_mut().zip(g) {
                         let mut d = j.partials().to_vec();
@@ -307,7 +319,7 @@ impl CloughTocher {
                         *j = Jet::new(3, d)?;
                     }
                 }
-                Ok((jets, VertexEstimate::LocalCubic))
+                Ok((jets, VertexEstimate::LocalCubic { reduced }))
             }
         }
     }
@@ -514,12 +526,11 @@ impl CloughTocher {
                 let [p0, p1, p2] = t.map(|i| pts[i]);
                 let a = (p1 - p0).perp_dot(p2 - p0);
                 // λ0 = (p1 − p)×(p2 − p)/a and λ1 = (p − p0)×(p2 − p0)/a are affine in p, with
-                // gradients perp(p2 − p1)/a and −perp(p2 − p0)/a (perp(v) = (−v_y, v_x)).
+                // gradients perp(p2 − p1)/a and −perp(p2 − p0)/a (perp(v) = (−v_y, v_x)), and
+                // λ0(p0) = 1, λ1(p0) = 0.
                 let g0 = (p2 - p1).perp() / a;
                 let g1 = -(p2 - p0).perp() / a;
-                let c0 = 1.0 - g0.dot(p0);
-                let c1 = -g1.dot(p0);
-                [g0.x, g0.y, c0, g1.x, g1.y, c1]
+                [g0.x, g0.y, p0.x, g1.x, g1.y, p0.y]
             })
             .collect();
         let grid = Grid::new(pts, &tris);
@@ -559,8 +570,9 @@ impl CloughTocher {
     #[inline]
     fn lambda(&self, t: usize, p: DVec2) -> DVec3 {
         let b = &self.bary[t];
-        let l0 = b[0] * p.x + b[1] * p.y + b[2];
-        let l1 = b[3] * p.x + b[4] * p.y + b[5];
+        let d = DVec2::new(p.x - b[2], p.y - b[5]);
+        let l0 = 1.0 + (b[0] * d.x + b[1] * d.y);
+        let l1 = b[3] * d.x + b[4] * d.y;
         DVec3::new(l0, l1, 1.0 - l0 - l1)
     }
 

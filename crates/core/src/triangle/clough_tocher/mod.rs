@@ -4,7 +4,7 @@
 //! Every triangle T = (P0, P1, P2) (counter-clockwise) is split at its centroid C into the
 //! three subtriangles `T_s = (P_s, P_{s+1}, C)`, s = 0, 1, 2 (indices mod 3); subtriangle s
 //! holds the edge s from P_s to P_{s+1}. On each subtriangle the interpolant is a Bézier
-//! polynomial of degree n (3 or 6) in the fixed ordinate order of DESIGN.md §3 (b_{i,j,k}: i
+//! polynomial of degree n (3 or 6) in the fixed ordinate order of docs/FORMATS.md §3.2 (b_{i,j,k}: i
 //! for P_s, j for P_{s+1}, k for C). An ordinate on the interior edge P_{s+1}C is shared:
 //! `b_{0,j,k}` of T_s is `b_{j,0,k}` of T_{s+1}; the centroid `b_{0,0,n}` belongs to all three.
 //!

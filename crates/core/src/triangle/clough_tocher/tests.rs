@@ -592,7 +592,7 @@ fn from_values_estimates_the_vertex_data_with_the_precision_of_each_method() {
     let cv: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
     let (ct, how) =
         CloughTocher::from_values(&tri, &cv, None, Scheme::C2, GradientMethod::Global).unwrap();
-    assert_eq!(how, VertexEstimate::LocalCubic);
+    assert_eq!(how, VertexEstimate::LocalCubic { reduced: vec![] });
     let (ev, _) = max_error(&ct, &s, 10);
     assert!(ev < 1e-8, "{ev}");
     let off: Vec<DVec2> = pts.iter().map(|p| s.gradient(*p) + DVec2::X).collect();
@@ -620,4 +620,55 @@ fn from_values_estimates_the_vertex_data_with_the_precision_of_each_method() {
     assert!(e.contains("gradients"), "{e}");
     let scheme = Scheme::C1(EdgeRule::Data);
     assert!(CloughTocher::from_values(&tri, &vals, None, scheme, GradientMethod::Global).is_err());
+}
+
+/// Franke's function from values only at n = 400 random points plus the four corners, the
+/// maximum error on an 80 × 80 grid of [0, 1]²: the C² scheme (local cubic jets) beats the C¹
+/// scheme (global gradients, centroid-linear edges) both over the whole square and on
+/// [0.2, 0.8]², for three point sets. (With 100 or 200 points the one-sided estimates at hull
+/// vertices can still make C² worse than C¹ over the whole square; see docs/MATH.md.)
+#[test]
+fn franke_values_only_c2_beats_c1_at_400_points() {
+    let s = Source::Franke;
+    let n = 400usize;
+    for seed in [1u64, 2, 3] {
+        let pts = scattered(n + 4, seed);
+        let tri = Triangulation::delaunay(pts.clone()).unwrap();
+        let vals: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+        let err = |scheme| {
+            let (ct, _) =
+                CloughTocher::from_values(&tri, &vals, None, scheme, GradientMethod::Global)
+                    .unwrap();
+            let (mut max, mut inner) = (0.0f64, 0.0f64);
+            for i in 0..80 {
+                for j in 0..80 {
+                    let p = DVec2::new(i as f64 / 79.0, j as f64 / 79.0);
+                    let e = (ct.value(p).unwrap_or(f64::NAN) - s.value(p)).abs();
+                    max = max.max(e);
+                    if p.x > 0.2 && p.x < 0.8 && p.y > 0.2 && p.y < 0.8 {
+                        inner = inner.max(e);
+                    }
+                }
+            }
+            (max, inner)
+        };
+        let c1 = err(Scheme::C1(EdgeRule::CentroidLinear));
+        let c2 = err(Scheme::C2);
+        assert!(
+            c1.0.is_finite() && c2.0.is_finite(),
+            "seed {seed}: {c1:?} {c2:?}"
+        );
+        assert!(
+            c2.0 < c1.0,
+            "seed {seed}: C² max {} ≥ C¹ max {}",
+            c2.0,
+            c1.0
+        );
+        assert!(
+            c2.1 < c1.1,
+            "seed {seed}: C² interior {} ≥ C¹ interior {}",
+            c2.1,
+            c1.1
+        );
+    }
 }
