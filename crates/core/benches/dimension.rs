@@ -1,13 +1,19 @@
-//! Benchmark (not a test): the exact dimension of S_6^2 on a 50-triangle triangulation.
+//! Benchmark (not a test): the exact dimension of S_6^2 on a 50-triangle triangulation, and
+//! the rank modulo primes at real mesh sizes.
 //!
 //! Prints a table: the exact rank with small rational coordinates (k/64), the exact rank with
 //! the same points perturbed to binary floats taken exactly (long rationals), and the
 //! baseline measured in the same run — the numerical rank of the same conditions by an f64
-//! SVD (what the editor's projector pays once) — with the ratios to that baseline.
+//! SVD (what the editor's projector pays once) — with the ratios to that baseline. Then the
+//! modular rank (two random primes, [`SplineSpace::analyze_modular`]) against exact rational
+//! elimination ([`SplineSpace::analyze_rational`]) on S_5^1 over 100 triangles (both paths,
+//! same run, ratio), and S_5^1 over 2200 Delaunay triangles of random points k/1024
+//! (≈ 46 000 local ordinates, far above the reach of the rational path) through
+//! [`SplineSpace::analyze`], with its certainty and Schumaker's lower bound.
 //! Run: `cargo bench -p blossom --bench dimension`.
 
 use blossom::glam::DVec2;
-use blossom::triangle::dimension::{Projector, SplineSpace};
+use blossom::triangle::dimension::{Projector, SplineSpace, schumaker_lower_bound};
 use blossom::triangle::mesh::{Triangulation, delaunay_triangles};
 use num_rational::BigRational;
 use std::time::Instant;
@@ -59,6 +65,31 @@ fn mesh(triangles: usize, float_coords: bool) -> Triangulation {
             pts.pop();
         }
     }
+}
+
+/// Delaunay triangulation of random points with coordinates k/1024 in [0, 1]² (the corners
+/// first), with about `triangles` triangles (each interior point adds two).
+fn random_delaunay(triangles: usize) -> Triangulation {
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let mut pts: Vec<(u64, u64)> = vec![(0, 0), (1024, 0), (1024, 1024), (0, 1024)];
+    let mut seen: std::collections::HashSet<(u64, u64)> = pts.iter().copied().collect();
+    while pts.len() < 4 + (triangles - 2) / 2 {
+        let c = (next() % 1025, next() % 1025);
+        if seen.insert(c) {
+            pts.push(c);
+        }
+    }
+    let f: Vec<DVec2> = pts
+        .iter()
+        .map(|&(x, y)| DVec2::new(x as f64 / 1024.0, y as f64 / 1024.0))
+        .collect();
+    Triangulation::delaunay(f).expect("distinct points")
 }
 
 fn median<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
@@ -113,6 +144,64 @@ fn main() {
         t_float * 1e3,
         b.dimension,
         t_float / t_svd
+    );
+    // The modular rank against exact rational elimination on a case both can do.
+    let both = SplineSpace::new(random_delaunay(100), 5, 1).expect("valid space");
+    let (t_rat, ar) = median(runs, || both.analyze_rational());
+    let (t_mod, am) = median(runs, || both.analyze_modular(2));
+    println!(
+        "S_5^1 on {} triangles ({} local ordinates): exact rational {:.1} ms, modular (2 \
+         primes) {:.1} ms, ratio rational/modular {:.1}; dimensions {} and {} ({})",
+        both.mesh().triangles().len(),
+        both.mesh().triangles().len() * 21,
+        t_rat * 1e3,
+        t_mod * 1e3,
+        t_rat / t_mod,
+        ar.dimension,
+        am.dimension,
+        am.certainty.describe()
+    );
+    // Real mesh size: S_5^1 on 2200 triangles, through analyze (modular, two primes).
+    let big_mesh = random_delaunay(2200);
+    let lb = schumaker_lower_bound(&big_mesh, 5, 1);
+    let big = SplineSpace::new(big_mesh, 5, 1).expect("valid space");
+    let (t_big, ab) = median(runs.min(3), || big.analyze());
+    println!(
+        "S_5^1 on {} triangles ({} local ordinates, {} global, {} conditions): {:.2} s, \
+         dimension {} (Schumaker's lower bound {lb}), {}",
+        big.mesh().triangles().len(),
+        big.mesh().triangles().len() * 21,
+        ab.ordinates,
+        ab.conditions,
+        t_big,
+        ab.dimension,
+        ab.certainty.describe()
+    );
+    // Near the size limit: S_5^1 on 9500 triangles (≈ 199 500 local ordinates).
+    let huge = SplineSpace::new(random_delaunay(9500), 5, 1).expect("valid space");
+    let (t_huge, ah) = median(1, || huge.analyze());
+    println!(
+        "S_5^1 on {} triangles ({} local ordinates): {:.2} s, dimension {}, {}",
+        huge.mesh().triangles().len(),
+        huge.mesh().triangles().len() * 21,
+        t_huge,
+        ah.dimension,
+        ah.certainty.describe()
+    );
+    // Large smoothness: the Clough–Tocher split at n = 50, r = 49 (948 444 condition
+    // entries, near the entry limit of a million), through analyze.
+    let ct = SplineSpace::new(blossom::triangle::dimension::clough_tocher_split(), 50, 49)
+        .expect("valid space");
+    let (t_ct, act) = median(1, || ct.analyze());
+    println!(
+        "Clough–Tocher S_50^49 ({} global ordinates, {} conditions): {:.2} s, dimension {} \
+         (closed form {}), {}",
+        act.ordinates,
+        act.conditions,
+        t_ct,
+        act.dimension,
+        blossom::triangle::dimension::dim_clough_tocher(50, 49),
+        act.certainty.describe()
     );
     // The editor's case: a few hundred ordinates; build the projector once, then one
     // projection per mouse move with the dragged ordinate kept fixed.

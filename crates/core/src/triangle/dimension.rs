@@ -15,10 +15,31 @@
 //! barycentric coordinates of d with respect to (a, b, c). All conditions of all interior edges
 //! form one sparse system; the space S_n^r is its kernel.
 //!
-//! * [`SplineSpace::analyze`]: the **exact** rank of the system ([`super::exact`], rational
-//!   arithmetic on the exact vertex coordinates — a float is taken as the rational it is), the
-//!   dimension, and a minimal determining set (global ordinates that can be chosen freely; the
-//!   first triangle's ordinates come first).
+//! * [`SplineSpace::analyze`]: the rank of the system on the exact vertex coordinates (a
+//!   float is taken as the rational it is), the dimension, a minimal determining set (global
+//!   ordinates that can be chosen freely; the first triangle's ordinates among them), and how
+//!   the rank is known ([`Certainty`]).
+//!
+//! # Exactness
+//! * **Exact rational elimination** ([`super::exact`], [`SplineSpace::analyze_rational`]):
+//!   fraction-free elimination over ℚ, a proof; used up to [`RATIONAL_ORDINATES`] local
+//!   ordinates, whose cost grows fast with the size and with r.
+//! * **Rank modulo primes** ([`modular`], [`SplineSpace::analyze_modular`]): the same rows,
+//!   made integer and reduced modulo random primes p ∈ [2⁶¹, 2⁶²), in sparse elimination.
+//!   For every p, rank_p ≤ rank_ℚ, so `ordinates − max_p rank_p` is a proven **upper** bound
+//!   of the dimension. It is **exact** (a [`Certainty::Proven`]) when it meets a proven lower
+//!   bound: Schumaker's bound below (simply connected triangulations; by Hong 1991 it is
+//!   the dimension for n ≥ 3r + 2, so this is the rule on large generic meshes), or the rank
+//!   equal to the number of non-zero rows, or Hadamard's bound of the minors below a prime
+//!   used (which then divides no non-zero minor). Otherwise the rank is exact unless every
+//!   prime divides a fixed non-zero minor M; with `|M| ≤ 2^L` (Hadamard) at most ⌊L/61⌋
+//!   primes ≥ 2⁶¹ do, among more than 2⁵⁵ primes in the range, so k random primes all fail
+//!   with probability at most `(⌊L/61⌋ / 2⁵⁵)^k` ([`Certainty::Probabilistic`]; the module
+//!   [`modular`] has the details). Then, up to [`PROOF_ORDINATES`], exact rational
+//!   elimination is run after all, so every space of that size is proven.
+//! * A probabilistic answer can only be too *large* a dimension (a bad prime loses rank);
+//!   special positions such as Morgan–Scott, where the true dimension exceeds the generic
+//!   one, are never missed by it.
 //! * [`SplineSpace::projector`]: the least-change projection of arbitrary ordinates onto the
 //!   space in f64 (what the editor calls while the user drags an ordinate), optionally keeping
 //!   some ordinates fixed.
@@ -55,6 +76,8 @@
 //!   triangles: 36, not 37); at special positions (Morgan–Scott, n = 2, r = 1) the exact rank
 //!   exceeds both. [`DimensionReport`] shows all these numbers beside the exact dimension.
 
+pub mod modular;
+
 use super::exact::Echelon;
 use super::mesh::Triangulation;
 use super::{TrianglePatch, index, multi_indices, ordinate_count};
@@ -62,8 +85,11 @@ use crate::bernstein::check_degree;
 use crate::point::Point;
 use crate::{Error, Result};
 use glam::DVec2;
+use modular::ModRank;
+use num_bigint::BigInt;
+use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{FromPrimitive, Num};
+use num_traits::{FromPrimitive, Num, One, Zero};
 use std::ops::Neg;
 
 /// (n choose 2) for small integers, as i64 (0 for n < 2).
@@ -219,20 +245,166 @@ trait Scalar: Num + Clone + Neg<Output = Self> + FromPrimitive {}
 impl Scalar for f64 {}
 impl Scalar for BigRational {}
 
-/// The largest C^r system whose dimension is computed exactly: at most this many local
-/// ordinates, #triangles · (n+1)(n+2)/2 (the unknowns before C⁰ identification; the
-/// conditions are fewer).
+/// The largest number of entries of the C^r conditions whose rank is computed (see
+/// [`check_condition_size`]): the local ordinates bound the unknowns, but a condition of
+/// order k has (k+1)(k+2)/2 + 1 entries, so for large r the conditions outgrow them (the
+/// Clough–Tocher split at n = 100, r = 99 has 13.8 million for 15 453 local ordinates) and
+/// the elimination becomes dense: the split at n = 50, r = 49 (948 444 entries) takes about
+/// 8 s in the release build on a shared 2-core machine (`benches/dimension.rs`).
+pub const MAX_CONDITION_ENTRIES: usize = 1_000_000;
+
+/// The number of entries of the C^r conditions over `interior_edges` interior edges,
+/// `interior_edges · Σ_{k=1}^{r} (n−k+1)·((k+1)(k+2)/2 + 1)`, checked against
+/// [`MAX_CONDITION_ENTRIES`] ([`Error::TooLarge`] naming the edges, n and r).
+pub fn check_condition_size(interior_edges: usize, n: usize, r: usize) -> Result<usize> {
+    let per_edge = (1..=r.min(n)).try_fold(0usize, |acc, k| {
+        (n - k + 1)
+            .checked_mul((k + 1) * (k + 2) / 2 + 1)
+            .and_then(|e| acc.checked_add(e))
+    });
+    let entries = per_edge
+        .and_then(|e| e.checked_mul(interior_edges))
+        .unwrap_or(usize::MAX);
+    if entries > MAX_CONDITION_ENTRIES {
+        return Err(Error::too_large(
+            format!(
+                "dimension: {interior_edges} interior edge(s) with degree {n} and smoothness \
+                 {r} give C^r conditions whose number of entries"
+            ),
+            entries,
+            MAX_CONDITION_ENTRIES,
+        ));
+    }
+    Ok(entries)
+}
+
+/// The largest C^r system whose dimension is computed: at most this many local ordinates,
+/// #triangles · (n+1)(n+2)/2 (the unknowns before C⁰ identification; the conditions are
+/// fewer). The one home of this limit: `blossom dimension` and the editor's dimension panel
+/// both check it with [`check_exact_size`] (through [`SplineSpace::exact_report`]).
 ///
-/// The exact rank ([`SplineSpace::analyze`]) is fraction-free Gaussian elimination on big
-/// integers that grow with every elimination step, so the cost grows much faster than the
-/// system, and most with the smoothness r. Measured with the debug build on a shared 2-core
-/// machine (load ≈ 8): the 3-triangle Clough–Tocher split with r = n − 1 takes 1.0 s at n = 20,
-/// 6.3 s at n = 30 and 11.8 s at n = 34 (1890 local ordinates); 72 triangles of degree 5
-/// (1512) take 4.0 s with r = 4 and 0.08 s with r = 2; 18 triangles of degree 11, r = 9
-/// (1404) 9.6 s. Extrapolated, the worst accepted input stays under about a minute. The one
-/// home of this limit: `blossom dimension` and the editor's dimension panel both check it
-/// with [`check_exact_size`] (through [`SplineSpace::exact_report`]).
-pub const MAX_EXACT_ORDINATES: usize = 3_000;
+/// Above [`RATIONAL_ORDINATES`] the rank is computed modulo word-size primes ([`modular`]);
+/// sparse elimination in a nested-dissection order keeps the cost low on meshes: S₅¹ on
+/// 2194 Delaunay triangles (46 074 local ordinates) takes about 0.2 s in the release build
+/// (`benches/dimension.rs`). Large smoothness is limited by [`MAX_CONDITION_ENTRIES`].
+pub const MAX_EXACT_ORDINATES: usize = 200_000;
+
+/// Up to this many local ordinates [`SplineSpace::analyze`] uses exact rational elimination
+/// (a proof, and the exact [`Analysis::spline_from_free`]) without trying primes first.
+pub const RATIONAL_ORDINATES: usize = 1_000;
+
+/// Up to this many local ordinates [`SplineSpace::analyze`] falls back on exact rational
+/// elimination when the modular rank is not proven by a lower bound (the former limit of
+/// the exact path: at most about a minute in a debug build, most with large r).
+pub const PROOF_ORDINATES: usize = 3_000;
+
+/// The number of random primes [`SplineSpace::analyze`] uses above [`RATIONAL_ORDINATES`].
+pub const PRIMES: usize = 2;
+
+/// Why a modular rank is known to be the rational rank.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProofReason {
+    /// The rank mod p equals the number of non-zero rows, the largest the rank can be.
+    RowsIndependent,
+    /// ordinates − rank mod p (an upper bound of the dimension) equals Schumaker's lower
+    /// bound (simply connected triangulations).
+    SchumakerLowerBound,
+    /// Hadamard's bound of the minors is below one of the primes, which therefore divides
+    /// no non-zero minor.
+    HadamardBound,
+}
+
+/// How the rank (hence the dimension) of an [`Analysis`] is known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Certainty {
+    /// Fraction-free elimination over ℚ: a proof.
+    ExactRational,
+    /// The rank modulo `primes` primes, proven equal to the rational rank by `reason`.
+    Proven {
+        /// How many primes were used.
+        primes: usize,
+        /// The proof.
+        reason: ProofReason,
+    },
+    /// The largest rank modulo `primes` independent random primes in [2⁶¹, 2⁶²): it is never
+    /// above the rational rank (the dimension never below the truth), and it is the rational
+    /// rank with probability at least 1 − 2^`log2_failure` (see [`modular`]).
+    Probabilistic {
+        /// How many primes were used.
+        primes: usize,
+        /// log₂ of the bound on the failure probability (≤ 0).
+        log2_failure: f64,
+    },
+    /// The largest rank modulo chosen (not random) primes: a lower bound of the rational
+    /// rank, so the dimension is an upper bound, without a probability.
+    RankLowerBound {
+        /// How many primes were used.
+        primes: usize,
+    },
+}
+
+impl Certainty {
+    /// Whether the dimension is proven exact.
+    pub fn is_proof(&self) -> bool {
+        matches!(self, Certainty::ExactRational | Certainty::Proven { .. })
+    }
+
+    /// A short name: "exact rational elimination", "modular rank, proven",
+    /// "modular rank, probabilistic" or "modular rank, upper bound of the dimension".
+    pub fn method(&self) -> &'static str {
+        match self {
+            Certainty::ExactRational => "exact rational elimination",
+            Certainty::Proven { .. } => "modular rank, proven",
+            Certainty::Probabilistic { .. } => "modular rank, probabilistic",
+            Certainty::RankLowerBound { .. } => "modular rank, upper bound of the dimension",
+        }
+    }
+
+    /// log₂ of the bound on the probability that the dimension is wrong (−∞ for a proof,
+    /// `None` when no probability is known).
+    pub fn failure_log2(&self) -> Option<f64> {
+        match self {
+            Certainty::ExactRational | Certainty::Proven { .. } => Some(f64::NEG_INFINITY),
+            Certainty::Probabilistic { log2_failure, .. } => Some(*log2_failure),
+            Certainty::RankLowerBound { .. } => None,
+        }
+    }
+
+    /// The statement, in words.
+    pub fn describe(&self) -> String {
+        let pl = |k: usize| if k == 1 { "prime" } else { "primes" };
+        match *self {
+            Certainty::ExactRational => "proof: exact rational elimination".into(),
+            Certainty::Proven { primes, reason } => {
+                let why = match reason {
+                    ProofReason::RowsIndependent => {
+                        "all conditions are independent modulo a prime, so over the rationals"
+                    }
+                    ProofReason::SchumakerLowerBound => {
+                        "the modular rank gives dim ≤ d and Schumaker's lower bound dim ≥ d"
+                    }
+                    ProofReason::HadamardBound => {
+                        "Hadamard's bound of the minors is below the primes, none can divide one"
+                    }
+                };
+                format!("proof: rank modulo {primes} {} ({why})", pl(primes))
+            }
+            Certainty::Probabilistic {
+                primes,
+                log2_failure,
+            } => format!(
+                "exact with probability ≥ 1 − 2^{:.0} (rank modulo {primes} random {} in \
+                 [2^61, 2^62)); the dimension is never below the true one",
+                log2_failure.ceil(),
+                pl(primes)
+            ),
+            Certainty::RankLowerBound { primes } => format!(
+                "upper bound of the dimension (rank modulo {primes} chosen {}, not proven)",
+                pl(primes)
+            ),
+        }
+    }
+}
 
 /// Checks, before any work, that the exact dimension of degree-n splines over `triangles`
 /// triangles is within [`MAX_EXACT_ORDINATES`]; returns the number of local ordinates
@@ -271,27 +443,42 @@ pub struct SplineSpace {
     discovery: Vec<usize>,
 }
 
-/// Exact analysis of a spline space.
+/// Analysis of a spline space: rank, dimension, determining set and how they are known.
 #[derive(Debug, Clone)]
 pub struct Analysis {
     /// Global ordinates (unknowns of the C^r system).
     pub ordinates: usize,
     /// Number of C^r conditions (rows).
     pub conditions: usize,
-    /// Exact rank of the conditions.
+    /// Rank of the conditions: proven or exact with the probability [`Analysis::certainty`]
+    /// states, and never above the rational rank.
     pub rank: usize,
     /// dim S_n^r = ordinates − rank.
     pub dimension: usize,
     /// A minimal determining set: global ordinates (increasing in discovery order) whose
-    /// values can be chosen freely and determine the spline.
+    /// values can be chosen freely and determine the spline; the first triangle's ordinates
+    /// are among them. From the modular rank it is a determining set mod p, and one over ℚ
+    /// whenever the rank is the rational rank.
     pub determining_set: Vec<usize>,
-    echelon: Echelon,
+    /// How the rank is known.
+    pub certainty: Certainty,
+    /// The exact echelon form (exact rational elimination only).
+    echelon: Option<Echelon>,
     col_of: Vec<usize>,
 }
 
 impl Analysis {
-    /// The exact spline (global ordinates) with the given values on the determining set.
+    /// The exact spline (global ordinates) with the given values on the determining set; an
+    /// error for an analysis without the exact echelon form (the modular rank).
     pub fn spline_from_free(&self, values: &[BigRational]) -> Result<Vec<BigRational>> {
+        let Some(echelon) = &self.echelon else {
+            return Err(Error::Invalid(format!(
+                "an exact spline from the determining set needs exact rational elimination; \
+                 this analysis ({} ordinates) is a {}",
+                self.ordinates,
+                self.certainty.method()
+            )));
+        };
         if values.len() != self.determining_set.len() {
             return Err(Error::count(
                 "values on the determining set",
@@ -303,7 +490,7 @@ impl Analysis {
         // discovery order.
         let len = values.len();
         let by_col: Vec<BigRational> = (0..len).map(|pos| values[len - 1 - pos].clone()).collect();
-        let x = self.echelon.kernel_vector(&by_col);
+        let x = echelon.kernel_vector(&by_col);
         Ok(self.col_of.iter().map(|&c| x[c].clone()).collect())
     }
 }
@@ -492,6 +679,168 @@ impl SplineSpace {
             .collect())
     }
 
+    /// The global id of the ordinate of triangle t with exponents (ea at a, eb at b, ex at
+    /// its third vertex), for the edge ab.
+    fn edge_gid(&self, t: usize, a: usize, b: usize, ea: usize, eb: usize, ex: usize) -> usize {
+        let tri = self.mesh.triangles()[t];
+        let mut ex3 = [0usize; 3];
+        for m in 0..3 {
+            ex3[m] = if tri[m] == a {
+                ea
+            } else if tri[m] == b {
+                eb
+            } else {
+                ex
+            };
+        }
+        self.tri_ids[t][index(self.n, ex3[1], ex3[2])]
+    }
+
+    /// Per interior edge (in edge order), the integers `[A, A1, A2, A3]` of its conditions:
+    /// u0 = (A1, A2, A3)/A are the barycentric coordinates of the right triangle's third
+    /// vertex d with respect to the left one (a, b, c), A = 2·area(a, b, c) and A_m the same
+    /// with d in place of the m-th vertex, all four scaled by one rational to coprime
+    /// integers.
+    fn edge_data(&self) -> Vec<[BigInt; 4]> {
+        let area2 = |p: &[BigRational; 2], q: &[BigRational; 2], s: &[BigRational; 2]| {
+            (&q[0] - &p[0]) * (&s[1] - &p[1]) - (&q[1] - &p[1]) * (&s[0] - &p[0])
+        };
+        let pts: Vec<[BigRational; 2]> = (0..self.mesh.points().len())
+            .map(|v| self.mesh.exact_point(v))
+            .collect();
+        let mut out = Vec::new();
+        for e in self.mesh.edges() {
+            let Some(right) = e.right else { continue };
+            let left = e.left;
+            let third = |t: usize| {
+                self.mesh.triangles()[t]
+                    .iter()
+                    .copied()
+                    .find(|&v| v != e.a && v != e.b)
+                    .unwrap_or(0)
+            };
+            let (pa, pb, pc, pd) = (&pts[e.a], &pts[e.b], &pts[third(left)], &pts[third(right)]);
+            let q = [
+                area2(pa, pb, pc),
+                area2(pd, pb, pc),
+                area2(pa, pd, pc),
+                area2(pa, pb, pd),
+            ];
+            let lcm = q.iter().fold(BigInt::one(), |acc, x| acc.lcm(x.denom()));
+            let mut ints = q.map(|x| x.numer() * (&lcm / x.denom()));
+            let g = ints.iter().fold(BigInt::zero(), |acc, x| acc.gcd(x));
+            if !g.is_zero() && !g.is_one() {
+                for x in ints.iter_mut() {
+                    *x /= &g;
+                }
+            }
+            out.push(ints);
+        }
+        out
+    }
+
+    /// The columns (global ordinates) of every C^r condition, in the order of
+    /// [`Self::conditions_exact`] (structural: all (k+1)(k+2)/2 + 1 entries).
+    fn condition_columns(&self) -> Vec<Vec<usize>> {
+        let (n, r) = (self.n, self.r);
+        let mut rows = Vec::new();
+        for e in self.mesh.edges() {
+            let Some(right) = e.right else { continue };
+            let (a, b, left) = (e.a, e.b, e.left);
+            for k in 1..=r {
+                for j in 0..=n - k {
+                    let i = n - k - j;
+                    let mut row = vec![self.edge_gid(right, a, b, i, j, k)];
+                    for l3 in 0..=k {
+                        for l2 in 0..=k - l3 {
+                            let l1 = k - l2 - l3;
+                            row.push(self.edge_gid(left, a, b, i + l1, j + l2, l3));
+                        }
+                    }
+                    rows.push(row);
+                }
+            }
+        }
+        rows
+    }
+
+    /// The C^r conditions modulo the prime of `field`, each row multiplied by A^k (integer
+    /// rows of the same span, see [`Self::edge_data`]): the right triangle's entry is A^k,
+    /// the left one's −k!/(l1! l2! l3!) · A1^l1 A2^l2 A3^l3, in the column order of
+    /// `columns` ([`Self::condition_columns`]).
+    fn conditions_modular(
+        &self,
+        edges: &[[BigInt; 4]],
+        columns: &[Vec<usize>],
+        f: &modular::Field,
+    ) -> Vec<modular::ModRow> {
+        let (n, r) = (self.n, self.r);
+        let one = f.from_u64(1);
+        let mut fact = vec![one; r + 1];
+        for k in 1..=r {
+            fact[k] = f.mul(fact[k - 1], f.from_u64(k as u64));
+        }
+        // p > 2⁶¹ > r: the factorials are invertible.
+        let ifact: Vec<u64> = fact.iter().map(|&x| f.inv(x).unwrap_or(0)).collect();
+        let mut out = Vec::with_capacity(columns.len());
+        let mut cols = columns.iter();
+        for ints in edges {
+            let res = ints.each_ref().map(|x| f.from_bigint(x));
+            let pw: Vec<Vec<u64>> = res
+                .iter()
+                .map(|&x| {
+                    let mut v = vec![one; r + 1];
+                    for p in 1..=r {
+                        v[p] = f.mul(v[p - 1], x);
+                    }
+                    v
+                })
+                .collect();
+            for k in 1..=r {
+                for _ in 0..=n - k {
+                    let Some(c) = cols.next() else {
+                        return out;
+                    };
+                    let mut vals = Vec::with_capacity(c.len());
+                    vals.push(pw[0][k]);
+                    for l3 in 0..=k {
+                        for l2 in 0..=k - l3 {
+                            let l1 = k - l2 - l3;
+                            let m = f.mul(f.mul(fact[k], ifact[l1]), f.mul(ifact[l2], ifact[l3]));
+                            let v = f.mul(m, f.mul(pw[1][l1], f.mul(pw[2][l2], pw[3][l3])));
+                            vals.push(f.sub(0, v));
+                        }
+                    }
+                    out.push(modular::ModRow {
+                        cols: c.clone(),
+                        vals,
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// An upper bound L of Σ_rows log₂ ‖row‖₂ for the integer rows of
+    /// [`Self::conditions_modular`]: a row of order k has 1 + (k+1)(k+2)/2 entries, each at
+    /// most max(|A|^k, 3^k · max_m |A_m|^k) in absolute value (the multinomials of order k
+    /// sum to 3^k).
+    fn log2_hadamard(&self, edges: &[[BigInt; 4]]) -> f64 {
+        let (n, r) = (self.n, self.r);
+        let mut total = 0.0;
+        for ints in edges {
+            let ba = ints[0].bits() as f64;
+            let bm = ints[1..].iter().map(|x| x.bits()).max().unwrap_or(0) as f64;
+            let per = ba.max(3f64.log2() + bm);
+            for k in 1..=r {
+                let len = 1 + (k + 1) * (k + 2) / 2;
+                total += (n - k + 1) as f64 * (0.5 * (len as f64).log2() + k as f64 * per);
+            }
+        }
+        // Slack for the rounding of the f64 sums.
+        total * (1.0 + 1e-12) + 1e-6
+    }
+
     fn conditions<F: Scalar>(&self, coord: impl Fn(usize) -> [F; 2]) -> Vec<Vec<(usize, F)>> {
         let (n, r) = (self.n, self.r);
         let mut rows = Vec::new();
@@ -594,8 +943,33 @@ impl SplineSpace {
         self.conditions(|v| [p[v].x, p[v].y])
     }
 
-    /// The exact rank, dimension and a minimal determining set.
+    /// The exact rank, dimension and a minimal determining set, with how the rank is known
+    /// ([`Certainty`]): exact rational elimination up to [`RATIONAL_ORDINATES`] local
+    /// ordinates; above, the rank modulo [`PRIMES`] random primes ([`Self::analyze_modular`]),
+    /// which is a proof when it meets a lower bound of the dimension; when it does not and
+    /// the space has at most [`PROOF_ORDINATES`] local ordinates, exact rational elimination
+    /// after all. No size check: see [`Self::exact_report`].
     pub fn analyze(&self) -> Analysis {
+        let local = self.local_ordinates();
+        if local <= RATIONAL_ORDINATES {
+            return self.analyze_rational();
+        }
+        let m = self.analyze_modular(PRIMES);
+        if m.certainty.is_proof() || local > PROOF_ORDINATES {
+            m
+        } else {
+            self.analyze_rational()
+        }
+    }
+
+    /// #triangles · (n+1)(n+2)/2, the size that [`check_exact_size`] limits.
+    fn local_ordinates(&self) -> usize {
+        self.mesh.triangles().len() * ordinate_count(self.n)
+    }
+
+    /// The exact analysis by fraction-free rational elimination ([`super::exact`]), whatever
+    /// the size; [`Certainty::ExactRational`].
+    pub fn analyze_rational(&self) -> Analysis {
         // Column of each global ordinate: reverse discovery order, so that pivots (determined
         // ordinates) are taken late in the discovery and the first triangles stay free.
         let mut col_of = vec![0usize; self.count];
@@ -621,9 +995,115 @@ impl SplineSpace {
             rank: ech.rank(),
             dimension: self.count - ech.rank(),
             determining_set,
-            echelon: ech,
+            certainty: Certainty::ExactRational,
+            echelon: Some(ech),
             col_of,
         }
+    }
+
+    /// The analysis from the rank modulo `primes` (at least 1) primes drawn at random among
+    /// the primes in [2⁶¹, 2⁶²) ([`modular`]), whatever the size.
+    pub fn analyze_modular(&self, primes: usize) -> Analysis {
+        let ps: Vec<u64> = (0..primes.max(1))
+            .map(|_| modular::random_prime())
+            .collect();
+        self.modular_analysis(&ps, true)
+            .expect("random_prime gives primes in range")
+    }
+
+    /// [`Self::analyze_modular`] with given primes (reproducible; each must be an odd prime
+    /// below 2⁶², else an error naming it). The failure probability of [`Certainty`] assumes
+    /// random primes; with chosen ones the certainty says only that the result is a
+    /// lower bound of the rank, unless a lower bound of the dimension proves it.
+    pub fn analyze_modular_with_primes(&self, primes: &[u64]) -> Result<Analysis> {
+        if primes.is_empty() {
+            return Err(Error::Invalid(
+                "modular rank: at least one prime is needed".into(),
+            ));
+        }
+        self.modular_analysis(primes, false)
+    }
+
+    fn modular_analysis(&self, primes: &[u64], random: bool) -> Result<Analysis> {
+        let fields = modular::fields(primes).map_err(|p| {
+            Error::Invalid(format!(
+                "modular rank: {p} is not an odd prime below 2^62 (primes {primes:?})"
+            ))
+        })?;
+        let edges = self.edge_data();
+        let columns = self.condition_columns();
+        let abs: Vec<[f64; 2]> = self.abscissae().iter().map(|p| [p.x, p.y]).collect();
+        let last: Vec<usize> = self
+            .tri_ids
+            .first()
+            .map(|ids| {
+                let mut v = ids.clone();
+                v.sort_unstable();
+                v.dedup();
+                v
+            })
+            .unwrap_or_default();
+        let order = modular::dissection_order(&abs, &columns, &last);
+        let results = modular::eliminate_many(&fields, self.count, &order, |f| {
+            self.conditions_modular(&edges, &columns, f)
+        });
+        // rank_p ≤ rank over ℚ for every p: the largest is the best lower bound.
+        let best = results
+            .iter()
+            .max_by_key(|m| m.rank)
+            .cloned()
+            .unwrap_or(ModRank {
+                prime: 0,
+                rank: 0,
+                free_columns: (0..self.count).collect(),
+            });
+        let dimension = self.count - best.rank;
+        let k = primes.len();
+        let schumaker = Topology::of(&self.mesh)
+            .simply_connected()
+            .then(|| schumaker_lower_bound(&self.mesh, self.n, self.r));
+        let log2_h = self.log2_hadamard(&edges);
+        // Every row is non-zero over ℚ (its entry of the right triangle is A^k ≠ 0).
+        let certainty = if best.rank == columns.len() {
+            Certainty::Proven {
+                primes: k,
+                reason: ProofReason::RowsIndependent,
+            }
+        } else if schumaker == Some(dimension as i64) {
+            Certainty::Proven {
+                primes: k,
+                reason: ProofReason::SchumakerLowerBound,
+            }
+        } else if log2_h < fields.iter().map(|f| f.floor_log2()).max().unwrap_or(0) as f64 {
+            // |M| ≤ 2^L < 2^⌊log₂ p⌋ ≤ p: p cannot divide a non-zero minor.
+            Certainty::Proven {
+                primes: k,
+                reason: ProofReason::HadamardBound,
+            }
+        } else if random {
+            Certainty::Probabilistic {
+                primes: k,
+                log2_failure: modular::failure_log2(log2_h, k),
+            }
+        } else {
+            Certainty::RankLowerBound { primes: k }
+        };
+        let mut disc_pos = vec![0usize; self.count];
+        for (pos, &id) in self.discovery.iter().enumerate() {
+            disc_pos[id] = pos;
+        }
+        let mut determining_set = best.free_columns;
+        determining_set.sort_unstable_by_key(|&id| disc_pos[id]);
+        Ok(Analysis {
+            ordinates: self.count,
+            conditions: columns.len(),
+            rank: best.rank,
+            dimension,
+            determining_set,
+            certainty,
+            echelon: None,
+            col_of: Vec::new(),
+        })
     }
 
     /// The least-change projector onto the space (f64; see [`Projector`]). The numerical rank
@@ -638,10 +1118,13 @@ impl SplineSpace {
         DimensionReport::new(&self.mesh, self.n, self.r, a)
     }
 
-    /// [`Self::report`] after [`check_exact_size`]: the exact dimension of a space within
-    /// [`MAX_EXACT_ORDINATES`], else the size error (before any elimination).
+    /// [`Self::report`] after [`check_exact_size`] and [`check_condition_size`]: the dimension
+    /// of a space within [`MAX_EXACT_ORDINATES`] and [`MAX_CONDITION_ENTRIES`] (with its
+    /// [`Certainty`]), else the size error (before the conditions are built).
     pub fn exact_report(&self) -> Result<DimensionReport> {
         check_exact_size(self.mesh.triangles().len(), self.n)?;
+        let interior = self.mesh.edges().iter().filter(|e| e.is_interior()).count();
+        check_condition_size(interior, self.n, self.r)?;
         Ok(self.report())
     }
 }
@@ -721,6 +1204,11 @@ impl DimensionReport {
     pub fn dimension(&self) -> usize {
         self.analysis.dimension
     }
+
+    /// How the dimension is known (proof or probability).
+    pub fn certainty(&self) -> &Certainty {
+        &self.analysis.certainty
+    }
 }
 
 /// One row of the Clough–Tocher table: the exact dimension of τ_n^r beside the formulas.
@@ -765,7 +1253,7 @@ pub fn ct_table(max_n: usize) -> Vec<CtRow> {
             out.push(CtRow {
                 n,
                 r,
-                exact: sp.analyze().dimension,
+                exact: sp.analyze_rational().dimension,
                 closed_form: dim_clough_tocher(n, r),
                 printed: rho_printed(n, r).map(|p| bar(n as i64 + 1) + p),
             });

@@ -66,90 +66,33 @@ fn closed_form_on_clough_tocher_up_to_10() {
     }
 }
 
+/// The printed Theorem 6 against the proven closed form on the Clough–Tocher split, for
+/// 1 ≤ r ≤ n ≤ 10 (the statement of the module documentation and docs/MATH.md): they agree
+/// exactly when r ≤ 2 or r ≥ n − 1; in the 21 other cases the printed reading is too large,
+/// e.g. (n, r) = (5, 3): 22 instead of 21.
 #[test]
-#[ignore = "exploration: prints the tables quoted in the report"]
-fn print_tables() {
-    for row in ct_table(10) {
-        if row.printed.is_some() && row.printed != Some(row.closed_form) {
-            println!(
-                "CT n={} r={} exact={} printed={:?}",
-                row.n, row.r, row.exact, row.printed
+fn printed_theorem6_is_too_large_in_21_cases_up_to_10() {
+    let mut wrong = Vec::new();
+    for row in ct_table(10).into_iter().filter(|r| r.r >= 1) {
+        let Some(printed) = row.printed else { continue };
+        if printed != row.closed_form {
+            assert!(
+                printed > row.closed_form,
+                "n={} r={}: printed is smaller",
+                row.n,
+                row.r
             );
+            assert!(row.r > 2 && row.r + 1 < row.n, "n={} r={}", row.n, row.r);
+            wrong.push((row.n, row.r, printed, row.closed_form));
+        } else {
+            assert_eq!(row.exact as i64, printed);
         }
     }
-    let m = random_mesh();
-    for n in 1..=7 {
-        for r in 1..n {
-            let rep = SplineSpace::new(m.clone(), n, r).unwrap().report();
-            if Some(rep.dimension() as i64) != rep.farin
-                || rep.lower_bound != Some(rep.dimension() as i64)
-            {
-                println!(
-                    "grid n={n} r={r} exact={} farin={:?} printed={:?} lb={:?} slopes={:?}",
-                    rep.dimension(),
-                    rep.farin,
-                    rep.farin_printed,
-                    rep.lower_bound,
-                    rep.topology.slopes
-                );
-            }
-        }
-    }
-    let ms = morgan_scott(true);
-    let ring = Triangulation::new_exact(
-        (0..6).map(|v| ms.exact_point(v)).collect(),
-        ms.triangles()[..6].to_vec(),
-    )
-    .unwrap();
-    for n in 1..=6 {
-        for r in 0..n {
-            let rep = SplineSpace::new(ring.clone(), n, r).unwrap().report();
-            println!(
-                "trihole n={n} r={r} exact={} farin={:?} ({}) printed={:?} lb={:?}",
-                rep.dimension(),
-                rep.farin,
-                rep.farin_formula,
-                rep.farin_printed,
-                rep.lower_bound
-            );
-        }
-    }
-    // An annulus: a square with a square hole.
-    let m = exact_mesh(
-        &[
-            (0, 0, 1),
-            (6, 0, 1),
-            (6, 6, 1),
-            (0, 6, 1),
-            (2, 2, 1),
-            (4, 2, 1),
-            (4, 4, 1),
-            (2, 4, 1),
-        ],
-        vec![
-            [0, 1, 5],
-            [0, 5, 4],
-            [1, 2, 6],
-            [1, 6, 5],
-            [2, 3, 7],
-            [2, 7, 6],
-            [3, 0, 4],
-            [3, 4, 7],
-        ],
+    assert_eq!(wrong.len(), 21, "{wrong:?}");
+    assert!(
+        wrong.iter().any(|w| w.0 == 5 && w.1 == 3 && w.2 - w.3 == 1),
+        "{wrong:?}"
     );
-    for n in 1..=6 {
-        for r in 0..n {
-            let rep = SplineSpace::new(m.clone(), n, r).unwrap().report();
-            println!(
-                "annulus n={n} r={r} exact={} farin={:?} ({}) printed={:?} lb={:?}",
-                rep.dimension(),
-                rep.farin,
-                rep.farin_formula,
-                rep.farin_printed,
-                rep.lower_bound
-            );
-        }
-    }
 }
 
 #[test]
@@ -542,15 +485,17 @@ fn bad_spaces_are_errors() {
 
 #[test]
 fn the_exact_size_limit_names_the_size_and_is_checked_before_any_work() {
-    // 76·77/2 = 2926 local ordinates on one triangle: accepted; 78·79/2 = 3081: refused.
+    // 632·633/2 = 200 028 local ordinates on one triangle: refused; 631·632/2 = 199 396 and
+    // 76·77/2 = 2926: accepted.
     assert_eq!(check_exact_size(1, 75).unwrap(), 2926);
-    let e = check_exact_size(1, 77).unwrap_err();
+    assert_eq!(check_exact_size(1, 630).unwrap(), 199_396);
+    let e = check_exact_size(1, 631).unwrap_err();
     assert!(
         matches!(
             e,
             Error::TooLarge {
-                got: 3081,
-                limit: 3000,
+                got: 200_028,
+                limit: 200_000,
                 ..
             }
         ),
@@ -558,15 +503,15 @@ fn the_exact_size_limit_names_the_size_and_is_checked_before_any_work() {
     );
     let msg = e.to_string();
     assert!(
-        msg.contains("1 triangle(s) of degree 77")
-            && msg.contains("local ordinates 3081 exceeds the limit 3000"),
+        msg.contains("1 triangle(s) of degree 631")
+            && msg.contains("local ordinates 200028 exceeds the limit 200000"),
         "{msg}"
     );
-    // Many small triangles count too (301 · 10 = 3010); an absurd degree is the degree limit
-    // (no overflow in the count).
-    let e = check_exact_size(301, 3).unwrap_err().to_string();
+    // Many small triangles count too (20 001 · 10 = 200 010); an absurd degree is the degree
+    // limit (no overflow in the count).
+    let e = check_exact_size(20_001, 3).unwrap_err().to_string();
     assert!(
-        e.contains("301 triangle(s) of degree 3") && e.contains("3010"),
+        e.contains("20001 triangle(s) of degree 3") && e.contains("200010"),
         "{e}"
     );
     let e = check_exact_size(usize::MAX, 5000).unwrap_err().to_string();
@@ -579,7 +524,314 @@ fn the_exact_size_limit_names_the_size_and_is_checked_before_any_work() {
     // exact_report checks first: the Clough–Tocher cell at n = 6 is within the limit.
     let ct = SplineSpace::new(clough_tocher_split(), 6, 2).unwrap();
     assert_eq!(ct.exact_report().unwrap().dimension(), 37);
-    let big = SplineSpace::new(clough_tocher_split(), 44, 1).unwrap(); // 3 · 1035 = 3105
+    // 3 · 367·368/2 = 202 584: refused at once (an elimination of this size would take
+    // minutes and the test runs in milliseconds).
+    let big = SplineSpace::new(clough_tocher_split(), 366, 365).unwrap();
     let e = big.exact_report().unwrap_err().to_string();
-    assert!(e.contains("3105 exceeds the limit 3000"), "{e}");
+    assert!(e.contains("202584 exceeds the limit 200000"), "{e}");
+}
+
+#[test]
+fn the_condition_size_limit_names_edges_degree_and_smoothness() {
+    // By hand: r = 1 has n rows of 4 entries per interior edge; the Clough–Tocher split
+    // (3 interior edges) at n = 100, r = 99: 3 · Σ_{k=1}^{99} (101 − k)((k+1)(k+2)/2 + 1)
+    // = 13 793 769 (summed outside the code).
+    assert_eq!(check_condition_size(2950, 5, 1).unwrap(), 2950 * 20);
+    assert_eq!(check_condition_size(7, 5, 0).unwrap(), 0);
+    let e = check_condition_size(3, 100, 99).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::TooLarge {
+                got: 13_793_769,
+                limit: 1_000_000,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string()
+            .contains("3 interior edge(s) with degree 100 and smoothness 99"),
+        "{e}"
+    );
+    assert!(check_condition_size(usize::MAX, 3, 2).is_err());
+    // exact_report refuses it before building the conditions; r = 1 on the same cell is
+    // fine (15 453 local ordinates).
+    let sp = SplineSpace::new(clough_tocher_split(), 100, 99).unwrap();
+    assert!(
+        sp.exact_report()
+            .unwrap_err()
+            .to_string()
+            .contains("13793769 exceeds the limit 1000000")
+    );
+    let sp = SplineSpace::new(clough_tocher_split(), 100, 1).unwrap();
+    let rep = sp.exact_report().unwrap();
+    assert_eq!(rep.dimension() as i64, dim_clough_tocher(100, 1));
+    assert!(rep.certainty().is_proof());
+}
+
+/// Whether `set` determines the splines of `sp`: the conditions together with the unit rows
+/// of `set` have full rank (independent exact rank), and `set` has `dim` elements.
+fn determines(sp: &SplineSpace, set: &[usize], dim: usize) -> bool {
+    let mut rows = sp.conditions_exact();
+    for &id in set {
+        rows.push(vec![(id, q(1, 1))]);
+    }
+    set.len() == dim
+        && crate::triangle::exact::rank(&rows, sp.ordinate_count()) == sp.ordinate_count()
+}
+
+fn test_meshes() -> Vec<(&'static str, Triangulation)> {
+    let star5 = exact_mesh(
+        &[
+            (0, 0, 1),
+            (5, 0, 1),
+            (2, 4, 1),
+            (-3, 3, 1),
+            (-4, -2, 1),
+            (1, -5, 1),
+        ],
+        vec![[0, 1, 2], [0, 2, 3], [0, 3, 4], [0, 4, 5], [0, 5, 1]],
+    );
+    vec![
+        ("clough-tocher", clough_tocher_split()),
+        ("star of four", star_of_four()),
+        ("star of five", star5),
+        ("annulus", annulus()),
+        ("morgan-scott symmetric", morgan_scott(false)),
+        ("morgan-scott perturbed", morgan_scott(true)),
+        ("jittered grid", random_mesh()),
+    ]
+}
+
+#[test]
+fn modular_rank_agrees_with_exact_rational_elimination_on_every_test_mesh() {
+    // Two fixed primes (reproducible) and two random ones.
+    let fixed = [(1u64 << 61) - 1, (1u64 << 62) - 57];
+    for (name, m) in test_meshes() {
+        for n in 1..=5 {
+            for r in 0..n.min(4) {
+                let sp = SplineSpace::new(m.clone(), n, r).unwrap();
+                let exact = sp.analyze_rational();
+                assert_eq!(exact.certainty, Certainty::ExactRational);
+                let with_fixed = sp.analyze_modular_with_primes(&fixed).unwrap();
+                assert!(
+                    determines(&sp, &with_fixed.determining_set, exact.dimension),
+                    "{name} n={n} r={r}"
+                );
+                for a in [with_fixed, sp.analyze_modular(2)] {
+                    assert_eq!(a.rank, exact.rank, "{name} n={n} r={r}");
+                    assert_eq!(a.dimension, exact.dimension, "{name} n={n} r={r}");
+                    assert_eq!(a.conditions, exact.conditions);
+                    assert_eq!(a.determining_set.len(), a.dimension);
+                    for id in sp.triangle_ordinates(0) {
+                        assert!(a.determining_set.contains(id), "{name} n={n} r={r}");
+                    }
+                    assert!(a.spline_from_free(&[]).is_err());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn special_positions_are_never_misreported_by_the_modular_path() {
+    // Morgan–Scott: 7, not the generic 6; the lower bound (6) cannot prove it, so the answer
+    // is probabilistic, and never below the truth.
+    let sp = SplineSpace::new(morgan_scott(false), 2, 1).unwrap();
+    for _ in 0..5 {
+        let a = sp.analyze_modular(1);
+        assert_eq!(a.dimension, 7);
+        assert!(
+            !matches!(
+                a.certainty,
+                Certainty::Proven {
+                    reason: ProofReason::SchumakerLowerBound,
+                    ..
+                }
+            ),
+            "{:?}",
+            a.certainty
+        );
+    }
+    let a = sp.analyze_modular(2);
+    match a.certainty {
+        Certainty::Probabilistic {
+            primes,
+            log2_failure,
+        } => {
+            assert_eq!(primes, 2);
+            assert!(log2_failure < -64.0, "{log2_failure}");
+        }
+        Certainty::Proven {
+            reason: ProofReason::HadamardBound,
+            ..
+        } => {}
+        c => panic!("{c:?}"),
+    }
+    assert!(a.certainty.describe().contains("probability") || a.certainty.is_proof());
+    // Chosen primes: only the bound direction is claimed.
+    let a = sp.analyze_modular_with_primes(&[(1 << 61) - 1]).unwrap();
+    assert_eq!(a.dimension, 7);
+    assert!(matches!(
+        a.certainty,
+        Certainty::RankLowerBound { primes: 1 } | Certainty::Proven { .. }
+    ));
+    assert!(a.certainty.failure_log2().is_none() || a.certainty.is_proof());
+    // A small chosen prime proves nothing (it may divide the minors): only the bound.
+    for p in [3u64, 5, 7] {
+        let a = sp.analyze_modular_with_primes(&[p]).unwrap();
+        assert!(a.dimension >= 7, "p = {p}");
+        assert_eq!(
+            a.certainty,
+            Certainty::RankLowerBound { primes: 1 },
+            "p = {p}"
+        );
+    }
+    // The quadrilateral with both diagonals (a singular vertex): the modular path meets
+    // Schumaker's bound, which is exact on cells, and says it is proven. By hand:
+    // (n+2 choose 2) + 4·(n−r+1 choose 2) − [(n+2 choose 2) − (r+2 choose 2)] + Σ_j (r+1−j)₊:
+    // 6 + 4 − 3 + 1 = 8, 10 + 12 − 7 + 1 = 16, 21 + 24 − 15 + 3 = 33.
+    let m = star_of_four();
+    for (n, r, want) in [(2, 1, 8), (3, 1, 16), (5, 2, 33)] {
+        let sp = SplineSpace::new(m.clone(), n, r).unwrap();
+        let a = sp.analyze_modular(2);
+        assert_eq!(a.dimension, sp.analyze_rational().dimension, "n={n} r={r}");
+        assert_eq!(a.dimension, want, "n={n} r={r}");
+        assert!(a.certainty.is_proof(), "{:?}", a.certainty);
+    }
+    // Bad primes are refused by name.
+    let e = sp
+        .analyze_modular_with_primes(&[91])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("91 is not an odd prime"), "{e}");
+    assert!(sp.analyze_modular_with_primes(&[]).is_err());
+}
+
+/// Random points with coordinates k/1024 in [0, 1]², Delaunay-triangulated until it has
+/// `triangles` triangles (the corners first, so the hull is the square).
+fn random_delaunay(triangles: usize, mut seed: u64) -> Triangulation {
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let mut pts: Vec<(i64, i64)> = vec![(0, 0), (1024, 0), (1024, 1024), (0, 1024)];
+    // Add points one by one until the triangle count is reached (each interior point adds 2).
+    while pts.len() < 4 + (triangles - 2) / 2 {
+        let c = ((next() % 1025) as i64, (next() % 1025) as i64);
+        if !pts.contains(&c) {
+            pts.push(c);
+        }
+    }
+    let f: Vec<glam::DVec2> = pts
+        .iter()
+        .map(|&(x, y)| glam::DVec2::new(x as f64 / 1024.0, y as f64 / 1024.0))
+        .collect();
+    Triangulation::delaunay(f).unwrap()
+}
+
+#[test]
+fn hong_theorem_on_a_random_mesh_above_the_former_limit() {
+    // Hong (1991): for n ≥ 3r + 2, dim S_n^r is Schumaker's lower bound on any
+    // (simply connected) triangulation. S₅¹ on about 300 triangles: 6300 local ordinates,
+    // beyond the former exact limit of 3000.
+    let m = random_delaunay(300, 0x9e37_79b9_7f4a_7c15);
+    let t = Topology::of(&m);
+    assert!(t.simply_connected() && t.triangles >= 290, "{t:?}");
+    let sp = SplineSpace::new(m.clone(), 5, 1).unwrap();
+    let rep = sp.exact_report().unwrap();
+    assert!(t.triangles * 21 > 3000);
+    assert_eq!(Some(rep.dimension() as i64), rep.lower_bound);
+    assert_eq!(
+        *rep.certainty(),
+        Certainty::Proven {
+            primes: PRIMES,
+            reason: ProofReason::SchumakerLowerBound
+        }
+    );
+    assert_eq!(rep.analysis.determining_set.len(), rep.dimension());
+    // S₈² (n = 3r + 2) on about 100 triangles: 4500 local ordinates.
+    let m8 = random_delaunay(100, 0x2545_f491_4f6c_dd1d);
+    let rep8 = SplineSpace::new(m8.clone(), 8, 2)
+        .unwrap()
+        .exact_report()
+        .unwrap();
+    assert!(m8.triangles().len() * 45 > 3000);
+    assert_eq!(Some(rep8.dimension() as i64), rep8.lower_bound);
+    assert!(rep8.certainty().is_proof());
+    // S₄¹ (n < 3r + 2, not covered by Hong's theorem): the modular dimension, an upper bound
+    // of the truth, is at least the lower bound.
+    let a = SplineSpace::new(m.clone(), 4, 1).unwrap().analyze();
+    assert!(a.dimension as i64 >= schumaker_lower_bound(&m, 4, 1));
+}
+
+#[test]
+fn modular_rows_are_the_exact_rows_scaled_and_reduced() {
+    // Each residue row is A^k times the rational row reduced mod p (numerator · denominator⁻¹):
+    // the right triangle's entry of the rational row is 1, so the residue row divided by its
+    // own first entry is the rational row mod p.
+    let p = (1u64 << 62) - 57;
+    let f = modular::Field::new(p).unwrap();
+    let red = |x: &BigRational| {
+        let d = f.from_bigint(x.denom());
+        f.mul(f.from_bigint(x.numer()), f.inv(d).unwrap())
+    };
+    for m in [morgan_scott(false), random_mesh(), star_of_four()] {
+        for (n, r) in [(2, 1), (4, 2), (5, 3)] {
+            let sp = SplineSpace::new(m.clone(), n, r).unwrap();
+            let exact = sp.conditions_exact();
+            let edges = sp.edge_data();
+            let cols = sp.condition_columns();
+            let rows = sp.conditions_modular(&edges, &cols, &f);
+            assert_eq!(rows.len(), exact.len());
+            for (mr, er) in rows.iter().zip(&exact) {
+                let s = f.inv(mr.vals[0]).unwrap();
+                let mut got: Vec<(usize, u64)> = mr
+                    .cols
+                    .iter()
+                    .zip(&mr.vals)
+                    .map(|(&c, &v)| (c, f.to_u64(f.mul(v, s))))
+                    .filter(|x| x.1 != 0)
+                    .collect();
+                let mut want: Vec<(usize, u64)> = er
+                    .iter()
+                    .map(|(c, v)| (*c, f.to_u64(red(v))))
+                    .filter(|x| x.1 != 0)
+                    .collect();
+                got.sort_unstable();
+                want.sort_unstable();
+                assert_eq!(got, want, "n={n} r={r}");
+            }
+        }
+    }
+}
+
+#[test]
+fn certainty_statements() {
+    let p = Certainty::Probabilistic {
+        primes: 2,
+        log2_failure: -90.3,
+    };
+    assert_eq!(
+        p.describe(),
+        "exact with probability ≥ 1 − 2^-90 (rank modulo 2 random primes in [2^61, 2^62)); \
+         the dimension is never below the true one"
+    );
+    assert!(!p.is_proof() && p.failure_log2() == Some(-90.3));
+    let s = Certainty::Proven {
+        primes: 2,
+        reason: ProofReason::SchumakerLowerBound,
+    };
+    assert!(s.is_proof() && s.describe().starts_with("proof: rank modulo 2 primes"));
+    assert_eq!(
+        Certainty::ExactRational.describe(),
+        "proof: exact rational elimination"
+    );
+    let c = Certainty::RankLowerBound { primes: 1 };
+    assert!(!c.is_proof() && c.failure_log2().is_none());
+    assert!(c.describe().starts_with("upper bound of the dimension"));
 }
