@@ -1,5 +1,5 @@
 //! `blossom compose`'s input: any text must give `Ok` or a one-line error, never a panic,
-//! a hang or unbounded memory (issue 11).
+//! a hang or unbounded memory.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

@@ -1,10 +1,10 @@
 //! The document loader and everything a loaded document feeds without a window: any text must
 //! be refused with a one-line message or load, validate, turn into a display list in every
-//! view, rasterise and export to SVG — never panic, hang or take unbounded memory (issue 11).
+//! view, rasterise and export to SVG — never panic, hang or take unbounded memory.
 #![no_main]
 
-use blossom_app::render::scene::{Scene, SceneOptions, SceneView};
-use blossom_app::render::{RenderOptions, render, to_svg};
+use blossom_app::picture::scene::{Scene, SceneOptions, SceneView};
+use blossom_render::{RenderOptions, render, to_svg};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

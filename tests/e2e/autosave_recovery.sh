@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end autosave and crash recovery in the real editor window (issue 11).
+# End-to-end autosave and crash recovery in the real editor window.
 #
 # Starts `blossom` under Xvfb with software Vulkan (lavapipe), makes a real edit with a real
 # mouse click (xdotool: a new control point in the domain view), waits for autosave to write

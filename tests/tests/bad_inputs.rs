@@ -1,9 +1,10 @@
-//! The bad-input corpus (`tests/bad_inputs/`, issue 11): every file is fed to the consumer its
+//! The bad-input corpus (`tests/bad_inputs/`): every file is fed to the consumer its
 //! name prefix names (`compose_`, `join_`, `dimension_`, `ct_` = clough-tocher, `doc_` = the
 //! document loader) inside `catch_unwind`. Each must give an `Err` — never a panic, never an
 //! `Ok` — whose message is one line and contains one of the keywords listed for the file in
 //! `tests/bad_inputs/expect.txt` (so the message names the field or the problem). A few files
-//! also go through the real `blossom` binary: non-zero exit, one line on stderr.
+//! also go through the real `blossom` binary (`crates/app/tests/binary.rs`): non-zero exit,
+//! one line on stderr.
 
 use blossom_app::cli;
 use blossom_app::document::Document;
@@ -105,55 +106,6 @@ fn every_bad_input_is_a_one_line_error_naming_the_problem() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// `target/<profile>/blossom` beside this test's executable, if it has been built.
-fn binary() -> Option<PathBuf> {
-    let exe = std::env::current_exe().ok()?;
-    let dir = exe.parent()?.parent()?;
-    let bin = dir.join(format!("blossom{}", std::env::consts::EXE_SUFFIX));
-    bin.is_file().then_some(bin)
-}
-
-#[test]
-fn the_binary_exits_non_zero_with_one_stderr_line() {
-    let Some(bin) = binary() else {
-        eprintln!("note: target/debug/blossom is not built; skipping the binary check");
-        return;
-    };
-    let cases = [
-        ("compose", "compose_truncated.json"),
-        ("compose", "compose_string_overflows_f64.json"),
-        ("compose", "compose_degree_over_limit.json"),
-        ("clough-tocher", "ct_unknown_scheme.json"),
-        ("dimension", "dimension_truncated.json"),
-    ];
-    for (cmd, file) in cases {
-        let out = std::process::Command::new(&bin)
-            .arg(cmd)
-            .arg(corpus_dir().join(file))
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success(), "{file}: exit status {}", out.status);
-        assert_eq!(out.status.code(), Some(1), "{file}: {stderr}");
-        assert!(out.stdout.is_empty(), "{file}: printed on stdout");
-        assert_eq!(
-            stderr.trim_end().lines().count(),
-            1,
-            "{file}: stderr {stderr:?}"
-        );
-        assert!(stderr.starts_with("blossom: "), "{file}: {stderr:?}");
-    }
-    // A missing file is also one line.
-    let out = std::process::Command::new(&bin)
-        .args(["compose", "/nonexistent/blossom-input.json"])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr:?}");
-    assert!(stderr.contains("cannot read"), "{stderr:?}");
-}
-
 #[test]
 fn loading_a_bad_document_file_names_the_file_and_keeps_nothing() {
     // Document::load adds the path to the message; a newer version refuses clearly.
@@ -164,28 +116,4 @@ fn loading_a_bad_document_file_names_the_file_and_keeps_nothing() {
     let e = Document::load(&path).unwrap_err().to_string();
     assert!(e.contains("doc_surface_point_count.json"), "{e}");
     assert!(!e.contains('\n'), "{e}");
-}
-
-#[test]
-fn a_closed_stdout_is_not_a_panic() {
-    // `blossom dimension … | head -c 10` closed the pipe before the output was written, and
-    // `println!` panicked ("failed printing to stdout: Broken pipe") with a backtrace.
-    let Some(bin) = binary() else {
-        eprintln!("note: target/debug/blossom is not built; skipping the closed-pipe check");
-        return;
-    };
-    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cli/dimension-ct.json");
-    let mut child = std::process::Command::new(&bin)
-        .arg("dimension")
-        .arg(&input)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Close the reading end at once: the computation takes longer than this.
-    drop(child.stdout.take());
-    let out = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(stderr.lines().count() <= 1, "{stderr}");
 }

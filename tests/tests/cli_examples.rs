@@ -1,5 +1,5 @@
 //! The command-line examples of the README (`assets/cli/*.json`) run and give the results the
-//! seeds predict: Lasser's Example 1 (a line in a biquadratic surface is a quartic whose end
+//! papers predict: Lasser's Example 1 (a line in a biquadratic surface is a quartic whose end
 //! points are F(K(0)), F(K(1))), Farin's Example 3 (u0 = (−1, 3, −1)), dim τ_3^1 = 12 on the
 //! Clough–Tocher split (Farin Theorem 6), cubic precision of C¹ Clough–Tocher, and Lasser's
 //! Theorem 6 knot multiplicity N(l+m) − e.

@@ -1,4 +1,4 @@
-//! Property tests for degenerate geometry (issue 11) through the public subcommand APIs:
+//! Property tests for degenerate geometry through the public subcommand APIs:
 //! coincident control points, zero-area and sliver triangles, P4 on or near the shared edge's
 //! line, weights near zero, inner curves leaving the domain, degrees at and past the limits,
 //! huge magnitudes. Every input must give, without a panic, either a typed error with a
@@ -406,4 +406,120 @@ fn nan_and_infinity_in_every_numeric_field_are_refused_by_name() {
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// De Casteljau on homogeneous points (w·p, w) of any dimension.
+fn casteljau_h(pts: &[Vec<f64>], t: f64) -> Vec<f64> {
+    let mut b: Vec<Vec<f64>> = pts.to_vec();
+    for r in 1..b.len() {
+        for i in 0..b.len() - r {
+            b[i] = b[i]
+                .iter()
+                .zip(&b[i + 1])
+                .map(|(x, y)| (1.0 - t) * x + t * y)
+                .collect();
+        }
+    }
+    b[0].clone()
+}
+
+fn homog(points: &[Vec<f64>], weights: Option<&[f64]>) -> Vec<Vec<f64>> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let w = weights.map_or(1.0, |w| w[k]);
+            let mut h: Vec<f64> = p.iter().map(|x| w * x).collect();
+            h.push(w);
+            h
+        })
+        .collect()
+}
+
+fn euclid(h: &[f64]) -> Vec<f64> {
+    let w = h[h.len() - 1];
+    h[..h.len() - 1].iter().map(|x| x / w).collect()
+}
+
+fn floats(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            p.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+/// Ordinary nets (coordinates of size about 1, inner points inside the parameter square,
+/// weights in [0.1, 10]) must compose — no error is acceptable there — and the composed curve
+/// must equal F(K(t)) evaluated independently (homogeneous de Casteljau on the outer rows,
+/// then along the column) at several t, by both methods.
+fn ordinary_compose_case() -> impl Strategy<Value = Value> {
+    (
+        0usize..4,
+        0usize..4,
+        0usize..5,
+        1usize..4,
+        any::<bool>(),
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_flat_map(|(l, m, n, dim, ow, iw, direct)| {
+            let oc = (l + 1) * (m + 1);
+            (
+                prop::collection::vec(prop::collection::vec(-2.0f64..3.0, dim), oc),
+                prop::collection::vec(prop::collection::vec(0.0f64..1.0, 2), n + 1),
+                prop::collection::vec(0.1f64..10.0, oc),
+                prop::collection::vec(0.1f64..10.0, n + 1),
+            )
+                .prop_map(move |(op, ip, owt, iwt)| {
+                    let mut outer = json!({"type": "tensor", "degree": [l, m], "points": op});
+                    if ow {
+                        outer["weights"] = json!(owt);
+                    }
+                    let mut inner = json!({"type": "tensor", "degree": [n], "points": ip});
+                    if iw {
+                        inner["weights"] = json!(iwt);
+                    }
+                    let method = if direct { "direct" } else { "product" };
+                    json!({"outer": outer, "inner": inner, "method": method})
+                })
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn ordinary_nets_compose_to_f_of_k(input in ordinary_compose_case()) {
+        let out = cli::compose::run(&input.to_string(), None);
+        let out = match out {
+            Ok(v) => v,
+            Err(e) => return Err(TestCaseError::fail(format!("refused {input}: {e}"))),
+        };
+        let (outer, inner, res) = (&input["outer"], &input["inner"], &out["result"]);
+        let m = outer["degree"][1].as_u64().unwrap() as usize;
+        let ow: Option<Vec<f64>> = outer.get("weights").map(|w| serde_json::from_value(w.clone()).unwrap());
+        let iw: Option<Vec<f64>> = inner.get("weights").map(|w| serde_json::from_value(w.clone()).unwrap());
+        let rw: Option<Vec<f64>> = res.get("weights").map(|w| serde_json::from_value(w.clone()).unwrap());
+        let oh = homog(&floats(&outer["points"]), ow.as_deref());
+        let ih = homog(&floats(&inner["points"]), iw.as_deref());
+        let rh = homog(&floats(&res["points"]), rw.as_deref());
+        for t in [0.0, 0.21, 0.5, 0.83, 1.0] {
+            let k = euclid(&casteljau_h(&ih, t));
+            let rows: Vec<Vec<f64>> = oh.chunks(m + 1).map(|row| casteljau_h(row, k[1])).collect();
+            let want = euclid(&casteljau_h(&rows, k[0]));
+            let got = euclid(&casteljau_h(&rh, t));
+            prop_assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                prop_assert!((g - w).abs() <= 1e-9 * (1.0 + w.abs()),
+                    "t = {}: {:?} vs F(K(t)) = {:?} for {}", t, got, want, input);
+            }
+        }
+    }
 }

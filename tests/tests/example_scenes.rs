@@ -147,11 +147,11 @@ fn teapot_scene_is_32_bicubic_patches_in_a_tricubic_lattice() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Exact rational helpers for the construction figures and the dimension scenes.
+// Exact rational functions for the construction figures and the dimension scenes.
 
-use blossom_app::render::figures::{self, ordinate_label};
-use blossom_app::render::scene::{Scene, SceneOptions};
-use blossom_app::render::{DisplayList, Item};
+use blossom_app::picture::figures::{self, ordinate_label};
+use blossom_app::picture::scene::{Scene, SceneOptions};
+use blossom_render::{DisplayList, Item};
 use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
 
@@ -295,7 +295,7 @@ fn farin_fig5_points_are_the_explicit_triangle_de_casteljau_values() {
         .collect();
     assert_eq!(u, vec![q(1, 2), q(1, 4), q(1, 4)]);
     let n = 3;
-    // The ordinate of multi-index (i, j, k) in the order of DESIGN.md §3 (k outer, j inner).
+    // The ordinate of multi-index (i, j, k) in the order of docs/FORMATS.md §3.2 (k outer, j inner).
     let idx = |_i: usize, jj: usize, k: usize| -> usize {
         (0..k).map(|kk| n + 1 - kk).sum::<usize>() + jj
     };
@@ -974,7 +974,7 @@ fn theorem11_scenes_show_the_exact_dimension_beside_farins_count() {
         let blue = l
             .items
             .iter()
-            .filter(|i| matches!(i, Item::Point { color, radius, .. } if *color == blossom_app::render::Color::BLUE && *radius > 4.0))
+            .filter(|i| matches!(i, Item::Point { color, radius, .. } if *color == blossom_render::Color::BLUE && *radius > 4.0))
             .count();
         assert_eq!(blue, want.0 + 1, "{name}: determining set + legend marker");
     }

@@ -1,10 +1,11 @@
-//! The README example (issue 9), kept compiling and passing: render curves, a patch and a
+//! The README example, kept compiling and passing: render curves, a patch and a
 //! saved scene, compare images, and check goldens (`tests/snapshots/readme-*.png`).
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
-use blossom_app::render::scene::{Scene, SceneOptions};
-use blossom_app::render::{
-    Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, compare_images, render,
+use blossom_app::picture::scene::{Scene, SceneOptions};
+use blossom_render::{
+    Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, check_snapshot,
+    compare_images, render,
 };
 use std::path::Path;
 
@@ -20,6 +21,10 @@ fn my_curves_look_right() {
     let mut list = DisplayList::plane(DVec2::ZERO, DVec2::ONE).titled("My parabola");
     list.bezier_curve(&curve, 2.5, Color::ROSE)
         .control_polygon(curve.points());
+    // What the picture says, as text (items, labels, coordinates to 1e-6 of the view).
+    if let Err(e) = check_snapshot(&list, Path::new("snapshots/readme-parabola.txt")) {
+        panic!("{e}");
+    }
     let image = render(&list, &RenderOptions::new(480, 320)).unwrap(); // RGBA, deterministic
     assert_eq!(image.pixel(0, 0), [255, 255, 255, 255]);
 

@@ -1,14 +1,22 @@
-//! Screenshot regression suite (issue 9): every scene renders headlessly with tiny-skia and
-//! must match its golden PNG in `tests/snapshots/` within [`Tolerance::default`]. On a
-//! mismatch the test writes `<name>.new.png` and `<name>.diff.png` next to the golden and
-//! names them; `UPDATE_SNAPSHOTS=1 cargo test -p blossom-tests --test screenshots` rewrites
-//! the goldens (look at every one before committing it).
+//! Picture regression suite, at two levels:
+//!
+//! * **Pixels**: every scene renders headlessly with tiny-skia and must match its golden PNG
+//!   in `tests/snapshots/` within [`Tolerance::default`] (scattered antialiasing noise passes,
+//!   any connected cluster of more than three changed pixels fails). On a mismatch the test
+//!   writes `<name>.new.png` and `<name>.diff.png` next to the golden and names them.
+//! * **Display lists**: every scene's display list, written as stable text
+//!   ([`blossom_render::snapshot`]), must equal `tests/snapshots/lists/<name>.txt` exactly; a
+//!   mismatch prints a line diff and writes `<name>.new.txt`.
+//!
+//! `UPDATE_SNAPSHOTS=1 cargo test -p blossom-tests --test screenshots` rewrites both (look at
+//! every changed picture and diff before committing it).
 
 use blossom::curve::{BezierCurve, de_casteljau};
 use blossom::glam::{DVec2, DVec3};
-use blossom_app::render::scene::{Scene, SceneOptions};
-use blossom_app::render::{
-    Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, render,
+use blossom_app::picture::scene::{Scene, SceneOptions};
+use blossom_render::{
+    Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, check_snapshot,
+    compare_images, render, snapshot,
 };
 use std::path::PathBuf;
 
@@ -173,8 +181,94 @@ fn example_scenes_match_their_goldens() {
         if let Err(e) = check_golden(&image, &golden, Tolerance::default()) {
             failures.push(e.to_string());
         }
+        let text = snapshots().join("lists").join(format!("{name}.txt"));
+        if let Err(e) = check_snapshot(&list, &text) {
+            failures.push(e.to_string());
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The default scene's display list, and what a user's regression test must catch: a
+/// one-digit change of the caption and one domain control point moved by 1e-3 of the view
+/// both fail the display-list snapshot *and* the pixel comparison at the golden size, and a
+/// colour change fails both too; rendering the unchanged list passes both.
+#[test]
+fn regression_checks_catch_a_digit_a_small_move_and_a_colour() {
+    use blossom_app::picture::scene::SceneView;
+    let list_of = |edit: &dyn Fn(&mut serde_json::Value), view: SceneView| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(blossom_app::document::DEFAULT_SCENE).unwrap();
+        edit(&mut v);
+        let scene = Scene::from_json(&v.to_string()).unwrap();
+        let opts = SceneOptions {
+            view,
+            ..SceneOptions::default()
+        };
+        scene.display_list(&opts).unwrap()
+    };
+    let doc = |edit: &dyn Fn(&mut serde_json::Value)| list_of(edit, SceneView::Auto);
+    let base = doc(&|_| {});
+    let opts = RenderOptions::new(SIZE.0, SIZE.1);
+    let base_img = render(&base, &opts).unwrap();
+    assert!(
+        compare_images(
+            &render(&base, &opts).unwrap(),
+            &base_img,
+            Tolerance::default()
+        )
+        .unwrap()
+        .matches()
+    );
+    // One digit of the caption.
+    let digit = doc(&|v| {
+        let c = v["caption"].as_str().unwrap().to_string();
+        let pos = c
+            .find(|ch: char| ch.is_ascii_digit())
+            .expect("a digit in the caption");
+        let d = c.as_bytes()[pos];
+        let mut c2 = c.into_bytes();
+        c2[pos] = if d == b'9' { b'8' } else { d + 1 };
+        v["caption"] = String::from_utf8(c2).unwrap().into();
+    });
+    // One domain control point moved by 1e-3 of the view: the domain picture, whose view is
+    // the parameter square (with a margin), so 1e-3 there is 1e-3 of the picture's extent.
+    let nudge = |v: &mut serde_json::Value| {
+        let p = &mut v["curves"][0]["object"]["points"][1][0];
+        *p = (p.as_f64().unwrap() + 1e-3).into();
+    };
+    let domain = list_of(&|_| {}, SceneView::Domain);
+    let domain_moved = list_of(&nudge, SceneView::Domain);
+    let moved = doc(&nudge);
+    // The composed curve's colour.
+    let recoloured = doc(&|v| v["curves"][0]["color"] = serde_json::json!([40, 150, 90]));
+    let base_text = snapshot::to_text(&base);
+    // The display-list snapshot sees all three, in the whole scene picture.
+    for (what, list) in [("digit", &digit), ("move", &moved), ("colour", &recoloured)] {
+        assert_ne!(
+            snapshot::to_text(list),
+            base_text,
+            "{what}: the snapshot must change"
+        );
+    }
+    // The pixel check at the golden size: the digit and the colour in the scene picture, the
+    // move in the picture whose view it is 1e-3 of.
+    let domain_img = render(&domain, &opts).unwrap();
+    for (what, list, base_img) in [
+        ("digit", &digit, &base_img),
+        ("colour", &recoloured, &base_img),
+        ("move", &domain_moved, &domain_img),
+    ] {
+        let img = render(list, &opts).unwrap();
+        let c = compare_images(&img, base_img, Tolerance::default()).unwrap();
+        assert!(!c.matches(), "{what}: the pixel check must fail, but {c}");
+        // The old rule alone (0.1 % of the pixels) let each of these pass.
+        let old = compare_images(&img, base_img, Tolerance::fraction_only(16, 0.001)).unwrap();
+        println!(
+            "{what}: {c}; fraction rule alone matches: {}",
+            old.matches()
+        );
+    }
 }
 
 /// Rendering is deterministic byte for byte: the same scene twice gives the same PNG.
@@ -186,4 +280,70 @@ fn rendering_is_byte_for_byte_deterministic() {
     let a = render(&list, &opts).unwrap().encode_png().unwrap();
     let b = render(&list, &opts).unwrap().encode_png().unwrap();
     assert_eq!(a, b);
+}
+
+/// Every text the pictures can show exists in the shipped font: the title, caption and every
+/// label of every example scene in every view, with labels and nets on and off, and every
+/// string literal of the picture code (labels built from format strings). A missing glyph
+/// would be drawn as the font's empty box.
+#[test]
+fn every_drawn_text_has_glyphs_in_the_shipped_font() {
+    use blossom_app::picture::scene::SceneView;
+    use blossom_render::text::missing_glyphs;
+    let mut texts: Vec<(String, String)> = Vec::new();
+    for (name, json) in asset_scenes() {
+        let scene = Scene::from_json(&json).unwrap();
+        for view in [SceneView::Auto, SceneView::Surface, SceneView::Domain] {
+            for on in [false, true] {
+                let opts = SceneOptions {
+                    view,
+                    nets: Some(on),
+                    composed_nets: Some(on),
+                    labels: Some(on),
+                    ..SceneOptions::default()
+                };
+                let Ok(list) = scene.display_list(&opts) else {
+                    continue; // a view the scene does not have (e.g. no domain)
+                };
+                let mut push = |t: &str| texts.push((format!("{name} ({view:?})"), t.to_string()));
+                list.title.as_deref().map(&mut push);
+                list.caption.as_deref().map(&mut push);
+                for item in &list.items {
+                    if let blossom_render::Item::Label { text, .. } = item {
+                        push(text);
+                    }
+                }
+            }
+        }
+    }
+    // String literals of the picture code.
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../crates/app/src/picture");
+    for entry in std::fs::read_dir(&src).unwrap() {
+        let path = entry.unwrap().path();
+        let code = std::fs::read_to_string(&path).unwrap();
+        // Literals on code lines (comments are not drawn); a line with an odd number of
+        // quotes continues a string over lines and is left out.
+        for line in code.lines().filter(|l| !l.trim_start().starts_with("//")) {
+            let line = line.split(" // ").next().unwrap_or(line);
+            if line.matches('"').count() % 2 == 1 {
+                continue;
+            }
+            for (k, lit) in line.split('"').enumerate() {
+                if k % 2 == 1 {
+                    texts.push((path.display().to_string(), lit.to_string()));
+                }
+            }
+        }
+    }
+    assert!(texts.len() > 500, "only {} texts found", texts.len());
+    let mut failures: Vec<String> = texts
+        .iter()
+        .filter_map(|(whence, t)| {
+            let m = missing_glyphs(t);
+            (!m.is_empty()).then(|| format!("{whence}: {t:?} lacks {m:?}"))
+        })
+        .collect();
+    failures.sort();
+    failures.dedup();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -1,9 +1,9 @@
-//! SVG export (issue 9): the SVG of a 2D view parses with `usvg`, and its rasterisation by
+//! SVG export: the SVG of a 2D view parses with `usvg`, and its rasterisation by
 //! `resvg` resembles the PNG that the tiny-skia back end draws from the same display list.
 
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
-use blossom_app::render::{
+use blossom_render::{
     Color, DisplayList, RenderOptions, RgbaImage, Shading, Tolerance, compare_images, render,
     to_svg,
 };
@@ -33,10 +33,7 @@ pub fn check_svg_resembles_png(list: &DisplayList, w: u32, h: u32) {
     // keeps 2 decimals) and through resvg's own stroking: edge pixels may differ by a
     // fraction of their coverage. Allow channel differences up to 64/255 and 1 % of the
     // pixels beyond; a missing or moved curve changes far more than that.
-    let tol = Tolerance {
-        channel: 64,
-        max_fraction: 0.01,
-    };
+    let tol = Tolerance::fraction_only(64, 0.01);
     let c = compare_images(&from_svg, &png, tol).unwrap();
     println!("SVG vs PNG: {c}");
     assert!(c.matches(), "SVG rasterisation differs from the PNG: {c}");
@@ -79,7 +76,7 @@ fn svg_differs_when_the_picture_differs() {
     // The resemblance check can fail: a moved curve is detected.
     let a = plane_scene();
     let mut b = plane_scene();
-    b.items.push(blossom_app::render::Item::Polyline {
+    b.items.push(blossom_render::Item::Polyline {
         points: vec![DVec3::new(0.0, 0.2, 0.0), DVec3::new(1.0, 0.3, 0.0)],
         width: 4.0,
         color: Color::BLACK,
@@ -89,10 +86,7 @@ fn svg_differs_when_the_picture_differs() {
     let opts = RenderOptions::new(320, 240);
     let from_svg = rasterize_svg(&to_svg(&b, &opts));
     let png = render(&a, &opts).unwrap();
-    let tol = Tolerance {
-        channel: 64,
-        max_fraction: 0.01,
-    };
+    let tol = Tolerance::fraction_only(64, 0.01);
     assert!(!compare_images(&from_svg, &png, tol).unwrap().matches());
 }
 
@@ -100,7 +94,7 @@ fn svg_differs_when_the_picture_differs() {
 /// export to SVG that parses and resembles their PNG.
 #[test]
 fn svg_of_the_2d_figure_scenes_resembles_the_png() {
-    use blossom_app::render::scene::{Scene, SceneOptions};
+    use blossom_app::picture::scene::{Scene, SceneOptions};
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
     for name in [
         "farin-fig1-de-casteljau",

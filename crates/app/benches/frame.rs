@@ -1,11 +1,11 @@
-//! CPU time per editor frame while a control point is dragged (issue 7's benchmark, issue 10's
-//! 8 ms target).
+//! CPU time per editor frame while a control point is dragged, against a frame budget of
+//! 8 ms.
 //!
 //! Runs the editor's frame function headless (an `egui::Context` at 1280×800, no window) and
 //! times each frame in two parts: the UI pass (`Context::run`: widgets, the composition cache,
 //! the display list and the 3-D view's drawing data) and egui's tessellation of the shapes
 //! (`Context::tessellate`); and, separately on the same kind of edits, the recomposition and
-//! surface tessellation alone (`Composer::update`).
+//! surface tessellation alone (`Derived::update`).
 //!
 //! Two drawing paths of the 3-D view, each measured in the same run:
 //! * **window**: what the eframe window does (`EditorApp::gpu` set, as `gpu::init` does with a
@@ -22,7 +22,7 @@
 //! (an interior lattice point moved every frame: 8 bicubic patches recomposed to degree
 //! (18, 18)) and the FFD teapot (32 bicubic patches in a tricubic lattice, degree (27, 27)).
 //! For the FFD scenes a third row, **window, full recomp.**, takes the full linear-map product
-//! on every frame (`Composer::with_full_recomposition`) instead of the rank-1 update.
+//! on every frame (`Derived::with_full_recomposition`) instead of the rank-1 update.
 //!
 //! Baselines measured in the same run: the idle frame of the same scene and path (nothing
 //! changed); the painter path (column `painter/x`); and for the recomposition, the full
@@ -34,7 +34,7 @@ use blossom::glam::DVec2;
 use blossom_app::document::Document;
 use blossom_app::format::{Num, ObjectJson};
 use blossom_app::gui::gpu::GpuAvailable;
-use blossom_app::gui::{Composer, DomainMap, EditorApp};
+use blossom_app::gui::{Derived, DomainMap, EditorApp};
 use eframe::egui;
 use std::time::{Duration, Instant};
 
@@ -127,10 +127,10 @@ impl Path {
         }
     }
 
-    fn composer(self) -> Composer {
+    fn derived(self) -> Derived {
         match self {
-            Path::WindowFull => Composer::with_full_recomposition(),
-            _ => Composer::default(),
+            Path::WindowFull => Derived::with_full_recomposition(),
+            _ => Derived::default(),
         }
     }
 }
@@ -139,7 +139,7 @@ fn new_app(doc: Document, path: Path) -> (egui::Context, EditorApp) {
     let ctx = egui::Context::default();
     let mut app = EditorApp::new(None);
     app.set_document(doc, None);
-    app.composer = path.composer();
+    app.derived = path.derived();
     // What `gpu::init` returns for a window with a wgpu render state.
     app.gpu = (path != Path::Painter).then_some(GpuAvailable { srgb: true });
     // Warm up: fonts, layout caches, first composition.
@@ -205,7 +205,7 @@ fn bench_default(path: Path) -> (Times, Times, Vec<Duration>) {
     );
     // Recomposition alone, on the same kind of edit.
     let mut doc = app.doc.clone();
-    let mut composer = path.composer();
+    let mut composer = path.derived();
     composer.update(&doc);
     let mut compose = Vec::new();
     for k in 0..FRAMES {
@@ -257,7 +257,7 @@ fn bench_ffd(scene: &str, path: Path) -> (Times, Times, Vec<Duration>) {
         frame(&ctx, &mut app, vec![], 1000 + k, &mut drag);
     }
     let mut doc = app.doc.clone();
-    let mut composer = path.composer();
+    let mut composer = path.derived();
     composer.update(&doc);
     let mut compose = Vec::new();
     for k in 0..FRAMES {

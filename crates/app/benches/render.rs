@@ -1,12 +1,12 @@
-//! Headless rendering benchmark (issue 9): the default scene at 1280×800 with tiny-skia,
+//! Headless rendering benchmark: the default scene at 1280×800 with tiny-skia,
 //! against the baseline of filling an empty 1280×800 canvas, measured in the same run.
 //!
 //! `cargo bench -p blossom-app --bench render` runs criterion (short measurement) and then
 //! prints a table of medians from its own timing loop with the ratio to the baseline.
 
-use blossom_app::render::frame::Frame;
-use blossom_app::render::raster::rasterize;
-use blossom_app::render::{DisplayList, RenderOptions, render};
+use blossom_render::frame::Frame;
+use blossom_render::raster::rasterize;
+use blossom_render::{DisplayList, RenderOptions, render};
 use criterion::Criterion;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -16,7 +16,7 @@ const H: u32 = 800;
 
 /// The scene the editor opens with.
 fn default_scene() -> DisplayList {
-    blossom_app::render::scene::default_display_list()
+    blossom_app::picture::scene::default_display_list()
 }
 
 fn median_ns(mut f: impl FnMut(), runs: usize) -> (f64, f64) {

@@ -2,7 +2,7 @@
 //!
 //! A document is what the editor saves and opens, what autosave writes for recovery, and what
 //! `blossom render SCENE` draws headlessly. The geometric objects inside it are the fixed
-//! formats of DESIGN.md §6 ([`ObjectJson`]: `tensor`, `bspline`, `triangle`), so a surface can
+//! formats of docs/FORMATS.md §4 ([`ObjectJson`]: `tensor`, `bspline`, `triangle`), so a surface can
 //! be pasted from a `blossom compose` input and back. Numbers keep their exactness: a string
 //! such as `"1/3"` in a file stays exact until the user drags that point.
 //!
@@ -48,9 +48,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub mod compose;
+pub mod ffd;
 pub mod triangulation;
 pub use triangulation::{
-    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, TriangleDisplay, Triangulation,
+    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SceneTriangulation, TriangleDisplay,
 };
 
 /// The document format version this build writes (and the newest it reads).
@@ -117,7 +118,7 @@ pub struct Document {
     pub volumes: Vec<Volume>,
     /// Planar triangulations (triangle workspaces).
     #[serde(default)]
-    pub triangulations: Vec<Triangulation>,
+    pub triangulations: Vec<SceneTriangulation>,
     /// View settings.
     #[serde(default)]
     pub view: ViewSettings,
@@ -129,7 +130,7 @@ pub struct Surface {
     /// Display name.
     #[serde(default)]
     pub name: String,
-    /// The geometry (DESIGN.md §6).
+    /// The geometry (docs/FORMATS.md §4).
     pub object: ObjectJson,
     /// Display colour.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -207,10 +208,11 @@ pub enum SurfaceShading {
     Isophote,
 }
 
-/// The 3-D camera: orbit about `target`.
+/// The 3-D camera of a document: an orbit about `target` (the picture's camera is
+/// [`blossom_render::Camera`], made from this by the views).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
-pub struct Camera {
+pub struct OrbitCamera {
     /// Rotation about the vertical (z) axis, radians.
     pub yaw: f64,
     /// Elevation above the xy plane, radians.
@@ -221,9 +223,9 @@ pub struct Camera {
     pub target: [f64; 3],
 }
 
-impl Default for Camera {
+impl Default for OrbitCamera {
     fn default() -> Self {
-        Camera {
+        OrbitCamera {
             yaw: -0.6,
             pitch: 0.55,
             distance: 2.5,
@@ -249,12 +251,29 @@ pub struct ViewSettings {
     /// Light or dark theme.
     pub theme: Theme,
     /// The 3-D camera.
-    pub camera: Camera,
+    pub camera: OrbitCamera,
     /// How surfaces are shaded in the 3-D view.
     pub shading: SurfaceShading,
     /// The teaching view of the active curve's composition, when shown.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub teaching: Option<TeachingView>,
+    /// Marked points (a lesson's targets and landmarks), drawn as rings with labels.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub marks: Vec<Mark>,
+}
+
+/// A marked point of the picture (docs/FORMATS.md §5.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mark {
+    /// The position: world coordinates, or (u, v, 0) in the parameter domain.
+    pub at: [f64; 3],
+    /// The label drawn beside it.
+    #[serde(default)]
+    pub label: String,
+    /// In the parameter domain of the first surface instead of the 3-D world.
+    #[serde(default)]
+    pub domain: bool,
 }
 
 /// What the teaching view shows (Lasser's construction, Figs. 2c–2f).
@@ -288,9 +307,10 @@ impl Default for ViewSettings {
             show_labels: false,
             show_grid: true,
             theme: Theme::Dark,
-            camera: Camera::default(),
+            camera: OrbitCamera::default(),
             shading: SurfaceShading::default(),
             teaching: None,
+            marks: Vec::new(),
         }
     }
 }
@@ -316,7 +336,7 @@ impl Default for Document {
 pub struct SurfaceNet {
     /// Degrees (l, m).
     pub degree: (usize, usize),
-    /// Control points `b_{i,j}` at `i*(m+1)+j` (DESIGN.md §3).
+    /// Control points `b_{i,j}` at `i*(m+1)+j` (docs/FORMATS.md §3.1).
     pub points: Vec<DVec3>,
     /// Weights (rational nets only).
     pub weights: Option<Vec<f64>>,
@@ -529,6 +549,18 @@ fn num(x: f64) -> Num {
 }
 
 impl Document {
+    /// Whether the two documents differ in anything but the 3-D camera (orbiting the view
+    /// neither modifies a document nor changes a derived number).
+    pub fn differs_beyond_camera(&self, other: &Document) -> bool {
+        if self.view.camera == other.view.camera {
+            self != other
+        } else {
+            let mut d = self.clone();
+            d.view.camera = other.view.camera.clone();
+            &d != other
+        }
+    }
+
     /// The built-in example scene ([`DEFAULT_SCENE`]).
     pub fn default_scene() -> Document {
         // The asset is checked by a test; fall back to an empty document rather than panic.
@@ -733,7 +765,7 @@ impl Document {
 
     /// The control points and weights of the `tensor` or `bspline` surface `i` as written in
     /// the file (exact numbers kept), with the number of points per row (`b_{i,j}` is
-    /// `points[i*cols + j]`, DESIGN.md §3). `None` for a triangle or a missing surface.
+    /// `points[i*cols + j]`, docs/FORMATS.md §3.1). `None` for a triangle or a missing surface.
     pub fn surface_control(&self, i: usize) -> Option<SurfaceControl<'_>> {
         let (points, weights, cols) = match &self.surfaces.get(i)?.object {
             ObjectJson::Tensor(t) => (&t.points, &t.weights, *t.degree.get(1)? + 1),

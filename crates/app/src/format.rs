@@ -1,4 +1,5 @@
-//! The JSON formats of DESIGN.md §6 (**fixed**): numbers, tensor, B-spline and triangle objects.
+//! The JSON formats of docs/FORMATS.md §§1–4 (stable): numbers, tensor, B-spline and triangle
+//! objects.
 //!
 //! Wherever a number is expected, a JSON number or a string holding an exact decimal or a
 //! fraction ("2.4", "12/5", "-3") is accepted ([`Num`]). A JSON number is the binary float it
@@ -33,7 +34,10 @@ pub fn one_line(s: &str) -> String {
 
 impl From<serde_json::Error> for FormatError {
     fn from(e: serde_json::Error) -> Self {
-        FormatError(format!("invalid JSON: {e}"))
+        FormatError(format!(
+            "invalid JSON: {}",
+            e.to_string().replace(SHAPE_MARK, "")
+        ))
     }
 }
 
@@ -230,6 +234,57 @@ pub fn nums_f64(what: &str, v: &[Num]) -> Result<Vec<f64>, FormatError> {
         .collect()
 }
 
+/// The three vertex indices `[a, b, c]` of a triangle. A list of any other length is refused
+/// as a shape error naming the count, `triangles[0] has 4 indices; a triangle has 3` (serde's
+/// own `[usize; 3]` reports extra entries as "trailing characters", a syntax error of JSON
+/// that is valid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct TriangleIndices(pub [usize; 3]);
+
+impl<'de> Deserialize<'de> for TriangleIndices {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = TriangleIndices;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a list of 3 vertex indices")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<TriangleIndices, A::Error> {
+                let mut v = [0usize; 3];
+                let mut n = 0usize;
+                while let Some(x) = seq.next_element::<usize>()? {
+                    if let Some(slot) = v.get_mut(n) {
+                        *slot = x;
+                    }
+                    n += 1;
+                }
+                if n != 3 {
+                    return Err(serde::de::Error::custom(shape_message(
+                        n,
+                        ["index", "indices"],
+                        "a triangle has 3",
+                    )));
+                }
+                Ok(TriangleIndices(v))
+            }
+        }
+        d.deserialize_seq(V)
+    }
+}
+
+/// The message of a list of the wrong length, joined to its field path without a colon
+/// (`triangles[0] has 4 indices; a triangle has 3`; see `join_path`).
+fn shape_message(found: usize, noun: [&str; 2], expected: &str) -> String {
+    let noun = if found == 1 { noun[0] } else { noun[1] };
+    format!("{SHAPE_MARK}has {found} {noun}; {expected}")
+}
+
+/// How a shape message starts: joined to the field path with a space (see `join_path`).
+const SHAPE_MARK: &str = "\u{1}";
+
 /// `{"type":"tensor","degree":[l,m,...],"points":[[x,y,...],...],"weights":[w,...]?}`
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 pub struct TensorJson {
@@ -264,7 +319,7 @@ pub struct TriangleJson {
     /// The domain triangle (P1, P2, P3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub domain: Option<Vec<Vec<Num>>>,
-    /// Ordinates in the order of DESIGN.md §3; a scalar ordinate may be written `[z]` or `z`.
+    /// Ordinates in the order of docs/FORMATS.md §3.2; a scalar ordinate may be written `[z]` or `z`.
     pub points: Vec<OrdinateJson>,
     /// Weights (rational only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -294,7 +349,7 @@ impl OrdinateJson {
     }
 }
 
-/// Any geometric object of DESIGN.md §6, tagged by `"type"`.
+/// Any geometric object of docs/FORMATS.md §4, tagged by `"type"`.
 ///
 /// Deserialised by hand (not by serde's internally tagged derive, which buffers the object and
 /// so loses the position of an error inside it): a type error names the field inside the
@@ -441,7 +496,13 @@ fn path_string(path: &serde_path_to_error::Path) -> String {
 /// Joins the path of a field to a message that may itself start with a path relative to that
 /// field (`.points[3]: ...` from inside an [`ObjectJson`]).
 fn join_path(path: &str, msg: &str) -> String {
-    if msg.starts_with(['.', '[']) {
+    if let Some(rest) = msg.strip_prefix(SHAPE_MARK) {
+        if path.is_empty() {
+            format!("the input {rest}")
+        } else {
+            format!("{path} {rest}")
+        }
+    } else if msg.starts_with(['.', '[']) {
         if path.is_empty() {
             msg.trim_start_matches('.').to_string()
         } else {
@@ -485,7 +546,7 @@ fn path_message(what: &str, e: &serde_path_to_error::Error<serde_json::Error>) -
         path.push_str(&rel);
     }
     let msg = e.inner().to_string();
-    if path.is_empty() && !msg.starts_with(['.', '[']) {
+    if path.is_empty() && !msg.starts_with(['.', '[']) && !msg.starts_with(SHAPE_MARK) {
         format!("invalid input: {msg}")
     } else {
         join_path(&path, &msg)
@@ -510,6 +571,42 @@ pub fn parse<T: for<'de> Deserialize<'de>>(text: &str) -> Result<T, FormatError>
         serde_path_to_error::deserialize(&mut de).map_err(|e| FormatError(path_message("", &e)))?;
     de.end().map_err(FormatError::from)?;
     Ok(value)
+}
+
+/// Parses a test function (`"source"` of `clough-tocher` and of triangulations in a scene):
+/// `"franke"` (Franke's function) or `{"terms": [[c, i, j], ...]}` (Σ c·xⁱ·yʲ).
+pub fn parse_source(
+    v: &serde_json::Value,
+) -> Result<blossom::triangle::scattered::Source, FormatError> {
+    use blossom::triangle::scattered::Source;
+    use serde_json::Value;
+    match v {
+        Value::String(s) if s == "franke" => Ok(Source::Franke),
+        Value::Object(o) => {
+            let terms = o.get("terms").and_then(Value::as_array).ok_or_else(|| {
+                FormatError("source: expected {\"terms\": [[c, i, j], ...]}".into())
+            })?;
+            let mut out = Vec::with_capacity(terms.len());
+            for (k, t) in terms.iter().enumerate() {
+                let bad = || FormatError(format!("source.terms[{k}]: expected [c, i, j]"));
+                let a = t.as_array().filter(|a| a.len() == 3).ok_or_else(bad)?;
+                let c: Num = serde_json::from_value(a[0].clone()).map_err(|_| bad())?;
+                let c = c.to_f64();
+                let i = a[1].as_u64().ok_or_else(bad)?;
+                let j = a[2].as_u64().ok_or_else(bad)?;
+                if !c.is_finite() || i > 64 || j > 64 {
+                    return Err(FormatError(format!(
+                        "source.terms[{k}]: coefficient must be finite and exponents at most 64"
+                    )));
+                }
+                out.push((c, i as u32, j as u32));
+            }
+            Ok(Source::Polynomial(out))
+        }
+        other => Err(FormatError(format!(
+            "source must be \"franke\" or {{\"terms\": [[c, i, j], ...]}}, got {other}"
+        ))),
+    }
 }
 
 #[cfg(test)]
@@ -577,5 +674,45 @@ mod tests {
                 .0
                 .contains("points[0]")
         );
+    }
+
+    #[test]
+    fn triangle_indices_report_their_count() {
+        let t: Vec<TriangleIndices> = parse("[[0, 1, 2], [3, 4, 5]]").unwrap();
+        assert_eq!(
+            t,
+            vec![TriangleIndices([0, 1, 2]), TriangleIndices([3, 4, 5])]
+        );
+        // Valid JSON with a list of the wrong length is a shape error, not a syntax error.
+        for (text, want) in [
+            (
+                "[[0, 1, 2], [0, 1, 2, 3]]",
+                "[1] has 4 indices; a triangle has 3",
+            ),
+            ("[[0, 1]]", "[0] has 2 indices; a triangle has 3"),
+            ("[[7]]", "[0] has 1 index; a triangle has 3"),
+            ("[[]]", "[0] has 0 indices; a triangle has 3"),
+        ] {
+            let e = parse::<Vec<TriangleIndices>>(text).unwrap_err().0;
+            assert!(e.starts_with(want), "{text}: {e}");
+            assert!(!e.contains("invalid JSON") && !e.contains('\u{1}'), "{e}");
+        }
+        let e = parse::<TriangleIndices>("[0, 1, 2, 3, 4]").unwrap_err().0;
+        assert!(
+            e.starts_with("the input has 5 indices; a triangle has 3"),
+            "{e}"
+        );
+        // Entries keep their own paths; a JSON value (no positions) gives the same message.
+        let e = parse::<Vec<TriangleIndices>>("[[0, 1, true]]")
+            .unwrap_err()
+            .0;
+        assert!(e.starts_with("[0][2]: invalid type: boolean"), "{e}");
+        let v: serde_json::Value = serde_json::from_str("[[0, 1, 2, 3]]").unwrap();
+        let e = from_value_at::<Vec<TriangleIndices>>("triangles", v)
+            .unwrap_err()
+            .0;
+        assert_eq!(e, "triangles[0] has 4 indices; a triangle has 3");
+        let e = parse::<Vec<TriangleIndices>>("[5]").unwrap_err().0;
+        assert!(e.contains("expected a list of 3 vertex indices"), "{e}");
     }
 }

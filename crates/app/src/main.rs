@@ -1,4 +1,7 @@
 //! The `blossom` binary: the editor with no subcommand, the JSON tools with one.
+//!
+//! Built with `--no-default-features` it is the command-line tool alone, without the GUI
+//! stack (no eframe, winit or wgpu): `cargo install --path crates/app --no-default-features`.
 
 use blossom_app::cli::{Cli, execute};
 use clap::Parser;
@@ -27,18 +30,36 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
-        None => {
-            let opts = blossom_app::gui::EditorOptions {
-                open: cli.open.clone(),
-                smoke_frames: cli.smoke_frames,
-            };
-            match blossom_app::gui::run_editor(opts) {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
-                    eprintln!("blossom: the editor could not start: {e}");
-                    ExitCode::FAILURE
-                }
-            }
+        None => run_editor(&cli),
+    }
+}
+
+/// The editor window (the `gui` feature, on by default).
+#[cfg(feature = "gui")]
+fn run_editor(cli: &Cli) -> ExitCode {
+    let opts = blossom_app::gui::EditorOptions {
+        open: cli.open.clone(),
+        lesson: cli
+            .lesson
+            .clone()
+            .map(|l| (l, cli.step.unwrap_or(1) as usize)),
+        smoke_frames: cli.smoke_frames,
+    };
+    match blossom_app::gui::run_editor(opts) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("blossom: the editor could not start: {e}");
+            ExitCode::FAILURE
         }
     }
+}
+
+/// Without the `gui` feature the binary is the command-line tool alone.
+#[cfg(not(feature = "gui"))]
+fn run_editor(_cli: &Cli) -> ExitCode {
+    eprintln!(
+        "blossom: this build has no editor window (built without the `gui` feature); \
+         run a subcommand (see `blossom --help`), or build with default features for the editor"
+    );
+    ExitCode::FAILURE
 }

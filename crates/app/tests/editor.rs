@@ -25,7 +25,7 @@ fn default_scene_shows_the_degree_18_composition() {
     let h = harness();
     let app = h.state();
     assert_eq!(app.doc.curves.len(), 1);
-    let k = app.composer.curves[0].as_ref().unwrap();
+    let k = app.derived.curves[0].as_ref().unwrap();
     assert_eq!(k.degree, 18);
     assert!(k.deviation < 1e-12);
     // The status bar shows the live figures.
@@ -45,7 +45,7 @@ fn click_places_a_domain_point_and_undo_removes_it() {
         "{:?}",
         net.points[4]
     );
-    assert_eq!(h.state().composer.curves[0].as_ref().unwrap().degree, 24);
+    assert_eq!(h.state().derived.curves[0].as_ref().unwrap().degree, 24);
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run();
     assert_eq!(h.state().doc, Document::default_scene());
@@ -67,7 +67,7 @@ fn drag_moves_a_point_and_undo_restores_it() {
         moved.points[1]
     );
     // The composed curve followed the drag.
-    let k = h.state().composer.curves[0].as_ref().unwrap();
+    let k = h.state().derived.curves[0].as_ref().unwrap();
     assert!(k.deviation < 1e-12);
     // One undo step for the whole drag restores the document exactly.
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
@@ -158,13 +158,13 @@ fn every_example_scene_loads_and_draws() {
         );
         h.run();
         let app = h.state();
-        for (i, c) in app.composer.curves.iter().enumerate() {
+        for (i, c) in app.derived.curves.iter().enumerate() {
             // Bézier curves on Bézier surfaces are composed by the editor.
             let bezier = app.doc.curve_net(i).is_some()
                 && app.doc.surface_net(app.doc.curves[i].surface).is_some();
             assert!(!bezier || c.is_ok(), "{name}: curve {i}: {c:?}");
         }
-        for d in &app.composer.deformed {
+        for d in &app.derived.deformed {
             assert!(d.error.is_none(), "{name}: {:?}", d.error);
         }
     }
@@ -190,13 +190,13 @@ fn examples_menu_opens_the_default_scene() {
 #[test]
 fn dl_view_orbit_changes_the_camera_and_projects_the_target_to_the_centre() {
     use blossom::glam::DVec3;
-    use blossom_app::document::Camera;
+    use blossom_app::document::OrbitCamera;
     use blossom_app::gui::{DlView, Navigation};
-    use blossom_app::render::{Color, DisplayList};
+    use blossom_render::{Color, DisplayList};
     use eframe::egui;
 
     struct State {
-        cam: Camera,
+        cam: OrbitCamera,
         centre: Option<Pos2>,
         rect: egui::Rect,
     }
@@ -218,7 +218,7 @@ fn dl_view_orbit_changes_the_camera_and_projects_the_target_to_the_centre() {
                 .map(|p| p.0);
         },
         State {
-            cam: Camera::default(),
+            cam: OrbitCamera::default(),
             centre: None,
             rect,
         },
@@ -252,7 +252,7 @@ fn dl_view_orbit_changes_the_camera_and_projects_the_target_to_the_centre() {
         pitch0,
         cam.pitch
     );
-    assert_eq!(cam.distance, Camera::default().distance);
+    assert_eq!(cam.distance, OrbitCamera::default().distance);
 }
 
 #[test]
@@ -286,7 +286,7 @@ fn caption_typed_in_the_inspector_survives_save_and_reopen() {
 
 #[test]
 fn export_png_and_svg_render_the_view_from_the_display_list() {
-    use blossom_app::render::{RgbaImage, render, to_svg};
+    use blossom_render::{RgbaImage, render, to_svg};
     let dir = std::env::temp_dir().join(format!("blossom-kittest-exp-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let png = dir.join("view.png");
@@ -370,7 +370,7 @@ fn bspline_surface_domain_curve_composes_exactly() {
     h.state_mut().set_document(doc, None);
     h.run();
     let app = h.state();
-    let k = app.composer.curves[0].as_ref().expect("composes");
+    let k = app.derived.curves[0].as_ref().expect("composes");
     assert_eq!(k.degree, 18);
     // The deviation is measured against F(K(t)) with F evaluated by de Boor on the surface
     // net and K by de Casteljau, independently of the composition.
@@ -387,7 +387,7 @@ fn bspline_surface_domain_curve_composes_exactly() {
     }
     h.get_by_label_contains("composed degree 18");
     // The surface's control points are handles in the 3-D view (5 × 5).
-    assert_eq!(app.composer.meshes[0].points.len(), 33 * 33);
+    assert_eq!(app.derived.meshes[0].points.len(), 33 * 33);
 }
 
 /// Types `text` into the inspector field labelled `label` (replacing what it shows) and
@@ -409,7 +409,7 @@ fn coordinate(doc: &Document, k: usize, c: usize) -> Num {
     doc.surface_control(0).unwrap().points[k][c].clone()
 }
 
-/// Exact numeric editing of a B-spline surface's control point (issue #7): a fraction typed
+/// Exact numeric editing of a B-spline surface's control point: a fraction typed
 /// into the inspector is kept exact in the document, the surface and the composed curve
 /// follow, and each edit is one undo step.
 #[test]
@@ -424,8 +424,8 @@ fn bspline_surface_point_is_edited_exactly_in_the_inspector() {
     });
     h.run();
     let original = h.state().doc.clone();
-    let mesh0 = h.state().composer.meshes[0].clone();
-    let curve0 = h.state().composer.curves[0].clone().unwrap();
+    let mesh0 = h.state().derived.meshes[0].clone();
+    let curve0 = h.state().derived.curves[0].clone().unwrap();
     h.get_by_label_contains("B-spline surface · b22");
 
     type_into(&mut h, "z", "1/3");
@@ -437,8 +437,8 @@ fn bspline_surface_point_is_edited_exactly_in_the_inspector() {
     assert_eq!(h.state().doc, expect);
     // The surface and the composed curve follow (the curve passes over the moved point's
     // support), still exact.
-    assert_ne!(h.state().composer.meshes[0], mesh0);
-    let k = h.state().composer.curves[0].as_ref().unwrap();
+    assert_ne!(h.state().derived.meshes[0], mesh0);
+    let k = h.state().derived.curves[0].as_ref().unwrap();
     assert_ne!(k.points, curve0.points);
     assert!(k.deviation < 1e-12, "{}", k.deviation);
     // The value reads back exactly through a save.
@@ -491,7 +491,7 @@ fn bezier_surface_point_is_edited_exactly_in_the_inspector() {
     h.run();
     type_into(&mut h, "z", "1/4");
     assert_eq!(h.state().doc.surface_net(0).unwrap().points[5].z, 0.25);
-    let k = h.state().composer.curves[0].as_ref().unwrap();
+    let k = h.state().derived.curves[0].as_ref().unwrap();
     assert_eq!(k.degree, 18);
     assert!(k.deviation < 1e-12);
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
@@ -499,13 +499,13 @@ fn bezier_surface_point_is_edited_exactly_in_the_inspector() {
     assert_eq!(h.state().doc, Document::default_scene());
 }
 
-/// The editor's teaching overlay is `render::teaching`'s (one home): at the last stage the
+/// The editor's teaching overlay is `picture::teaching`'s (one home): at the last stage the
 /// chosen B_R is drawn where the composition put that control point (Lasser Corollary 1,
-/// checked against `blossom::compose::compose` through the composer), and the de Casteljau
+/// checked against `blossom::compose::compose` through the derived results), and the de Casteljau
 /// point at t lies on the composed curve.
 #[test]
 fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
-    use blossom_app::render::{Color, Item};
+    use blossom_render::{Color, Item};
     let mut h = harness();
     h.get_by_label("Teaching view (Lasser Figs. 2c-2f)").click();
     h.run();
@@ -522,7 +522,7 @@ fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
     h.run();
     let app = h.state();
     let list = app.view3d_list(&eframe::egui::Visuals::dark());
-    let k = app.composer.curves[0].as_ref().unwrap();
+    let k = app.derived.curves[0].as_ref().unwrap();
     let b7 = k.points[7];
     let rose: Vec<_> = list
         .items
@@ -546,14 +546,14 @@ fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
     assert!(found, "de Casteljau point at t = 0.3");
 }
 
-/// The domain view is drawn from a display list (issue #7/#9): File ▸ Export view ▸ Domain
+/// The domain view is drawn from a display list: File ▸ Export view ▸ Domain
 /// writes exactly the tiny-skia rendering of that list, and an SVG that parses; "Both side
 /// by side" puts the domain left of the 3-D view in one picture, under one title and over one
 /// caption.
 #[test]
 fn export_of_the_domain_view_and_of_both_views_side_by_side() {
     use blossom_app::gui::{ExportView, FileDialogKind};
-    use blossom_app::render::{RgbaImage, render, to_svg};
+    use blossom_render::{RgbaImage, render, to_svg};
     let dir = std::env::temp_dir().join(format!("blossom-kittest-dom-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (png, svg) = (dir.join("domain.png"), dir.join("domain.svg"));
@@ -587,7 +587,7 @@ fn export_of_the_domain_view_and_of_both_views_side_by_side() {
         .items
         .iter()
         .filter_map(|i| match i {
-            blossom_app::render::Item::Point { pos, radius, .. } if *radius == 5.5 => Some(*pos),
+            blossom_render::Item::Point { pos, radius, .. } if *radius == 5.5 => Some(*pos),
             _ => None,
         })
         .collect();
@@ -701,7 +701,7 @@ fn domain_insert_and_a_second_curve_through_the_display_list_view() {
     let list = app.domain_list(&eframe::egui::Visuals::dark());
     let [r, g, b] = app.doc.curves[1].color.unwrap();
     let found = list.items.iter().any(|i| {
-        matches!(i, blossom_app::render::Item::Point { pos, color, .. }
+        matches!(i, blossom_render::Item::Point { pos, color, .. }
             if (color.r, color.g, color.b) == (r, g, b)
                 && (pos.truncate() - DVec2::new(0.8, 0.15)).length() < tol(&map))
     });
@@ -713,7 +713,7 @@ fn domain_insert_and_a_second_curve_through_the_display_list_view() {
 #[test]
 fn planar_surface_gets_a_2d_view_with_draggable_points() {
     use blossom::glam::DVec3;
-    use blossom_app::render::{View, frame::ViewMapper};
+    use blossom_render::{View, frame::ViewMapper};
     let path =
         std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/lasser-fig1.json");
     let mut h = harness();

@@ -1,4 +1,4 @@
-//! The editor and bad files (issue 11), with egui_kittest (no GPU): opening a bad document
+//! The editor and bad files, with egui_kittest (no GPU): opening a bad document
 //! shows the loader's message in the status bar and keeps the document exactly as it was; a
 //! file from a newer format version is refused, never half-read; a recovery file left by a
 //! crash is offered and Enter restores it. (The same recovery with the real window, a real
@@ -37,8 +37,13 @@ fn opening_a_bad_file_shows_the_message_and_keeps_the_document() {
         "the message names the field: {m:?}"
     );
     assert!(!m.text.contains('\n'), "{m:?}");
-    // It is on screen, in the status bar.
-    h.get_by_label_contains("surfaces[0].object.points[3][1]");
+    // It is on screen: in the status bar, and whole inside the Open dialog, which stays open.
+    assert!(h.state().file_dialog.is_some());
+    assert_eq!(
+        h.query_all_by_label_contains("surfaces[0].object.points[3][1]")
+            .count(),
+        2
+    );
 }
 
 #[test]
@@ -53,7 +58,12 @@ fn a_newer_format_version_is_refused_clearly() {
         m.error && m.text.contains("version 7") && m.text.contains("newer Blossom"),
         "{m:?}"
     );
-    h.get_by_label_contains("open it with a newer Blossom");
+    assert_eq!(
+        h.query_all_by_label_contains("open it with a newer Blossom")
+            .count(),
+        2,
+        "in the status bar and in the dialog"
+    );
 }
 
 #[test]
@@ -89,7 +99,7 @@ fn a_recovery_file_is_offered_and_enter_restores_it() {
     let dir = std::env::temp_dir().join(format!("blossom-robust-recovery-{}", std::process::id()));
     let path = dir.join("state/recovery.json");
     std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-    // The crashed session's document: the default scene with a fifth curve point.
+    // The crashed editor's document: the default scene with a fifth curve point.
     let mut crashed = Document::default_scene();
     let mut net = crashed.curve_net(0).unwrap();
     net.points.push(blossom::glam::DVec2::new(0.9, 0.1));

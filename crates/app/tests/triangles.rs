@@ -5,7 +5,7 @@
 use blossom::glam::DVec2;
 use blossom_app::document::Workspace;
 use blossom_app::gui::{EditorApp, HandleKind, Tool};
-use blossom_app::render::triangles::TriangleModel;
+use blossom_app::picture::triangles::TriangleModel;
 use eframe::egui::{Key, Modifiers, Pos2, accesskit::Role};
 mod common;
 use common::{click, drag, harness};
@@ -200,7 +200,7 @@ fn morgan_scott_dimension_panel_shows_the_disagreement() {
 }
 
 #[test]
-fn the_dimension_arrives_from_the_worker_and_a_too_large_space_names_the_limit() {
+fn the_dimension_arrives_from_the_worker_and_a_large_space_says_how_it_is_proven() {
     // Morgan–Scott: after the worker finished, the panel shows the exact result, current
     // (not greyed) and without the "computing" line.
     let mut h = with_example("Morgan–Scott");
@@ -221,8 +221,9 @@ fn the_dimension_arrives_from_the_worker_and_a_too_large_space_names_the_limit()
     let v = h.state_mut().tri_report().unwrap();
     assert!(v.current && !h.state().tri_report_busy(), "cached");
     // A jittered 7 × 7 grid (about 70 triangles) of degree 8: 45 local ordinates per triangle,
-    // over the core's limit of 3000; the
-    // panel says so, naming the size and the limit (the same message as `blossom dimension`).
+    // above what exact rational elimination takes; the panel computes it by the modular rank
+    // and says how it is proven. For r = 0 the dimension is the number of C⁰ ordinates,
+    // V + (n−1)·E + (n−1)(n−2)/2·T, counted here independently.
     let mut pts = Vec::new();
     for i in 0..7 {
         for j in 0..7 {
@@ -236,16 +237,21 @@ fn the_dimension_arrives_from_the_worker_and_a_too_large_space_names_the_limit()
         pts.join(",")
     );
     let doc = blossom_app::document::Document::from_json(&text).unwrap();
-    let nt = doc.triangulations[0].effective_triangles().unwrap().len();
+    let tris = doc.triangulations[0].effective_triangles().unwrap();
+    let nt = tris.len();
     assert!(nt * 45 > 3000, "{nt} triangles");
+    let mut edges: Vec<[usize; 2]> = tris
+        .iter()
+        .flat_map(|t| (0..3).map(move |m| [t[m].min(t[(m + 1) % 3]), t[m].max(t[(m + 1) % 3])]))
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    let want = 49 + 7 * edges.len() + 21 * nt;
     h.state_mut().set_document(doc, None);
     h.state_mut().doc.view.workspace = Workspace::Triangles;
     wait_for_dimension(&mut h);
-    h.get_by_label_contains(&format!("{nt} triangle(s) of degree 8"));
-    h.get_by_label_contains(&format!(
-        "local ordinates {} exceeds the limit 3000",
-        nt * 45
-    ));
+    h.get_by_label_contains(&format!("dim S_8^0 = {want} "));
+    h.get_by_label_contains("proof: ");
 }
 
 /// f(x, y) = 1 + x − 2y + 0.7x² − 1.3xy + 0.4y², a quadratic, and its degree-3 blossom
@@ -489,16 +495,18 @@ fn scattered_data_example_shows_the_interpolant_and_its_error() {
     assert!(h.state().triangles.drawn.ct_error.is_some());
 }
 
-/// Writes the examples as scene files into `$BLOSSOM_SCENES_DIR` (for the README
-/// screenshots: `blossom <scene>` with `BLOSSOM_SCREENSHOT`); ignored in normal runs.
+/// The triangles examples saved as scene files load back as the same documents. With
+/// `$BLOSSOM_SCENES_DIR` set the files are written there (the README screenshots are taken from
+/// them with `blossom --open <scene>` and `BLOSSOM_SCREENSHOT`), otherwise into a temporary
+/// directory.
 #[test]
-#[ignore]
-fn write_example_scenes() {
-    let Some(dir) = std::env::var_os("BLOSSOM_SCENES_DIR") else {
-        return;
+fn example_scenes_save_and_load_back() {
+    let dir = match std::env::var_os("BLOSSOM_SCENES_DIR") {
+        Some(d) => std::path::PathBuf::from(d),
+        None => std::env::temp_dir().join(format!("blossom-tri-scenes-{}", std::process::id())),
     };
-    let dir = std::path::PathBuf::from(dir);
     std::fs::create_dir_all(&dir).unwrap();
+    let mut written = Vec::new();
     for (label, file, edit) in [
         ("Cubic C¹ patches", "triangles-cubic.json", 0),
         ("Morgan–Scott", "triangles-morgan-scott.json", 1),
@@ -525,6 +533,7 @@ fn write_example_scenes() {
         app.doc.title = name;
         app.doc.caption = String::new();
         app.doc.save(&dir.join(file)).unwrap();
+        written.push((file, app.doc.clone()));
     }
     // Clough–Tocher data handles: five vertices with values, arrows shown at every vertex.
     let text = r#"{"version":1,"title":"Clough–Tocher data handles","triangulations":[{
@@ -542,4 +551,13 @@ fn write_example_scenes() {
         .doc
         .save(&dir.join("triangles-handles.json"))
         .unwrap();
+    written.push(("triangles-handles.json", h.state().doc.clone()));
+    for (file, doc) in written {
+        let back = blossom_app::document::Document::load(&dir.join(file)).unwrap();
+        assert_eq!(back, doc, "{file} does not load back as saved");
+        assert!(!back.triangulations.is_empty(), "{file}: no triangulation");
+    }
+    if std::env::var_os("BLOSSOM_SCENES_DIR").is_none() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

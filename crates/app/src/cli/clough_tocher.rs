@@ -1,4 +1,4 @@
-//! `blossom clough-tocher FILE` (DESIGN.md §6, **fixed**): Clough–Tocher interpolation over a
+//! `blossom clough-tocher FILE` (docs/FORMATS.md §6.5): Clough–Tocher interpolation over a
 //! triangulation (Farin 1980 §IV).
 //!
 //! ```text
@@ -14,12 +14,16 @@
 //!       "gradient_estimate"?, "patches"?, "timing"?}
 //! ```
 //!
-//! Without `"triangles"` the points are Delaunay-triangulated. With `"source"` every datum
+//! Without `"triangles"` the points are Delaunay-triangulated
+//! ([`blossom::triangle::mesh::delaunay_triangles`]: hull slivers of points collinear up to
+//! rounding are removed, every point stays a vertex). With `"source"` every datum
 //! (values, vertex derivatives, edge data) is taken exactly from Σ c·xⁱyʲ or Franke's
 //! function. Otherwise `"values"` are required; C¹ vertex gradients are `"gradients"` or, when
 //! absent, estimated by the global minimum-energy method (`"gradient_method": "local"`: the
 //! local least-squares plane); C² vertex 3-jets are estimated by local cubic least-squares
-//! fits (given gradients replace the fitted ones) and the edge data from them, unless given:
+//! fits (quadratic or linear at points whose neighbours do not determine a cubic, listed in
+//! `"jet_estimate": {"lower_degree_points": [...]}`; given gradients replace the fitted ones)
+//! and the edge data from them, unless given:
 //! `"jets"` (C² vertex data up to third order, one row of 10 partials per point; the values
 //! are then optional) and `"edge_second"` (per edge "a-b", the second derivative across the
 //! edge at its midpoint along the unit normal, the C² edge datum (E2)). `"edge"`
@@ -29,12 +33,12 @@
 //! `null`.
 
 use super::{CliError, timed, with_timing};
-use crate::format::{FormatError, Num, nums_f64, rows_f64};
+use crate::format::{FormatError, Num, TriangleIndices, nums_f64, parse_source, rows_f64};
 use blossom::glam::DVec2;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
 use blossom::triangle::clough_tocher::{CloughTocher, GradientMethod, Scheme, VertexEstimate};
 use blossom::triangle::mesh::Triangulation;
-use blossom::triangle::scattered::{Jet, Source};
+use blossom::triangle::scattered::Jet;
 use serde::Deserialize;
 use serde_json::{Map, Value, json};
 use std::collections::HashMap;
@@ -51,7 +55,7 @@ struct Input {
     #[serde(default)]
     gradients: Option<Vec<Vec<Num>>>,
     #[serde(default)]
-    triangles: Option<Vec<[usize; 3]>>,
+    triangles: Option<Vec<TriangleIndices>>,
     scheme: String,
     #[serde(default)]
     edge: Option<String>,
@@ -75,38 +79,6 @@ fn vec2s(what: &str, rows: &[Vec<Num>]) -> Result<Vec<DVec2>, CliError> {
         .into_iter()
         .map(|r| DVec2::new(r[0], r[1]))
         .collect())
-}
-
-/// Parses `"source"`: `"franke"` or `{"terms": [[c, i, j], ...]}`.
-pub fn parse_source(v: &Value) -> Result<Source, CliError> {
-    match v {
-        Value::String(s) if s == "franke" => Ok(Source::Franke),
-        Value::Object(o) => {
-            let terms = o
-                .get("terms")
-                .and_then(Value::as_array)
-                .ok_or_else(|| input_err("source: expected {\"terms\": [[c, i, j], ...]}"))?;
-            let mut out = Vec::with_capacity(terms.len());
-            for (k, t) in terms.iter().enumerate() {
-                let bad = || input_err(format!("source.terms[{k}]: expected [c, i, j]"));
-                let a = t.as_array().filter(|a| a.len() == 3).ok_or_else(bad)?;
-                let c: Num = serde_json::from_value(a[0].clone()).map_err(|_| bad())?;
-                let c = c.to_f64();
-                let i = a[1].as_u64().ok_or_else(bad)?;
-                let j = a[2].as_u64().ok_or_else(bad)?;
-                if !c.is_finite() || i > 64 || j > 64 {
-                    return Err(input_err(format!(
-                        "source.terms[{k}]: coefficient must be finite and exponents at most 64"
-                    )));
-                }
-                out.push((c, i as u32, j as u32));
-            }
-            Ok(Source::Polynomial(out))
-        }
-        other => Err(input_err(format!(
-            "source must be \"franke\" or {{\"terms\": [[c, i, j], ...]}}, got {other}"
-        ))),
-    }
 }
 
 /// Parses an edge key "a-b" into (min, max).
@@ -218,7 +190,11 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
             )));
         }
     };
-    for (t, tr) in input.triangles.iter().flatten().enumerate() {
+    let triangles: Option<Vec<[usize; 3]>> = input
+        .triangles
+        .as_ref()
+        .map(|t| t.iter().map(|x| x.0).collect());
+    for (t, tr) in triangles.iter().flatten().enumerate() {
         if let Some(&v) = tr.iter().find(|&&v| v >= points.len()) {
             return Err(input_err(format!(
                 "triangles[{t}] names point {v}, but there are {} points",
@@ -228,7 +204,7 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
     }
 
     let compute = || -> Result<Value, CliError> {
-        let tri = match &input.triangles {
+        let tri = match &triangles {
             Some(t) => Triangulation::new(points.clone(), t.clone())?,
             None => Triangulation::delaunay(points.clone())?,
         };
@@ -245,17 +221,20 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
                 let jets = match (&given_jets, &values) {
                     (Some(j), _) => j.clone(),
                     (None, Some(vals)) => {
-                        let (jets, _) = CloughTocher::vertex_jets(
+                        let (jets, how) = CloughTocher::vertex_jets(
                             &tri,
                             vals,
                             gradients.as_deref(),
                             Scheme::C2,
                             GradientMethod::Global,
                         )?;
-                        extra.insert(
-                            "jet_estimate".into(),
-                            json!({"method": "local cubic least squares"}),
-                        );
+                        let mut est = json!({"method": "local cubic least squares"});
+                        if let VertexEstimate::LocalCubic { reduced } = how
+                            && !reduced.is_empty()
+                        {
+                            est["lower_degree_points"] = json!(reduced);
+                        }
+                        extra.insert("jet_estimate".into(), est);
                         jets
                     }
                     (None, None) => unreachable!("values or jets checked above"),
@@ -314,7 +293,7 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
                                    "relative_residual": residual}),
                         );
                     }
-                    VertexEstimate::Given | VertexEstimate::LocalCubic => {}
+                    VertexEstimate::Given | VertexEstimate::LocalCubic { .. } => {}
                 }
                 let eg = match (&edge_grads, rule) {
                     (Some(m), EdgeRule::Data) => {
@@ -586,5 +565,54 @@ mod tests {
         )
         .unwrap();
         assert_eq!(out["timing"]["runs"], 3);
+    }
+
+    #[test]
+    fn triangles_of_other_than_three_indices_are_shape_errors() {
+        let text = r#"{"points": [[0, 0], [1, 0], [0, 1], [1, 1]], "values": [0, 1, 1, 2],
+                       "triangles": [[0, 1, 2, 3]], "scheme": "c1", "query": [[0.3, 0.3]]}"#;
+        let e = run(text, None).unwrap_err().to_string();
+        assert!(
+            e.starts_with("triangles[0] has 4 indices; a triangle has 3"),
+            "{e}"
+        );
+        assert!(!e.contains("invalid JSON"), "{e}");
+        crate::cli::corpus::check(
+            &[
+                "ct_triangle_four_indices.json",
+                "ct_triangle_two_indices.json",
+                "ct_path_triangle_fraction.json",
+            ],
+            |t| run(t, None),
+        );
+    }
+
+    #[test]
+    fn nearly_collinear_hull_points_interpolate() {
+        // matplotlib's test_delaunay_robust points (rows at y ≈ −0.5 and ≈ −0.40625, a few
+        // ulps off): both schemes triangulate them and reproduce the values at the points.
+        let pts: [[f64; 2]; 7] = [
+            [0.8660254037844384, -0.5000000000000004],
+            [0.7577722283113836, -0.5000000000000004],
+            [0.6495190528383288, -0.5000000000000003],
+            [0.5412658773652739, -0.5000000000000003],
+            [0.811898816047911, -0.40625000000000044],
+            [0.7036456405748561, -0.4062500000000004],
+            [0.5953924651018013, -0.40625000000000033],
+        ];
+        let values: Vec<f64> = pts
+            .iter()
+            .map(|p| (3.0 * p[0]).sin() + p[1] * p[1])
+            .collect();
+        for scheme in ["c1", "c2"] {
+            let text = json!({"points": pts, "values": values, "scheme": scheme, "query": pts})
+                .to_string();
+            let out = run(&text, None).unwrap_or_else(|e| panic!("{scheme}: {e}"));
+            assert_eq!(out["triangles"].as_array().unwrap().len(), 5, "{scheme}");
+            for (k, v) in values.iter().enumerate() {
+                let got = out["values"][k].as_f64().unwrap();
+                assert!((got - v).abs() < 1e-12, "{scheme} point {k}: {got} vs {v}");
+            }
+        }
     }
 }

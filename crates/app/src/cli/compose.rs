@@ -1,4 +1,4 @@
-//! `blossom compose FILE` (DESIGN.md §6, **fixed**):
+//! `blossom compose FILE` (docs/FORMATS.md §6.2):
 //!
 //! ```text
 //! {"outer": <tensor|bspline|triangle>, "inner": <tensor|bspline>, "method": "product"|"direct"?}
@@ -56,6 +56,9 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
     };
     let outer: ObjectJson = from_value_at("outer", outer_v.clone())?;
     let inner: ObjectJson = from_value_at("inner", inner_v.clone())?;
+    if let (ObjectJson::Triangle(_), ObjectJson::Tensor(t)) = (&outer, &inner) {
+        check_exact_barycentric(&t.points)?;
+    }
     let inner = match inner {
         ObjectJson::Tensor(t) => inner_map(&t)?,
         _ => {
@@ -83,6 +86,30 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
         }
     };
     Ok(out)
+}
+
+/// Barycentric inner points (3 coordinates) given entirely as exact strings must sum to exactly
+/// 1; the others are checked by [`compose_triangle`] within
+/// [`blossom::compose::BARYCENTRIC_SUM_TOLERANCE`].
+fn check_exact_barycentric(points: &[Vec<Num>]) -> Result<(), CliError> {
+    use num_rational::BigRational;
+    use num_traits::One;
+    for (g, p) in points.iter().enumerate() {
+        if p.len() != 3 || !p.iter().all(|x| matches!(x, Num::Exact(_))) {
+            continue;
+        }
+        let sum = p
+            .iter()
+            .filter_map(Num::to_rational)
+            .fold(BigRational::from_integer(0.into()), |a, b| a + b);
+        if !sum.is_one() {
+            return Err(input_err(format!(
+                "inner.points[{g}]: barycentric coordinates given exactly sum to {sum}, not \
+                 exactly 1"
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The common length of the coordinate lists (an error if they differ or there are none).
@@ -226,7 +253,7 @@ fn compose_dim<P: Point>(
     Ok(with_timing(out, timing))
 }
 
-/// The tensor object JSON of a map (DESIGN.md §6).
+/// The tensor object JSON of a map (docs/FORMATS.md §4).
 pub fn tensor_json<P: Point>(m: &TensorMap<P>) -> Value {
     let points: Vec<Vec<f64>> = m.points().iter().map(|p| p.coords()).collect();
     let mut v = json!({"type": "tensor", "degree": m.degree(), "points": points});
@@ -389,6 +416,63 @@ mod tests {
             r#"{{"outer":{SURFACE},"inner":{{"type":"tensor","degree":[1],"points":[[0,0],["1e400",1]]}}}}"#
         );
         assert!(run(&text, None).is_err());
+    }
+
+    #[test]
+    fn barycentric_inner_points_must_sum_to_one() {
+        // b_002 = 1: the patch is w² at barycentric (u, v, w).
+        let case = |pts: &str, weights: &str| {
+            format!(
+                r#"{{"outer":{{"type":"triangle","degree":2,"points":[0,0,0,0,0,1]}},
+                    "inner":{{"type":"tensor","degree":[1],"points":{pts}{weights}}}}}"#
+            )
+        };
+        for weights in ["", r#","weights":[1,1]"#] {
+            for (pts, needle) in [
+                (
+                    "[[0.5,0.5,0.5],[1,0,0]]",
+                    "point 0 has barycentric coordinates summing to 1.5",
+                ),
+                (
+                    "[[1,0,0],[0,0,2]]",
+                    "point 1 has barycentric coordinates summing to 2",
+                ),
+                (
+                    "[[1,0,0],[1,-1,0]]",
+                    "point 1 has barycentric coordinates summing to 0",
+                ),
+                (
+                    r#"[["1/3","1/3","1/2"],[1,0,0]]"#,
+                    "inner.points[0]: barycentric coordinates given exactly sum to 7/6",
+                ),
+                (
+                    r#"[[1,0,0],["1","1/1000000000000000000000000","0"]]"#,
+                    "not exactly 1",
+                ),
+            ] {
+                let e = run(&case(pts, weights), None).unwrap_err().to_string();
+                assert!(e.contains(needle), "{pts} {weights}: {e}");
+            }
+            // Exact sums of 1 and float sums within the tolerance are accepted, with the same
+            // value with and without unit weights: w² at (0.1, 0.2, 0.7) is 0.49.
+            for pts in [
+                r#"[["1/10","2/10","7/10"],[0,0,1]]"#,
+                "[[0.1,0.2,0.7],[0,0,1]]",
+            ] {
+                let out = run(&case(pts, weights), None).unwrap();
+                // At t = 0 the map is its first control point (Euclidean when rational).
+                let got = out["result"]["points"][0][0].as_f64().unwrap();
+                assert!((got - 0.49).abs() < 1e-15, "{pts} {weights}: {got}");
+            }
+        }
+        crate::cli::corpus::check(
+            &[
+                "compose_triangle_bary_sum.json",
+                "compose_triangle_bary_sum_zero_weighted.json",
+                "compose_triangle_bary_exact_sum.json",
+            ],
+            |t| run(t, None),
+        );
     }
 
     #[test]

@@ -1,6 +1,6 @@
-//! `blossom dimension` (DESIGN.md §6): the dimension of C^r splines of degree n over a
-//! triangulation, by exact rank (`blossom::triangle::dimension`), beside Farin's counts and
-//! Schumaker's lower bound.
+//! `blossom dimension` (docs/FORMATS.md §6.6): the dimension of C^r splines of degree n over a
+//! triangulation, by the rank of the C^r conditions on the exact coordinates
+//! (`blossom::triangle::dimension`), beside Farin's counts and Schumaker's lower bound.
 //!
 //! Input `{"points": [[x, y], ...], "triangles": [[a, b, c], ...], "degree": n,
 //! "smoothness": r}`. Every coordinate is taken exactly: a JSON number is the binary float it
@@ -9,16 +9,21 @@
 //! Corollary 12 (one hole) with the proven ρ(n, r) (null when neither applies);
 //! `farin_printed` the same with our reading of the printed Theorem 6; `lower_bound` is
 //! Schumaker's bound (null for a triangulation that is not simply connected, where it does
-//! not hold); `notes` lists every disagreement with the exact dimension.
+//! not hold); `notes` lists every disagreement with the exact dimension. `certainty` says
+//! how the dimension is known, in words ("proof: exact rational elimination", "proof: rank
+//! modulo 2 primes (…Schumaker's lower bound…)", or "exact with probability ≥ 1 − 2^-k …");
+//! `proven` is whether it is a proof, `certainty_method` the short name and
+//! `failure_probability_log2` the log₂ of the bound on the probability of a wrong dimension
+//! (null for a proof).
 
 use super::{CliError, timed, with_timing};
-use crate::format::{FormatError, Num, parse, rational_to_f64};
+use crate::format::{FormatError, Num, TriangleIndices, parse, rational_to_f64};
 use blossom::triangle::dimension::{DimensionReport, SplineSpace, check_exact_size};
 use blossom::triangle::mesh::Triangulation;
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-/// The largest C^r system that `dimension` solves exactly (the core's limit, one home for the
+/// The largest C^r system that `dimension` solves (the core's limit, one home for the
 /// CLI and the editor; see [`blossom::triangle::dimension::MAX_EXACT_ORDINATES`] for the
 /// measurements behind it). A larger space is refused, before any work, with
 /// [`blossom::Error::TooLarge`] naming the size.
@@ -27,7 +32,7 @@ pub use blossom::triangle::dimension::MAX_EXACT_ORDINATES;
 #[derive(Debug, Deserialize)]
 struct Input {
     points: Vec<Vec<Num>>,
-    triangles: Vec<[usize; 3]>,
+    triangles: Vec<TriangleIndices>,
     degree: usize,
     smoothness: usize,
 }
@@ -70,7 +75,8 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
     }
     // Checked before any work: the space itself allocates per local ordinate.
     check_exact_size(input.triangles.len(), input.degree)?;
-    let mesh = Triangulation::new_exact(pts, input.triangles.clone())?;
+    let triangles = input.triangles.iter().map(|t| t.0).collect();
+    let mesh = Triangulation::new_exact(pts, triangles)?;
     let space = SplineSpace::new(mesh, input.degree, input.smoothness)?;
     let (rep, timing) = timed(repeat, || Ok::<_, CliError>(space.exact_report()?))?;
     Ok(with_timing(report_json(&space, &rep), timing))
@@ -136,6 +142,10 @@ fn report_json(space: &SplineSpace, rep: &DimensionReport) -> Value {
         "determining_set": rep.analysis.determining_set.iter()
             .map(|&id| [abs[id].x, abs[id].y]).collect::<Vec<_>>(),
         "notes": notes,
+        "certainty": rep.certainty().describe(),
+        "certainty_method": rep.certainty().method(),
+        "proven": rep.certainty().is_proof(),
+        "failure_probability_log2": rep.certainty().failure_log2().filter(|x| x.is_finite()),
     })
 }
 
@@ -152,8 +162,31 @@ mod tests {
         assert_eq!(v["farin"], 37);
         assert_eq!(v["lower_bound"], 37);
         assert_eq!(v["determining_set"].as_array().unwrap().len(), 37);
+        assert_eq!(v["certainty"], "proof: exact rational elimination");
+        assert_eq!(v["proven"], true);
+        assert!(v["failure_probability_log2"].is_null());
         let v = run(text, Some(2)).unwrap();
         assert_eq!(v["timing"]["runs"], 2);
+    }
+
+    #[test]
+    fn above_the_former_limit_the_modular_rank_says_how_it_is_exact() {
+        // The Clough–Tocher cell at n = 45, r = 1: 3 · 1081 = 3243 local ordinates. By the
+        // closed form: 3 + 3·(45 choose 2) = 2973, which Schumaker's bound also gives.
+        let text = r#"{"points": [[0,0],[1,0],[0,1],["1/3","1/3"]],
+                       "triangles": [[0,1,3],[1,2,3],[2,0,3]], "degree": 45, "smoothness": 1}"#;
+        let v = run(text, None).unwrap();
+        assert_eq!(v["dimension"], 2973);
+        assert_eq!(v["lower_bound"], 2973);
+        assert_eq!(v["proven"], true);
+        assert_eq!(v["certainty_method"], "modular rank, proven");
+        let c = v["certainty"].as_str().unwrap();
+        assert!(
+            c.starts_with("proof: rank modulo 2 primes") && c.contains("Schumaker"),
+            "{c}"
+        );
+        assert!(v["failure_probability_log2"].is_null());
+        assert_eq!(v["determining_set"].as_array().unwrap().len(), 2973);
     }
 
     #[test]
@@ -180,21 +213,21 @@ mod tests {
         // 76·77/2 = 2926 local ordinates: accepted (one triangle has no conditions).
         let v = run(&one(75), None).unwrap();
         assert_eq!(v["dimension"], 2926);
-        // 78·79/2 = 3081: refused, naming the limit.
-        let e = run(&one(77), None).unwrap_err().to_string();
+        // 632·633/2 = 200 028: refused, naming the limit.
+        let e = run(&one(631), None).unwrap_err().to_string();
         assert!(
-            e.contains("local ordinates 3081 exceeds the limit 3000"),
+            e.contains("local ordinates 200028 exceeds the limit 200000"),
             "{e}"
         );
         // Many triangles of a small degree count too; an absurd degree is the degree limit.
-        let tris: Vec<[usize; 3]> = vec![[0, 1, 2]; 301];
+        let tris: Vec<[usize; 3]> = vec![[0, 1, 2]; 20_001];
         let many = format!(
             r#"{{"points": [[0,0],[1,0],[0,1]], "triangles": {tris:?}, "degree": 3,
                 "smoothness": 1}}"#
         );
         let e = run(&many, None).unwrap_err().to_string();
         assert!(
-            e.contains("301 triangle(s) of degree 3") && e.contains("3010"),
+            e.contains("20001 triangle(s) of degree 3") && e.contains("200010"),
             "{e}"
         );
         let e = run(&one(5000), None).unwrap_err().to_string();
@@ -229,5 +262,26 @@ mod tests {
             r#"{"points": [[0,0,1],[1,0],[0,1]], "triangles": [[0,1,2]], "degree": 2, "smoothness": 1}"#,
         );
         assert!(e.contains("points[0]"), "{e}");
+    }
+
+    #[test]
+    fn triangles_of_other_than_three_indices_are_shape_errors() {
+        let text = r#"{"points": [[0, 0], [1, 0], [0, 1]], "triangles": [[0, 1, 2, 0]],
+                       "degree": 2, "smoothness": 1}"#;
+        let e = run(text, None).unwrap_err().to_string();
+        assert!(
+            e.starts_with("triangles[0] has 4 indices; a triangle has 3"),
+            "{e}"
+        );
+        assert!(!e.contains("invalid JSON"), "{e}");
+        crate::cli::corpus::check(
+            &[
+                "dimension_triangle_four_indices.json",
+                "dimension_triangle_one_index.json",
+                "dimension_path_triangle_two_indices.json",
+                "dimension_path_triangle_string.json",
+            ],
+            |t| run(t, None),
+        );
     }
 }

@@ -1,4 +1,4 @@
-//! `blossom join` (DESIGN.md §6): the C^r neighbour of a Bézier triangle across its edge P1P2
+//! `blossom join` (docs/FORMATS.md §6.4): the C^r neighbour of a Bézier triangle across its edge P1P2
 //! (Farin 1980, Theorem 5; `blossom::triangle::join`).
 //!
 //! Input `{"patch": <triangle with domain>, "opposite": [x, y], "r": r}`; output

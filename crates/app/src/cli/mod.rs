@@ -1,4 +1,4 @@
-//! The `blossom` command line (DESIGN.md §6, **fixed**).
+//! The `blossom` command line (docs/FORMATS.md §6).
 //!
 //! `blossom` alone opens the editor; each subcommand reads one JSON file (or `-` for stdin),
 //! prints one JSON object on stdout, and on failure prints one line on stderr and exits
@@ -9,6 +9,7 @@ pub mod clough_tocher;
 pub mod compose;
 pub mod compose_spline;
 pub mod dimension;
+pub mod export;
 pub mod join;
 pub mod render;
 
@@ -27,6 +28,12 @@ pub struct Cli {
     /// Open this scene in the editor instead of the built-in example.
     #[arg(long, global = false)]
     pub open: Option<PathBuf>,
+    /// Open the editor at a lesson (a file under `assets/lessons/`, docs/FORMATS.md §10).
+    #[arg(long, value_name = "LESSON.json")]
+    pub lesson: Option<PathBuf>,
+    /// With `--lesson`: start at this step (1 = the first).
+    #[arg(long, value_name = "N", requires = "lesson", value_parser = clap::value_parser!(u32).range(1..))]
+    pub step: Option<u32>,
     /// Close the editor by itself after this many frames (smoke tests).
     #[arg(long, hide = true)]
     pub smoke_frames: Option<u64>,
@@ -56,6 +63,9 @@ pub enum Command {
     Dimension(Common),
     /// Headless picture of a saved scene: `blossom render SCENE -o OUT.png [--size WxH]`.
     Render(render::RenderArgs),
+    /// The scene's exact geometry for CAD: `blossom export SCENE -o OUT.step|.igs|.glb|.obj
+    /// [--max-degree K] [--tolerance T]`.
+    Export(export::ExportArgs),
 }
 
 /// A failure of a subcommand: one line for stderr.
@@ -78,6 +88,9 @@ pub enum CliError {
     /// A scene could not be rendered or its picture not written.
     #[error("{}", crate::format::one_line(.0))]
     Render(String),
+    /// A scene could not be exported.
+    #[error("{}", crate::format::one_line(.0))]
+    Export(String),
 }
 
 /// Reads the input file (or stdin for `-`).
@@ -134,6 +147,7 @@ pub fn run_command(cmd: &Command, text: &str) -> Result<Value, CliError> {
         Command::CloughTocher(c) => clough_tocher::run(text, c.repeat),
         Command::Dimension(c) => dimension::run(text, c.repeat),
         Command::Render(a) => render::run(text, a),
+        Command::Export(a) => export::run(text, a),
     }
 }
 
@@ -145,7 +159,45 @@ pub fn execute(cmd: &Command) -> Result<Value, CliError> {
         | Command::CloughTocher(c)
         | Command::Dimension(c) => c,
         Command::Render(a) => return render::run(&read_input(&a.scene)?, a),
+        Command::Export(a) => return export::run(&read_input(&a.scene)?, a),
     };
     let text = read_input(&common.file)?;
     run_command(cmd, &text)
+}
+
+/// The bad-input corpus (`tests/bad_inputs/`), read by the subcommands' unit tests so that a
+/// build without the editor (no `blossom` binary) still checks its files.
+#[cfg(test)]
+pub(crate) mod corpus {
+    use std::path::PathBuf;
+
+    fn dir() -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/bad_inputs")
+    }
+
+    /// Checks that `run` refuses every listed corpus file with a one-line message containing
+    /// one of its keywords in `expect.txt` (case-insensitive, `|`-separated).
+    pub fn check<E: std::fmt::Display>(
+        files: &[&str],
+        run: impl Fn(&str) -> Result<serde_json::Value, E>,
+    ) {
+        let manifest = std::fs::read_to_string(dir().join("expect.txt")).unwrap();
+        for file in files {
+            let keys = manifest
+                .lines()
+                .find_map(|l| l.strip_prefix(&format!("{file}\t")))
+                .unwrap_or_else(|| panic!("{file} is not listed in expect.txt"));
+            let text = std::fs::read_to_string(dir().join(file)).unwrap();
+            let e = match run(&text) {
+                Ok(v) => panic!("{file}: accepted, gave {v}"),
+                Err(e) => e.to_string(),
+            };
+            assert!(!e.contains('\n'), "{file}: {e}");
+            assert!(
+                keys.split('|')
+                    .any(|k| e.to_lowercase().contains(&k.to_lowercase())),
+                "{file}: {e:?} lacks {keys:?}"
+            );
+        }
+    }
 }

@@ -1,11 +1,20 @@
-//! `blossom render SCENE -o OUT.png [--size WxH]` (DESIGN.md §6): a headless picture of a
-//! saved scene, drawn by the tiny-skia back end of [`crate::render`] — the same bytes every
+//! `blossom render SCENE -o OUT.png [--size WxH]` (docs/FORMATS.md §6.7): a headless picture of a
+//! saved scene, drawn by the tiny-skia back end of [`blossom_render`] — the same bytes every
 //! run on the same machine. An output name ending in `.svg` writes the SVG export instead.
 //! Prints `{"output": ..., "format": "png"|"svg", "width": w, "height": h, "items": n}`.
+//!
+//! `--animate WHAT` writes an animation for slides instead (docs/FORMATS.md §6.9): `teaching`
+//! steps through Lasser's construction (Figs. 2b–2f: every stage, then every composed point
+//! B_R as its convex combination), `de-casteljau` moves the parameter of a de Casteljau
+//! construction (the composed curve's in the teaching view, or Farin's Figs. 1 and 5), and
+//! `lesson` (the input is then a lesson file) shows each step of a lesson. `.png` writes an
+//! animated PNG, `.gif` an animated GIF, `.svg` numbered SVG frames `OUT-01.svg`, ….
 
 use super::CliError;
-use crate::render::scene::{Scene, SceneOptions, SceneView};
-use crate::render::{RenderOptions, render, to_svg};
+use crate::picture::animation;
+pub use crate::picture::animation::Animation;
+use crate::picture::scene::{Scene, SceneOptions, SceneView};
+use blossom_render::{DisplayList, RenderOptions, render, to_svg};
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
@@ -26,6 +35,26 @@ pub struct RenderArgs {
     /// Leave out the title and caption.
     #[arg(long)]
     pub no_titles: bool,
+    /// Write an animation: `teaching`, `de-casteljau` or `lesson` (SCENE is then a lesson).
+    #[arg(long, value_name = "WHAT", value_parser = parse_animation)]
+    pub animate: Option<Animation>,
+    /// Frames of a `de-casteljau` animation.
+    #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u32).range(2..=600))]
+    pub frames: u32,
+    /// How long each frame shows, in milliseconds.
+    #[arg(long, value_name = "MS", default_value_t = 800, value_parser = clap::value_parser!(u16).range(10..))]
+    pub delay: u16,
+}
+
+fn parse_animation(s: &str) -> Result<Animation, String> {
+    match s {
+        "teaching" => Ok(Animation::Teaching),
+        "de-casteljau" | "de_casteljau" => Ok(Animation::DeCasteljau),
+        "lesson" => Ok(Animation::Lesson),
+        _ => Err(format!(
+            "animation \"{s}\": use teaching, de-casteljau or lesson"
+        )),
+    }
 }
 
 /// Parses `WxH` (also `W×H`), each side 1–16384.
@@ -34,7 +63,7 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
     let h: u32 = h.trim().parse().map_err(|_| bad())?;
-    let max = crate::render::raster::MAX_SIDE;
+    let max = blossom_render::raster::MAX_SIDE;
     if w == 0 || h == 0 || w > max || h > max {
         return Err(format!("size {w}x{h}: each side must be 1–{max} pixels"));
     }
@@ -52,6 +81,9 @@ fn parse_view(s: &str) -> Result<SceneView, String> {
 
 /// Renders the scene `text` as `args` say and writes the output file.
 pub fn run(text: &str, args: &RenderArgs) -> Result<Value, CliError> {
+    if let Some(a) = args.animate {
+        return animate(text, a, args);
+    }
     let scene = Scene::from_json(text).map_err(|e| CliError::Render(e.0))?;
     let list = scene
         .display_list(&SceneOptions {
@@ -88,6 +120,57 @@ pub fn run(text: &str, args: &RenderArgs) -> Result<Value, CliError> {
     }))
 }
 
+/// The display lists of an animation's frames ([`crate::picture::animation`]).
+pub fn animation_frames(
+    text: &str,
+    what: Animation,
+    args: &RenderArgs,
+) -> Result<Vec<DisplayList>, CliError> {
+    let opts = SceneOptions {
+        view: args.view,
+        ..Default::default()
+    };
+    if what == Animation::Lesson {
+        let dir = if args.scene.as_os_str() == "-" {
+            std::path::PathBuf::from(".")
+        } else {
+            args.scene
+                .parent()
+                .map(|p| p.to_path_buf())
+                .unwrap_or_default()
+        };
+        let lesson = crate::lesson::parse(&args.scene.display().to_string(), text, |s| {
+            let p = dir.join(s);
+            std::fs::read_to_string(&p)
+                .map(|t| (t, p.clone()))
+                .map_err(|e| format!("cannot read its scene {}: {e}", p.display()))
+        })
+        .map_err(|e| CliError::Render(e.0))?;
+        return animation::lesson_frames(&lesson, &opts).map_err(CliError::Render);
+    }
+    let scene = Scene::from_json(text).map_err(|e| CliError::Render(e.0))?;
+    animation::scene_frames(&scene, what, args.frames as usize, &opts).map_err(CliError::Render)
+}
+
+fn animate(text: &str, what: Animation, args: &RenderArgs) -> Result<Value, CliError> {
+    let lists = animation_frames(text, what, args)?;
+    let opts = RenderOptions {
+        width: args.size.0,
+        height: args.size.1,
+        titles: !args.no_titles,
+    };
+    let w = animation::write(&lists, &opts, &args.output, args.delay).map_err(CliError::Render)?;
+    Ok(json!({
+        "output": args.output.display().to_string(),
+        "format": w.format,
+        "frames": lists.len(),
+        "files": w.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        "width": opts.width,
+        "height": opts.height,
+        "delay_ms": args.delay,
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,6 +195,9 @@ mod tests {
                 size: (120, 80),
                 view: SceneView::Auto,
                 no_titles: false,
+                animate: None,
+                frames: 24,
+                delay: 800,
             };
             let v = run(crate::document::DEFAULT_SCENE, &args).unwrap();
             assert_eq!(v["format"], fmt);
@@ -125,9 +211,83 @@ mod tests {
             size: (10, 10),
             view: SceneView::Auto,
             no_titles: false,
+            animate: None,
+            frames: 24,
+            delay: 800,
         };
         let e = run(r#"{"surfaces": []}"#, &bad).unwrap_err();
         assert!(e.to_string().contains("version"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    fn asset(name: &str) -> std::path::PathBuf {
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../assets")
+            .join(name)
+    }
+
+    fn anim(scene: std::path::PathBuf, what: Animation, out: std::path::PathBuf) -> RenderArgs {
+        RenderArgs {
+            scene,
+            output: out,
+            size: (160, 120),
+            view: SceneView::Auto,
+            no_titles: false,
+            animate: Some(what),
+            frames: 5,
+            delay: 500,
+        }
+    }
+
+    #[test]
+    fn animations_have_one_frame_per_stage_step_or_parameter() {
+        let dir = std::env::temp_dir().join(format!("blossom-anim-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // Lasser's Example 1: stages 0, 1, 2 (l = m = 2), then B_0..B_4 (degree 4).
+        let scene = asset("lasser-example1.json");
+        let text = std::fs::read_to_string(&scene).unwrap();
+        let a = anim(scene.clone(), Animation::Teaching, dir.join("fig2.gif"));
+        let v = run(&text, &a).unwrap();
+        assert_eq!(v["frames"], 8);
+        let bytes = std::fs::read(dir.join("fig2.gif")).unwrap();
+        let mut d = gif::DecodeOptions::new()
+            .read_info(std::io::Cursor::new(bytes))
+            .unwrap();
+        let mut n = 0;
+        while d.read_next_frame().unwrap().is_some() {
+            n += 1;
+        }
+        assert_eq!(n, 8);
+        // The same frames as numbered SVG files.
+        let a = anim(scene, Animation::Teaching, dir.join("fig2.svg"));
+        let v = run(&text, &a).unwrap();
+        assert_eq!(v["files"].as_array().unwrap().len(), 8);
+        assert!(dir.join("fig2-08.svg").exists());
+        // Farin's Fig. 1: the parameter moves.
+        let scene = asset("farin-fig1-de-casteljau.json");
+        let text = std::fs::read_to_string(&scene).unwrap();
+        let a = anim(scene, Animation::DeCasteljau, dir.join("fig1.png"));
+        let lists = animation_frames(&text, Animation::DeCasteljau, &a).unwrap();
+        assert_eq!(lists.len(), 5);
+        assert_ne!(lists[0].items, lists[4].items);
+        assert_eq!(run(&text, &a).unwrap()["format"], "apng");
+        // A lesson: one frame per step.
+        let lesson = asset("lessons/02-lasser-example1.json");
+        let text = std::fs::read_to_string(&lesson).unwrap();
+        let a = anim(lesson, Animation::Lesson, dir.join("lesson.gif"));
+        let lists = animation_frames(&text, Animation::Lesson, &a).unwrap();
+        assert_eq!(lists.len(), 6);
+        assert!(lists[4].caption.as_deref().unwrap().contains("Step 5 of 6"));
+        // Refusals name the problem.
+        let a = anim("x.json".into(), Animation::Teaching, dir.join("x.jpg"));
+        let e = run(crate::document::DEFAULT_SCENE, &a)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(".gif"), "{e}");
+        let a = anim("x.json".into(), Animation::Teaching, dir.join("x.gif"));
+        let e = run(r#"{"version": 1}"#, &a).unwrap_err().to_string();
+        assert!(e.contains("Bézier curve"), "{e}");
+        assert!(parse_animation("spin").unwrap_err().contains("teaching"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

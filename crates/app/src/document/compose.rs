@@ -1,6 +1,6 @@
 //! The compositions of a document's domain curves with its surfaces, measured: one home
 //! for the editor (`gui::compute`, which caches them) and the headless renderer
-//! (`render::scene`).
+//! (`picture::scene`).
 //!
 //! * a Bézier domain curve on a Bézier surface: Lasser 1991, Theorem 1/3
 //!   ([`blossom::compose::compose`]);
@@ -19,7 +19,7 @@ use blossom::glam::{DVec2, DVec3};
 use blossom::spline::compose::{MaybeHom, bezier_as_bspline};
 use blossom::spline::{BSplineCurve, BSplineTensor, SplineComposeOptions, compose_bspline_curve};
 use blossom::tensor::{TensorMap, TensorNet};
-use std::time::Instant;
+use web_time::Instant;
 
 /// Parameter samples used to measure the deviation |C(t) − F(K(t))| and to draw curves.
 pub const CURVE_SAMPLES: usize = 200;
@@ -33,6 +33,9 @@ pub struct ComposedCurve {
     pub points: Vec<DVec3>,
     /// Its weights (rational surface or curve).
     pub weights: Option<Vec<f64>>,
+    /// Its full knot vector (`points` + `degree` + 1 knots): the composed B-spline's knots
+    /// (Lasser §V, Theorem 6), or (0^{D+1}, 1^{D+1}) for a Bézier curve of degree D.
+    pub knots: Vec<f64>,
     /// C(t) at equally spaced t: `CURVE_SAMPLES + 1` of them for a Bézier curve,
     /// [`spline_samples`] + 1 for a spline.
     pub samples: Vec<DVec3>,
@@ -84,10 +87,10 @@ fn euclid3<T: MaybeHom>(p: &T) -> DVec3 {
 /// K a B-spline curve; the result is the minimal B-spline with its breakpoints.
 /// Samples of a composed spline of degree `degree` with `breakpoints` knots: as many per
 /// piece as a Bézier curve of that degree is drawn with
-/// ([`crate::render::display_list::segments_for_degree`]), at least [`CURVE_SAMPLES`], at
+/// ([`blossom_render::display_list::segments_for_degree`]), at least [`CURVE_SAMPLES`], at
 /// most 4096.
 pub fn spline_samples(degree: usize, breakpoints: usize) -> usize {
-    (crate::render::display_list::segments_for_degree(degree) * (1 + breakpoints))
+    (blossom_render::display_list::segments_for_degree(degree) * (1 + breakpoints))
         .clamp(CURVE_SAMPLES, 4096)
 }
 
@@ -133,6 +136,7 @@ fn compose_spline_generic<T: MaybeHom, Q: MaybeHom>(
         degree: sp.degree(),
         points: sp.points().iter().map(euclid3).collect(),
         weights: rational.then(|| sp.points().iter().map(MaybeHom::weight).collect()),
+        knots: sp.knots().to_vec(),
         samples,
         deviation,
         compose_ms,
@@ -269,8 +273,12 @@ pub fn compose_curve(s: &SurfaceNet, c: &CurveNet) -> Result<ComposedCurve, Stri
         deviation = deviation.max((p - q).length());
         samples.push(p);
     }
+    let degree = composed.degree()[0];
+    let mut knots = vec![0.0; degree + 1];
+    knots.extend(vec![1.0; degree + 1]);
     Ok(ComposedCurve {
-        degree: composed.degree()[0],
+        degree,
+        knots,
         points: composed.points(),
         weights: composed.weights(),
         samples,
@@ -304,6 +312,11 @@ mod tests {
         };
         let k = compose_curve(&s, &c).unwrap();
         assert_eq!(k.degree, 18, "(3 + 3)·3");
+        assert_eq!(k.knots.len(), k.points.len() + k.degree + 1);
+        assert_eq!(
+            k.knots[k.degree + 1..k.knots.len() - k.degree - 1].len(),
+            k.points.len() - k.degree - 1
+        );
         assert!(k.deviation < 1e-12, "{}", k.deviation);
         // The domain curve's interior knot stays a breakpoint of the composed spline.
         let inner: Vec<&BreakMark> = k.breakpoints.iter().filter(|b| b.inner_knot).collect();

@@ -5,7 +5,7 @@
 //!
 //! * **Bézier patches** of one degree n (`degree`), one functional patch per triangle
 //!   (Farin's ordinates are heights over the plane, §II). The ordinates are stored **per
-//!   triangle** (`ordinates[t]`, the fixed order of DESIGN.md §3 over the triangle's vertices
+//!   triangle** (`ordinates[t]`, the fixed order of docs/FORMATS.md §3.2 over the triangle's vertices
 //!   as listed in `triangles[t]`), so the file does not depend on any global numbering and can
 //!   hold patches that do not join smoothly (the editor shows the order attained per edge).
 //!   `smoothness` is the r of the space S_n^r the editor keeps them in while dragging
@@ -33,7 +33,7 @@
 //!
 //! An empty `triangles` list with `degree` or `clough_tocher` means the Delaunay
 //! triangulation of the points. Every field but `points` may be omitted, so files written
-//! before these fields existed still load. [`Triangulation::validate`] names the field of
+//! before these fields existed still load. [`SceneTriangulation::validate`] names the field of
 //! every problem, e.g. `triangulations[0].ordinates[3]`.
 
 use crate::document::{DocumentError, Rgb, SurfaceShading, err};
@@ -51,7 +51,7 @@ pub const MAX_PATCH_DEGREE: usize = 20;
 
 /// A planar triangulation with optional data, patches, Clough–Tocher settings and curves.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Triangulation {
+pub struct SceneTriangulation {
     /// Display name.
     #[serde(default)]
     pub name: String,
@@ -70,7 +70,7 @@ pub struct Triangulation {
     /// The smoothness r of the spline space S_n^r kept while editing (0 ≤ r ≤ n).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub smoothness: usize,
-    /// Per triangle, its `ordinate_count(n)` ordinates in the order of DESIGN.md §3 over
+    /// Per triangle, its `ordinate_count(n)` ordinates in the order of docs/FORMATS.md §3.2 over
     /// (P_a, P_b, P_c) = `triangles[t]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ordinates: Option<Vec<Vec<Num>>>,
@@ -176,14 +176,14 @@ impl CloughTocherSettings {
     pub fn test_function(&self) -> Result<Option<Source>, DocumentError> {
         self.source
             .as_ref()
-            .map(|v| crate::cli::clough_tocher::parse_source(v).map_err(|e| err(e.to_string())))
+            .map(|v| crate::format::parse_source(v).map_err(|e| err(e.to_string())))
             .transpose()
     }
 
     /// The function the error is measured against: `reference`, else `source`.
     pub fn error_reference(&self) -> Result<Option<Source>, DocumentError> {
         match &self.reference {
-            Some(v) => crate::cli::clough_tocher::parse_source(v)
+            Some(v) => crate::format::parse_source(v)
                 .map(Some)
                 .map_err(|e| err(e.to_string())),
             None => self.test_function(),
@@ -242,10 +242,10 @@ impl TriangleDisplay {
     }
 }
 
-impl Triangulation {
+impl SceneTriangulation {
     /// A triangulation of `points` (no triangles, no patches).
     pub fn from_points(points: &[DVec2]) -> Self {
-        Triangulation {
+        SceneTriangulation {
             name: String::new(),
             points: points
                 .iter()
@@ -282,7 +282,7 @@ impl Triangulation {
     }
 
     /// The triangles in use: the given ones, or the Delaunay triangulation when none are given
-    /// and [`Triangulation::needs_mesh`].
+    /// and [`SceneTriangulation::needs_mesh`].
     pub fn effective_triangles(&self) -> Result<Vec<[usize; 3]>, DocumentError> {
         if self.triangles.is_empty() && self.needs_mesh() {
             delaunay_triangles(&self.vertices()).map_err(|e| err(format!("Delaunay: {e}")))
@@ -377,7 +377,7 @@ impl Triangulation {
     }
 
     /// Refits the patches onto this triangulation's (changed) vertices or triangles from the
-    /// piecewise surface of `old` (issue 8): each new triangle's ordinates interpolate the old
+    /// piecewise surface of `old`: each new triangle's ordinates interpolate the old
     /// surface at the new triangle's domain points (i·P1 + j·P2 + k·P3)/n
     /// ([`LatticeInterpolator`]); a domain point outside the old mesh takes the linear
     /// interpolant of this triangulation's vertex `values` instead (the behaviour before the
@@ -385,7 +385,7 @@ impl Triangulation {
     /// exactly wherever the new triangles lie inside it. The result is not projected onto C^r
     /// (the editor does that next, with the least-change projector). Returns whether it
     /// refitted: not without patches in both, nor when the degrees differ.
-    pub fn refit_from(&mut self, old: &Triangulation) -> Result<bool, DocumentError> {
+    pub fn refit_from(&mut self, old: &SceneTriangulation) -> Result<bool, DocumentError> {
         let (Some(n), Some(on)) = (self.degree, old.degree) else {
             return Ok(false);
         };
@@ -654,7 +654,7 @@ mod tests {
 
     #[test]
     fn old_files_load_and_stay_small() {
-        // A session-1 triangulation: points, triangles, values only.
+        // A triangulation in the oldest form: points, triangles, values only.
         let old = r#"{"version":1,"triangulations":[{"points":[[0,0],[1,0],[0,1]],
             "triangles":[[0,1,2]],"values":[1,2,3]}]}"#;
         let d = Document::from_json(old).unwrap();

@@ -16,7 +16,7 @@ use blossom::bernstein::bernstein_all;
 use blossom::compose::{Deformer, InnerMap};
 use blossom::glam::DVec3;
 use blossom::tensor::TensorMap;
-use std::time::Instant;
+use web_time::Instant;
 
 /// Grid resolution of surface tessellations (per direction).
 pub const SURFACE_GRID: usize = 32;
@@ -49,9 +49,12 @@ pub struct Deformed {
     pub error: Option<String>,
 }
 
-/// The cache: recomputes an entry only when its inputs change.
+/// The editor's derived results — composed curves with their deviations, tessellations,
+/// deformed FFD patches — computed in this one place from the document and cached on their
+/// inputs: an entry is recomputed only when what it reads changes. The inspector, the status
+/// bar and the views all read these same results.
 #[derive(Debug, Default)]
-pub struct Composer {
+pub struct Derived {
     curve_keys: Vec<Option<(SurfaceKey, CurveNet)>>,
     /// Per domain curve: its composition, or why there is none.
     pub curves: Vec<Result<ComposedCurve, String>>,
@@ -435,7 +438,7 @@ pub fn deform(
     out
 }
 
-impl Composer {
+impl Derived {
     /// Brings every entry up to date with `doc`.
     pub fn update(&mut self, doc: &Document) {
         let ns = doc.surfaces.len();
@@ -508,9 +511,9 @@ impl Composer {
     /// A cache whose free-form deformations take the full matrix product on every change
     /// (no rank-1 updates): the baseline of the frame benchmark.
     pub fn with_full_recomposition() -> Self {
-        Composer {
+        Derived {
             full_recomposition: true,
-            ..Composer::default()
+            ..Derived::default()
         }
     }
 }
@@ -523,7 +526,7 @@ mod tests {
     #[test]
     fn default_scene_composes_to_degree_18_on_the_surface() {
         let doc = Document::default_scene();
-        let mut c = Composer::default();
+        let mut c = Derived::default();
         c.update(&doc);
         let k = c.curves[0].as_ref().unwrap();
         assert_eq!(k.degree, 18);
@@ -590,8 +593,8 @@ mod tests {
     fn ffd_drag_by_rank_one_updates_equals_full_recomposition() {
         for rational in [false, true] {
             let mut doc = vase(rational);
-            let mut fast = Composer::default();
-            let mut full = Composer::with_full_recomposition();
+            let mut fast = Derived::default();
+            let mut full = Derived::with_full_recomposition();
             fast.update(&doc);
             let ObjectJson::Tensor(t) = &doc.volumes[0].lattice else {
                 unreachable!()

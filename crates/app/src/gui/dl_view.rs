@@ -12,7 +12,7 @@
 //! One call for a view with camera input and nothing to pick:
 //!
 //! ```ignore
-//! let mut cam = crate::document::Camera::default();        // yaw, pitch, distance, target
+//! let mut cam = crate::document::OrbitCamera::default();        // yaw, pitch, distance, target
 //! let list: DisplayList = /* build it, any View */;
 //! let out = DlView::new("my_view").show(ui, rect, &list, Navigation::Orbit(&mut cam));
 //! // out.response: the egui response (hover, clicks, drags) of the whole rectangle
@@ -38,11 +38,11 @@
 //! Input: primary drag orbits (unless the caller owns the primary button), secondary or
 //! middle drag pans, the wheel (or pinch) zooms; in 2D, primary drag pans too.
 
-use crate::document::Camera as OrbitCamera;
-use crate::render::camera::Camera;
-use crate::render::display_list::{Color, DisplayList, View};
-use crate::render::frame::{BuildFlags, Frame, Prim, RenderOptions, ViewMapper};
+use crate::document::OrbitCamera;
 use blossom::glam::{DVec2, DVec3};
+use blossom_render::camera::Camera;
+use blossom_render::display_list::{Color, DisplayList, View};
+use blossom_render::frame::{BuildFlags, Frame, Prim, RenderOptions, ViewMapper};
 use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
 
 /// Vertical field of view of the editor's 3D views, degrees.

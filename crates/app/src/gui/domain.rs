@@ -7,15 +7,15 @@
 //! [`super::dl_view`] widget (a fixed 2D plane view, [`DOMAIN_MARGIN`] pixels inside the
 //! rectangle, so that it maps the square exactly as [`DomainMap::fit`]); File ▸ Export renders
 //! the same list with tiny-skia or as SVG. The teaching view's Fig. 2a overlay is
-//! [`crate::render::teaching::domain_items`], the one `blossom render` draws.
+//! [`crate::picture::teaching::domain_items`], the one `blossom render` draws.
 
 use super::dl_view::{DlView, from_color32};
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, DomainCurve, Rgb, curve_object};
-use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement};
 use blossom::curve::{BezierCurve, RationalCurve};
 use blossom::glam::DVec2;
 use blossom::spline::BSplineCurve;
+use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement};
 use eframe::egui::{self, Color32, Pos2, Rect};
 
 /// Pixels between the domain view's rectangle and its square (on the smaller side).
@@ -322,7 +322,7 @@ impl EditorApp {
         if self.doc.view.teaching.is_some()
             && let Some(Some(n)) = self.active_curve.and_then(|i| nets.get(i))
         {
-            crate::render::teaching::domain_items(
+            crate::picture::teaching::domain_items(
                 &mut l,
                 &n.points,
                 DVec2::ZERO,
@@ -330,6 +330,7 @@ impl EditorApp {
                 self.doc.view.show_labels,
             );
         }
+        crate::picture::marks::items(&mut l, &self.doc.view.marks, true);
         for (i, n) in nets.iter().enumerate() {
             let Some(n) = n else { continue };
             let col = from_color32(curve_color(&self.doc.curves[i], i));
@@ -338,7 +339,7 @@ impl EditorApp {
                 l.polyline(&n.points, 1.0, col.with_alpha(150));
             }
             l.polyline(&curve_polyline(n, 160), if active { 3.0 } else { 2.0 }, col);
-            if let Some(Ok(k)) = self.composer.curves.get(i) {
+            if let Some(Ok(k)) = self.derived.curves.get(i) {
                 for b in &k.breakpoints {
                     l.point(b.param, 3.5, text);
                     if self.doc.view.show_labels || active {

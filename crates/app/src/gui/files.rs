@@ -7,8 +7,9 @@
 use super::EditorApp;
 use crate::document::{Document, write_atomic};
 use eframe::egui;
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::path::PathBuf;
+use std::time::Duration;
+use web_time::Instant;
 
 /// What a file dialog is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,6 +22,10 @@ pub enum FileDialogKind {
     ExportPng,
     /// Save the current view as SVG.
     ExportSvg,
+    /// Write the scene's exact geometry for CAD (STEP, IGES, glTF binary, OBJ by extension).
+    ExportCad,
+    /// Write an animation (GIF, animated PNG or numbered SVG frames by extension).
+    ExportAnimation(crate::picture::animation::Animation),
 }
 
 impl FileDialogKind {
@@ -30,6 +35,8 @@ impl FileDialogKind {
             FileDialogKind::SaveAs => "Save scene as",
             FileDialogKind::ExportPng => "Export PNG",
             FileDialogKind::ExportSvg => "Export SVG",
+            FileDialogKind::ExportCad => "Export CAD (.step, .igs, .glb, .obj)",
+            FileDialogKind::ExportAnimation(_) => "Export animation (.gif, .png, .svg frames)",
         }
     }
 
@@ -38,6 +45,8 @@ impl FileDialogKind {
             FileDialogKind::Open | FileDialogKind::SaveAs => "json",
             FileDialogKind::ExportPng => "png",
             FileDialogKind::ExportSvg => "svg",
+            FileDialogKind::ExportCad => "step",
+            FileDialogKind::ExportAnimation(_) => "gif",
         }
     }
 }
@@ -53,20 +62,29 @@ pub struct FileDialog {
     pub note: Option<String>,
 }
 
-/// Whether a system file dialog can work: an XDG desktop portal is reached over the D-Bus
-/// session bus, so without `DBUS_SESSION_BUS_ADDRESS` (Xvfb, containers, plain X servers) it
+/// Whether a system file dialog can work: an XDG desktop portal is reached over D-Bus,
+/// so without `DBUS_SESSION_BUS_ADDRESS` (Xvfb, containers, plain X servers) it
 /// cannot, and `rfd` would only report "cancelled".
 pub fn system_dialog_available() -> bool {
-    if cfg!(target_os = "linux") {
+    if cfg!(target_arch = "wasm32") {
+        // In the browser files go through the page (upload and download), not a dialog.
+        false
+    } else if cfg!(target_os = "linux") {
         std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some_and(|v| !v.is_empty())
     } else {
         true
     }
 }
 
+#[cfg(target_arch = "wasm32")]
+fn pick_with_system_dialog(_kind: FileDialogKind, _start: &str) -> Option<PathBuf> {
+    None
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 fn pick_with_system_dialog(kind: FileDialogKind, start: &str) -> Option<PathBuf> {
     let mut d = rfd::FileDialog::new().add_filter(kind.extension(), &[kind.extension()]);
-    let start = Path::new(start);
+    let start = std::path::Path::new(start);
     if let Some(dir) = start.parent().filter(|d| d.is_dir()) {
         d = d.set_directory(dir);
     }
@@ -79,45 +97,105 @@ fn pick_with_system_dialog(kind: FileDialogKind, start: &str) -> Option<PathBuf>
     }
 }
 
+/// Which paper an example scene belongs to, from its file name: Farin's (`farin-*`,
+/// `theorem11-*`) or Lasser's (the composition, spline and FFD scenes, and the default).
+pub fn example_group(path: &std::path::Path) -> &'static str {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    if stem.starts_with("farin-") || stem.starts_with("theorem11-") {
+        "Farin 1980 — triangles and C^r splines"
+    } else {
+        "Lasser 1991 — composition"
+    }
+}
+
+/// A sort key that orders the numbers inside a name by value ("fig3" before "fig10").
+fn natural_key(s: &str) -> Vec<(u8, u64, String)> {
+    let mut key = Vec::new();
+    let mut chars = s.chars().peekable();
+    while let Some(&c) = chars.peek() {
+        let digit = c.is_ascii_digit();
+        let mut run = String::new();
+        while let Some(&d) = chars.peek() {
+            if d.is_ascii_digit() != digit {
+                break;
+            }
+            run.push(d);
+            chars.next();
+        }
+        key.push(if digit {
+            (1, run.parse().unwrap_or(u64::MAX), String::new())
+        } else {
+            (0, 0, run.to_lowercase())
+        });
+    }
+    key
+}
+
 /// The example scenes: every Blossom document (a JSON file with `"version"`) under `assets/`
-/// of the source tree (or `./assets`), sorted by file name.
+/// of the source tree (or `./assets`), grouped by paper ([`example_group`]; Lasser's first)
+/// and sorted naturally by file name within a group, with canonical paths.
 pub fn examples() -> Vec<(String, PathBuf)> {
-    let mut dirs = vec![PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../assets"
-    ))];
+    let source = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets"));
+    let mut dirs = vec![std::fs::canonicalize(&source).unwrap_or(source)];
     dirs.push(PathBuf::from("assets"));
     for dir in dirs {
         let Ok(entries) = std::fs::read_dir(&dir) else {
             continue;
         };
-        let mut found: Vec<(String, PathBuf)> = entries
+        let files: Vec<(PathBuf, String)> = entries
             .filter_map(Result::ok)
             .map(|e| e.path())
             .filter(|p| p.extension().is_some_and(|e| e == "json"))
-            .filter_map(|p| {
-                let text = std::fs::read_to_string(&p).ok()?;
-                let doc = Document::from_json(&text).ok()?;
-                let stem = p.file_stem()?.to_string_lossy().into_owned();
-                let name = if doc.title.is_empty() {
-                    stem
-                } else {
-                    format!("{} ({stem})", doc.title)
-                };
-                Some((name, p))
-            })
+            .filter_map(|p| Some((p.clone(), std::fs::read_to_string(&p).ok()?)))
             .collect();
+        let found = examples_in(&files);
         if !found.is_empty() {
-            found.sort_by(|a, b| a.1.cmp(&b.1));
             return found;
         }
     }
     Vec::new()
 }
 
+/// The example scenes among `files` (path and text): the documents, named by title and file
+/// name, in the order of [`examples`].
+pub fn examples_in(files: &[(PathBuf, String)]) -> Vec<(String, PathBuf)> {
+    let mut found: Vec<(String, PathBuf)> = files
+        .iter()
+        .filter(|(p, _)| p.extension().is_some_and(|e| e == "json"))
+        .filter_map(|(p, text)| {
+            let doc = Document::from_json(text).ok()?;
+            let stem = p.file_stem()?.to_string_lossy().into_owned();
+            let name = if doc.title.is_empty() {
+                stem
+            } else {
+                format!("{} ({stem})", doc.title)
+            };
+            Some((name, p.clone()))
+        })
+        .collect();
+    found.sort_by_cached_key(|(_, p)| {
+        let group = example_group(p);
+        let stem = p
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        (!group.starts_with("Lasser"), natural_key(&stem))
+    });
+    found
+}
+
 impl EditorApp {
     /// Opens the file dialog of `kind` with a suggested path.
     pub fn open_file_dialog(&mut self, kind: FileDialogKind) {
+        // In the browser, Open goes straight to the page's file picker.
+        #[cfg(target_arch = "wasm32")]
+        if kind == FileDialogKind::Open {
+            super::web::pick_file(self.uploaded.clone());
+            return;
+        }
         let suggested = match (&self.path, kind) {
             (Some(p), FileDialogKind::Open | FileDialogKind::SaveAs) => p.display().to_string(),
             (Some(p), _) => p.with_extension(kind.extension()).display().to_string(),
@@ -149,11 +227,77 @@ impl EditorApp {
             self.error("type a file path first");
             return false;
         }
+        #[cfg(target_arch = "wasm32")]
+        if let Some(done) = self.web_file_action(kind, &path) {
+            return done;
+        }
         match kind {
             FileDialogKind::Open => self.open_path(path),
-            FileDialogKind::SaveAs => self.save_to(path),
+            FileDialogKind::SaveAs => {
+                let saved = self.save_to(path);
+                if saved {
+                    self.saved_as();
+                }
+                saved
+            }
             FileDialogKind::ExportPng => self.export_picture(path, false),
             FileDialogKind::ExportSvg => self.export_picture(path, true),
+            FileDialogKind::ExportCad => self.export_cad(path),
+            FileDialogKind::ExportAnimation(a) => self.export_animation(a, path),
+        }
+    }
+
+    /// Writes an animation of the document as it is (File ▸ Export animation): Lasser's
+    /// construction, a de Casteljau evaluation, or the steps of the lesson in progress
+    /// ([`crate::picture::animation`]), at 960×640 in the light theme.
+    pub fn export_animation(
+        &mut self,
+        what: crate::picture::animation::Animation,
+        path: PathBuf,
+    ) -> bool {
+        use crate::picture::animation::{self, Animation};
+        use crate::picture::scene::{Scene, SceneOptions};
+        let opts = SceneOptions::default();
+        let frames = match what {
+            Animation::Lesson => match &self.learn.progress {
+                Some(p) => animation::lesson_frames(&p.lesson, &opts),
+                None => Err("start a lesson first (Help › Learn)".to_string()),
+            },
+            _ => {
+                let mut doc = self.doc.clone();
+                doc.view.theme = crate::document::Theme::Light;
+                let scene = Scene {
+                    caption: Some(doc.caption.clone()).filter(|c| !c.is_empty()),
+                    document: doc,
+                    options: SceneOptions::default(),
+                    figure: None,
+                };
+                animation::scene_frames(&scene, what, 24, &opts)
+            }
+        };
+        let render = blossom_render::RenderOptions {
+            width: 960,
+            height: 640,
+            titles: true,
+        };
+        match frames.and_then(|f| {
+            let n = f.len();
+            animation::write(&f, &render, &path, 800).map(|w| (n, w))
+        }) {
+            Ok((n, w)) => {
+                self.info(format!(
+                    "exported {n} frames to {}",
+                    w.files
+                        .first()
+                        .map(|f| f.display().to_string())
+                        .unwrap_or_default()
+                ));
+                true
+            }
+            Err(e) => {
+                self.error(format!("could not export the animation: {e}"));
+                false
+            }
         }
     }
 
@@ -161,8 +305,12 @@ impl EditorApp {
     /// ([`EditorApp::view3d_list`]) with the document's camera, in the light theme, with the
     /// title and caption, and its size in pixels (twice the view's size on screen, so the
     /// framing matches the window; 1280×800 before the view was first drawn).
-    pub fn export_list(&mut self) -> (crate::render::DisplayList, crate::render::RenderOptions) {
-        self.composer.update(&self.doc);
+    pub fn export_list(&mut self) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
+        if self.doc.view.workspace == crate::document::Workspace::Triangles {
+            let list = self.tri_view3d_list(&egui::Visuals::light());
+            return (list, export_size(self.triangles.view_rect, (1280, 800)));
+        }
+        self.derived.update(&self.doc);
         let list = self.view3d_list(&egui::Visuals::light());
         (list, export_size(self.view_rect, (1280, 800)))
     }
@@ -172,20 +320,25 @@ impl EditorApp {
     /// caption, at twice the view's size on screen (800×800 before it was first drawn).
     pub fn domain_export_list(
         &mut self,
-    ) -> (crate::render::DisplayList, crate::render::RenderOptions) {
-        self.composer.update(&self.doc);
+    ) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
+        if self.doc.view.workspace == crate::document::Workspace::Triangles {
+            let list = self.tri_plane_export_list(&egui::Visuals::light());
+            return (list, export_size(self.triangles.plane_rect, (800, 800)));
+        }
+        self.derived.update(&self.doc);
         let list = self.domain_list(&egui::Visuals::light());
         (list, export_size(self.domain_rect, (800, 800)))
     }
 
     /// What File ▸ Export writes for [`EditorApp::export_view`], as PNG or SVG bytes, and the
-    /// picture's size. Outside the composition workspace it is the 3-D view. "Both" is
+    /// picture's size: the chosen view of the workspace on screen (in the triangles workspace
+    /// the plane view is its domain view; the FFD workspace has only its 3-D view). "Both" is
     /// [`EditorApp::both_export`].
     pub fn export_bytes(&mut self, svg: bool) -> Result<(Vec<u8>, u32, u32), String> {
-        let view = if self.doc.view.workspace == crate::document::Workspace::Composition {
-            self.export_view
-        } else {
+        let view = if self.doc.view.workspace == crate::document::Workspace::Ffd {
             ExportView::View3d
+        } else {
+            self.export_view
         };
         let (list, opts) = match view {
             ExportView::View3d => self.export_list(),
@@ -203,9 +356,9 @@ impl EditorApp {
             }
         };
         let bytes = if svg {
-            crate::render::to_svg(&list, &opts).into_bytes()
+            blossom_render::to_svg(&list, &opts).into_bytes()
         } else {
-            let img = crate::render::render(&list, &opts).map_err(|e| e.to_string())?;
+            let img = blossom_render::render(&list, &opts).map_err(|e| e.to_string())?;
             img.encode_png().map_err(|e| e.to_string())?
         };
         Ok((bytes, opts.width, opts.height))
@@ -213,9 +366,51 @@ impl EditorApp {
 
     /// File ▸ Export view ▸ Both: the domain left of the 3-D view at one height, under the
     /// document's title and over its caption, both spanning the whole width.
-    pub fn both_export(&mut self) -> Option<crate::render::SideBySide> {
+    pub fn both_export(&mut self) -> Option<blossom_render::SideBySide> {
         let parts = vec![self.domain_export_list(), self.export_list()];
-        crate::render::SideBySide::new(parts)
+        blossom_render::SideBySide::new(parts)
+    }
+
+    /// File ▸ Export CAD: the scene's exact geometry in the format of `path`'s extension
+    /// ([`crate::cad::export_document`]), exact, or within File ▸ CAD degree limit
+    /// ([`EditorApp::cad_max_degree`]) with the error reached; what was left out is named in
+    /// the status bar, errors too.
+    pub fn export_cad(&mut self, path: PathBuf) -> bool {
+        let opts = crate::cad::ExportOptions {
+            max_degree: self.cad_max_degree,
+            ..crate::cad::ExportOptions::default()
+        };
+        match crate::cad::export_document(&self.doc, &path, &opts) {
+            Ok(s) => {
+                let how = match s.max_error {
+                    Some(e) => format!("approximated within {e:.2e} of the exact composition"),
+                    None => "exact".to_string(),
+                };
+                let mut text = format!(
+                    "exported {} ({} surface(s), {} curve(s), degree ≤ {}, {how})",
+                    path.display(),
+                    s.surfaces,
+                    s.curves,
+                    s.max_degree_written
+                );
+                if s.max_degree_written > 25 {
+                    text.push_str(
+                        "; some CAD kernels read degree ≤ 25 only: File › CAD degree limit \
+                         writes an approximation within a tolerance",
+                    );
+                }
+                for n in &s.notes {
+                    text.push_str("; ");
+                    text.push_str(n);
+                }
+                self.info(text);
+                true
+            }
+            Err(e) => {
+                self.error(format!("could not export {}: {e}", path.display()));
+                false
+            }
+        }
     }
 
     /// Renders the chosen view from its display list ([`EditorApp::export_bytes`]: tiny-skia
@@ -290,12 +485,24 @@ impl EditorApp {
         let done = match action {
             Some(p) => {
                 dlg.path = p.display().to_string();
-                self.file_action(dlg.kind, p)
+                let done = self.file_action(dlg.kind, p);
+                if !done {
+                    // The whole error, wrapped, inside the dialog that stays open.
+                    dlg.note = self
+                        .message
+                        .as_ref()
+                        .filter(|m| m.error)
+                        .map(|m| m.text.clone());
+                }
+                done
             }
             None => false,
         };
         if open && !done {
             self.file_dialog = Some(dlg);
+        } else if !done {
+            // Closed without saving: what waited for Save As does not happen.
+            self.after_save = None;
         }
     }
 }
@@ -314,18 +521,18 @@ pub enum ExportView {
 
 /// Twice the size of a view on screen (64 to 4096 pixels a side), or `fallback` before it
 /// was drawn.
-fn export_size(rect: Option<egui::Rect>, fallback: (u32, u32)) -> crate::render::RenderOptions {
+fn export_size(rect: Option<egui::Rect>, fallback: (u32, u32)) -> blossom_render::RenderOptions {
     let (w, h) = rect
         .map(|r| {
             let px = |x: f32| (2.0 * x).round().clamp(64.0, 4096.0) as u32;
             (px(r.width()), px(r.height()))
         })
         .unwrap_or(fallback);
-    crate::render::RenderOptions::new(w, h)
+    blossom_render::RenderOptions::new(w, h)
 }
 
 /// Periodic autosave to a recovery file, removed on a clean exit; a recovery file present at
-/// start-up means the last session did not exit cleanly, and is offered to the user.
+/// start-up means the last run did not exit cleanly, and is offered to the user.
 #[derive(Debug)]
 pub struct Autosave {
     /// The recovery file.
@@ -350,6 +557,8 @@ impl Autosave {
     /// `$XDG_STATE_HOME/blossom/recovery.json` (default `~/.local/state`), else the temp dir;
     /// every 20 s, or every `$BLOSSOM_AUTOSAVE_SECS` seconds (a positive number; the
     /// end-to-end recovery test uses 1).
+    /// In the browser: the page's local storage, every 20 s.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn default_location() -> Self {
         let base = std::env::var_os("XDG_STATE_HOME")
             .map(PathBuf::from)
@@ -366,8 +575,20 @@ impl Autosave {
         )
     }
 
+    /// The browser's autosave (see the native `default_location`).
+    #[cfg(target_arch = "wasm32")]
+    pub fn default_location() -> Self {
+        Autosave::new(
+            PathBuf::from("blossom/recovery.json"),
+            Duration::from_secs(20),
+        )
+    }
+
     /// The recovery document left by an unclean exit, if any.
     pub fn find_recovery(&self) -> Option<(PathBuf, Document)> {
+        #[cfg(target_arch = "wasm32")]
+        let doc = Document::from_json(&web_storage::get(&self.path)?).ok()?;
+        #[cfg(not(target_arch = "wasm32"))]
         let doc = Document::load(&self.path).ok()?;
         Some((self.path.clone(), doc))
     }
@@ -393,17 +614,53 @@ impl Autosave {
         if self.last_written.as_ref() == Some(doc) {
             return Ok(());
         }
-        if let Some(dir) = self.path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        #[cfg(target_arch = "wasm32")]
+        web_storage::set(&self.path, &doc.to_json())?;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some(dir) = self.path.parent() {
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            }
+            doc.save(&self.path).map_err(|e| e.to_string())?;
         }
-        doc.save(&self.path).map_err(|e| e.to_string())?;
         self.last_written = Some(doc.clone());
         Ok(())
     }
 
     /// Removes the recovery file (clean exit, or the user declined it).
     pub fn remove(&self) {
+        #[cfg(target_arch = "wasm32")]
+        web_storage::remove(&self.path);
+        #[cfg(not(target_arch = "wasm32"))]
         let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+/// In the browser the recovery "file" is an entry of the page's local storage, keyed by the
+/// path's text.
+#[cfg(target_arch = "wasm32")]
+mod web_storage {
+    use std::path::Path;
+
+    fn storage() -> Option<web_sys::Storage> {
+        web_sys::window()?.local_storage().ok()?
+    }
+
+    pub fn get(key: &Path) -> Option<String> {
+        storage()?.get_item(&key.display().to_string()).ok()?
+    }
+
+    pub fn set(key: &Path, value: &str) -> Result<(), String> {
+        storage()
+            .ok_or("the browser offers no local storage")?
+            .set_item(&key.display().to_string(), value)
+            .map_err(|e| format!("local storage: {e:?}"))
+    }
+
+    pub fn remove(key: &Path) {
+        if let Some(s) = storage() {
+            let _ = s.remove_item(&key.display().to_string());
+        }
     }
 }
 
@@ -442,5 +699,32 @@ mod tests {
         for (_, p) in list {
             Document::load(&p).unwrap();
         }
+    }
+
+    /// Lasser's scenes come first, then Farin's; numbers sort by value (Fig. 3 before Fig. 10),
+    /// and no path keeps a `..`.
+    #[test]
+    fn examples_are_grouped_by_paper_and_sorted_naturally() {
+        let list = examples();
+        let pos = |stem: &str| {
+            list.iter()
+                .position(|(_, p)| p.file_stem().is_some_and(|s| s == stem))
+                .unwrap_or_else(|| panic!("{stem} is not among the examples"))
+        };
+        assert!(pos("farin-fig3-triangle") < pos("farin-fig10-ct-incompatibility"));
+        assert!(pos("farin-fig9-clough-tocher-c1") < pos("farin-fig11-clough-tocher-c2"));
+        assert!(pos("lasser-fig2f") < pos("farin-example2-c1-join"));
+        assert!(pos("ffd-vase") < pos("theorem11-morgan-scott"));
+        let groups: Vec<&str> = list.iter().map(|(_, p)| example_group(p)).collect();
+        let switches = groups.windows(2).filter(|w| w[0] != w[1]).count();
+        assert_eq!(switches, 1, "one block per paper: {groups:?}");
+        for (_, p) in &list {
+            assert!(
+                !p.components().any(|c| c.as_os_str() == ".."),
+                "{}",
+                p.display()
+            );
+        }
+        assert!(natural_key("fig2") < natural_key("fig10"));
     }
 }

@@ -3,15 +3,15 @@
 //! shading, and the painter for what stays 2D (points, labels, dashed lines) on top.
 //!
 //! * The CPU prepares one vertex stream per view and frame (a few thousand triangles for the
-//!   editor's scenes): clip coordinates from the same [`Projector`] as the raster back end
+//!   editor's scenes): clip coordinates from the same [`CameraProjector`] as the raster back end
 //!   (x_ndc = s·x_cam/(d·w/2), y_ndc = s·y_cam/(d·h/2), z/w = f(d − n)/((f − n)d), w = d, with
 //!   d the depth, s the pixel scale and [n, f] the scene's depth range), the normal in camera
 //!   coordinates, the base colour and the shading ([`Shading`]).
 //! * The fragment shader normalises the interpolated normal and evaluates the same formulas
-//!   as [`crate::render::frame::shade`] — Lambert, zebra stripes, isophotes — per pixel (the
+//!   as [`blossom_render::frame::shade`] — Lambert, zebra stripes, isophotes — per pixel (the
 //!   tiny-skia raster evaluates them per triangle).
 //! * Solid polylines become screen-space quads of their pixel width, depth-tested with the
-//!   bias of [`crate::render::frame::DEPTH_BIAS`] so that lines lying on a surface stay visible.
+//!   bias of [`blossom_render::frame::DEPTH_BIAS`] so that lines lying on a surface stay visible.
 //! * Cost: each mesh vertex is transformed once (not once per triangle using it), then the
 //!   triangles copy their vertices' records; and the stream of a view is kept (in egui's
 //!   memory, per view) with a fingerprint of what it depends on — the meshes and solid lines of
@@ -24,10 +24,10 @@
 //! egui's painter. The window asks for a 32-bit depth buffer and 4× MSAA ([`DEPTH_FORMAT`],
 //! [`MSAA`]) so the pipeline matches egui's render pass.
 
-use crate::render::camera::Projector;
-use crate::render::display_list::{DisplayList, Item, Shading};
-use crate::render::frame::DEPTH_BIAS;
 use blossom::glam::{DVec2, DVec3};
+use blossom_render::camera::CameraProjector;
+use blossom_render::display_list::{DisplayList, Item, Shading};
+use blossom_render::frame::DEPTH_BIAS;
 use eframe::egui;
 use eframe::egui_wgpu::{self, wgpu};
 use std::sync::Arc;
@@ -136,6 +136,14 @@ pub struct GpuAvailable {
 
 /// Creates the pipeline for the window's render state; `None` when there is no wgpu state.
 pub fn init(rs: Option<&egui_wgpu::RenderState>) -> Option<GpuAvailable> {
+    init_with_samples(rs, MSAA.max(1) as u32)
+}
+
+/// [`init`] for a render pass with `samples` samples per pixel (the web canvas has 1).
+pub fn init_with_samples(
+    rs: Option<&egui_wgpu::RenderState>,
+    samples: u32,
+) -> Option<GpuAvailable> {
     let rs = rs?;
     let device = &rs.device;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -181,7 +189,7 @@ pub fn init(rs: Option<&egui_wgpu::RenderState>) -> Option<GpuAvailable> {
             bias: Default::default(),
         }),
         multisample: wgpu::MultisampleState {
-            count: MSAA.max(1) as u32,
+            count: samples,
             ..Default::default()
         },
         fragment: Some(wgpu::FragmentState {
@@ -277,7 +285,7 @@ impl egui_wgpu::CallbackTrait for MeshCallback {
 }
 
 /// Clip coordinates of camera point `c` for a viewport of `size` pixels, depth range [n, f].
-fn clip_of(proj: &Projector, c: DVec3, size: DVec2, n: f64, f: f64) -> [f32; 4] {
+fn clip_of(proj: &CameraProjector, c: DVec3, size: DVec2, n: f64, f: f64) -> [f32; 4] {
     let d = -c.z;
     let s = proj.scale();
     [
@@ -290,7 +298,7 @@ fn clip_of(proj: &Projector, c: DVec3, size: DVec2, n: f64, f: f64) -> [f32; 4] 
 
 /// The vertex stream of the meshes and solid polylines of `list` seen by `proj` in a
 /// viewport of `size` pixels (see the module documentation). `srgb`: the target converts.
-pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -> Vec<f32> {
+pub fn vertices(list: &DisplayList, proj: &CameraProjector, size: DVec2, srgb: bool) -> Vec<f32> {
     let mut out = Vec::new();
     vertices_into(list, proj, size, srgb, &mut out);
     out
@@ -299,7 +307,7 @@ pub fn vertices(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -
 /// [`vertices`] into `out` (cleared first; its capacity is reused).
 pub fn vertices_into(
     list: &DisplayList,
-    proj: &Projector,
+    proj: &CameraProjector,
     size: DVec2,
     srgb: bool,
     out: &mut Vec<f32>,
@@ -463,7 +471,7 @@ pub fn vertices_into(
 /// its bounds (the line depth bias), the projector, the viewport size and `srgb` (FNV-1a-style
 /// mixing of the bit patterns; a collision only reuses a stale stream for a frame, the next
 /// change rebuilds it).
-pub fn fingerprint(list: &DisplayList, proj: &Projector, size: DVec2, srgb: bool) -> u64 {
+pub fn fingerprint(list: &DisplayList, proj: &CameraProjector, size: DVec2, srgb: bool) -> u64 {
     let mut h = Fx(0xcbf2_9ce4_8422_2325);
     let v3 = |h: &mut Fx, p: &DVec3| {
         h.add(p.x.to_bits());
@@ -562,7 +570,7 @@ pub fn paint(
     rect: egui::Rect,
     key: u64,
     list: &DisplayList,
-    proj: &Projector,
+    proj: &CameraProjector,
     gpu: GpuAvailable,
 ) {
     let vertices = stream(painter.ctx(), key, list, proj, rect, gpu);
@@ -578,7 +586,7 @@ fn stream(
     ctx: &egui::Context,
     key: u64,
     list: &DisplayList,
-    proj: &Projector,
+    proj: &CameraProjector,
     rect: egui::Rect,
     gpu: GpuAvailable,
 ) -> Arc<Vec<f32>> {
@@ -606,14 +614,14 @@ fn stream(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::camera::Camera;
-    use crate::render::display_list::Color;
+    use blossom_render::camera::Camera;
+    use blossom_render::display_list::Color;
 
     #[test]
     fn clip_coordinates_land_on_the_projected_pixels_and_order_depth() {
         let cam = Camera::orbit(DVec3::new(0.2, 0.1, 0.0), 4.0, 30.0, 25.0, 35.0);
         let size = DVec2::new(300.0, 200.0);
-        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let proj = CameraProjector::new(&cam, DVec2::ZERO, size);
         let tri = vec![
             DVec3::new(0.0, 0.0, 0.0),
             DVec3::new(1.0, 0.0, 0.3),
@@ -646,7 +654,7 @@ mod tests {
     fn solid_lines_become_quads_dashed_lines_do_not() {
         let cam = Camera::orbit(DVec3::ZERO, 4.0, 0.0, 20.0, 35.0);
         let size = DVec2::new(200.0, 200.0);
-        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let proj = CameraProjector::new(&cam, DVec2::ZERO, size);
         let mut l = DisplayList::with_camera(cam);
         l.polyline(&[DVec3::ZERO, DVec3::Y, DVec3::Z], 2.0, Color::BLACK);
         l.dashed(&[DVec3::ZERO, DVec3::X], 1.0, Color::GREY);
@@ -683,7 +691,7 @@ mod tests {
     fn mesh_vertices_carry_their_own_normals_and_bad_triangles_are_skipped() {
         let cam = Camera::orbit(DVec3::new(0.5, 0.5, 0.0), 4.0, 30.0, 25.0, 35.0);
         let size = DVec2::new(300.0, 200.0);
-        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let proj = CameraProjector::new(&cam, DVec2::ZERO, size);
         let l = quad_list(&cam);
         let v = vertices(&l, &proj, size, true);
         assert_eq!(v.len(), 6 * VERTEX_FLOATS, "two good triangles");
@@ -726,7 +734,7 @@ mod tests {
         let cam = Camera::orbit(DVec3::new(0.5, 0.5, 0.0), 4.0, 30.0, 25.0, 35.0);
         let rect = egui::Rect::from_min_size(egui::pos2(10.0, 20.0), egui::vec2(300.0, 200.0));
         let size = DVec2::new(300.0, 200.0);
-        let proj = Projector::new(&cam, DVec2::ZERO, size);
+        let proj = CameraProjector::new(&cam, DVec2::ZERO, size);
         let gpu = GpuAvailable { srgb: true };
         // Finite vertices only (a NaN vertex would make the list's bounds depend on the
         // order of the items after it).
@@ -754,7 +762,7 @@ mod tests {
         assert_eq!(*c, vertices(&moved, &proj, size, true));
         assert_ne!(*c, *b);
         let cam2 = Camera::orbit(DVec3::new(0.5, 0.5, 0.0), 4.0, 31.0, 25.0, 35.0);
-        let proj2 = Projector::new(&cam2, DVec2::ZERO, size);
+        let proj2 = CameraProjector::new(&cam2, DVec2::ZERO, size);
         let d = stream(&ctx, 7, &moved, &proj2, rect, gpu);
         assert_eq!(*d, vertices(&moved, &proj2, size, true));
         let e = stream(&ctx, 8, &moved, &proj2, rect, gpu);

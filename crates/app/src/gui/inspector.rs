@@ -6,11 +6,11 @@
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
-use crate::render::display_list::DisplayList;
-use crate::render::teaching::{self, TeachingPicture};
+use crate::picture::teaching::{self, TeachingPicture};
 use blossom::compose::{InnerMap, Teaching};
 use blossom::glam::DVec3;
 use blossom::tensor::TensorMap;
+use blossom_render::display_list::DisplayList;
 use eframe::egui;
 
 /// Cached data of the teaching view (its settings live in the document's view settings).
@@ -45,12 +45,14 @@ impl EditorApp {
         ui.heading("Scene");
         ui.horizontal(|ui| {
             let label = ui.label("Title");
-            ui.text_edit_singleline(&mut self.doc.title)
+            let w = ui.available_width();
+            ui.add(egui::TextEdit::singleline(&mut self.doc.title).desired_width(w))
                 .labelled_by(label.id);
         });
         ui.horizontal(|ui| {
             let label = ui.label("Caption");
-            ui.text_edit_singleline(&mut self.doc.caption)
+            let w = ui.available_width();
+            ui.add(egui::TextEdit::singleline(&mut self.doc.caption).desired_width(w))
                 .on_hover_text("What the scene illustrates; drawn under exported pictures")
                 .labelled_by(label.id);
         });
@@ -131,7 +133,14 @@ impl EditorApp {
             ui.add(egui::DragValue::new(&mut deg.0).range(1..=12).prefix("l "));
             ui.add(egui::DragValue::new(&mut deg.1).range(1..=12).prefix("m "));
             ui.data_mut(|d| d.insert_temp(id, deg));
-            if ui.button("Replace").clicked() {
+            if ui
+                .button("Replace")
+                .on_hover_text(
+                    "replace the surface by a flat net of degree (l, m) over the unit square \
+                     (undoable); the domain curves stay",
+                )
+                .clicked()
+            {
                 let before = self.doc.clone();
                 self.doc.surfaces[0] = flat_surface(deg.0, deg.1, self.doc.surfaces[0].color);
                 self.selection = None;
@@ -229,7 +238,7 @@ impl EditorApp {
                     c.color = Some(rgb);
                 }
                 let deg = net.as_ref().map_or(0, CurveNet::degree);
-                let composed = match self.composer.curves.get(i) {
+                let composed = match self.derived.curves.get(i) {
                     Some(Ok(k)) => format!(", composed {}", k.degree),
                     _ => String::new(),
                 };
@@ -309,7 +318,7 @@ impl EditorApp {
                 self.doc.set_curve_net(i, &n);
                 self.record(before);
             }
-            if let Some(Ok(k)) = self.composer.curves.get(i)
+            if let Some(Ok(k)) = self.derived.curves.get(i)
                 && !k.breakpoints.is_empty()
             {
                 let marks: Vec<String> = k
@@ -319,7 +328,7 @@ impl EditorApp {
                     .collect();
                 ui.label(format!("composed B-spline knots: {}", marks.join(", ")));
             }
-            if let Some(Ok(k)) = self.composer.curves.get(i) {
+            if let Some(Ok(k)) = self.derived.curves.get(i) {
                 ui.label(format!(
                     "composed: degree {} = (l+m)·N, {} points\nmax |C(t) − F(K(t))| = {:.2e}\ncompose time {:.3} ms",
                     k.degree,
@@ -327,7 +336,7 @@ impl EditorApp {
                     k.deviation,
                     k.compose_ms
                 ));
-            } else if let Some(Err(e)) = self.composer.curves.get(i) {
+            } else if let Some(Err(e)) = self.derived.curves.get(i) {
                 ui.colored_label(ui.visuals().error_fg_color, e);
             }
         }
@@ -464,7 +473,7 @@ impl EditorApp {
         ui.checkbox(&mut self.show_approx_ffd, "Show the approximate FFD")
             .on_hover_text("moves only the control points of the embedded surfaces");
         for (i, v) in self.doc.volumes.iter().enumerate() {
-            if let Some(d) = self.composer.deformed.get(i) {
+            if let Some(d) = self.derived.deformed.get(i) {
                 let lat = match &v.lattice {
                     ObjectJson::Tensor(t) => format!("{:?}", t.degree),
                     _ => "?".into(),
@@ -490,7 +499,11 @@ impl EditorApp {
 
     fn teaching_inspector(&mut self, ui: &mut egui::Ui) {
         let mut on = self.doc.view.teaching.is_some();
-        ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c-2f)");
+        ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c-2f)")
+            .on_hover_text(
+                "Lasser's construction step by step: the auxiliary nets of each stage (Figs. \
+                 2c–2e), and each composed control point B_R as a combination of them (Fig. 2f)",
+            );
         if !on {
             self.doc.view.teaching = None;
             self.teaching = None;
@@ -529,7 +542,7 @@ impl EditorApp {
                 ui.add(egui::Slider::new(&mut view.stage, 0..=last).text("stage"));
                 let stage = &t.stages[view.stage];
                 ui.label(format!(
-                    "alpha = {:?}: {} auxiliary net(s) of degree ({}, {})",
+                    "α = {:?}: {} auxiliary net(s) of degree ({}, {})",
                     stage.alpha,
                     stage.nets.len(),
                     stage.nets.first().map_or(0, |n| n.net.degree()[0]),
@@ -545,19 +558,26 @@ impl EditorApp {
                     });
                 let nc = t.combinations.len().saturating_sub(1);
                 view.combination = view.combination.min(nc);
-                ui.add(egui::Slider::new(&mut view.combination, 0..=nc).text("B_R"));
+                ui.add(egui::Slider::new(&mut view.combination, 0..=nc).text("B_R"))
+                    .on_hover_text("which composed control point B_R to write as a combination");
                 if let Some(c) = t.combinations.get(view.combination) {
+                    // The weights are ratios of multinomials: shown as the paper writes them,
+                    // fractions over their common denominator (1/6, 4/6, 1/6).
+                    let ws: Vec<f64> = c.terms.iter().map(|(_, w)| *w).collect();
+                    let fr = crate::picture::teaching::fractions(&ws);
                     let terms: Vec<String> = c
                         .terms
                         .iter()
+                        .zip(&fr)
                         .take(8)
-                        .map(|(k, w)| format!("{w:.4}·{}", t.stages[last].nets[*k].label))
+                        .map(|((k, _), w)| format!("{w}·{}", t.stages[last].nets[*k].label))
                         .collect();
+                    let index: Vec<String> = c.index.iter().map(|i| i.to_string()).collect();
                     ui.label(format!(
-                        "B_{:?} = {}{}",
-                        c.index,
+                        "B{} = {}{}",
+                        crate::picture::figures::script(&index.join(""), true),
                         terms.join(" + "),
-                        if c.terms.len() > 8 { " + ..." } else { "" }
+                        if c.terms.len() > 8 { " + …" } else { "" }
                     ));
                 }
                 ui.horizontal(|ui| {

@@ -17,18 +17,23 @@ const REDO_Y: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::
 const DELETE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Delete);
 const ESCAPE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Escape);
 
-/// The shortcut list shown in Help ▸ Shortcuts.
+/// The keys and gestures of every workspace, shown first in Help ▸ Shortcuts.
 pub const SHORTCUTS: &[(&str, &str)] = &[
-    ("Ctrl+N", "new scene"),
-    ("Ctrl+O", "open a scene"),
+    ("Ctrl+N", "new scene (asks about unsaved changes)"),
+    ("Ctrl+O", "open a scene (or a STEP, IGES or .bpt file)"),
     ("Ctrl+S / Ctrl+Shift+S", "save / save as"),
     ("Ctrl+Z", "undo"),
     ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
-    ("Delete", "delete the selected control point"),
+    ("Ctrl+plus / Ctrl+minus", "zoom the interface"),
     (
         "Esc",
         "clear the selection / stop adding points / close a dialog",
     ),
+    ("drag / right-drag / wheel (3-D view)", "orbit / pan / zoom"),
+];
+
+/// The keys and gestures of the composition workspace.
+pub const COMPOSITION_SHORTCUTS: &[(&str, &str)] = &[
     ("click (domain)", "add a control point to the active curve"),
     (
         "Shift+click (domain)",
@@ -36,21 +41,72 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ),
     ("drag (domain, 3-D view)", "move a control point"),
     ("Shift+drag (3-D view)", "move a control point in depth"),
-    ("drag / right-drag / wheel (3-D view)", "orbit / pan / zoom"),
+    ("Delete", "delete the selected control point"),
 ];
 
+/// The keys and gestures of the free-form deformation workspace.
+pub const FFD_SHORTCUTS: &[(&str, &str)] = &[
+    (
+        "drag (3-D view)",
+        "move a lattice point (the patches follow exactly)",
+    ),
+    ("Shift+drag (3-D view)", "move a lattice point in depth"),
+];
+
+/// The keys and gestures of the triangles workspace.
+pub const TRIANGLES_SHORTCUTS: &[(&str, &str)] = &[
+    (
+        "click (plane)",
+        "add a vertex, or select the vertex under the pointer",
+    ),
+    ("drag (plane)", "move a vertex (the patches are refitted)"),
+    ("Delete", "remove the selected vertex"),
+    (
+        "click × 3 (plane, Draw triangles)",
+        "make a triangle of three vertices",
+    ),
+    ("click (plane, Select)", "pick a triangle or an edge"),
+    (
+        "drag an ordinate (3-D view)",
+        "move it; the others follow onto the C^r space",
+    ),
+    ("right-drag / wheel (plane)", "pan / zoom"),
+];
+
+/// The shortcuts of `workspace`: its own, then those of every workspace.
+pub fn shortcuts_of(
+    workspace: Workspace,
+) -> (&'static str, &'static [(&'static str, &'static str)]) {
+    match workspace {
+        Workspace::Composition => ("Composition", COMPOSITION_SHORTCUTS),
+        Workspace::Ffd => ("Free-form deformation", FFD_SHORTCUTS),
+        Workspace::Triangles => ("Triangles", TRIANGLES_SHORTCUTS),
+    }
+}
+
 impl EditorApp {
-    /// A new scene: the default surface, no curves.
+    /// File ▸ New: a new scene (asking first about unsaved changes).
     pub fn new_document(&mut self) {
+        self.replace_document(super::Replacement::New);
+    }
+
+    /// A new scene: the default surface, no curves.
+    pub(super) fn new_document_now(&mut self) {
         let mut doc = Document::default_scene();
         doc.curves.clear();
         doc.title = "untitled".into();
+        // The default scene's caption describes its curve, which a new scene does not have.
+        doc.caption = String::new();
         self.set_document(doc, None);
         self.new_curve_pending = true;
         self.info("new scene: click in the domain to place the first curve's points");
     }
 
     pub(super) fn handle_shortcuts(&mut self, ctx: &egui::Context) {
+        if self.pending_replacement().is_some() || self.pending_import_notes().is_some() {
+            // The unsaved-changes question is modal: its keys (Esc) are its own.
+            return;
+        }
         let typing = ctx.egui_wants_keyboard_input();
         let fire = |s: &KeyboardShortcut| ctx.input_mut(|i| i.consume_shortcut(s));
         if fire(&NEW) {
@@ -91,6 +147,7 @@ impl EditorApp {
     pub(super) fn menu_bar(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         let sc = |s: &KeyboardShortcut| ctx.format_shortcut(s);
+        let mut reset_view = false;
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 if ui
@@ -124,22 +181,99 @@ impl EditorApp {
                 if ui.button("Export SVG…").clicked() {
                     self.open_file_dialog(FileDialogKind::ExportSvg);
                 }
+                if ui
+                    .button("Export CAD…")
+                    .on_hover_text(
+                        "the exact composed geometry as STEP or IGES B-splines, or a glTF / OBJ \
+                         mesh (by the file's extension)",
+                    )
+                    .clicked()
+                {
+                    self.open_file_dialog(FileDialogKind::ExportCad);
+                }
+                ui.menu_button("Export animation", |ui| {
+                    use crate::picture::animation::Animation;
+                    if ui
+                        .button("Lasser's construction…")
+                        .on_hover_text(
+                            "Figs. 2b–2f: every stage, then every B_R (GIF, PNG or SVG frames)",
+                        )
+                        .clicked()
+                    {
+                        self.open_file_dialog(FileDialogKind::ExportAnimation(Animation::Teaching));
+                    }
+                    if ui
+                        .button("De Casteljau at t = 0…1…")
+                        .on_hover_text("the de Casteljau levels of the composed curve as t moves")
+                        .clicked()
+                    {
+                        self.open_file_dialog(FileDialogKind::ExportAnimation(
+                            Animation::DeCasteljau,
+                        ));
+                    }
+                    if ui
+                        .add_enabled(
+                            self.learn.progress.is_some(),
+                            egui::Button::new("The lesson's steps…"),
+                        )
+                        .on_hover_text("one frame per step of the lesson in progress")
+                        .clicked()
+                    {
+                        self.open_file_dialog(FileDialogKind::ExportAnimation(Animation::Lesson));
+                    }
+                });
+                ui.menu_button("CAD degree limit", |ui| {
+                    let d = &mut self.cad_max_degree;
+                    ui.radio_value(d, None, "exact (any degree)");
+                    for k in [25, 15, 9, 5] {
+                        ui.radio_value(
+                            d,
+                            Some(k),
+                            format!("degree ≤ {k}, within 1e-9 of the model size"),
+                        )
+                        .on_hover_text(
+                            "a least-squares B-spline fit; the error reached is reported",
+                        );
+                    }
+                });
                 ui.menu_button("Export view", |ui| {
                     let v = &mut self.export_view;
                     ui.radio_value(v, ExportView::View3d, "3-D");
                     ui.radio_value(v, ExportView::Domain, "Domain (parameter square)")
-                        .on_hover_text("the parameter square with the domain curves (composition)");
+                        .on_hover_text(
+                            "composition: the parameter square with the domain curves; \
+                             triangles: the plane view of the triangulation",
+                        );
                     ui.radio_value(v, ExportView::Both, "Both side by side");
                 });
                 ui.separator();
                 ui.menu_button("Examples", |ui| {
-                    let examples = self.examples.get_or_insert_with(files::examples).clone();
+                    let bundled = &self.bundled;
+                    let examples = self
+                        .examples
+                        .get_or_insert_with(|| {
+                            if bundled.is_empty() {
+                                files::examples()
+                            } else {
+                                files::examples_in(bundled)
+                            }
+                        })
+                        .clone();
                     if examples.is_empty() {
                         ui.label("no scenes found under assets/");
                     }
+                    let mut group = "";
                     for (name, path) in examples {
+                        let g = files::example_group(&path);
+                        if g != group {
+                            if !group.is_empty() {
+                                ui.separator();
+                            }
+                            ui.label(egui::RichText::new(g).strong());
+                            group = g;
+                        }
                         if ui.button(name).clicked() {
-                            self.open_path(path);
+                            self.open_example(path);
                         }
                     }
                 });
@@ -200,13 +334,20 @@ impl EditorApp {
                 ui.radio_value(&mut v.theme, Theme::Light, "Light theme");
                 ui.separator();
                 if ui.button("Reset 3-D view").clicked() {
-                    v.camera = Default::default();
+                    reset_view = true;
                 }
                 if before != self.doc.view {
                     // View settings are part of the document but not worth an undo step each.
                 }
             });
             ui.menu_button("Help", |ui| {
+                if ui
+                    .button("Learn")
+                    .on_hover_text("Guided lessons through both papers")
+                    .clicked()
+                {
+                    self.learn.open = true;
+                }
                 if ui.button("Shortcuts").clicked() {
                     self.show_shortcuts = true;
                 }
@@ -214,13 +355,63 @@ impl EditorApp {
                     self.show_about = true;
                 }
             });
+            // The Learn panel as a tab at the end of the menu bar, always one click away.
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                ui.toggle_value(&mut self.learn.open, "Lessons")
+                    .on_hover_text("Show or hide the Learn panel (Help › Learn)");
+            });
         });
+        if reset_view {
+            let home = crate::document::OrbitCamera::default();
+            self.frame_view(home.yaw, home.pitch);
+        }
+    }
+
+    /// The status bar's facts about the triangles workspace's active triangulation: its size,
+    /// the space S_n^r and its dimension (or "computing…"), the Clough–Tocher error.
+    fn triangles_status(&mut self) -> Vec<String> {
+        let Some(t) = self.tri().cloned() else {
+            return vec!["no triangulation yet (New triangulation in the panel)".into()];
+        };
+        let mut out = vec![format!(
+            "{}: {} vertices, {} triangles",
+            t.name,
+            t.points.len(),
+            t.effective_triangles().map_or(0, |v| v.len())
+        )];
+        if let Some(n) = t.degree {
+            let r = t.smoothness;
+            let dim = match self.tri_report() {
+                Some(v) if v.current => match v.entry.as_ref().map(|e| &e.report) {
+                    Some(Ok(rep)) => format!("dimension {}", rep.dimension()),
+                    Some(Err(e)) => format!("dimension: {e}"),
+                    None => "dimension: computing…".to_string(),
+                },
+                _ => "dimension: computing…".to_string(),
+            };
+            out.push(format!("degree {n}, C^{r} · {dim}"));
+        }
+        if let Some(e) = self.triangles.drawn.ct_error {
+            out.push(format!("Clough–Tocher max |CT − f| = {e:.2e}"));
+        }
+        out
     }
 
     pub(super) fn status_bar(&mut self, ui: &mut egui::Ui) {
+        let triangles =
+            (self.doc.view.workspace == Workspace::Triangles).then(|| self.triangles_status());
         ui.horizontal(|ui| {
             let doc = &self.doc;
-            if let Some(s) = doc.surface_net(0) {
+            if let Some(facts) = &triangles {
+                for f in facts {
+                    ui.label(f);
+                    ui.separator();
+                }
+            }
+            // Composition facts belong to the other workspaces.
+            if triangles.is_none()
+                && let Some(s) = doc.surface_net(0)
+            {
                 ui.label(format!(
                     "surface: degree ({}, {}), {} points{}",
                     s.degree.0,
@@ -234,12 +425,12 @@ impl EditorApp {
                 ));
                 ui.separator();
             }
-            if let Some(s) = doc.spline_surface(0) {
+            if let Some(s) = doc.spline_surface(0).filter(|_| triangles.is_none()) {
                 ui.label(s.summary());
                 ui.separator();
             }
             if doc.view.workspace == Workspace::Ffd {
-                for d in &self.composer.deformed {
+                for d in &self.derived.deformed {
                     if let Some(&(a, b)) = d.degrees.first() {
                         ui.label(format!(
                             "FFD: {} patch(es) -> exact degree ({a}, {b}), compose {:.2} ms, \
@@ -252,9 +443,11 @@ impl EditorApp {
                     }
                 }
             }
-            ui.label(format!("{} curve(s)", doc.curves.len()));
-            if let Some(i) = self.active_curve
-                && let (Some(c), Some(r)) = (doc.curve_net(i), self.composer.curves.get(i))
+            if triangles.is_none() {
+                ui.label(format!("{} curve(s)", doc.curves.len()));
+            }
+            if let Some(i) = self.active_curve.filter(|_| triangles.is_none())
+                && let (Some(c), Some(r)) = (doc.curve_net(i), self.derived.curves.get(i))
             {
                 ui.separator();
                 match r {
@@ -271,12 +464,35 @@ impl EditorApp {
                     Err(e) => ui.colored_label(ui.visuals().error_fg_color, e),
                 };
             }
+            // Information expires; an error stays until replaced or dismissed. A message is
+            // shown whole: cut to the bar's width with the full text on hover, and in full in
+            // the message window (click), where it can be selected and copied.
+            let now = ui.input(|i| i.time);
+            if self.message.as_ref().is_some_and(|m| !m.error) {
+                match self.message_at {
+                    None => self.message_at = Some(now),
+                    Some(t) if now - t > super::INFO_SECONDS => self.message = None,
+                    Some(t) => ui.ctx().request_repaint_after_secs(
+                        (super::INFO_SECONDS - (now - t)) as f32 + 0.05,
+                    ),
+                }
+            }
             if let Some(m) = &self.message {
                 ui.separator();
-                if m.error {
-                    ui.colored_label(ui.visuals().error_fg_color, &m.text);
+                let text = if m.error {
+                    egui::RichText::new(&m.text).color(ui.visuals().error_fg_color)
                 } else {
-                    ui.label(&m.text);
+                    egui::RichText::new(&m.text)
+                };
+                let shown = ui
+                    .add(
+                        egui::Label::new(text)
+                            .truncate()
+                            .sense(egui::Sense::click()),
+                    )
+                    .on_hover_text(format!("{}\n\n(click to show it in a window)", m.text));
+                if shown.clicked() {
+                    self.show_message = true;
                 }
             }
         });
@@ -284,10 +500,44 @@ impl EditorApp {
 
     pub(super) fn windows(&mut self, ctx: &egui::Context) {
         self.file_dialog_window(ctx);
+        if let Some(m) = self.message.clone() {
+            let mut open = self.show_message;
+            egui::Window::new(if m.error { "Error" } else { "Message" })
+                .open(&mut open)
+                .collapsible(false)
+                .default_width(480.0)
+                .show(ctx, |ui| {
+                    let mut text = m.text.as_str();
+                    ui.add(
+                        egui::TextEdit::multiline(&mut text)
+                            .desired_width(f32::INFINITY)
+                            .desired_rows(3),
+                    );
+                    if ui.button("Dismiss").clicked() {
+                        self.message = None;
+                    }
+                });
+            self.show_message = open && self.message.is_some();
+        } else {
+            self.show_message = false;
+        }
         egui::Window::new("Keyboard shortcuts")
             .open(&mut self.show_shortcuts)
             .collapsible(false)
             .show(ctx, |ui| {
+                let (name, own) = shortcuts_of(self.doc.view.workspace);
+                ui.heading(format!("{name} workspace"));
+                egui::Grid::new("shortcuts_ws")
+                    .striped(true)
+                    .show(ui, |ui| {
+                        for (k, what) in own {
+                            ui.strong(*k);
+                            ui.label(*what);
+                            ui.end_row();
+                        }
+                    });
+                ui.separator();
+                ui.heading("Everywhere");
                 egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
                     for (k, what) in SHORTCUTS {
                         ui.strong(*k);

@@ -15,19 +15,25 @@ mod domain;
 mod files;
 pub mod gpu;
 mod inspector;
+mod learn;
 mod menu;
 mod triangles;
+mod unsaved;
 mod view3d;
+#[cfg(target_arch = "wasm32")]
+mod web;
 
-pub use compute::{ComposedCurve, Composer};
+pub use compute::{ComposedCurve, Derived};
 pub use dl_view::{
     DlInteraction, DlResponse, DlView, Navigation, PlaneNav, ScreenProjector, orbit_camera,
 };
 pub use domain::DomainMap;
 pub use files::{Autosave, ExportView, FileDialog, FileDialogKind, examples};
+pub use learn::{LearnState, Progress};
 pub use triangles::{
     CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState,
 };
+pub use unsaved::Replacement;
 
 use crate::document::{Document, Theme, Workspace};
 use crate::history::History;
@@ -40,6 +46,8 @@ use std::time::Duration;
 pub struct EditorOptions {
     /// A scene to open instead of the built-in example.
     pub open: Option<PathBuf>,
+    /// A lesson to start, with the step to show (1-based).
+    pub lesson: Option<(PathBuf, usize)>,
     /// Close after this many frames (smoke tests); also read from `BLOSSOM_SMOKE_FRAMES`.
     pub smoke_frames: Option<u64>,
 }
@@ -142,6 +150,7 @@ impl SmokeControl {
 }
 
 /// Opens the editor window and runs until it is closed.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_editor(opts: EditorOptions) -> Result<(), eframe::Error> {
     let smoke = SmokeControl::from_env(opts.smoke_frames);
     let native = eframe::NativeOptions {
@@ -168,6 +177,17 @@ pub fn run_editor(opts: EditorOptions) -> Result<(), eframe::Error> {
             if let Some(path) = &opts.open {
                 app.open_path(path.clone());
             }
+            if let Some((path, step)) = &opts.lesson {
+                match crate::lesson::load(path) {
+                    Ok(l) => {
+                        app.start_lesson(l);
+                        for _ in 1..*step {
+                            app.lesson_next();
+                        }
+                    }
+                    Err(e) => app.error(e.0),
+                }
+            }
             app.smoke = smoke;
             // BLOSSOM_NO_GPU=1 keeps the painter path (for comparisons).
             if std::env::var_os("BLOSSOM_NO_GPU").is_none() {
@@ -192,7 +212,7 @@ pub enum Selection {
     SurfacePoint {
         /// Index into `Document::surfaces`.
         surface: usize,
-        /// Control point index (row-major, DESIGN.md §3).
+        /// Control point index (row-major, docs/FORMATS.md §3.1).
         point: usize,
     },
 }
@@ -205,6 +225,10 @@ pub struct Message {
     /// An error (shown in red) or information.
     pub error: bool,
 }
+
+/// How long an information message stays in the status bar; errors stay until the next
+/// message replaces them (or the user dismisses them).
+pub const INFO_SECONDS: f64 = 6.0;
 
 /// The editor's state.
 #[derive(Debug)]
@@ -223,12 +247,14 @@ pub struct EditorApp {
     pub active_curve: Option<usize>,
     /// The next click in the domain starts a new curve.
     pub new_curve_pending: bool,
-    /// The composed curves (cache keyed on the inputs).
-    pub composer: Composer,
+    /// Derived results of the document (compositions, tessellations, FFD), cached.
+    pub derived: Derived,
     /// An open file dialog (path field, with the system dialog where available).
     pub file_dialog: Option<FileDialog>,
     /// The last status message.
     pub message: Option<Message>,
+    /// When the message was set (egui time, seconds), for the expiry of information.
+    message_at: Option<f64>,
     /// Autosave and crash recovery (`None` in tests and smoke runs).
     pub autosave: Option<Autosave>,
     /// A recovery file found at start-up, offered to the user.
@@ -241,6 +267,8 @@ pub struct EditorApp {
     pub show_shortcuts: bool,
     /// Show the About window.
     pub show_about: bool,
+    /// Show the status message whole in a window (selectable, copyable).
+    pub show_message: bool,
     /// Teaching view state.
     pub teaching: Option<inspector::TeachingState>,
     view3d: view3d::ViewState,
@@ -256,6 +284,26 @@ pub struct EditorApp {
     pub gpu: Option<gpu::GpuAvailable>,
     examples: Option<Vec<(String, PathBuf)>>,
     window_title: String,
+    /// A replacement of the document waiting for the answer about unsaved changes.
+    pending_replacement: Option<Replacement>,
+    /// A replacement waiting for Save As to finish.
+    after_save: Option<Replacement>,
+    /// The user agreed to close with unsaved changes (or saved them).
+    quit_confirmed: bool,
+    /// A CAD import that left entities out, waiting for the user to agree to open the rest.
+    pending_import: Option<(Box<Document>, PathBuf, Vec<String>)>,
+    /// The degree limit of File ▸ Export CAD (`None`: exact, whatever the degree).
+    pub cad_max_degree: Option<usize>,
+    /// Close the window at the end of this frame.
+    close_requested: bool,
+    /// Help ▸ Learn: the lessons panel and the lesson in progress.
+    pub learn: LearnState,
+    /// Files built into the program (the browser build's example scenes and lessons), by
+    /// path; read instead of the file system where a path matches.
+    bundled: Vec<(PathBuf, String)>,
+    /// A file chosen in the browser's file picker, picked up by the next frame.
+    #[cfg(target_arch = "wasm32")]
+    uploaded: web::Uploaded,
 }
 
 impl EditorApp {
@@ -272,15 +320,17 @@ impl EditorApp {
             selection: None,
             active_curve: Some(0),
             new_curve_pending: false,
-            composer: Composer::default(),
+            derived: Derived::default(),
             file_dialog: None,
             message: None,
+            message_at: None,
             autosave,
             recovery,
             domain_rect: None,
             view_rect: None,
             show_shortcuts: false,
             show_about: false,
+            show_message: false,
             teaching: None,
             view3d: view3d::ViewState::default(),
             triangles: triangles::TrianglesState::default(),
@@ -291,17 +341,22 @@ impl EditorApp {
             gpu: None,
             examples: None,
             window_title: String::new(),
+            pending_replacement: None,
+            after_save: None,
+            quit_confirmed: false,
+            pending_import: None,
+            cad_max_degree: None,
+            close_requested: false,
+            learn: LearnState::default(),
+            bundled: Vec::new(),
+            #[cfg(target_arch = "wasm32")]
+            uploaded: Default::default(),
         }
     }
 
     /// Whether the document differs from the saved one (the camera alone does not count).
     pub fn dirty(&self) -> bool {
-        self.doc.view.camera == self.saved.view.camera && self.doc != self.saved
-            || self.doc.view.camera != self.saved.view.camera && {
-                let mut d = self.doc.clone();
-                d.view.camera = self.saved.view.camera.clone();
-                d != self.saved
-            }
+        self.doc.differs_beyond_camera(&self.saved)
     }
 
     /// Sets an information message in the status bar.
@@ -310,6 +365,7 @@ impl EditorApp {
             text: text.into(),
             error: false,
         });
+        self.message_at = None;
     }
 
     /// Sets an error message in the status bar.
@@ -318,6 +374,7 @@ impl EditorApp {
             text: text.into(),
             error: true,
         });
+        self.message_at = None;
     }
 
     /// Replaces the document (New, Open, an example, recovery): clears history and selection.
@@ -336,16 +393,111 @@ impl EditorApp {
         self.teaching = None;
     }
 
-    /// Opens a scene file; errors go to the status bar (and the file dialog stays usable).
+    /// Opens a scene file (asking first about unsaved changes); errors go to the status bar
+    /// (and the file dialog stays usable). `true` when the file was read.
     pub fn open_path(&mut self, path: PathBuf) -> bool {
-        match Document::load(&path) {
+        self.open_path_as(path, true)
+    }
+
+    /// Gives the editor a built-in set of files (path, text) — the example scenes under
+    /// `assets/` and the lessons under `assets/lessons/` — for a build without a file system
+    /// (the browser). The Examples menu and the Learn panel then list these, and opening one
+    /// of their paths reads its text.
+    pub fn provide_files(&mut self, files: Vec<(PathBuf, String)>) {
+        self.bundled = files;
+        self.examples = None;
+        self.learn.forget_lessons();
+    }
+
+    /// The text of a built-in file ([`EditorApp::provide_files`]) at `path`.
+    pub fn bundled_text(&self, path: &std::path::Path) -> Option<&str> {
+        let want = crate::lesson::normalize(path);
+        self.bundled
+            .iter()
+            .find(|(p, _)| crate::lesson::normalize(p) == want)
+            .map(|(_, t)| t.as_str())
+    }
+
+    /// Opens `doc` (read elsewhere: fetched by the web page, uploaded) as an untitled scene
+    /// named `name`, asking first about unsaved changes.
+    pub fn open_document(&mut self, doc: Document, name: String) {
+        self.replace_document(Replacement::Open {
+            doc: Box::new(doc),
+            path: PathBuf::from(name),
+            keep_path: false,
+        });
+    }
+
+    /// Opens a scene file given as bytes (dropped or uploaded in the browser) as an untitled
+    /// scene; a file that does not read is an error naming it, and nothing is replaced.
+    pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) {
+        let doc = std::str::from_utf8(bytes)
+            .map_err(|_| "not a text file".to_string())
+            .and_then(|t| Document::from_json(t).map_err(|e| e.to_string()));
+        match doc {
+            Ok(doc) => self.open_document(doc, name.to_string()),
+            Err(e) => self.error(format!("could not open {name}: {e}")),
+        }
+    }
+
+    /// Opens a built-in example as an untitled copy, so that Save never writes into the
+    /// examples folder (asking first about unsaved changes).
+    pub fn open_example(&mut self, path: PathBuf) -> bool {
+        self.open_path_as(path, false)
+    }
+
+    fn open_path_as(&mut self, path: PathBuf, keep_path: bool) -> bool {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if matches!(
+            ext.as_deref(),
+            Some("step" | "stp" | "igs" | "iges" | "bpt")
+        ) {
+            return self.import_cad(path);
+        }
+        let read = match self.bundled_text(&path) {
+            Some(text) => Document::from_json(text),
+            None => Document::load(&path),
+        };
+        match read {
             Ok(doc) => {
-                self.info(format!("opened {}", path.display()));
-                self.set_document(doc, Some(path));
+                self.replace_document(Replacement::Open {
+                    doc: Box::new(doc),
+                    path,
+                    keep_path,
+                });
                 true
             }
             Err(e) => {
                 self.error(format!("could not open: {e}"));
+                false
+            }
+        }
+    }
+
+    /// Imports the B-spline surfaces of a STEP or IGES file, or the patches of a Newell
+    /// `.bpt` file, as a new untitled scene (asking first about unsaved changes). Entities that
+    /// are not imported are named in the status bar; a file that cannot be read replaces
+    /// nothing.
+    pub fn import_cad(&mut self, path: PathBuf) -> bool {
+        match crate::cad::import::import_file(&path) {
+            Ok(imp) if imp.notes.is_empty() => {
+                self.replace_document(Replacement::Open {
+                    doc: Box::new(imp.document),
+                    path,
+                    keep_path: false,
+                });
+                true
+            }
+            Ok(imp) => {
+                // Some entities cannot be imported: ask before opening the rest.
+                self.pending_import = Some((Box::new(imp.document), path, imp.notes));
+                true
+            }
+            Err(e) => {
+                self.error(format!("could not import: {e}"));
                 false
             }
         }
@@ -453,6 +605,10 @@ impl EditorApp {
             Theme::Dark => egui::Theme::Dark,
             Theme::Light => egui::Theme::Light,
         });
+        // Derived results (composed curves, tessellations) of the document as it is at the
+        // start of the pass: the inspector and status bar, drawn first, show these numbers.
+        self.derived.update(&self.doc);
+        let at_start = self.doc.clone();
         self.handle_shortcuts(&ctx);
         egui::Panel::top("menu_bar").show(ui, |ui| self.menu_bar(ui));
         egui::Panel::bottom("status_bar").show(ui, |ui| self.status_bar(ui));
@@ -462,12 +618,45 @@ impl EditorApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.inspector(ui));
             });
+        if self.learn.open {
+            egui::Panel::right("learn")
+                .default_size(330.0)
+                .resizable(true)
+                .show(ui, |ui| self.learn_panel(ui));
+        }
         egui::CentralPanel::default().show(ui, |ui| match self.doc.view.workspace {
             Workspace::Composition => self.composition_workspace(ui),
             Workspace::Triangles => self.triangles_workspace(ui),
             Workspace::Ffd => self.ffd_workspace(ui),
         });
         self.windows(&ctx);
+        // A scene or CAD file dropped onto the window opens (asking about unsaved changes); in
+        // the browser a dropped file comes as bytes.
+        let dropped = ctx.input(|i| i.raw.dropped_files.first().cloned());
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(f) = dropped {
+            self.open_path(f.path().to_path_buf());
+        }
+        #[cfg(target_arch = "wasm32")]
+        if let Some(f) = dropped {
+            web::read_dropped(f, self.uploaded.clone());
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let uploaded = self.uploaded.borrow_mut().take();
+            if let Some((name, bytes)) = uploaded {
+                self.open_bytes(&name, &bytes);
+            }
+        }
+        self.unsaved_dialog(&ctx);
+        // Closing the window with unsaved changes asks first.
+        if ctx.input(|i| i.viewport().close_requested()) && !self.quit_confirmed && self.dirty() {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.replace_document(Replacement::Quit);
+        }
+        if std::mem::take(&mut self.close_requested) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
         // Inspector edits (drag values, text fields) end when the pointer is released and no
         // field has keyboard focus: that makes one undo step.
         if self.history.in_progress()
@@ -475,6 +664,13 @@ impl EditorApp {
             && !ctx.egui_wants_keyboard_input()
         {
             self.history.commit(&self.doc);
+        }
+        // An edit made in this pass (a click or drag in a view, a field, a shortcut) changed
+        // the document after the panels had drawn their numbers: discard the pass and run it
+        // again at once, so that inspector, status bar and views never show different states
+        // in one painted frame. (A camera move changes no number.)
+        if self.doc.differs_beyond_camera(&at_start) {
+            ctx.request_discard("the document changed during the pass");
         }
         let dirty = self.dirty();
         if let Some(a) = &mut self.autosave {
@@ -494,7 +690,7 @@ impl EditorApp {
         let half = (rect.width() - gap) / 2.0;
         let left = egui::Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
         let right = egui::Rect::from_min_max(egui::pos2(left.right() + gap, rect.top()), rect.max);
-        self.composer.update(&self.doc);
+        self.derived.update(&self.doc);
         self.domain_view(ui, left);
         self.view_3d(ui, right);
         ui.allocate_rect(rect, egui::Sense::hover());
@@ -502,7 +698,7 @@ impl EditorApp {
 
     fn ffd_workspace(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
-        self.composer.update(&self.doc);
+        self.derived.update(&self.doc);
         self.view_3d(ui, rect);
         ui.allocate_rect(rect, egui::Sense::hover());
     }

@@ -16,10 +16,10 @@
 
 use super::dl_view::{self, DlView, Navigation, PlaneNav, ScreenProjector, from_color32};
 use super::{EditorApp, Selection};
-use crate::document::{Camera, SurfaceShading, Workspace};
+use crate::document::{OrbitCamera, SurfaceShading, Workspace};
 use crate::format::{Num, ObjectJson};
-use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement, Shading, View};
 use blossom::glam::{DVec2, DVec3};
+use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement, Shading, View};
 use eframe::egui::{self, Rect};
 
 /// Interaction state of the 3-D view.
@@ -107,7 +107,7 @@ impl EditorApp {
         }
         let mut lo = DVec2::splat(f64::INFINITY);
         let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for (i, m) in self.composer.meshes.iter().enumerate() {
+        for (i, m) in self.derived.meshes.iter().enumerate() {
             let ctl = self.doc.surface_control(i)?;
             if ctl.points.first().is_none_or(|r| r.len() != 2) {
                 return None;
@@ -172,8 +172,8 @@ impl EditorApp {
     }
 
     /// The display list of the 3-D view as it is now (camera of the document, theme colours
-    /// of `visuals`): what the window draws and what Export PNG/SVG renders. The composer must
-    /// be up to date ([`super::Composer::update`]).
+    /// of `visuals`): what the window draws and what Export PNG/SVG renders. The derived results must
+    /// be up to date ([`super::Derived::update`]).
     pub fn view3d_list(&self, visuals: &egui::Visuals) -> DisplayList {
         let ffd = self.doc.view.workspace == Workspace::Ffd;
         let mut l = DisplayList::with_camera(dl_view::orbit_camera(&self.doc.view.camera));
@@ -202,7 +202,7 @@ impl EditorApp {
         if ffd {
             for (v, vol) in self.doc.volumes.iter().enumerate() {
                 let [r, g, b] = vol.color.unwrap_or([200, 170, 120]);
-                if let Some(d) = self.composer.deformed.get(v) {
+                if let Some(d) = self.derived.deformed.get(v) {
                     let meshes = if self.show_approx_ffd {
                         &d.approx
                     } else {
@@ -216,14 +216,14 @@ impl EditorApp {
         } else {
             for (s, surf) in self.doc.surfaces.iter().enumerate() {
                 let [r, g, b] = surf.color.unwrap_or([110, 160, 210]);
-                if let Some(m) = self.composer.meshes.get(s) {
+                if let Some(m) = self.derived.meshes.get(s) {
                     mesh_items(&mut l, m, Color::rgb(r, g, b), true);
                 }
             }
             // Composed curves: exact, from blossom::compose.
             for (i, c) in self.doc.curves.iter().enumerate() {
                 let col = from_color32(super::domain::curve_color(c, i));
-                let Some(Ok(k)) = self.composer.curves.get(i) else {
+                let Some(Ok(k)) = self.derived.curves.get(i) else {
                     continue;
                 };
                 let w = if self.active_curve == Some(i) {
@@ -300,6 +300,7 @@ impl EditorApp {
         }
         // Teaching overlay: auxiliary points of the selected stage.
         self.teaching_items(&mut l);
+        crate::picture::marks::items(&mut l, &self.doc.view.marks, false);
         // Axes (x and y only in the 2D view).
         for (axis, col, name) in [
             (DVec3::X, Color::rgb(220, 80, 80), "x"),
@@ -382,8 +383,8 @@ impl EditorApp {
             self.history.commit(&self.doc);
         }
         if self.view3d.dragging.is_some() {
-            // The composer must see the moved point before the list is built.
-            self.composer.update(&self.doc);
+            // The derived results must see the moved point before the list is built.
+            self.derived.update(&self.doc);
         }
 
         // --- drawing
@@ -407,41 +408,114 @@ impl EditorApp {
             egui::FontId::proportional(12.0),
             visuals.text_color(),
         );
-        // View presets and shading.
+        self.view_bar(ui, rect, true);
+    }
+
+    /// The bar under a 3-D view: camera presets (each frames what the view shows, see
+    /// [`EditorApp::frame_view`]) and, with `shading`, the surface shading.
+    pub(super) fn view_bar(&mut self, ui: &mut egui::Ui, rect: Rect, shading: bool) {
         let bar = Rect::from_min_size(
             rect.left_bottom() + egui::vec2(8.0, -30.0),
             egui::vec2(rect.width() - 16.0, 24.0),
         );
+        let home = OrbitCamera::default();
+        let mut preset: Option<(f64, f64)> = None;
         ui.scope_builder(egui::UiBuilder::new().max_rect(bar), |ui| {
             ui.horizontal(|ui| {
-                let cam = &mut self.doc.view.camera;
-                let preset = |cam: &mut Camera, yaw: f64, pitch: f64| {
-                    cam.yaw = yaw;
-                    cam.pitch = pitch;
-                };
-                if ui.small_button("Reset").clicked() {
-                    *cam = Camera::default();
-                    self.view3d.plane_nav = PlaneNav::default();
+                let half_pi = std::f64::consts::FRAC_PI_2;
+                for (name, yaw, pitch, tip) in [
+                    (
+                        "Reset",
+                        home.yaw,
+                        home.pitch,
+                        "the initial view, framing the whole scene",
+                    ),
+                    ("Top", -half_pi, 1.55, "from above"),
+                    ("Front", -half_pi, 0.0, "from the front (−y)"),
+                    ("Side", 0.0, 0.0, "from the side (+x)"),
+                    ("Iso", home.yaw, home.pitch, "isometric-like view"),
+                ] {
+                    if ui.small_button(name).on_hover_text(tip).clicked() {
+                        preset = Some((yaw, pitch));
+                    }
                 }
-                if ui.small_button("Top").clicked() {
-                    preset(cam, -std::f64::consts::FRAC_PI_2, 1.55);
+                if shading {
+                    ui.separator();
+                    let sh = &mut self.doc.view.shading;
+                    ui.selectable_value(sh, SurfaceShading::Lambert, "Shaded");
+                    ui.selectable_value(sh, SurfaceShading::Zebra, "Zebra")
+                        .on_hover_text("reflection lines: they break at a crease");
+                    ui.selectable_value(sh, SurfaceShading::Isophote, "Isophotes")
+                        .on_hover_text("bands of equal light intensity");
                 }
-                if ui.small_button("Front").clicked() {
-                    preset(cam, -std::f64::consts::FRAC_PI_2, 0.0);
-                }
-                if ui.small_button("Side").clicked() {
-                    preset(cam, 0.0, 0.0);
-                }
-                if ui.small_button("Iso").clicked() {
-                    preset(cam, -0.6, 0.55);
-                }
-                ui.separator();
-                let sh = &mut self.doc.view.shading;
-                ui.selectable_value(sh, SurfaceShading::Lambert, "Shaded");
-                ui.selectable_value(sh, SurfaceShading::Zebra, "Zebra");
-                ui.selectable_value(sh, SurfaceShading::Isophote, "Isophotes");
             });
         });
+        if let Some((yaw, pitch)) = preset {
+            self.view3d.plane_nav = PlaneNav::default();
+            self.frame_view(yaw, pitch);
+        }
+    }
+
+    /// The display list of the current workspace's 3-D view, in the light theme (for framing).
+    fn workspace_view3d_list(&mut self) -> DisplayList {
+        if self.doc.view.workspace == Workspace::Triangles {
+            self.tri_view3d_list(&egui::Visuals::light())
+        } else {
+            self.derived.update(&self.doc);
+            self.view3d_list(&egui::Visuals::light())
+        }
+    }
+
+    /// Whether the document's camera shows what the current 3-D view holds: the eye outside
+    /// its bounding box, the box's centre inside the field of view, and the bounding sphere no
+    /// wider than 1.5 × the field of view (the sphere is conservative: a camera that frames the
+    /// box's content well often cuts into its sphere).
+    pub fn camera_shows_everything(&mut self) -> bool {
+        let list = self.workspace_view3d_list();
+        let Some((lo, hi)) = list
+            .bounds()
+            .filter(|(l, h)| l.is_finite() && h.is_finite())
+        else {
+            return true;
+        };
+        let cam = dl_view::orbit_camera(&self.doc.view.camera);
+        let inside = (cam.eye.cmpge(lo) & cam.eye.cmple(hi)).all();
+        let (c, r) = ((lo + hi) * 0.5, 0.5 * (hi - lo).length());
+        let to_c = c - cam.eye;
+        let d = to_c.length();
+        let axis = (cam.target - cam.eye).normalize_or_zero();
+        let half = 0.5 * dl_view::FOV_DEG.to_radians();
+        !inside
+            && d > 0.0
+            && to_c.angle_between(axis) <= half
+            && (r / d).min(1.0).asin() <= 1.5 * half
+    }
+
+    /// [`EditorApp::frame_view`] from the camera's own direction when
+    /// [`EditorApp::camera_shows_everything`] is false.
+    pub fn frame_view_if_needed(&mut self) {
+        if self.planar_view().is_none() && !self.camera_shows_everything() {
+            let (yaw, pitch) = (self.doc.view.camera.yaw, self.doc.view.camera.pitch);
+            self.frame_view(yaw, pitch);
+        }
+    }
+
+    /// Points the 3-D camera of the current workspace from (`yaw`, `pitch`) at the centre of
+    /// the bounding box of what its view shows, from the distance at which the bounding
+    /// sphere fits the field of view with a 10 % margin: the eye is never inside the model.
+    pub fn frame_view(&mut self, yaw: f64, pitch: f64) {
+        let list = self.workspace_view3d_list();
+        let cam = &mut self.doc.view.camera;
+        cam.yaw = yaw;
+        cam.pitch = pitch;
+        if let Some((lo, hi)) = list.bounds()
+            && lo.is_finite()
+            && hi.is_finite()
+        {
+            let radius = (0.5 * (hi - lo).length()).max(1e-6);
+            cam.target = ((lo + hi) * 0.5).to_array();
+            cam.distance = 1.1 * radius / (0.5 * dl_view::FOV_DEG.to_radians()).sin();
+        }
     }
 
     fn move_handle(&mut self, h: Handle, p: DVec3) {

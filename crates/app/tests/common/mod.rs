@@ -1,4 +1,4 @@
-//! Helpers shared by the editor's egui_kittest interaction tests: a harness at the window
+//! Functions shared by the editor's egui_kittest interaction tests: a harness at the window
 //! size of the README screenshots, and pointer gestures as a user makes them.
 #![allow(dead_code)] // each test file uses a subset
 

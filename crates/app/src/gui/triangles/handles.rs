@@ -1,5 +1,5 @@
-//! Clough–Tocher vertex data as handles in the 3-D view (issue 8: "value plus gradient
-//! arrow"), for an interpolant of vertex values (not of a test function).
+//! Clough–Tocher vertex data as handles in the 3-D view (a value plus gradient arrows), for
+//! an interpolant of vertex values (not of a test function).
 //!
 //! At each vertex P = (x, y) with value f and gradient (fx, fy) the view shows the value
 //! handle at (x, y, f) and two **tangent arrows** of the surface's tangent plane there: from
@@ -16,10 +16,10 @@
 //! handles are always shown). Gradients that were estimated (no `gradients` in the file) are
 //! written for every vertex on the first arrow drag, so the others stay as they were.
 
-use crate::document::Triangulation;
-use crate::render::display_list::{Color, DisplayList};
-use crate::render::triangles::TriangleModel;
+use crate::document::SceneTriangulation;
+use crate::picture::triangles::TriangleModel;
 use blossom::glam::{DVec2, DVec3};
+use blossom_render::display_list::{Color, DisplayList};
 use eframe::egui::Pos2;
 
 use super::dl_view::ScreenProjector;
@@ -55,7 +55,7 @@ pub struct CtHandle {
 /// interpolant's estimated ones), and the arrows' plan length L. `None` unless `t` is a
 /// Clough–Tocher interpolant of vertex values.
 pub fn vertex_data(
-    t: &Triangulation,
+    t: &SceneTriangulation,
     model: Option<&TriangleModel>,
 ) -> Option<(Vec<f64>, Vec<DVec2>, f64)> {
     let ct = t.clough_tocher.as_ref()?;
@@ -100,7 +100,7 @@ pub fn arrow_length(v: &[DVec2]) -> f64 {
 /// The handles of `t`: every value handle, and the arrow tips of every vertex (of the
 /// selected one only when there are more than [`ALL_ARROWS`]).
 pub fn handles(
-    t: &Triangulation,
+    t: &SceneTriangulation,
     model: Option<&TriangleModel>,
     selected: Option<usize>,
 ) -> Vec<CtHandle> {

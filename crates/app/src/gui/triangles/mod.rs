@@ -1,4 +1,4 @@
-//! The triangles workspace (issue 8): piecewise Bézier patches over a triangulation, their
+//! The triangles workspace: piecewise Bézier patches over a triangulation, their
 //! C^r joins, the dimension of the spline space, Clough–Tocher splits and curves composed
 //! onto the patches (Farin 1980; Lasser 1991, Remark 1).
 //!
@@ -6,7 +6,7 @@
 //! remove the selected one; in "Draw triangles" mode three clicks on vertices make a
 //! triangle; in "Select" mode a click picks a triangle (for the Clough–Tocher split) or an
 //! edge (whose Theorem 5 rows are highlighted). Right: the 3-D view of the same
-//! [`crate::render::triangles`] display list that `blossom render` draws — drag an ordinate up
+//! [`crate::picture::triangles`] display list that `blossom render` draws — drag an ordinate up
 //! or down and the others follow onto the C^r space with the smallest change
 //! (`Projector::project_fixed`). The inspector on the left holds degree, smoothness, the
 //! dimension panel, display switches, Clough–Tocher and scattered data.
@@ -16,7 +16,7 @@
 //! in the status bar and the document stays as it was. Changing the mesh (adding, moving,
 //! deleting vertices, new triangles) refits the patches: the surface before the change is
 //! evaluated at the new triangles' domain points and interpolated there
-//! ([`Triangulation::refit_from`]; outside the old mesh the linear interpolant of the vertex
+//! ([`SceneTriangulation::refit_from`]; outside the old mesh the linear interpolant of the vertex
 //! heights), then projected onto C^r — a polynomial of degree ≤ n is kept exactly. Raising
 //! the degree is exact (degree elevation), lowering it keeps the heights at the vertices.
 //! A Clough–Tocher interpolant of vertex values shows its data as 3-D handles (a value
@@ -29,11 +29,11 @@ mod worker;
 
 use super::EditorApp;
 use super::dl_view::{self, DlView, Navigation, PlaneNav, from_color32};
-use crate::document::{Document, Triangulation};
-use crate::render::display_list::{Color, DisplayList, Item, LabelPlacement, View};
-use crate::render::triangles::{DrawOptions, Drawn, TriangleModel, draw};
+use crate::document::{Document, SceneTriangulation};
+use crate::picture::triangles::{DrawOptions, Drawn, TriangleModel, draw};
 use blossom::glam::{DVec2, DVec3};
 use blossom::triangle::dimension::{Projector, SplineSpace};
+use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement, View};
 use eframe::egui::{self, Rect};
 
 pub use handles::{CtHandle, HandleKind};
@@ -65,7 +65,7 @@ enum Drag {
 /// The derived data of the active triangulation, rebuilt when it changes.
 #[derive(Debug)]
 struct ModelCache {
-    key: Triangulation,
+    key: SceneTriangulation,
     model: Result<TriangleModel, String>,
 }
 
@@ -142,14 +142,14 @@ impl Default for TrianglesState {
     }
 }
 
-fn report_key(t: &Triangulation) -> Option<ReportKey> {
+fn report_key(t: &SceneTriangulation) -> Option<ReportKey> {
     let tris = t.effective_triangles().ok()?;
     Some((t.points.clone(), tris, t.degree?, t.smoothness))
 }
 
 /// The surface height at p: the patches', else the Clough–Tocher interpolant's, else the
 /// linear interpolant of the values; `None` outside.
-fn height_at(model: &TriangleModel, t: &Triangulation, p: DVec2) -> Option<f64> {
+fn height_at(model: &TriangleModel, t: &SceneTriangulation, p: DVec2) -> Option<f64> {
     let (tr, u) = model.mesh.locate(p)?;
     if let Some(ps) = &model.patches {
         return Some(ps[tr].eval(u));
@@ -164,11 +164,11 @@ fn height_at(model: &TriangleModel, t: &Triangulation, p: DVec2) -> Option<f64> 
 
 impl EditorApp {
     /// The active triangulation (if any).
-    pub fn tri(&self) -> Option<&Triangulation> {
+    pub fn tri(&self) -> Option<&SceneTriangulation> {
         self.doc.triangulations.get(self.triangles.active)
     }
 
-    fn tri_mut(&mut self) -> Option<&mut Triangulation> {
+    fn tri_mut(&mut self) -> Option<&mut SceneTriangulation> {
         self.doc.triangulations.get_mut(self.triangles.active)
     }
 
@@ -260,7 +260,7 @@ impl EditorApp {
     /// After a change of the mesh (`before`: the document before it): the heights at the
     /// vertices (of the surface before the change, `heights`) become the values; the patches
     /// are refitted to the old surface at the new triangles' domain points
-    /// ([`Triangulation::refit_from`]; outside the old mesh: the linear interpolant of the
+    /// ([`SceneTriangulation::refit_from`]; outside the old mesh: the linear interpolant of the
     /// heights) and projected onto C^r. Clough–Tocher vertex gradients stay when there is
     /// still one per vertex.
     fn tri_remesh(&mut self, heights: Vec<f64>, before: &Document) -> Result<(), String> {
@@ -662,12 +662,58 @@ impl EditorApp {
         ui.allocate_rect(rect, egui::Sense::hover());
     }
 
+    /// The display list of the triangles workspace's 3-D view (patches, nets, badges, the
+    /// Clough–Tocher split; [`crate::picture::triangles::draw`]) with the document's camera
+    /// and the colours of `visuals`: what the window shows under its handles, and what File ▸
+    /// Export writes from this workspace. Records what was drawn (the ordinates that can be
+    /// picked) in `self.triangles.drawn`.
+    pub fn tri_view3d_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
+        let mut list = DisplayList::with_camera(dl_view::orbit_camera(&self.doc.view.camera));
+        list.background = from_color32(visuals.extreme_bg_color);
+        let t = self.tri().cloned();
+        let nets = self.doc.view.show_nets;
+        let labels = self.doc.view.show_labels;
+        let model = self.tri_model().cloned();
+        let free = if t
+            .as_ref()
+            .is_some_and(|t| t.display.free && t.degree.is_some())
+        {
+            self.tri_report()
+                .filter(|v| v.current)
+                .and_then(|v| v.entry)
+                .and_then(|e| e.free.clone())
+        } else {
+            None
+        };
+        if let Some(t) = &t {
+            self.triangles.drawn = draw(
+                &mut list,
+                t,
+                model.as_ref(),
+                &DrawOptions { nets, labels, free },
+            );
+        }
+        list.title = (!self.doc.title.is_empty()).then(|| self.doc.title.clone());
+        list.caption = (!self.doc.caption.is_empty()).then(|| self.doc.caption.clone());
+        list
+    }
+
+    /// The display list of the triangles workspace's plane view (the triangulation, its
+    /// vertices, curves and the Clough–Tocher split) in the colours of `visuals`, with the
+    /// document's title and caption: what File ▸ Export writes as the workspace's domain view.
+    pub fn tri_plane_export_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
+        let mut l = self.plane_list(visuals);
+        l.title = (!self.doc.title.is_empty()).then(|| self.doc.title.clone());
+        l.caption = (!self.doc.caption.is_empty()).then(|| self.doc.caption.clone());
+        l
+    }
+
     fn plane_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
         let text = from_color32(visuals.text_color());
         let t = self
             .tri()
             .cloned()
-            .unwrap_or_else(|| Triangulation::from_points(&[]));
+            .unwrap_or_else(|| SceneTriangulation::from_points(&[]));
         let verts = t.vertices();
         let tris = t.effective_triangles().unwrap_or_default();
         let (lo, hi) = verts.iter().fold(
@@ -689,7 +735,7 @@ impl EditorApp {
                 tr.iter().map(|&i| verts[i].extend(0.0)).collect(),
                 vec![[0, 1, 2]],
                 Color::rgba(230, 140, 30, 60),
-                crate::render::Shading::Flat,
+                blossom_render::Shading::Flat,
             );
         }
         // Each edge once, as a segment (closed polylines of slivers get long miter spikes).
@@ -710,7 +756,7 @@ impl EditorApp {
             && a < verts.len()
             && b < verts.len()
         {
-            l.polyline(&[verts[a], verts[b]], 3.5, crate::render::triangles::JOIN);
+            l.polyline(&[verts[a], verts[b]], 3.5, crate::picture::triangles::JOIN);
         }
         // Clough–Tocher split of the chosen triangle.
         if let Some(s) = t.clough_tocher.as_ref().and_then(|c| c.split)
@@ -1026,37 +1072,16 @@ impl EditorApp {
             let mut nav = Navigation::Orbit(&mut self.doc.view.camera);
             it.navigate(ui, &mut nav, &cam_view, orbit);
         }
-        // Build and paint the list.
-        let mut list = DisplayList::with_camera(dl_view::orbit_camera(&self.doc.view.camera));
-        list.background = from_color32(visuals.extreme_bg_color);
-        let t = self.tri().cloned();
-        let nets = self.doc.view.show_nets;
-        let labels = self.doc.view.show_labels;
-        let model = self.tri_model().cloned();
-        let free = if t
-            .as_ref()
-            .is_some_and(|t| t.display.free && t.degree.is_some())
-        {
-            self.tri_report()
-                .filter(|v| v.current)
-                .and_then(|v| v.entry)
-                .and_then(|e| e.free.clone())
-        } else {
-            None
+        let mut list = self.tri_view3d_list(&visuals);
+        self.triangles.handles = match self.tri().cloned() {
+            Some(t) => {
+                let model = self.tri_model().cloned();
+                handles::handles(&t, model.as_ref(), self.triangles.selected_vertex)
+            }
+            None => Vec::new(),
         };
-        if let Some(t) = &t {
-            self.triangles.drawn = draw(
-                &mut list,
-                t,
-                model.as_ref(),
-                &DrawOptions { nets, labels, free },
-            );
-            self.triangles.handles =
-                handles::handles(t, model.as_ref(), self.triangles.selected_vertex);
-            handles::draw_handles(&mut list, &self.triangles.handles);
-        } else {
-            self.triangles.handles.clear();
-        }
+        // Interaction overlay: the Clough–Tocher data handles, on top of the picture.
+        handles::draw_handles(&mut list, &self.triangles.handles);
         it.paint(ui, &list);
         let painter = ui.painter_at(rect);
         let mut line = "Patches — drag an ordinate (the others follow in C^r); drag: orbit · right-drag: pan · wheel: zoom".to_string();
@@ -1073,5 +1098,7 @@ impl EditorApp {
             egui::FontId::proportional(12.0),
             visuals.text_color(),
         );
+        // The same camera presets as the other 3-D views (shading is the panel's setting).
+        self.view_bar(ui, rect, false);
     }
 }

@@ -3,7 +3,8 @@
 
 use super::{Tool, TrianglesState};
 use crate::document::{
-    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SurfaceShading, Triangulation, Workspace,
+    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SceneTriangulation, SurfaceShading,
+    Workspace,
 };
 use crate::format::{Num, ObjectJson, TensorJson};
 use crate::gui::EditorApp;
@@ -86,7 +87,7 @@ impl EditorApp {
                     DVec2::new(0.35, 0.4),
                     DVec2::new(0.7, 0.62),
                 ];
-                let mut t = Triangulation::from_points(&pts);
+                let mut t = SceneTriangulation::from_points(&pts);
                 t.name = "cubic C¹ patches".into();
                 t.values = Some(pts.iter().map(|p| Num::Float(f.value(*p))).collect());
                 t.degree = Some(3);
@@ -108,17 +109,17 @@ impl EditorApp {
                 t
             }
             // The data's one home is the scene file of each (assets/theorem11-*.json).
-            Example::MorganScott => crate::render::figures::theorem11_example(false)
-                .unwrap_or_else(|| Triangulation::from_points(&[])),
-            Example::Quadrilateral => crate::render::figures::theorem11_example(true)
-                .unwrap_or_else(|| Triangulation::from_points(&[])),
+            Example::MorganScott => crate::picture::figures::theorem11_example(false)
+                .unwrap_or_else(|| SceneTriangulation::from_points(&[])),
+            Example::Quadrilateral => crate::picture::figures::theorem11_example(true)
+                .unwrap_or_else(|| SceneTriangulation::from_points(&[])),
             Example::CloughTocher => {
                 let pts = [
                     DVec2::new(0.05, 0.05),
                     DVec2::new(0.95, 0.15),
                     DVec2::new(0.4, 0.95),
                 ];
-                let mut t = Triangulation::from_points(&pts);
+                let mut t = SceneTriangulation::from_points(&pts);
                 t.name = "Clough–Tocher split".into();
                 t.triangles = vec![[0, 1, 2]];
                 t.clough_tocher = Some(CloughTocherSettings {
@@ -136,7 +137,7 @@ impl EditorApp {
                 let pts: Vec<DVec2> = (0..40)
                     .map(|_| DVec2::new(next(&mut seed), next(&mut seed)))
                     .collect();
-                let mut t = Triangulation::from_points(&pts);
+                let mut t = SceneTriangulation::from_points(&pts);
                 t.name = "scattered data".into();
                 t.values = Some(pts.iter().map(|p| Num::Float(f.value(*p))).collect());
                 t.clough_tocher = Some(CloughTocherSettings {
@@ -164,29 +165,18 @@ impl EditorApp {
         }
     }
 
-    /// Points the 3-D camera at the active triangulation.
+    /// Frames the active triangulation in the 3-D view, keeping the direction of view
+    /// ([`EditorApp::frame_view`]).
     pub fn fit_camera(&mut self) {
-        let Some(t) = self.tri() else { return };
-        let v = t.vertices();
-        if v.is_empty() {
-            return;
-        }
-        let (lo, hi) = v.iter().fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(a, b), p| (a.min(*p), b.max(*p)),
-        );
-        let c = (lo + hi) * 0.5;
-        let size = (hi - lo).max_element().max(1e-3);
-        let cam = &mut self.doc.view.camera;
-        cam.target = [c.x, c.y, 0.3 * size];
-        cam.distance = 3.2 * size;
+        let (yaw, pitch) = (self.doc.view.camera.yaw, self.doc.view.camera.pitch);
+        self.frame_view(yaw, pitch);
     }
 
     /// Generates `n` scattered points in [0, 1]² with values of test function `f`
     /// (index into [`TEST_FUNCTIONS`]) and the C¹ or C² interpolant of those values.
     pub fn tri_generate_scattered(&mut self, n: usize, f: usize, scheme: CtScheme) -> bool {
         let before = self.doc.clone();
-        let src = match crate::cli::clough_tocher::parse_source(&source(f)) {
+        let src = match crate::format::parse_source(&source(f)) {
             Ok(s) => s,
             Err(e) => {
                 self.error(format!("test function: {e}"));
@@ -198,7 +188,7 @@ impl EditorApp {
         let pts: Vec<DVec2> = (0..n.max(3))
             .map(|_| DVec2::new(next(&mut seed), next(&mut seed)))
             .collect();
-        let mut t = Triangulation::from_points(&pts);
+        let mut t = SceneTriangulation::from_points(&pts);
         t.name = format!("{} scattered points", pts.len());
         t.values = Some(pts.iter().map(|p| Num::Float(src.value(*p))).collect());
         t.clough_tocher = Some(CloughTocherSettings {
@@ -256,7 +246,7 @@ impl EditorApp {
             return false;
         }
         let pts: Vec<DVec2> = rows.iter().map(|r| DVec2::new(r[0], r[1])).collect();
-        let mut t = Triangulation::from_points(&pts);
+        let mut t = SceneTriangulation::from_points(&pts);
         t.name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -332,7 +322,7 @@ impl EditorApp {
             })
             .collect();
         let mut active = self.triangles.active.min(names.len() - 1);
-        egui::ComboBox::from_label("Triangulation")
+        egui::ComboBox::from_label("triangulation")
             .selected_text(names[active].clone())
             .show_ui(ui, |ui| {
                 for (i, n) in names.iter().enumerate() {
@@ -396,11 +386,16 @@ impl EditorApp {
         if let Some(n) = t.degree {
             let mut nn = n;
             let mut r = t.smoothness;
-            ui.add(egui::Slider::new(&mut nn, 1..=8).text("degree n"));
+            ui.add(egui::Slider::new(&mut nn, 1..=8).text("degree n"))
+                .on_hover_text("the degree of every patch; raising it is exact (degree elevation)");
             if nn != n {
                 self.tri_set_degree(nn);
             }
-            ui.add(egui::Slider::new(&mut r, 0..=nn).text("smoothness r"));
+            ui.add(egui::Slider::new(&mut r, 0..=nn).text("smoothness r"))
+                .on_hover_text(
+                    "the order of continuity C^r across every interior edge (Farin's Theorem 5); \
+                     changing it projects the patches onto the space S_n^r",
+                );
             if r != t.smoothness && nn == n {
                 self.tri_set_smoothness(r);
             }
@@ -483,7 +478,7 @@ impl EditorApp {
         });
     }
 
-    fn ct_panel(&mut self, ui: &mut egui::Ui, t: &Triangulation) {
+    fn ct_panel(&mut self, ui: &mut egui::Ui, t: &SceneTriangulation) {
         let mut on = t.clough_tocher.is_some();
         if ui.checkbox(&mut on, "Clough–Tocher interpolant").changed() {
             let has_values = t.values.is_some();
@@ -530,19 +525,34 @@ impl EditorApp {
                     }
                 }
             });
-        if next_ct.scheme == CtScheme::C1 {
-            let mut rule = next_ct.edge_rule();
+        // The edge-rule row stays in place for C² (disabled), so the rows below do not jump.
+        let c1 = next_ct.scheme == CtScheme::C1;
+        let mut rule = next_ct.edge_rule();
+        ui.add_enabled_ui(c1, |ui| {
             ui.horizontal(|ui| {
-                ui.label("edge rule");
+                ui.label("edge rule").on_hover_text(if c1 {
+                    "the cross-boundary derivative at each edge midpoint (Farin's (E1))"
+                } else {
+                    "C² takes its edge data from the vertex jets: no edge rule"
+                });
                 if next_ct.source.is_some() {
-                    ui.selectable_value(&mut rule, CtEdgeRule::Data, "data");
+                    ui.selectable_value(&mut rule, CtEdgeRule::Data, "data")
+                        .on_hover_text("taken from the test function: cubic precision");
                 }
-                ui.selectable_value(&mut rule, CtEdgeRule::NormalLinear, "normal-linear");
-                ui.selectable_value(&mut rule, CtEdgeRule::CentroidLinear, "centroid-linear");
+                ui.selectable_value(&mut rule, CtEdgeRule::NormalLinear, "normal-linear")
+                    .on_hover_text(
+                        "the normal derivative is linear along the edge (reduced HCT element): \
+                         quadratic precision",
+                    );
+                ui.selectable_value(&mut rule, CtEdgeRule::CentroidLinear, "centroid-linear")
+                    .on_hover_text(
+                        "the derivative towards the neighbour's centroid is linear along the \
+                         edge (affine-invariant): quadratic precision",
+                    );
             });
-            if rule != ct.edge_rule() {
-                next_ct.edge = Some(rule);
-            }
+        });
+        if c1 && rule != ct.edge_rule() {
+            next_ct.edge = Some(rule);
         }
         ui.horizontal(|ui| {
             if let Some(s) = self.triangles.selected_triangle
@@ -651,7 +661,10 @@ impl EditorApp {
         });
         ui.horizontal(|ui| {
             let label = ui.label("Load points");
-            ui.text_edit_singleline(&mut self.triangles.load_path)
+            // The field takes the width left beside the button: a wide field would widen the
+            // whole side panel (and it would stay wide in the other workspaces).
+            let w = (ui.available_width() - 56.0).max(60.0);
+            ui.add(egui::TextEdit::singleline(&mut self.triangles.load_path).desired_width(w))
                 .labelled_by(label.id);
             if ui.button("Load").clicked() {
                 let p = std::path::PathBuf::from(self.triangles.load_path.trim());
@@ -704,13 +717,19 @@ fn dimension_rows(ui: &mut egui::Ui, rep: &DimensionReport) {
     let d = rep.dimension() as i64;
     let red = egui::Color32::from_rgb(220, 60, 60);
     ui.label(format!(
-        "dim S_{}^{} = {d} (exact rank: {} ordinates, {} conditions, rank {})",
+        "dim S_{}^{} = {d} (rank: {} ordinates, {} conditions, rank {})",
         rep.degree,
         rep.smoothness,
         rep.analysis.ordinates,
         rep.analysis.conditions,
         rep.analysis.rank
     ));
+    // How the number is known: an exact proof, or a stated probability.
+    let certainty = rep.certainty();
+    let how = ui.label(certainty.describe());
+    if !certainty.is_proof() {
+        how.on_hover_text("the dimension may be too large, never too small");
+    }
     let row = |ui: &mut egui::Ui, name: String, v: Option<i64>| match v {
         Some(v) if v != d => {
             ui.colored_label(red, format!("{name}: {v} ≠ {d}"));

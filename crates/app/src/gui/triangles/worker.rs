@@ -8,7 +8,7 @@
 //! [`CACHE`] spaces), so toggling r back and forth is instant. While a space is computed the
 //! panel shows "computing…" and keeps the previous result greyed.
 
-use crate::document::Triangulation;
+use crate::document::SceneTriangulation;
 use crate::format::Num;
 use blossom::triangle::dimension::{DimensionReport, SplineSpace};
 use std::sync::Arc;
@@ -32,7 +32,7 @@ pub struct ReportEntry {
 }
 
 impl ReportEntry {
-    fn compute(t: &Triangulation, n: usize, r: usize) -> ReportEntry {
+    fn compute(t: &SceneTriangulation, n: usize, r: usize) -> ReportEntry {
         let report = t
             .exact_mesh()
             .map_err(|e| e.to_string())
@@ -103,7 +103,7 @@ impl DimensionWorker {
 
     /// The result for `key` (of triangulation `t`): cached, or (with `request`) requested
     /// from a worker; the last shown result is returned as stale meanwhile.
-    pub fn get(&mut self, key: ReportKey, t: &Triangulation, request: bool) -> ReportView {
+    pub fn get(&mut self, key: ReportKey, t: &SceneTriangulation, request: bool) -> ReportView {
         self.poll();
         if let Some((_, e)) = self.cache.iter().find(|(k, _)| *k == key) {
             self.shown = Some(e.clone());
@@ -116,7 +116,14 @@ impl DimensionWorker {
             self.running.push(key.clone());
             let tx = self.tx.clone();
             let t = t.clone();
-            std::thread::spawn(move || {
+            // In the browser there are no threads: the result is computed at once.
+            #[cfg(target_arch = "wasm32")]
+            let spawn = |f: Box<dyn FnOnce()>| f();
+            #[cfg(not(target_arch = "wasm32"))]
+            let spawn = |f: Box<dyn FnOnce() + Send>| {
+                std::thread::spawn(f);
+            };
+            spawn(Box::new(move || {
                 let (n, r) = (key.2, key.3);
                 let entry = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                     ReportEntry::compute(&t, n, r)
@@ -127,7 +134,7 @@ impl DimensionWorker {
                 });
                 // The editor may be gone; then nobody needs the result.
                 let _ = tx.send((key, entry));
-            });
+            }));
         }
         ReportView {
             entry: self.shown.clone(),

@@ -1,0 +1,633 @@
+//! The display list projected to pixels: the common input of the raster and SVG back ends.
+//!
+//! [`Frame::build`] lays out the title band (top) and caption band (bottom), maps the view
+//! onto the remaining drawing area, projects every item, shades and depth-sorts triangles,
+//! and lays out text as outlines. Both back ends then only paint [`Prim`]s in order, which is
+//! what makes the PNG and the SVG of a scene the same picture.
+
+use super::camera::CameraProjector;
+use super::display_list::{Color, DisplayList, Item, Shading, View};
+use super::text::{self, PathCmd};
+use blossom::glam::{DVec2, DVec3};
+
+/// Title text height in pixels.
+pub const TITLE_SIZE: f32 = 16.0;
+/// Caption text height in pixels.
+pub const CAPTION_SIZE: f32 = 12.0;
+/// Depth bias of lines and points in 3D, relative to the scene's bounding-box diagonal: a
+/// line on a surface tessellated into ~32 cells per side is pulled in front of the triangles
+/// it lies on (whose centroid depths differ from the line's by up to a cell size).
+pub const DEPTH_BIAS: f64 = 0.04;
+/// Margin around the drawing area and the text bands, in pixels.
+pub const MARGIN: f32 = 8.0;
+
+/// Options of a rendering.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Draw the list's title and caption (when it has them).
+    pub titles: bool,
+}
+
+impl RenderOptions {
+    /// `width` × `height` with titles.
+    pub fn new(width: u32, height: u32) -> Self {
+        RenderOptions {
+            width,
+            height,
+            titles: true,
+        }
+    }
+}
+
+/// What [`Frame::build_with`] produces besides the defaults of [`Frame::build`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BuildFlags {
+    /// Lay out text as glyph outlines (the raster and SVG need them; a window that draws
+    /// text with its own fonts does not).
+    pub text_outlines: bool,
+    /// Emit the triangles of meshes (a window that draws meshes on the GPU leaves them out).
+    pub meshes: bool,
+    /// Width and height of the drawing area as floats (overrides `RenderOptions` for the
+    /// mapping, so a window rectangle of fractional size maps exactly); `None`: the image size.
+    pub area: Option<DVec2>,
+    /// Margin around the drawing area in pixels (`None`: [`MARGIN`]).
+    pub margin: Option<f32>,
+    /// In 3D, paint points after every triangle and line (not depth-sorted): an editor's
+    /// handles stay visible and pickable behind a surface.
+    pub points_on_top: bool,
+    /// Emit solid (not dashed) polylines (a window that draws them on the GPU with the
+    /// meshes leaves them out).
+    pub solid_lines: bool,
+}
+
+impl Default for BuildFlags {
+    fn default() -> Self {
+        BuildFlags {
+            text_outlines: true,
+            meshes: true,
+            area: None,
+            margin: None,
+            points_on_top: false,
+            solid_lines: true,
+        }
+    }
+}
+
+/// A primitive in pixel coordinates (y down).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Prim {
+    /// A filled triangle (already shaded).
+    Triangle {
+        /// Its corners.
+        p: [DVec2; 3],
+        /// Its colour.
+        color: Color,
+    },
+    /// A stroked polyline with round joins and caps.
+    Polyline {
+        /// Its vertices (at least two).
+        points: Vec<DVec2>,
+        /// Stroke width.
+        width: f32,
+        /// Stroke colour.
+        color: Color,
+        /// Closed?
+        closed: bool,
+        /// Dashed?
+        dashed: bool,
+    },
+    /// A filled disc with an outline.
+    Disc {
+        /// Centre.
+        centre: DVec2,
+        /// Radius.
+        radius: f32,
+        /// Fill colour.
+        fill: Color,
+        /// Outline colour (1 px).
+        outline: Color,
+    },
+    /// Text: as filled outlines (`path`, empty without [`BuildFlags::text_outlines`]) and as
+    /// the string with its placement, for back ends with their own fonts.
+    Text {
+        /// The outline path.
+        path: Vec<PathCmd>,
+        /// Fill colour.
+        color: Color,
+        /// The text.
+        text: String,
+        /// The reference point: `align` decides where it is on the line; y is the baseline.
+        anchor: DVec2,
+        /// Text height in pixels.
+        size: f32,
+        /// 0 left, 0.5 centre, 1 right.
+        align: f32,
+    },
+}
+
+/// A projected picture: size, background, and primitives in painting order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Background colour.
+    pub background: Color,
+    /// Primitives, back to front.
+    pub prims: Vec<Prim>,
+    /// The mapping from world to pixel coordinates that was used (for picking).
+    pub mapper: ViewMapper,
+    /// The drawing area between the title band and the caption band: top-left corner and
+    /// size, in pixels.
+    pub area: (DVec2, DVec2),
+}
+
+/// How the view maps world points into the drawing area.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViewMapper {
+    /// A 2D view: pixel = centre_px + scale·(p − centre_world), y flipped.
+    Plane {
+        /// World point at the centre of the area.
+        centre_world: DVec2,
+        /// Pixel centre of the area.
+        centre_px: DVec2,
+        /// Pixels per world unit.
+        scale: f64,
+    },
+    /// A 3D view through a prepared camera.
+    Camera(CameraProjector),
+}
+
+impl ViewMapper {
+    /// The mapper of `view` for the drawing area with top-left `origin` and size `size`.
+    pub fn new(view: &View, origin: DVec2, size: DVec2) -> Self {
+        match view {
+            View::Plane { min, max } => {
+                let extent = (*max - *min).abs().max(DVec2::splat(1e-12));
+                let scale = (size.x / extent.x).min(size.y / extent.y);
+                ViewMapper::Plane {
+                    centre_world: (*min + *max) * 0.5,
+                    centre_px: origin + size * 0.5,
+                    scale: if scale.is_finite() && scale > 0.0 {
+                        scale
+                    } else {
+                        1.0
+                    },
+                }
+            }
+            View::Camera(cam) => ViewMapper::Camera(CameraProjector::new(cam, origin, size)),
+        }
+    }
+
+    /// Pixel position and depth (0 in 2D), `None` if not visible (behind the camera, not
+    /// finite).
+    pub fn map(&self, p: DVec3) -> Option<(DVec2, f64)> {
+        let r = match self {
+            ViewMapper::Plane {
+                centre_world,
+                centre_px,
+                scale,
+            } => {
+                let d = (p.truncate() - *centre_world) * *scale;
+                Some((*centre_px + DVec2::new(d.x, -d.y), 0.0))
+            }
+            ViewMapper::Camera(proj) => proj.project(p),
+        };
+        r.filter(|(q, d)| q.is_finite() && d.is_finite())
+    }
+
+    /// The world displacement that moves a point at depth `depth` by `delta` pixels on the
+    /// screen: in the plane facing the camera (2D: in the xy-plane). With `along_view`, the
+    /// vertical component of `delta` moves along the viewing direction instead (an upward
+    /// drag moves away from the viewer).
+    pub fn unproject_delta(&self, delta: DVec2, depth: f64, along_view: bool) -> DVec3 {
+        match self {
+            ViewMapper::Plane { scale, .. } => DVec3::new(delta.x, -delta.y, 0.0) / *scale,
+            ViewMapper::Camera(proj) => proj.unproject_delta(delta, depth, along_view),
+        }
+    }
+
+    /// Whether this is a 3D view.
+    pub fn is_3d(&self) -> bool {
+        matches!(self, ViewMapper::Camera(_))
+    }
+}
+
+/// The colour of a triangle (or, on the GPU, of a pixel) of a mesh with base colour `base`
+/// shaded by `shading`, for the unit normal `n` in camera coordinates (see [`Shading`]).
+/// In a 2D view (no camera) every shading is flat.
+pub fn shade(shading: Shading, base: Color, n: DVec3, proj: Option<&CameraProjector>) -> Color {
+    let Some(proj) = proj else { return base };
+    let n = if n.is_finite() { n } else { DVec3::ZERO };
+    match shading {
+        Shading::Flat => base,
+        Shading::Lambert => base.scaled(proj.lambert_normal(n)),
+        Shading::Zebra { stripes } => {
+            // r = 2(n·v)n − v with v = (0, 0, 1).
+            let r = n * (2.0 * n.z) - DVec3::Z;
+            let phi = r.y.atan2(r.z);
+            let k = (stripes.max(1) as f64 * phi / std::f64::consts::PI).floor() as i64;
+            let light = proj.lambert_normal(n);
+            if k.rem_euclid(2) == 0 {
+                Color::rgb(245, 245, 245)
+                    .scaled(0.55 + 0.45 * light)
+                    .with_alpha(base.a)
+            } else {
+                Color::rgb(25, 25, 30).with_alpha(base.a)
+            }
+        }
+        Shading::Isophote { bands } => {
+            let c = proj.light_dot(n).abs();
+            let k = (bands.max(1) as f64 * c).floor() as i64;
+            let f = proj.lambert_normal(n);
+            if k.rem_euclid(2) == 0 {
+                base.scaled(f)
+            } else {
+                base.scaled(0.45 * f)
+            }
+        }
+    }
+}
+
+impl Frame {
+    /// Projects `list` for an image of the size in `opts` (text as outlines, meshes
+    /// included).
+    pub fn build(list: &DisplayList, opts: &RenderOptions) -> Frame {
+        Frame::build_with(list, opts, &BuildFlags::default())
+    }
+
+    /// Projects `list` with the choices in `flags`.
+    pub fn build_with(list: &DisplayList, opts: &RenderOptions, flags: &BuildFlags) -> Frame {
+        let (w, h) = match flags.area {
+            Some(a) => (a.x as f32, a.y as f32),
+            None => (opts.width as f32, opts.height as f32),
+        };
+        let margin = flags.margin.unwrap_or(MARGIN).max(0.0);
+        let mut prims = Vec::new();
+        let mut text_prims = Vec::new();
+        let text_prim = |t: &str, size: f32, x: f32, y: f32, align: f32, color: Color| Prim::Text {
+            path: if flags.text_outlines {
+                text::layout(t, size, x, y, align)
+            } else {
+                Vec::new()
+            },
+            color,
+            text: t.to_string(),
+            anchor: DVec2::new(x as f64, y as f64),
+            size,
+            align,
+        };
+
+        // Text bands.
+        let mut top = margin;
+        let mut bottom = h - margin;
+        if opts.titles {
+            if let Some(title) = list.title.as_deref().filter(|t| !t.is_empty()) {
+                let baseline = top + text::ascent(TITLE_SIZE);
+                text_prims.push(text_prim(
+                    title,
+                    TITLE_SIZE,
+                    margin,
+                    baseline,
+                    0.0,
+                    Color::INK,
+                ));
+                top += TITLE_SIZE * 1.35;
+            }
+            if let Some(caption) = list.caption.as_deref().filter(|t| !t.is_empty()) {
+                let lines = text::wrap(caption, CAPTION_SIZE, w - 2.0 * margin);
+                let line_h = CAPTION_SIZE * 1.3;
+                let first = bottom - line_h * lines.len() as f32;
+                for (i, line) in lines.iter().enumerate() {
+                    let baseline = first + line_h * i as f32 + text::ascent(CAPTION_SIZE);
+                    text_prims.push(text_prim(
+                        line,
+                        CAPTION_SIZE,
+                        margin,
+                        baseline,
+                        0.0,
+                        Color::rgb(70, 70, 85),
+                    ));
+                }
+                bottom = first - margin * 0.5;
+            }
+        }
+        let origin = DVec2::new(margin as f64, top as f64);
+        let size = DVec2::new(
+            (w - 2.0 * margin).max(1.0) as f64,
+            (bottom - top).max(1.0) as f64,
+        );
+
+        let mapper = ViewMapper::new(&list.view, origin, size);
+        let projector = match &mapper {
+            ViewMapper::Camera(p) => Some(p),
+            ViewMapper::Plane { .. } => None,
+        };
+
+        // Triangles first, depth-sorted (far first) in 3D; the sort is stable, so 2D meshes
+        // keep list order.
+        let mut tris: Vec<(f64, Prim)> = Vec::new();
+        // Each mesh vertex is mapped once (not once per triangle that uses it).
+        let mut mapped_vertices: Vec<Option<(DVec2, f64)>> = Vec::new();
+        for item in list.items.iter().filter(|_| flags.meshes) {
+            if let Item::Mesh {
+                positions,
+                normals,
+                triangles,
+                color,
+                shading,
+            } = item
+            {
+                mapped_vertices.clear();
+                mapped_vertices.extend(positions.iter().map(|&p| mapper.map(p)));
+                tris.reserve(triangles.len());
+                for t in triangles {
+                    let idx = t.map(|i| i as usize);
+                    if idx.iter().any(|&i| i >= positions.len()) {
+                        continue;
+                    }
+                    let v = idx.map(|i| positions[i]);
+                    let [Some(m0), Some(m1), Some(m2)] = idx.map(|i| mapped_vertices[i]) else {
+                        continue;
+                    };
+                    let shaded = match projector {
+                        Some(proj) if *shading != Shading::Flat => {
+                            let n = normals
+                                .as_ref()
+                                .and_then(|ns| {
+                                    let s = idx
+                                        .iter()
+                                        .map(|&i| ns.get(i).copied())
+                                        .sum::<Option<DVec3>>()?;
+                                    s.try_normalize()
+                                })
+                                .or_else(|| (v[1] - v[0]).cross(v[2] - v[0]).try_normalize())
+                                .unwrap_or(DVec3::ZERO);
+                            shade(*shading, *color, proj.normal_to_camera(n), Some(proj))
+                        }
+                        _ => *color,
+                    };
+                    let depth = (m0.1 + m1.1 + m2.1) / 3.0;
+                    tris.push((
+                        depth,
+                        Prim::Triangle {
+                            p: [m0.0, m1.0, m2.0],
+                            color: shaded,
+                        },
+                    ));
+                }
+            }
+        }
+        // In 3D, curves and points are depth-sorted with the triangles too (segment by
+        // segment), pulled towards the camera by a small bias so that lines lying on a surface
+        // stay in front of the triangles they lie on; in 2D they are painted after the
+        // triangles in list order.
+        let three_d = mapper.is_3d();
+        let bias = if three_d {
+            list.bounds()
+                .map_or(0.0, |(lo, hi)| DEPTH_BIAS * (hi - lo).length())
+        } else {
+            0.0
+        };
+        let mut overlay: Vec<Prim> = Vec::new();
+        let mut on_top: Vec<Prim> = Vec::new();
+        let mut emit = |depth: f64, prim: Prim| {
+            if three_d && flags.points_on_top && matches!(prim, Prim::Disc { .. }) {
+                on_top.push(prim);
+            } else if three_d {
+                tris.push((depth - bias, prim));
+            } else {
+                overlay.push(prim);
+            }
+        };
+
+        // Labels are collected for the end.
+        let mut labels = Vec::new();
+        for item in &list.items {
+            match item {
+                Item::Polyline { dashed: false, .. } if !flags.solid_lines => {}
+                Item::Polyline {
+                    points,
+                    width,
+                    color,
+                    closed,
+                    dashed,
+                } => {
+                    let line = |pts: Vec<DVec2>, closed: bool| Prim::Polyline {
+                        points: pts,
+                        width: *width,
+                        color: *color,
+                        closed,
+                        dashed: *dashed,
+                    };
+                    let mapped: Vec<Option<(DVec2, f64)>> =
+                        points.iter().map(|&p| mapper.map(p)).collect();
+                    if three_d {
+                        let n = mapped.len();
+                        let pairs = if *closed && n > 2 {
+                            n
+                        } else {
+                            n.saturating_sub(1)
+                        };
+                        for i in 0..pairs {
+                            if let (Some((a, da)), Some((b, db))) = (mapped[i], mapped[(i + 1) % n])
+                            {
+                                emit(0.5 * (da + db), line(vec![a, b], false));
+                            }
+                        }
+                    } else {
+                        // Cut the polyline where a vertex is not visible.
+                        let all_visible = mapped.iter().all(Option::is_some);
+                        let mut run: Vec<DVec2> = Vec::new();
+                        for m in &mapped {
+                            match m {
+                                Some((q, _)) => run.push(*q),
+                                None => {
+                                    if run.len() >= 2 {
+                                        emit(0.0, line(std::mem::take(&mut run), false));
+                                    }
+                                    run.clear();
+                                }
+                            }
+                        }
+                        if run.len() >= 2 {
+                            emit(0.0, line(run, *closed && all_visible));
+                        }
+                    }
+                }
+                Item::Point { pos, radius, color } => {
+                    if let Some((c, d)) = mapper.map(*pos) {
+                        emit(
+                            d,
+                            Prim::Disc {
+                                centre: c,
+                                radius: *radius,
+                                fill: *color,
+                                outline: Color::rgb(25, 25, 35),
+                            },
+                        );
+                    }
+                }
+                Item::Label {
+                    pos,
+                    text: t,
+                    size,
+                    color,
+                    placement,
+                } => {
+                    if let Some((c, _)) = mapper.map(*pos) {
+                        let (x, y) = (
+                            c.x as f32 + placement.offset.0,
+                            c.y as f32 + placement.offset.1,
+                        );
+                        labels.push(text_prim(t, *size, x, y, placement.align, *color));
+                    }
+                }
+                Item::Mesh { .. } => {}
+            }
+        }
+        // Sort the (depth, index) keys, not the primitives (stable: equal depths keep their
+        // order, as a stable sort of the primitives would).
+        let mut order: Vec<(f64, u32)> = tris
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (t.0, i as u32))
+            .collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut slots: Vec<Option<Prim>> = tris.into_iter().map(|(_, p)| Some(p)).collect();
+        prims.reserve(order.len());
+        prims.extend(order.iter().filter_map(|&(_, i)| slots[i as usize].take()));
+        prims.extend(overlay);
+        prims.extend(on_top);
+        prims.extend(labels);
+        prims.extend(text_prims);
+        Frame {
+            width: opts.width,
+            height: opts.height,
+            background: list.background,
+            prims,
+            mapper,
+            area: (origin, size),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::Camera;
+
+    #[test]
+    fn plane_view_keeps_aspect_and_centres() {
+        let mut list = DisplayList::plane(DVec2::ZERO, DVec2::new(2.0, 1.0));
+        list.point(DVec2::new(0.0, 0.0), 2.0, Color::BLUE);
+        list.point(DVec2::new(2.0, 1.0), 2.0, Color::BLUE);
+        let f = Frame::build(&list, &RenderOptions::new(216, 216));
+        let c: Vec<DVec2> = f
+            .prims
+            .iter()
+            .map(|p| match p {
+                Prim::Disc { centre, .. } => *centre,
+                _ => unreachable!(),
+            })
+            .collect();
+        // Area 200×200 at (8, 8): scale 100 px/unit, the 2×1 box centred vertically.
+        assert!((c[0] - DVec2::new(8.0, 158.0)).length() < 1e-9, "{}", c[0]);
+        assert!((c[1] - DVec2::new(208.0, 58.0)).length() < 1e-9, "{}", c[1]);
+    }
+
+    #[test]
+    fn triangles_lines_and_points_are_sorted_far_to_near_in_3d() {
+        let cam = Camera::orbit(DVec3::ZERO, 10.0, 0.0, 0.0, 40.0); // eye on +x
+        let mut list = DisplayList::with_camera(cam);
+        let tri = |x: f64| {
+            vec![
+                DVec3::new(x, -1.0, -1.0),
+                DVec3::new(x, 1.0, -1.0),
+                DVec3::new(x, 0.0, 1.0),
+            ]
+        };
+        list.polyline(&[DVec3::ZERO, DVec3::Z], 1.0, Color::BLACK);
+        list.mesh(tri(2.0), vec![[0, 1, 2]], Color::ROSE, Shading::Flat); // near
+        list.mesh(tri(-2.0), vec![[0, 1, 2]], Color::BLUE, Shading::Flat); // far
+        let f = Frame::build(&list, &RenderOptions::new(100, 100));
+        let kinds: Vec<String> = f
+            .prims
+            .iter()
+            .map(|p| match p {
+                Prim::Triangle { color, .. } => color.hex(),
+                Prim::Polyline { .. } => "line".into(),
+                _ => "other".into(),
+            })
+            .collect();
+        assert_eq!(kinds, [Color::BLUE.hex(), "line".into(), Color::ROSE.hex()]);
+    }
+
+    #[test]
+    fn polylines_are_cut_behind_the_camera_and_bad_indices_skipped() {
+        let cam = Camera::orbit(DVec3::ZERO, 5.0, 0.0, 0.0, 40.0); // eye at (5, 0, 0)
+        let mut list = DisplayList::with_camera(cam);
+        let pts = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(10.0, 1.0, 0.0), // behind the eye
+            DVec3::new(0.0, 2.0, 0.0),
+            DVec3::new(0.0, 3.0, 0.0),
+        ];
+        list.polyline(&pts, 1.0, Color::BLACK);
+        list.mesh(
+            vec![DVec3::ZERO],
+            vec![[0, 1, 2]],
+            Color::ROSE,
+            Shading::Flat,
+        );
+        list.point(DVec3::new(f64::NAN, 0.0, 0.0), 3.0, Color::BLUE);
+        let f = Frame::build(&list, &RenderOptions::new(100, 100));
+        let runs: Vec<usize> = f
+            .prims
+            .iter()
+            .map(|p| match p {
+                Prim::Polyline { points, .. } => points.len(),
+                _ => panic!("unexpected {p:?}"),
+            })
+            .collect();
+        assert_eq!(runs, [2, 2]);
+    }
+
+    #[test]
+    fn zebra_and_isophote_shading_follow_their_formulas() {
+        let cam = Camera::orbit(DVec3::ZERO, 5.0, 0.0, 0.0, 40.0);
+        let proj = CameraProjector::new(&cam, DVec2::ZERO, DVec2::splat(100.0));
+        let z = Shading::Zebra { stripes: 4 };
+        // Facing the viewer: r = v, φ = 0, stripe 0 (light).
+        let facing = shade(z, Color::ROSE, DVec3::Z, Some(&proj));
+        assert!(facing.r > 130 && facing.r == facing.g, "{facing:?}");
+        // n = (0, sin θ, cos θ): r = (0, sin 2θ, cos 2θ), φ = 2θ. θ = 15°: φ = 30°, stripe
+        // ⌊4/6⌋ = 0 (light); θ = 30°: stripe ⌊4/3⌋ = 1 (dark); θ = 50°: stripe ⌊20/9⌋ = 2.
+        let tilt = |deg: f64| {
+            let t = deg.to_radians();
+            DVec3::new(0.0, t.sin(), t.cos())
+        };
+        assert!(shade(z, Color::ROSE, tilt(15.0), Some(&proj)).r > 130);
+        assert_eq!(shade(z, Color::ROSE, tilt(30.0), Some(&proj)).r, 25);
+        assert!(shade(z, Color::ROSE, tilt(50.0), Some(&proj)).r > 130);
+        assert_eq!(shade(z, Color::ROSE, tilt(-15.0), Some(&proj)).r, 25);
+        // Isophotes: band ⌊bands·|n·l|⌋; even bands Lambert, odd bands darker.
+        let l = proj.light();
+        let iso = Shading::Isophote { bands: 10 };
+        let n_even = l; // |n·l| = 1 → band 10 (even)
+        let lit = shade(iso, Color::WHITE, n_even, Some(&proj));
+        assert_eq!(lit, Color::WHITE.scaled(proj.lambert_normal(n_even)));
+        // |n·l| = 0.35 → band 3 (odd).
+        let odd = l * 0.35 + l.any_orthonormal_vector() * (1.0 - 0.35f64 * 0.35).sqrt();
+        let dark = shade(iso, Color::WHITE, odd, Some(&proj));
+        assert_eq!(dark, Color::WHITE.scaled(0.45 * proj.lambert_normal(odd)));
+        // A 2D view has no light: every shading is flat.
+        assert_eq!(shade(z, Color::ROSE, DVec3::Z, None), Color::ROSE);
+    }
+}

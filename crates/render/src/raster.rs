@@ -1,0 +1,302 @@
+//! The tiny-skia raster back end: a [`DisplayList`] to an RGBA image, on the CPU.
+//!
+//! Everything is antialiased (tiny-skia's analytic coverage). Adjacent triangles of a mesh
+//! are filled and then outlined by a hairline of their own colour, which hides the faint
+//! seams that antialiasing each triangle separately would leave between them.
+//!
+//! Determinism: the projection is plain `f64` arithmetic, the depth sort is stable with a
+//! total order, text comes from the shipped font, and tiny-skia's CPU pipeline has no
+//! threads or time dependence, so the same list and size give the same bytes every run on
+//! the same machine (checked by a test).
+
+use super::display_list::{Color, DisplayList};
+use super::frame::{Frame, Prim, RenderOptions};
+use super::image::RgbaImage;
+use super::text::PathCmd;
+use blossom::glam::DVec2;
+use tiny_skia::{
+    FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, Stroke, StrokeDash, Transform,
+};
+
+/// What can go wrong when rendering.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    /// The requested size is zero or too large.
+    #[error("image size {width}×{height} is not allowed (each side 1–{max} pixels)")]
+    Size {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// Largest side accepted.
+        max: u32,
+    },
+}
+
+/// The largest image side accepted.
+pub const MAX_SIDE: u32 = 16384;
+
+fn paint(color: Color) -> Paint<'static> {
+    let mut p = Paint::default();
+    p.set_color_rgba8(color.r, color.g, color.b, color.a);
+    p.anti_alias = true;
+    p
+}
+
+fn polyline_path(points: &[DVec2], closed: bool) -> Option<tiny_skia::Path> {
+    let mut pb = PathBuilder::new();
+    let (first, rest) = points.split_first()?;
+    pb.move_to(first.x as f32, first.y as f32);
+    for p in rest {
+        pb.line_to(p.x as f32, p.y as f32);
+    }
+    if closed {
+        pb.close();
+    }
+    pb.finish()
+}
+
+/// The tiny-skia path of laid-out text.
+pub(crate) fn text_path(cmds: &[PathCmd]) -> Option<tiny_skia::Path> {
+    let mut pb = PathBuilder::new();
+    for c in cmds {
+        match *c {
+            PathCmd::MoveTo(x, y) => pb.move_to(x, y),
+            PathCmd::LineTo(x, y) => pb.line_to(x, y),
+            PathCmd::QuadTo(a, b, x, y) => pb.quad_to(a, b, x, y),
+            PathCmd::CubicTo(a, b, c, d, x, y) => pb.cubic_to(a, b, c, d, x, y),
+            PathCmd::Close => pb.close(),
+        }
+    }
+    pb.finish()
+}
+
+/// Paints a projected frame.
+pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
+    let bad = RenderError::Size {
+        width: frame.width,
+        height: frame.height,
+        max: MAX_SIDE,
+    };
+    if frame.width == 0 || frame.height == 0 || frame.width > MAX_SIDE || frame.height > MAX_SIDE {
+        return Err(bad);
+    }
+    let mut pm = Pixmap::new(frame.width, frame.height).ok_or(bad)?;
+    let bg = frame.background;
+    pm.fill(tiny_skia::Color::from_rgba8(bg.r, bg.g, bg.b, bg.a));
+    let id = Transform::identity();
+    for prim in &frame.prims {
+        match prim {
+            Prim::Triangle { p, color } => {
+                if let Some(path) = polyline_path(p, true) {
+                    let pt = paint(*color);
+                    pm.fill_path(&path, &pt, FillRule::Winding, id, None);
+                    let seam = Stroke {
+                        width: 0.0, // hairline
+                        line_join: LineJoin::Round,
+                        ..Stroke::default()
+                    };
+                    pm.stroke_path(&path, &pt, &seam, id, None);
+                }
+            }
+            Prim::Polyline {
+                points,
+                width,
+                color,
+                closed,
+                dashed,
+            } => {
+                if let Some(path) = polyline_path(points, *closed) {
+                    let w = width.max(0.0);
+                    let dash = if *dashed {
+                        StrokeDash::new(vec![4.0 * w.max(1.0), 3.0 * w.max(1.0)], 0.0)
+                    } else {
+                        None
+                    };
+                    let stroke = Stroke {
+                        width: w,
+                        line_cap: if *dashed {
+                            LineCap::Butt
+                        } else {
+                            LineCap::Round
+                        },
+                        line_join: LineJoin::Round,
+                        dash,
+                        ..Stroke::default()
+                    };
+                    pm.stroke_path(&path, &paint(*color), &stroke, id, None);
+                }
+            }
+            Prim::Disc {
+                centre,
+                radius,
+                fill,
+                outline,
+            } => {
+                if let Some(path) =
+                    PathBuilder::from_circle(centre.x as f32, centre.y as f32, radius.max(0.1))
+                {
+                    pm.fill_path(&path, &paint(*fill), FillRule::Winding, id, None);
+                    let stroke = Stroke {
+                        width: 1.0,
+                        ..Stroke::default()
+                    };
+                    pm.stroke_path(&path, &paint(*outline), &stroke, id, None);
+                }
+            }
+            Prim::Text { path, color, .. } => {
+                if let Some(p) = text_path(path) {
+                    pm.fill_path(&p, &paint(*color), FillRule::Winding, id, None);
+                }
+            }
+        }
+    }
+    Ok(RgbaImage::from_pixmap(pm))
+}
+
+/// Renders a display list to an RGBA image of the size in `opts` (antialiased, deterministic).
+pub fn render(list: &DisplayList, opts: &RenderOptions) -> Result<RgbaImage, RenderError> {
+    rasterize(&Frame::build(list, opts))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::Camera;
+    use crate::display_list::{Item, Shading};
+    use blossom::curve::BezierCurve;
+    use blossom::glam::{DVec2, DVec3};
+
+    fn sample_list() -> DisplayList {
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE).titled("Test");
+        let c = BezierCurve::new(vec![
+            DVec2::new(0.1, 0.1),
+            DVec2::new(0.3, 0.9),
+            DVec2::new(0.9, 0.5),
+        ])
+        .unwrap();
+        l.bezier_curve(&c, 3.0, Color::ROSE);
+        l.control_polygon(c.points());
+        l.label(DVec2::new(0.5, 0.5), "b(0,1)");
+        l
+    }
+
+    #[test]
+    fn renders_deterministically() {
+        let l = sample_list();
+        let a = render(&l, &RenderOptions::new(160, 120)).unwrap();
+        let b = render(&l, &RenderOptions::new(160, 120)).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.encode_png().unwrap(), b.encode_png().unwrap());
+    }
+
+    #[test]
+    fn curve_pixels_have_the_curve_colour_and_edges_are_antialiased() {
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::new(100.0, 100.0));
+        // A thick horizontal line through the middle of the drawing area.
+        l.polyline(
+            &[DVec2::new(0.0, 50.0), DVec2::new(100.0, 50.0)],
+            9.0,
+            Color::rgb(255, 0, 0),
+        );
+        let img = render(&l, &RenderOptions::new(116, 116)).unwrap();
+        // Area 100×100 at (8, 8): y = 50 is the pixel row centred at 58.
+        assert_eq!(img.pixel(58, 58), [255, 0, 0, 255]);
+        assert_eq!(img.pixel(58, 20), [255, 255, 255, 255]);
+        // The stroke spans y ∈ [53.5, 62.5] px: rows 53 and 62 are half covered, so
+        // antialiasing gives an intermediate value there.
+        let edge = img.pixel(58, 53);
+        assert!(edge[1] > 60 && edge[1] < 200, "{edge:?}");
+    }
+
+    #[test]
+    fn nearer_triangle_hides_the_farther_one() {
+        let cam = Camera::orbit(DVec3::ZERO, 10.0, 0.0, 0.0, 40.0);
+        let mut l = DisplayList::with_camera(cam);
+        let tri = |x: f64| {
+            vec![
+                DVec3::new(x, -2.0, -2.0),
+                DVec3::new(x, 2.0, -2.0),
+                DVec3::new(x, 0.0, 2.0),
+            ]
+        };
+        // Listed near first: the painter's sort must still draw the near one last.
+        l.mesh(
+            tri(1.0),
+            vec![[0, 1, 2]],
+            Color::rgb(0, 200, 0),
+            Shading::Flat,
+        );
+        l.mesh(
+            tri(-1.0),
+            vec![[0, 1, 2]],
+            Color::rgb(0, 0, 200),
+            Shading::Flat,
+        );
+        let img = render(&l, &RenderOptions::new(100, 100)).unwrap();
+        assert_eq!(img.pixel(50, 50), [0, 200, 0, 255]);
+    }
+
+    #[test]
+    fn lines_behind_a_surface_are_hidden_and_lines_on_it_are_not() {
+        let cam = Camera::orbit(DVec3::ZERO, 10.0, 0.0, 0.0, 40.0); // eye on +x
+        let mut l = DisplayList::with_camera(cam);
+        // A square facing the camera at x = 0, split finely.
+        l.parametric_surface(
+            |u, v| DVec3::new(0.0, 4.0 * u - 2.0, 4.0 * v - 2.0),
+            8,
+            8,
+            Color::rgb(0, 200, 0),
+        );
+        if let Some(Item::Mesh { shading, .. }) = l.items.last_mut() {
+            *shading = Shading::Flat;
+        }
+        // A vertical line behind it (x = −1) and a horizontal one on it (x = 0).
+        l.polyline(
+            &[DVec3::new(-1.0, 0.0, -1.5), DVec3::new(-1.0, 0.0, 1.5)],
+            3.0,
+            Color::BLACK,
+        );
+        l.polyline(
+            &[DVec3::new(0.0, -1.5, 1.0), DVec3::new(0.0, 1.5, 1.0)],
+            3.0,
+            Color::BLACK,
+        );
+        let img = render(&l, &RenderOptions::new(100, 100)).unwrap();
+        // The hidden line's place is surface green (±1 from antialiased seam strokes).
+        let p = img.pixel(50, 60);
+        assert!(p[0] == 0 && p[1] >= 198 && p[2] == 0, "{p:?}");
+        // The visible line crosses the centre column above the middle.
+        let col: Vec<[u8; 4]> = (10..50).map(|y| img.pixel(50, y)).collect();
+        assert!(col.contains(&[0, 0, 0, 255]), "{col:?}");
+    }
+
+    #[test]
+    fn mesh_has_no_seams() {
+        // A square split into two triangles along its diagonal: no background shows through.
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        l.mesh(
+            vec![
+                DVec3::new(0.0, 0.0, 0.0),
+                DVec3::new(1.0, 0.0, 0.0),
+                DVec3::new(1.0, 1.0, 0.0),
+                DVec3::new(0.0, 1.0, 0.0),
+            ],
+            vec![[0, 1, 2], [0, 2, 3]],
+            Color::rgb(0, 0, 0),
+            Shading::Flat,
+        );
+        let img = render(&l, &RenderOptions::new(66, 66)).unwrap();
+        for k in 10..56 {
+            assert_eq!(img.pixel(k, k), [0, 0, 0, 255], "seam at {k}");
+        }
+    }
+
+    #[test]
+    fn bad_sizes_are_errors() {
+        let l = sample_list();
+        assert!(render(&l, &RenderOptions::new(0, 10)).is_err());
+        let e = render(&l, &RenderOptions::new(10, MAX_SIDE + 1)).unwrap_err();
+        assert!(e.to_string().contains("10×16385"), "{e}");
+    }
+}

@@ -1,0 +1,215 @@
+//! Text for the display list, with a font shipped in the repository
+//! (`crates/render/fonts/Ubuntu-Light.ttf`, Ubuntu Font Licence in `crates/render/fonts/UFL.txt`, the same
+//! file egui ships as a default font): no system font is ever consulted, so labels look the
+//! same on every machine.
+//!
+//! `ab_glyph` reads the font, maps characters to glyphs, and gives advances, kerning and the
+//! glyph outlines. The outlines are laid out here as path commands in pixel coordinates;
+//! the raster back end fills them with tiny-skia (antialiased) and the SVG back end writes
+//! them as `<path>` elements, so PNG and SVG show identical letter shapes and the SVG needs no
+//! font either. Characters the font lacks are drawn as its `.notdef` glyph.
+
+use ab_glyph::{Font, FontRef, OutlineCurve, ScaleFont};
+use std::sync::OnceLock;
+
+static FONT_BYTES: &[u8] = include_bytes!("../fonts/Ubuntu-Light.ttf");
+
+/// The shipped font (parsed once).
+pub fn font() -> &'static FontRef<'static> {
+    static FONT: OnceLock<FontRef<'static>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        // The font file is part of the repository and checked by a test; a failure here is
+        // a broken build, not bad user input.
+        FontRef::try_from_slice(FONT_BYTES).expect("the shipped font parses")
+    })
+}
+
+/// One command of a glyph outline, in pixel coordinates (y down).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PathCmd {
+    /// Start a contour.
+    MoveTo(f32, f32),
+    /// Straight segment.
+    LineTo(f32, f32),
+    /// Quadratic Bézier segment (control, end).
+    QuadTo(f32, f32, f32, f32),
+    /// Cubic Bézier segment (control 1, control 2, end).
+    CubicTo(f32, f32, f32, f32, f32, f32),
+    /// Close the contour.
+    Close,
+}
+
+/// The advance width of `text` at height `size` px (ascent − descent = `size`), kerning
+/// included.
+pub fn measure(text: &str, size: f32) -> f32 {
+    let f = font().as_scaled(size);
+    let mut w = 0.0;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = f.glyph_id(c);
+        if let Some(p) = prev {
+            w += f.kern(p, id);
+        }
+        w += f.h_advance(id);
+        prev = Some(id);
+    }
+    w
+}
+
+/// The ascent of the font at height `size` (baseline to the top of tall letters).
+pub fn ascent(size: f32) -> f32 {
+    font().as_scaled(size).ascent()
+}
+
+/// Splits `text` into lines no wider than `max_width` at height `size` (breaking at spaces;
+/// a single over-long word gets a line of its own).
+pub fn wrap(text: &str, size: f32, max_width: f32) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let candidate = if line.is_empty() {
+            word.to_string()
+        } else {
+            format!("{line} {word}")
+        };
+        if !line.is_empty() && measure(&candidate, size) > max_width {
+            lines.push(std::mem::replace(&mut line, word.to_string()));
+        } else {
+            line = candidate;
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// The outlines of `text` at height `size` px with its baseline starting at (x, y), shifted
+/// left by `align` × its width (0 left, 0.5 centred, 1 right-aligned).
+pub fn layout(text: &str, size: f32, x: f32, y: f32, align: f32) -> Vec<PathCmd> {
+    let fnt = font();
+    let scaled = fnt.as_scaled(size);
+    let (sx, sy) = (scaled.h_scale_factor(), scaled.v_scale_factor());
+    let mut pen = x - align * measure(text, size);
+    let mut out = Vec::new();
+    let mut prev = None;
+    for c in text.chars() {
+        let id = scaled.glyph_id(c);
+        if let Some(p) = prev {
+            pen += scaled.kern(p, id);
+        }
+        if let Some(outline) = fnt.outline(id) {
+            // Font units, y up → pixels, y down.
+            let tx = |p: ab_glyph::Point| (pen + p.x * sx, y - p.y * sy);
+            let mut last: Option<ab_glyph::Point> = None;
+            for curve in &outline.curves {
+                let start = match curve {
+                    OutlineCurve::Line(a, _)
+                    | OutlineCurve::Quad(a, _, _)
+                    | OutlineCurve::Cubic(a, _, _, _) => *a,
+                };
+                if last != Some(start) {
+                    if last.is_some() {
+                        out.push(PathCmd::Close);
+                    }
+                    let (mx, my) = tx(start);
+                    out.push(PathCmd::MoveTo(mx, my));
+                }
+                let end = match curve {
+                    OutlineCurve::Line(_, b) => {
+                        let (bx, by) = tx(*b);
+                        out.push(PathCmd::LineTo(bx, by));
+                        *b
+                    }
+                    OutlineCurve::Quad(_, c1, b) => {
+                        let ((cx, cy), (bx, by)) = (tx(*c1), tx(*b));
+                        out.push(PathCmd::QuadTo(cx, cy, bx, by));
+                        *b
+                    }
+                    OutlineCurve::Cubic(_, c1, c2, b) => {
+                        let ((c1x, c1y), (c2x, c2y), (bx, by)) = (tx(*c1), tx(*c2), tx(*b));
+                        out.push(PathCmd::CubicTo(c1x, c1y, c2x, c2y, bx, by));
+                        *b
+                    }
+                };
+                last = Some(end);
+            }
+            if last.is_some() {
+                out.push(PathCmd::Close);
+            }
+        }
+        pen += scaled.h_advance(id);
+        prev = Some(id);
+    }
+    out
+}
+
+/// The characters of `text` that the shipped font has no glyph for (they would be drawn as
+/// its `.notdef` box), each once, in order of appearance. Whitespace is not drawn and never
+/// missing.
+pub fn missing_glyphs(text: &str) -> Vec<char> {
+    let f = font();
+    let mut out: Vec<char> = Vec::new();
+    for c in text.chars() {
+        if !c.is_whitespace() && f.glyph_id(c).0 == 0 && !out.contains(&c) {
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_font_has_the_glyphs_labels_use() {
+        assert_eq!(
+            missing_glyphs("AZaz09()[],.=+-/ΔαβγλμπΣ×·–²³ \n"),
+            Vec::<char>::new()
+        );
+        // The check can fail: a character outside the font is reported once.
+        assert_eq!(missing_glyphs("a\u{1F600}b\u{1F600}"), vec!['\u{1F600}']);
+    }
+
+    #[test]
+    fn measure_and_wrap() {
+        let w1 = measure("a", 20.0);
+        let w2 = measure("aa", 20.0);
+        assert!(w1 > 0.0 && (w2 - 2.0 * w1).abs() < 1e-3);
+        assert!((measure("abc", 40.0) - 2.0 * measure("abc", 20.0)).abs() < 1e-3);
+        let lines = wrap(
+            "aa aa aa aa aaaaaaaaaa aa",
+            12.0,
+            measure("aa aa", 12.0) + 0.5,
+        );
+        assert_eq!(lines, ["aa aa", "aa aa", "aaaaaaaaaa", "aa"]);
+        assert!(wrap("", 12.0, 100.0).is_empty());
+    }
+
+    #[test]
+    fn layout_places_glyphs_near_the_baseline() {
+        let cmds = layout("H", 20.0, 10.0, 50.0, 0.0);
+        assert!(matches!(cmds[0], PathCmd::MoveTo(..)));
+        assert_eq!(cmds.last(), Some(&PathCmd::Close));
+        let ys: Vec<f32> = cmds
+            .iter()
+            .filter_map(|c| match c {
+                PathCmd::MoveTo(_, y) | PathCmd::LineTo(_, y) => Some(*y),
+                _ => None,
+            })
+            .collect();
+        let top = ys.iter().cloned().fold(f32::MAX, f32::min);
+        let bottom = ys.iter().cloned().fold(f32::MIN, f32::max);
+        // "H" sits on the baseline and rises by about the cap height (< ascent).
+        assert!((bottom - 50.0).abs() < 0.5, "{bottom}");
+        assert!(top < 50.0 - 0.5 * ascent(20.0) && top > 50.0 - ascent(20.0) - 0.5);
+        // Centring shifts by half the width.
+        let centred = layout("H", 20.0, 10.0, 50.0, 0.5);
+        let dx = match (cmds[0], centred[0]) {
+            (PathCmd::MoveTo(a, _), PathCmd::MoveTo(b, _)) => a - b,
+            _ => unreachable!(),
+        };
+        assert!((dx - 0.5 * measure("H", 20.0)).abs() < 1e-3);
+    }
+}
