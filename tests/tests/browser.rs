@@ -1,0 +1,407 @@
+//! The browser build end to end, in headless Chromium over the DevTools protocol: the site
+//! that `web/build` writes is served from 127.0.0.1, and the test checks that the page loads
+//! without a panic or console error, that the canvas shows the editor, that a click in the
+//! domain view adds a control point (read back through `window.blossom.document()`), that
+//! `#scene=theorem11-morgan-scott&workspace=triangles` opens that scene in the triangles
+//! workspace, that `#lesson=02-…` starts a lesson from the files built into the page, and that a bad file handed to the page shows its error and changes nothing.
+//!
+//! It runs when `BLOSSOM_WEB_SITE` names the built site (`.ci/run` builds it and sets it) and
+//! Chromium is installed; otherwise it says so and passes. Chromium draws WebGL2 through
+//! SwiftShader here.
+
+use serde_json::{Value, json};
+use std::io::{BufRead, BufReader, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// A static file server for `root` on an ephemeral port of 127.0.0.1.
+fn serve(root: PathBuf) -> u16 {
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = listener.local_addr().unwrap().port();
+    std::thread::spawn(move || {
+        for stream in listener.incoming().flatten() {
+            let root = root.clone();
+            std::thread::spawn(move || answer(stream, &root));
+        }
+    });
+    port
+}
+
+fn answer(mut stream: TcpStream, root: &Path) {
+    let mut reader = BufReader::new(stream.try_clone().unwrap());
+    let mut line = String::new();
+    if reader.read_line(&mut line).is_err() {
+        return;
+    }
+    loop {
+        let mut h = String::new();
+        if reader.read_line(&mut h).map_or(true, |n| n == 0) || h == "\r\n" {
+            break;
+        }
+    }
+    let path = line.split_whitespace().nth(1).unwrap_or("/");
+    let path = path.split(['?', '#']).next().unwrap_or("/");
+    let rel = if path == "/" {
+        "index.html"
+    } else {
+        path.trim_start_matches('/')
+    };
+    let file = root.join(rel);
+    let (status, body) = match (rel.contains(".."), std::fs::read(&file)) {
+        (false, Ok(b)) => ("200 OK", b),
+        _ => ("404 Not Found", b"not found".to_vec()),
+    };
+    let mime = match file.extension().and_then(|e| e.to_str()) {
+        Some("html") => "text/html; charset=utf-8",
+        Some("js") => "text/javascript",
+        Some("wasm") => "application/wasm",
+        Some("json") => "application/json",
+        _ => "application/octet-stream",
+    };
+    let head = format!(
+        "HTTP/1.1 {status}\r\nContent-Type: {mime}\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
+        body.len()
+    );
+    let _ = stream.write_all(head.as_bytes());
+    let _ = stream.write_all(&body);
+}
+
+/// Headless Chromium driven over the DevTools protocol.
+struct Browser {
+    child: Child,
+    ws: tungstenite::WebSocket<tungstenite::stream::MaybeTlsStream<TcpStream>>,
+    next: u64,
+    /// Console errors and uncaught exceptions seen so far.
+    errors: Vec<String>,
+    _profile: PathBuf,
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = std::fs::remove_dir_all(&self._profile);
+    }
+}
+
+fn chromium() -> Option<PathBuf> {
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .find_map(|n| {
+            std::env::var_os("PATH")?
+                .to_str()?
+                .split(':')
+                .map(|d| Path::new(d).join(n))
+                .find(|p| p.is_file())
+        })
+}
+
+impl Browser {
+    fn launch(exe: &Path) -> Browser {
+        let profile = std::env::temp_dir().join(format!("blossom-chromium-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&profile);
+        std::fs::create_dir_all(&profile).unwrap();
+        let child = Command::new(exe)
+            .args([
+                "--headless=new",
+                "--use-angle=swiftshader",
+                "--enable-unsafe-swiftshader",
+                "--ignore-gpu-blocklist",
+                "--no-sandbox",
+                "--no-first-run",
+                "--window-size=1280,800",
+                "--remote-debugging-port=0",
+            ])
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .arg("about:blank")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromium starts");
+        let port_file = profile.join("DevToolsActivePort");
+        let t0 = Instant::now();
+        let (port, browser_path) = loop {
+            let text = std::fs::read_to_string(&port_file).unwrap_or_default();
+            let mut lines = text.lines();
+            if let (Some(p), Some(path)) = (lines.next(), lines.next())
+                && let Ok(p) = p.trim().parse::<u16>()
+            {
+                break (p, path.trim().to_string());
+            }
+            assert!(
+                t0.elapsed() < Duration::from_secs(60),
+                "chromium did not open its port"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        };
+        // The page target, found through the browser's own socket.
+        let (mut bws, _) = tungstenite::connect(format!("ws://127.0.0.1:{port}{browser_path}"))
+            .expect("the browser's DevTools socket");
+        bws.send(tungstenite::Message::text(
+            json!({"id": 1, "method": "Target.getTargets"}).to_string(),
+        ))
+        .unwrap();
+        let target = loop {
+            let m = bws.read().unwrap();
+            let v: Value =
+                serde_json::from_str(m.to_text().unwrap_or("null")).unwrap_or(Value::Null);
+            if v["id"] == 1 {
+                break v["result"]["targetInfos"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .find(|t| t["type"] == "page")
+                    .and_then(|t| t["targetId"].as_str())
+                    .expect("a page target")
+                    .to_string();
+            }
+        };
+        drop(bws);
+        let url = format!("ws://127.0.0.1:{port}/devtools/page/{target}");
+        let (ws, _) = tungstenite::connect(url).expect("the DevTools socket");
+        let mut b = Browser {
+            child,
+            ws,
+            next: 0,
+            errors: Vec::new(),
+            _profile: profile,
+        };
+        b.call("Runtime.enable", json!({}));
+        b.call("Page.enable", json!({}));
+        b
+    }
+
+    fn call(&mut self, method: &str, params: Value) -> Value {
+        self.next += 1;
+        let id = self.next;
+        let msg = json!({"id": id, "method": method, "params": params}).to_string();
+        self.ws.send(tungstenite::Message::text(msg)).unwrap();
+        loop {
+            let m = self.ws.read().expect("a DevTools message");
+            let Ok(text) = m.to_text() else { continue };
+            let v: Value = serde_json::from_str(text).unwrap_or(Value::Null);
+            if v["id"] == id {
+                assert!(v.get("error").is_none(), "{method}: {v}");
+                return v["result"].clone();
+            }
+            match v["method"].as_str() {
+                Some("Runtime.exceptionThrown") => self
+                    .errors
+                    .push(v["params"]["exceptionDetails"].to_string()),
+                Some("Runtime.consoleAPICalled") if v["params"]["type"] == "error" => {
+                    self.errors.push(v["params"]["args"].to_string())
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn eval(&mut self, expr: &str) -> Value {
+        let r = self.call(
+            "Runtime.evaluate",
+            json!({"expression": expr, "returnByValue": true, "awaitPromise": true}),
+        );
+        r["result"]["value"].clone()
+    }
+
+    fn wait_for(&mut self, expr: &str, secs: u64) {
+        let t0 = Instant::now();
+        while self.eval(expr) != json!(true) {
+            assert!(
+                t0.elapsed() < Duration::from_secs(secs),
+                "waited {secs} s for {expr}; console errors: {:?}",
+                self.errors
+            );
+            std::thread::sleep(Duration::from_millis(250));
+        }
+    }
+
+    fn document(&mut self) -> Value {
+        let text = self.eval("window.blossom.document()");
+        serde_json::from_str(text.as_str().unwrap_or("null")).unwrap_or(Value::Null)
+    }
+
+    fn open(&mut self, url: &str) {
+        self.call("Page.navigate", json!({"url": url}));
+        self.wait_for(
+            "!!(window.blossom && window.blossom.firstFrameMs() > 0 && window.blossom.document().length > 0)",
+            120,
+        );
+    }
+
+    fn click(&mut self, x: f64, y: f64) {
+        for (kind, buttons) in [("mouseMoved", 0), ("mousePressed", 1), ("mouseReleased", 0)] {
+            self.call(
+                "Input.dispatchMouseEvent",
+                json!({"type": kind, "x": x, "y": y, "button": if kind == "mouseMoved" { "none" } else { "left" },
+                       "buttons": buttons, "clickCount": 1}),
+            );
+            std::thread::sleep(Duration::from_millis(150));
+        }
+    }
+
+    /// Drags with the left button from `a` to `b` in 40 steps and returns the editor's CPU
+    /// frame times meanwhile (`window.blossom.frames()`).
+    fn drag_frames(&mut self, a: (f64, f64), b: (f64, f64)) -> Value {
+        let ev = |kind: &str, p: (f64, f64), buttons: u32| json!({"type": kind, "x": p.0, "y": p.1, "button": "left", "buttons": buttons, "clickCount": 1});
+        self.call("Input.dispatchMouseEvent", ev("mouseMoved", a, 0));
+        self.call("Input.dispatchMouseEvent", ev("mousePressed", a, 1));
+        std::thread::sleep(Duration::from_millis(100));
+        self.eval("window.blossom.framesReset()");
+        for k in 1..=40 {
+            let t = k as f64 / 40.0;
+            let p = (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t);
+            self.call("Input.dispatchMouseEvent", ev("mouseMoved", p, 1));
+            std::thread::sleep(Duration::from_millis(30));
+        }
+        let stats = self.eval("window.blossom.frames()");
+        self.call("Input.dispatchMouseEvent", ev("mouseReleased", b, 0));
+        std::thread::sleep(Duration::from_millis(200));
+        serde_json::from_str(stats.as_str().unwrap_or("null")).unwrap_or(Value::Null)
+    }
+
+    fn screenshot(&mut self) -> blossom_render::RgbaImage {
+        let r = self.call("Page.captureScreenshot", json!({"format": "png"}));
+        let b64 = r["data"].as_str().unwrap();
+        use base64::Engine;
+        let png = base64::engine::general_purpose::STANDARD
+            .decode(b64)
+            .unwrap();
+        blossom_render::RgbaImage::decode_png(&png).unwrap()
+    }
+}
+
+#[test]
+fn the_editor_runs_in_headless_chromium() {
+    let Some(site) = std::env::var_os("BLOSSOM_WEB_SITE").map(PathBuf::from) else {
+        eprintln!(
+            "BLOSSOM_WEB_SITE is not set: run web/build and set it to target/web to run this test"
+        );
+        return;
+    };
+    assert!(
+        site.join("index.html").is_file(),
+        "BLOSSOM_WEB_SITE={} holds no built site (run web/build)",
+        site.display()
+    );
+    let exe = chromium().expect("BLOSSOM_WEB_SITE is set but no chromium is installed");
+    let port = serve(site);
+    let base = format!("http://127.0.0.1:{port}");
+    let mut b = Browser::launch(&exe);
+
+    // The default scene loads and draws.
+    b.open(&format!("{base}/index.html"));
+    let first = b.eval("window.blossom.firstFrameMs()");
+    eprintln!("browser: first frame after {first} ms");
+    let doc = b.document();
+    assert_eq!(
+        doc["curves"][0]["object"]["points"]
+            .as_array()
+            .map(Vec::len),
+        Some(4)
+    );
+    std::thread::sleep(Duration::from_secs(2));
+    let shot = b.screenshot();
+    let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/web-test");
+    std::fs::create_dir_all(&out).unwrap();
+    shot.save_png(out.join("default.png")).unwrap();
+    let (w, h) = (shot.width(), shot.height());
+    let mut colours = std::collections::HashSet::new();
+    for y in (0..h).step_by(4) {
+        for x in (0..w).step_by(4) {
+            colours.insert(shot.pixel(x, y));
+        }
+    }
+    assert!(
+        colours.len() > 200,
+        "the canvas looks blank: {} colours",
+        colours.len()
+    );
+    // The surface's blue in the 3-D view (right half).
+    let blue = (h / 4..3 * h / 4)
+        .flat_map(|y| (w / 2..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let [r, g, bl, _] = shot.pixel(x, y);
+            bl > 150 && bl > r + 40 && bl > g
+        })
+        .count();
+    assert!(
+        blue > 2000,
+        "no shaded surface in the 3-D view ({blue} blue pixels)"
+    );
+
+    // Dragging k0 in the domain view: the frame times while the composition follows.
+    let k0 = (0.3195 * w as f64, 0.683 * h as f64);
+    let stats = b.drag_frames(k0, (k0.0 + 120.0, k0.1 - 150.0));
+    eprintln!("browser: dragging a domain point on the default scene: {stats}");
+    let moved = b.document();
+    assert_ne!(
+        moved["curves"][0]["object"]["points"][0], doc["curves"][0]["object"]["points"][0],
+        "the drag moved k0"
+    );
+
+    // A click in the domain view adds a control point to the curve.
+    b.click(0.365 * w as f64, 0.42 * h as f64);
+    b.wait_for(
+        "JSON.parse(window.blossom.document()).curves[0].object.points.length === 5",
+        20,
+    );
+
+    // Orbiting the FFD teapot (32 exact patches of degree 27): the frame times.
+    b.open(&format!(
+        "{base}/index.html?teapot#scene=ffd-teapot&workspace=ffd"
+    ));
+    b.wait_for(
+        "JSON.parse(window.blossom.document()).volumes.length === 1",
+        30,
+    );
+    std::thread::sleep(Duration::from_secs(2));
+    let c = (0.62 * w as f64, 0.5 * h as f64);
+    let yaw = b.document()["view"]["camera"]["yaw"].clone();
+    let stats = b.drag_frames(c, (c.0 + 200.0, c.1 + 60.0));
+    eprintln!("browser: orbiting the FFD teapot: {stats}");
+    assert_ne!(
+        b.document()["view"]["camera"]["yaw"],
+        yaw,
+        "the drag orbited the view"
+    );
+
+    // A scene and a workspace from the address.
+    b.open(&format!(
+        "{base}/index.html?reload#scene=theorem11-morgan-scott&workspace=triangles"
+    ));
+    b.wait_for(
+        "JSON.parse(window.blossom.document()).title.includes('Morgan')",
+        30,
+    );
+    let doc = b.document();
+    assert_eq!(doc["view"]["workspace"], "triangles");
+    std::thread::sleep(Duration::from_secs(2));
+    b.screenshot()
+        .save_png(out.join("morgan-scott.png"))
+        .unwrap();
+
+    // A lesson from the address, with its scene built into the page.
+    b.open(&format!(
+        "{base}/index.html?lesson#lesson=02-lasser-example1"
+    ));
+    b.wait_for(
+        "JSON.parse(window.blossom.document()).title.includes('Example 1')",
+        30,
+    );
+    std::thread::sleep(Duration::from_secs(2));
+    b.screenshot().save_png(out.join("lesson.png")).unwrap();
+
+    // A bad file: the error is shown and the document stays.
+    let before = b.document();
+    b.eval("window.blossom.open('broken.json', '{\"version\": 1, \"surfaces\": 3}')");
+    b.wait_for("window.blossom.message().includes('broken.json')", 20);
+    let msg = b.eval("window.blossom.message()");
+    assert!(msg.as_str().unwrap().contains("could not open"), "{msg}");
+    assert_eq!(b.document(), before);
+
+    let panics: Vec<&String> = b.errors.iter().filter(|e| !e.is_empty()).collect();
+    assert!(panics.is_empty(), "console errors: {panics:?}");
+}

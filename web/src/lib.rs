@@ -1,0 +1,330 @@
+//! The Blossom editor in the browser: the same [`blossom_app::gui::EditorApp`] as the desktop
+//! window, started by eframe's web runner on the page's canvas and drawn by wgpu (WebGPU where
+//! the browser has it, else WebGL2).
+//!
+//! The page's address chooses the scene: `#scene=NAME` fetches `assets/NAME.json` from the
+//! site and opens it as an untitled copy, and `&workspace=composition|ffd|triangles` picks the
+//! workspace; `#lesson=02` (or the lesson's whole file name) starts that lesson in the Learn
+//! panel. `window.blossom.document()` returns the open document as JSON text and
+//! `window.blossom.open(name, text)` opens a file as a drop would (for tests and for scripts
+//! on the page). Autosave goes to the browser's local storage, with the same recovery
+//! offer on the next visit.
+
+use blossom_app::document::{Document, Workspace};
+use blossom_app::gui::{Autosave, EditorApp};
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+mod bundle {
+    include!(concat!(env!("OUT_DIR"), "/bundle.rs"));
+}
+
+thread_local! {
+    /// The document as last shown, as JSON (what `window.blossom.document()` returns).
+    static DOCUMENT: RefCell<String> = const { RefCell::new(String::new()) };
+    /// The status message shown (what `window.blossom.message()` returns).
+    static MESSAGE: RefCell<String> = const { RefCell::new(String::new()) };
+    /// CPU time of the recent frames in milliseconds (eframe's `cpu_usage`: the time spent in
+    /// the editor's update and painting, not the GPU's), since the last reset.
+    static FRAMES: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
+    /// Milliseconds from the page's start to the end of the first frame.
+    static FIRST_FRAME_MS: RefCell<Option<f64>> = const { RefCell::new(None) };
+    /// A file handed over by `window.blossom.open(name, text)`, opened by the next frame.
+    static HANDED: RefCell<Option<(String, String)>> = const { RefCell::new(None) };
+}
+
+/// The status-bar message (errors included), empty when there is none.
+#[wasm_bindgen]
+pub fn blossom_message() -> String {
+    MESSAGE.with(|m| m.borrow().clone())
+}
+
+/// Milliseconds from the page's start (`performance.now()` origin) to the end of the first
+/// drawn frame; negative until then.
+#[wasm_bindgen]
+pub fn blossom_first_frame_ms() -> f64 {
+    FIRST_FRAME_MS.with(|f| f.borrow().unwrap_or(-1.0))
+}
+
+/// The CPU frame times since the last [`blossom_frames_reset`], as JSON
+/// `{"frames": n, "median_ms": m, "max_ms": x}`.
+#[wasm_bindgen]
+pub fn blossom_frames() -> String {
+    FRAMES.with(|f| {
+        let mut v = f.borrow().clone();
+        v.sort_by(|a, b| a.total_cmp(b));
+        let median = v.get(v.len() / 2).copied().unwrap_or(0.0);
+        let max = v.last().copied().unwrap_or(0.0);
+        format!(
+            "{{\"frames\": {}, \"median_ms\": {median}, \"max_ms\": {max}}}",
+            v.len()
+        )
+    })
+}
+
+/// Starts a new measurement of frame times.
+#[wasm_bindgen]
+pub fn blossom_frames_reset() {
+    FRAMES.with(|f| f.borrow_mut().clear());
+}
+
+/// Opens `text` as the file `name`, as a dropped or uploaded file would be (a bad file shows
+/// its error and leaves the document as it was).
+#[wasm_bindgen]
+pub fn blossom_open(name: String, text: String) {
+    HANDED.with(|h| *h.borrow_mut() = Some((name, text)));
+}
+
+/// The open document as JSON.
+#[wasm_bindgen]
+pub fn blossom_document() -> String {
+    DOCUMENT.with(|d| d.borrow().clone())
+}
+
+/// What the page's address asks for: `#scene=NAME&workspace=W`.
+#[derive(Debug, Default, PartialEq)]
+struct Address {
+    scene: Option<String>,
+    workspace: Option<Workspace>,
+    lesson: Option<String>,
+}
+
+fn parse_hash(hash: &str) -> Result<Address, String> {
+    let mut a = Address::default();
+    for part in hash
+        .trim_start_matches('#')
+        .split('&')
+        .filter(|p| !p.is_empty())
+    {
+        let (k, v) = part.split_once('=').unwrap_or((part, ""));
+        // Only names: letters, digits, '-' and '_' (no paths, no URLs).
+        let name = !v.is_empty()
+            && v.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+        match k {
+            "scene" => {
+                if !name {
+                    return Err(format!(
+                        "#scene=\"{v}\" is not the name of an example scene"
+                    ));
+                }
+                a.scene = Some(v.to_string());
+            }
+            "lesson" => {
+                if !name {
+                    return Err(format!("#lesson=\"{v}\" is not the name of a lesson"));
+                }
+                a.lesson = Some(v.to_string());
+            }
+            "workspace" => {
+                a.workspace = Some(match v {
+                    "composition" => Workspace::Composition,
+                    "ffd" => Workspace::Ffd,
+                    "triangles" => Workspace::Triangles,
+                    _ => {
+                        return Err(format!(
+                            "#workspace=\"{v}\": use composition, ffd or triangles"
+                        ));
+                    }
+                });
+            }
+            _ => return Err(format!("the page address has an unknown part \"{k}\"")),
+        }
+    }
+    Ok(a)
+}
+
+/// A scene fetched from the site: its name and text, or the error.
+type Fetched = Rc<RefCell<Option<(String, Result<String, String>)>>>;
+
+struct WebApp {
+    app: EditorApp,
+    fetched: Fetched,
+    workspace: Option<Workspace>,
+    /// A scene of the address is still being fetched.
+    fetching: bool,
+    last: Option<Document>,
+}
+
+impl eframe::App for WebApp {
+    fn ui(&mut self, ui: &mut eframe::egui::Ui, frame: &mut eframe::Frame) {
+        let arrived = self.fetched.borrow_mut().take();
+        if let Some((name, text)) = arrived {
+            self.fetching = false;
+            match text.and_then(|t| Document::from_json(&t).map_err(|e| e.to_string())) {
+                Ok(mut doc) => {
+                    if let Some(w) = self.workspace {
+                        doc.view.workspace = w;
+                    }
+                    self.app.open_document(doc, format!("{name}.json"));
+                }
+                Err(e) => self.app.error(format!("could not open {name}: {e}")),
+            }
+        }
+        if let Some((name, text)) = HANDED.with(|h| h.borrow_mut().take()) {
+            self.app.open_bytes(&name, text.as_bytes());
+        }
+        self.app.ui(ui, frame);
+        // Keep repainting while a scene is being fetched.
+        if self.fetching {
+            ui.ctx().request_repaint();
+        }
+        let text = self
+            .app
+            .message
+            .as_ref()
+            .map(|m| m.text.clone())
+            .unwrap_or_default();
+        MESSAGE.with(|m| *m.borrow_mut() = text);
+        if let Some(cpu) = frame.info().cpu_usage {
+            FRAMES.with(|f| {
+                let mut f = f.borrow_mut();
+                if f.len() < 100_000 {
+                    f.push(cpu * 1000.0);
+                }
+            });
+        }
+        FIRST_FRAME_MS.with(|f| {
+            if f.borrow().is_none() {
+                let now = web_sys::window()
+                    .and_then(|w| w.performance())
+                    .map(|p| p.now());
+                *f.borrow_mut() = now;
+            }
+        });
+        if self.last.as_ref() != Some(&self.app.doc) {
+            let json = self.app.doc.to_json();
+            DOCUMENT.with(|d| *d.borrow_mut() = json);
+            self.last = Some(self.app.doc.clone());
+        }
+    }
+}
+
+async fn fetch_text(url: &str) -> Result<String, String> {
+    let window = web_sys::window().ok_or("no window")?;
+    let resp = wasm_bindgen_futures::JsFuture::from(window.fetch_with_str(url))
+        .await
+        .map_err(|e| format!("{e:?}"))?;
+    let resp: web_sys::Response = resp.dyn_into().map_err(|_| "not a response")?;
+    if !resp.ok() {
+        return Err(format!("{url}: HTTP {}", resp.status()));
+    }
+    let text = wasm_bindgen_futures::JsFuture::from(resp.text().map_err(|e| format!("{e:?}"))?)
+        .await
+        .map_err(|e| format!("{e:?}"))?;
+    text.as_string().ok_or_else(|| format!("{url} is not text"))
+}
+
+/// Starts the editor on the page's `blossom_canvas`.
+#[wasm_bindgen(start)]
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&format!("Blossom panicked: {info}").into());
+    }));
+    wasm_bindgen_futures::spawn_local(async {
+        let window = web_sys::window().expect("a browser window");
+        let document = window.document().expect("a document");
+        let canvas = document
+            .get_element_by_id("blossom_canvas")
+            .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+            .expect("the page has a canvas with id blossom_canvas");
+        let hash = window.location().hash().unwrap_or_default();
+        let address = parse_hash(&hash);
+        let fetched: Fetched = Rc::new(RefCell::new(None));
+        let fetching = matches!(&address, Ok(Address { scene: Some(_), .. }));
+        if let Ok(Address {
+            scene: Some(name), ..
+        }) = &address
+        {
+            let (name, slot) = (name.clone(), fetched.clone());
+            wasm_bindgen_futures::spawn_local(async move {
+                let text = fetch_text(&format!("assets/{name}.json")).await;
+                *slot.borrow_mut() = Some((name, text));
+            });
+        }
+        let mut options = eframe::WebOptions {
+            depth_buffer: blossom_app::gui::gpu::DEPTH_BITS,
+            ..Default::default()
+        };
+        // WebGL2 through wgpu's GL back end: every current browser has it (headless Chromium
+        // draws it with SwiftShader), where WebGPU is still missing or, headless, blank.
+        if let eframe::egui_wgpu::WgpuSetup::CreateNew(c) = &mut options.wgpu_options.wgpu_setup {
+            c.instance_descriptor.backends = eframe::wgpu::Backends::GL;
+        }
+        let started = eframe::WebRunner::new()
+            .start(
+                canvas,
+                options,
+                Box::new(move |cc| {
+                    let mut app = EditorApp::new(Some(Autosave::default_location()));
+                    // The example scenes and lessons, built into the page.
+                    app.provide_files(
+                        bundle::FILES
+                            .iter()
+                            .map(|(p, t)| (std::path::PathBuf::from(p), t.to_string()))
+                            .collect(),
+                    );
+                    // The canvas is drawn without multisampling.
+                    app.gpu =
+                        blossom_app::gui::gpu::init_with_samples(cc.wgpu_render_state.as_ref(), 1);
+                    let mut workspace = None;
+                    match address {
+                        Ok(a) => {
+                            if let Some(l) = &a.lesson
+                                && !app.start_shipped_lesson(l)
+                            {
+                                app.error(format!("there is no lesson \"{l}\""));
+                            }
+                            workspace = a.workspace;
+                            if let (Some(w), None) = (a.workspace, &a.scene) {
+                                app.doc.view.workspace = w;
+                                app.saved.view.workspace = w;
+                            }
+                        }
+                        Err(e) => app.error(e),
+                    }
+                    Ok(Box::new(WebApp {
+                        app,
+                        fetched,
+                        workspace,
+                        fetching,
+                        last: None,
+                    }))
+                }),
+            )
+            .await;
+        if let Some(loading) = document.get_element_by_id("loading") {
+            loading.remove();
+        }
+        if let Err(e) = started {
+            web_sys::console::error_1(&e);
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn addresses_parse_with_named_errors() {
+        assert_eq!(parse_hash(""), Ok(Address::default()));
+        let a = parse_hash("#scene=theorem11-morgan-scott&workspace=triangles").unwrap();
+        assert_eq!(a.scene.as_deref(), Some("theorem11-morgan-scott"));
+        assert_eq!(a.workspace, Some(Workspace::Triangles));
+        assert!(parse_hash("#scene=../x").unwrap_err().contains("../x"));
+        assert!(
+            parse_hash("#workspace=3d")
+                .unwrap_err()
+                .contains("composition")
+        );
+        assert!(parse_hash("#zoom=2").unwrap_err().contains("zoom"));
+        assert_eq!(
+            parse_hash("#lesson=02").unwrap().lesson.as_deref(),
+            Some("02")
+        );
+        assert!(parse_hash("#lesson=").is_err());
+    }
+}
