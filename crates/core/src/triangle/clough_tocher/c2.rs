@@ -84,7 +84,7 @@ use crate::triangle::scattered::Jet;
 use crate::triangle::{Domain, TrianglePatch, index, multi_indices, ordinate_count};
 use crate::{Error, Result};
 use glam::{DVec2, DVec3};
-use nalgebra::{DMatrix, DVector, Matrix4};
+use nalgebra::{DMatrix, DVector, Matrix4, Matrix5};
 use std::sync::OnceLock;
 
 /// The steps of Fig. 11 as reconstructed (see the module documentation).
@@ -208,7 +208,12 @@ fn ring_form(p: DVec2, q: DVec2, r: DVec2, n: Option<DVec2>) -> Result<([f64; 4]
                 let sign = if omit % 2 == 0 { 1.0 } else { -1.0 };
                 *xi = sign * m.determinant();
             }
-            [0, 1, 2, 3].map(|i| x[1] * cols[1][i] + x[2] * cols[2][i])
+            // Each column has norm ≤ 1 + 3 + 3 + 1, so a minor is at most 8⁴ (Hadamard).
+            if x.iter().fold(0.0f64, |a, b| a.max(b.abs())) > MINOR_TOL * 8f64.powi(4) {
+                [0, 1, 2, 3].map(|i| x[1] * cols[1][i] + x[2] * cols[2][i])
+            } else {
+                coincident_ring_form(&cols, (q - p).normalize())
+            }
         }
     };
     let big = x_form.iter().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -225,6 +230,47 @@ fn ring_form(p: DVec2, q: DVec2, r: DVec2, n: Option<DVec2>) -> Result<([f64; 4]
         + x_form[3] * e.y * e.y * e.y)
         .abs();
     Ok((x_form, kappa))
+}
+
+/// Below this fraction of their Hadamard bound the 4 × 4 minors of [`ring_form`] are taken to
+/// vanish: the five lines at the vertex span fewer than four cubes.
+const MINOR_TOL: f64 = 1e-12;
+
+/// [`ring_form`] when two pairs of its five lines coincide (or nearly), e.g. when a split line
+/// PC lies on the neighbour's edge and the neighbour's split line on this triangle's other
+/// edge. The five cubes then span only three dimensions, every 4 × 4 minor vanishes, and the
+/// dependencies Σ x_i·(form_i)³ = 0 form a space of dimension ≥ 2. Every dependency gives an
+/// X = x_2 m_{e'}³ + x_3 ℓ_L³ with the property the construction needs (X lies in this side's
+/// span and agrees with the other side's modulo m_e³); of them this takes the one that
+/// changes b_{3,3,0} the most, X = Σ_k X_k(ê)·X_k over an orthonormal basis of the
+/// dependencies (singular vectors of the 4 × 5 system, padded to 5 × 5), with ê the unit
+/// edge direction. It depends on the columns alone, so the two triangles at the edge still
+/// compute the same X.
+fn coincident_ring_form(cols: &[[f64; 4]; 5], e: DVec2) -> [f64; 4] {
+    let m = Matrix5::from_fn(|r, c| if r < 4 { cols[c][r] } else { 0.0 });
+    let svd = m.svd(false, true);
+    let Some(v_t) = svd.v_t else {
+        return [0.0; 4];
+    };
+    let top = svd.singular_values.max();
+    let at_e = |x: &[f64; 4]| {
+        x[0] * e.x * e.x * e.x
+            + x[1] * e.x * e.x * e.y
+            + x[2] * e.x * e.y * e.y
+            + x[3] * e.y * e.y * e.y
+    };
+    let mut form = [0.0; 4];
+    for (k, s) in svd.singular_values.iter().enumerate() {
+        if *s > 1e-8 * top {
+            continue;
+        }
+        let xk = [0, 1, 2, 3].map(|i| v_t[(k, 1)] * cols[1][i] + v_t[(k, 2)] * cols[2][i]);
+        let w = at_e(&xk);
+        for i in 0..4 {
+            form[i] += w * xk[i];
+        }
+    }
+    form
 }
 
 /// The constant completion of steps 2–3 (see the module documentation).

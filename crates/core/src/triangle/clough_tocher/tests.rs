@@ -672,3 +672,69 @@ fn franke_values_only_c2_beats_c1_at_400_points() {
         );
     }
 }
+
+/// Two pairs of coincident lines at one vertex: at A = (0, −½), inside B = (−1, ½),
+/// C = (0, −3/2), D = (1, −½), the split line of ABD (towards its centroid (0, −1/6)) lies on
+/// the edge AC, and the split line of ABC (towards (−1/3, −½)) on the edge AD. The five cubes
+/// of the ring correction at A then span three dimensions only, and every 4 × 4 minor
+/// vanishes. The scheme must still be C² with sextic precision there, also when A is moved by
+/// an ulp, which leaves the coincidences up to rounding.
+#[test]
+fn c2_ring_correction_with_two_pairs_of_coincident_lines_at_a_vertex() {
+    let ulp = |x: f64, k: i64| f64::from_bits((x.to_bits() as i64 + k) as u64);
+    let s = sextic();
+    for a in [
+        DVec2::new(0.0, -0.5),
+        DVec2::new(5e-324, -0.5),
+        DVec2::new(0.0, ulp(-0.5, 1)),
+        DVec2::new(-5e-324, ulp(-0.5, -2)),
+        DVec2::new(ulp(0.0, 3), ulp(-0.5, 3)),
+    ] {
+        let pts = vec![
+            a,
+            DVec2::new(-1.0, 0.5),
+            DVec2::new(0.0, -1.5),
+            DVec2::new(1.0, -0.5),
+        ];
+        let tri = Triangulation::delaunay(pts.clone()).unwrap();
+        assert_eq!(tri.triangles().len(), 3, "{a}");
+        let ct = CloughTocher::from_source(&tri, &s, Scheme::C2)
+            .unwrap_or_else(|e| panic!("A = {a:?}: {e}"));
+        // Sextic precision, checked at points spread over each triangle.
+        let mut worst = 0.0f64;
+        for t in tri.triangles() {
+            let [p, q, r] = t.map(|i| pts[i]);
+            for (u, v) in [
+                (0.2, 0.3),
+                (0.6, 0.1),
+                (0.1, 0.8),
+                (1.0 / 3.0, 1.0 / 3.0),
+                (0.05, 0.05),
+            ] {
+                let x = p * (1.0 - u - v) + q * u + r * v;
+                let (got, _) = ct.eval(x).unwrap();
+                worst = worst.max((got - s.value(x)).abs());
+            }
+        }
+        assert!(worst < 1e-10, "A = {a:?}: sextic error {worst:e}");
+        // C² across the triangulation's edges for data that is not a sextic.
+        let ct = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C2).unwrap();
+        let j = ct.edge_jumps(2, 4).unwrap();
+        assert!(
+            j[0] < 1e-12 && j[1] < 1e-10 && j[2] < 1e-7,
+            "A = {a:?}: {j:?}"
+        );
+        // And from values alone (the vertex jets estimated).
+        let values: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+        let (ct, _) =
+            CloughTocher::from_values(&tri, &values, None, Scheme::C2, GradientMethod::Global)
+                .unwrap_or_else(|e| panic!("A = {a:?}, values only: {e}"));
+        for (p, v) in pts.iter().zip(&values) {
+            let got = ct.value(*p).unwrap();
+            assert!(
+                (got - v).abs() < 1e-9 * (1.0 + v.abs()),
+                "A = {a:?} at {p}: {got} vs {v}"
+            );
+        }
+    }
+}
