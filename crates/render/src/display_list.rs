@@ -143,6 +143,21 @@ impl Default for LabelPlacement {
     }
 }
 
+/// The shape of a point marker: a disc by default; the others are the symbols that figures
+/// such as Farin's Figs. 9 and 11 use to tell the steps of a construction apart (•, ■, ○, ×).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub enum Marker {
+    /// A filled disc with a thin dark outline (•).
+    #[default]
+    Disc,
+    /// A filled square with a thin dark outline, of side 2·radius (■).
+    Square,
+    /// A ring: a circle of the colour, 2 px wide, with a light centre (○).
+    Ring,
+    /// A diagonal cross of the colour, 2 px wide, of half-width radius (×).
+    Cross,
+}
+
 /// One thing to draw.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item {
@@ -159,7 +174,7 @@ pub enum Item {
         /// Draw dashed (dash and gap proportional to the width).
         dashed: bool,
     },
-    /// A point drawn as a filled disc with a thin dark outline.
+    /// A point drawn as a marker: by default a filled disc with a thin dark outline.
     Point {
         /// Position in world coordinates.
         pos: DVec3,
@@ -167,6 +182,8 @@ pub enum Item {
         radius: f32,
         /// Fill colour.
         color: Color,
+        /// The shape.
+        marker: Marker,
     },
     /// A text label at a world position.
     Label {
@@ -302,10 +319,22 @@ impl DisplayList {
 
     /// Appends a point.
     pub fn point<W: ToWorld>(&mut self, pos: W, radius: f32, color: Color) -> &mut Self {
+        self.marker(pos, radius, color, Marker::Disc)
+    }
+
+    /// Appends a point drawn as `marker`.
+    pub fn marker<W: ToWorld>(
+        &mut self,
+        pos: W,
+        radius: f32,
+        color: Color,
+        marker: Marker,
+    ) -> &mut Self {
         self.push(Item::Point {
             pos: pos.to_world(),
             radius,
             color,
+            marker,
         })
     }
 

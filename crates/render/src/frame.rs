@@ -6,7 +6,7 @@
 //! what makes the PNG and the SVG of a scene the same picture.
 
 use super::camera::CameraProjector;
-use super::display_list::{Color, DisplayList, Item, Shading, View};
+use super::display_list::{Color, DisplayList, Item, Marker, Shading, View};
 use super::text::{self, PathCmd};
 use blossom::glam::{DVec2, DVec3};
 
@@ -100,16 +100,18 @@ pub enum Prim {
         /// Dashed?
         dashed: bool,
     },
-    /// A filled disc with an outline.
+    /// A point marker: a filled disc (or square) with an outline, a ring or a cross.
     Disc {
         /// Centre.
         centre: DVec2,
         /// Radius.
         radius: f32,
-        /// Fill colour.
+        /// Fill colour (the stroke colour of a ring or a cross).
         fill: Color,
-        /// Outline colour (1 px).
+        /// Outline colour (1 px; a ring's centre).
         outline: Color,
+        /// The shape.
+        marker: Marker,
     },
     /// Text: as filled outlines (`path`, empty without [`BuildFlags::text_outlines`]) and as
     /// the string with its placement, for back ends with their own fonts.
@@ -460,7 +462,12 @@ impl Frame {
                         }
                     }
                 }
-                Item::Point { pos, radius, color } => {
+                Item::Point {
+                    pos,
+                    radius,
+                    color,
+                    marker,
+                } => {
                     if let Some((c, d)) = mapper.map(*pos) {
                         emit(
                             d,
@@ -468,7 +475,11 @@ impl Frame {
                                 centre: c,
                                 radius: *radius,
                                 fill: *color,
-                                outline: Color::rgb(25, 25, 35),
+                                outline: match marker {
+                                    Marker::Ring => Color::rgb(250, 250, 252),
+                                    _ => Color::rgb(25, 25, 35),
+                                },
+                                marker: *marker,
                             },
                         );
                     }

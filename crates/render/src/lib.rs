@@ -56,7 +56,7 @@ pub use camera::Camera;
 pub use compare::{
     Comparison, GoldenError, GoldenOutcome, Tolerance, check_golden, compare as compare_images,
 };
-pub use display_list::{Color, DisplayList, Item, LabelPlacement, Shading, ToWorld, View};
+pub use display_list::{Color, DisplayList, Item, LabelPlacement, Marker, Shading, ToWorld, View};
 pub use frame::RenderOptions;
 pub use image::RgbaImage;
 pub use raster::{RenderError, render};

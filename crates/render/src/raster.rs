@@ -9,7 +9,7 @@
 //! threads or time dependence, so the same list and size give the same bytes every run on
 //! the same machine (checked by a test).
 
-use super::display_list::{Color, DisplayList};
+use super::display_list::{Color, DisplayList, Marker};
 use super::frame::{Frame, Prim, RenderOptions};
 use super::image::RgbaImage;
 use super::text::PathCmd;
@@ -132,16 +132,47 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
                 radius,
                 fill,
                 outline,
+                marker,
             } => {
-                if let Some(path) =
-                    PathBuilder::from_circle(centre.x as f32, centre.y as f32, radius.max(0.1))
-                {
-                    pm.fill_path(&path, &paint(*fill), FillRule::Winding, id, None);
-                    let stroke = Stroke {
-                        width: 1.0,
-                        ..Stroke::default()
-                    };
-                    pm.stroke_path(&path, &paint(*outline), &stroke, id, None);
+                let (x, y, r) = (centre.x as f32, centre.y as f32, radius.max(0.1));
+                let thin = Stroke {
+                    width: 1.0,
+                    ..Stroke::default()
+                };
+                let wide = Stroke {
+                    width: 2.0,
+                    line_cap: LineCap::Round,
+                    ..Stroke::default()
+                };
+                match marker {
+                    Marker::Disc | Marker::Square => {
+                        let path = if *marker == Marker::Disc {
+                            PathBuilder::from_circle(x, y, r)
+                        } else {
+                            tiny_skia::Rect::from_xywh(x - r, y - r, 2.0 * r, 2.0 * r)
+                                .map(PathBuilder::from_rect)
+                        };
+                        if let Some(path) = path {
+                            pm.fill_path(&path, &paint(*fill), FillRule::Winding, id, None);
+                            pm.stroke_path(&path, &paint(*outline), &thin, id, None);
+                        }
+                    }
+                    Marker::Ring => {
+                        if let Some(path) = PathBuilder::from_circle(x, y, r) {
+                            pm.fill_path(&path, &paint(*outline), FillRule::Winding, id, None);
+                            pm.stroke_path(&path, &paint(*fill), &wide, id, None);
+                        }
+                    }
+                    Marker::Cross => {
+                        let mut pb = PathBuilder::new();
+                        pb.move_to(x - r, y - r);
+                        pb.line_to(x + r, y + r);
+                        pb.move_to(x - r, y + r);
+                        pb.line_to(x + r, y - r);
+                        if let Some(path) = pb.finish() {
+                            pm.stroke_path(&path, &paint(*fill), &wide, id, None);
+                        }
+                    }
                 }
             }
             Prim::Text { path, color, .. } => {
@@ -298,5 +329,76 @@ mod tests {
         assert!(render(&l, &RenderOptions::new(0, 10)).is_err());
         let e = render(&l, &RenderOptions::new(10, MAX_SIDE + 1)).unwrap_err();
         assert!(e.to_string().contains("10×16385"), "{e}");
+    }
+
+    /// The four marker shapes draw four different pictures, told apart by three pixels each
+    /// (relative to the centre, radius r = 10): the centre, the diagonal corner (8, 8) (inside
+    /// the square, outside the circle, on the cross) and (0, −7) (inside the circle, off the
+    /// cross's diagonals). The SVG and the snapshot text name the same shapes.
+    #[test]
+    fn markers_have_their_shapes() {
+        use crate::display_list::Marker;
+        let fill = Color::rgb(20, 60, 220);
+        let shapes = [Marker::Disc, Marker::Square, Marker::Ring, Marker::Cross];
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::new(4.0, 1.0));
+        for (k, m) in shapes.iter().enumerate() {
+            l.marker(DVec2::new(k as f64 + 0.5, 0.5), 10.0, fill, *m);
+        }
+        let opts = RenderOptions {
+            titles: false,
+            ..RenderOptions::new(400, 100)
+        };
+        let frame = Frame::build(&l, &opts);
+        let centres: Vec<DVec2> = frame
+            .prims
+            .iter()
+            .filter_map(|p| match p {
+                Prim::Disc { centre, .. } => Some(*centre),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(centres.len(), 4);
+        let img = render(&l, &opts).unwrap();
+        let is_fill = |c: DVec2, dx: f64, dy: f64| {
+            // Blue over red by more than 60: at least 30 % of the fill colour (white, the
+            // dark outline and the ring's light centre are all grey).
+            let [r, _, b, _] = img.pixel((c.x + dx) as u32, (c.y + dy) as u32);
+            i32::from(b) - i32::from(r) > 60
+        };
+        let seen: Vec<[bool; 3]> = centres
+            .iter()
+            .map(|c| {
+                [
+                    is_fill(*c, 0.0, 0.0),
+                    is_fill(*c, 8.0, 8.0),
+                    is_fill(*c, 0.0, -7.0),
+                ]
+            })
+            .collect();
+        assert_eq!(
+            seen,
+            vec![
+                [true, false, true],   // disc
+                [true, true, true],    // square
+                [false, false, false], // ring: a light centre
+                [true, true, false],   // cross
+            ]
+        );
+        // The ring is drawn on its circle.
+        assert!(is_fill(centres[2], 10.0, 0.0) || is_fill(centres[2], 9.0, 0.0));
+        let svg = crate::svg::to_svg(&l, &opts);
+        assert!(svg.contains(r#"width="20.00" height="20.00""#), "square");
+        assert!(svg.contains(r#"r="10.00" stroke-width="2""#), "ring");
+        assert!(
+            svg.contains(r#"fill="none" stroke-width="2" stroke-linecap="round""#),
+            "cross"
+        );
+        let text = crate::snapshot::to_text(&l);
+        let points: Vec<&str> = text.lines().filter(|l| l.contains(" point ")).collect();
+        assert_eq!(points.len(), 4);
+        assert!(!points[0].ends_with("square") && !points[0].ends_with("ring"));
+        assert!(points[1].ends_with(" square"));
+        assert!(points[2].ends_with(" ring"));
+        assert!(points[3].ends_with(" cross"));
     }
 }

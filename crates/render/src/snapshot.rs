@@ -3,7 +3,8 @@
 //! A pixel comparison has to forgive antialiasing noise, and what it forgives can hide a real
 //! change (a one-digit edit of a caption changes a few dozen pixels of a large image). The
 //! snapshot compares what the picture *says* instead: every item of the [`DisplayList`] in
-//! order, with its kind, style, label text and coordinates.
+//! order, with its kind, style, label text and coordinates (a point's marker shape when it is
+//! not the default disc: `… square`, `… ring`, `… cross`).
 //!
 //! # Precision
 //! Coordinates are rounded to a grid of step `q = 10^⌊log₁₀(10⁻⁶·E)⌋`, where E is the extent
@@ -26,7 +27,7 @@
 //! images).
 
 use super::compare::update_requested;
-use super::display_list::{Color, DisplayList, Item, Shading, View};
+use super::display_list::{Color, DisplayList, Item, Marker, Shading, View};
 use blossom::glam::DVec3;
 use std::fmt::Write;
 use std::hash::Hasher;
@@ -201,10 +202,18 @@ pub fn to_text(list: &DisplayList) -> String {
                 pos,
                 radius,
                 color: c,
+                marker,
             } => {
+                // A disc, the default, is written as before; other shapes are named.
+                let shape = match marker {
+                    Marker::Disc => "",
+                    Marker::Square => " square",
+                    Marker::Ring => " ring",
+                    Marker::Cross => " cross",
+                };
                 let _ = writeln!(
                     out,
-                    "{i} point {} radius {} {}",
+                    "{i} point {} radius {} {}{shape}",
                     f.point(*pos),
                     px(*radius),
                     color(*c)

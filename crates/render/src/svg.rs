@@ -5,7 +5,7 @@
 //! written as glyph outlines from the shipped font, so the file needs no font and shows the
 //! same letters as the PNG. Coordinates are pixels of the requested size (2 decimals).
 
-use super::display_list::{Color, DisplayList};
+use super::display_list::{Color, DisplayList, Marker};
 use super::frame::{Frame, Prim, RenderOptions};
 use super::text::PathCmd;
 use blossom::glam::DVec2;
@@ -96,16 +96,52 @@ pub fn frame_to_svg(frame: &Frame) -> String {
                 radius,
                 fill,
                 outline,
+                marker,
             } => {
-                let _ = write!(
-                    out,
-                    r#"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" stroke-width="1""#,
-                    centre.x,
-                    centre.y,
-                    radius.max(0.1)
-                );
-                paint_attr(&mut out, "fill", *fill);
-                paint_attr(&mut out, "stroke", *outline);
+                let (x, y, r) = (centre.x, centre.y, f64::from(radius.max(0.1)));
+                match marker {
+                    Marker::Disc | Marker::Ring => {
+                        let _ = write!(
+                            out,
+                            r#"<circle cx="{x:.2}" cy="{y:.2}" r="{r:.2}" stroke-width="{}""#,
+                            if *marker == Marker::Ring { 2 } else { 1 }
+                        );
+                        let (f, s) = if *marker == Marker::Ring {
+                            (*outline, *fill)
+                        } else {
+                            (*fill, *outline)
+                        };
+                        paint_attr(&mut out, "fill", f);
+                        paint_attr(&mut out, "stroke", s);
+                    }
+                    Marker::Square => {
+                        let _ = write!(
+                            out,
+                            r#"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" stroke-width="1""#,
+                            x - r,
+                            y - r,
+                            2.0 * r,
+                            2.0 * r
+                        );
+                        paint_attr(&mut out, "fill", *fill);
+                        paint_attr(&mut out, "stroke", *outline);
+                    }
+                    Marker::Cross => {
+                        let _ = write!(
+                            out,
+                            r#"<path d="M{:.2} {:.2}L{:.2} {:.2}M{:.2} {:.2}L{:.2} {:.2}" fill="none" stroke-width="2" stroke-linecap="round""#,
+                            x - r,
+                            y - r,
+                            x + r,
+                            y + r,
+                            x - r,
+                            y + r,
+                            x + r,
+                            y - r
+                        );
+                        paint_attr(&mut out, "stroke", *fill);
+                    }
+                }
                 out.push_str("/>");
             }
             Prim::Text { path, color, .. } => {

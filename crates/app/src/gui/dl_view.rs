@@ -41,7 +41,7 @@
 use crate::document::OrbitCamera;
 use blossom::glam::{DVec2, DVec3};
 use blossom_render::camera::Camera;
-use blossom_render::display_list::{Color, DisplayList, View};
+use blossom_render::display_list::{Color, DisplayList, Marker, View};
 use blossom_render::frame::{BuildFlags, Frame, Prim, RenderOptions, ViewMapper};
 use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
 
@@ -494,14 +494,33 @@ pub fn paint_frame(painter: &egui::Painter, frame: &Frame, offset: egui::Vec2) {
                 radius,
                 fill,
                 outline,
+                marker,
             } => {
                 let c = to_pos(*centre, offset);
-                painter.circle(
-                    c,
-                    *radius,
-                    color32(*fill),
-                    Stroke::new(1.0, color32(*outline)),
-                );
+                let r = *radius;
+                match marker {
+                    Marker::Disc => {
+                        painter.circle(c, r, color32(*fill), Stroke::new(1.0, color32(*outline)));
+                    }
+                    Marker::Square => {
+                        let rect = egui::Rect::from_center_size(c, egui::vec2(2.0 * r, 2.0 * r));
+                        painter.rect(
+                            rect,
+                            0.0,
+                            color32(*fill),
+                            Stroke::new(1.0, color32(*outline)),
+                            egui::StrokeKind::Middle,
+                        );
+                    }
+                    Marker::Ring => {
+                        painter.circle(c, r, color32(*outline), Stroke::new(2.0, color32(*fill)));
+                    }
+                    Marker::Cross => {
+                        let s = Stroke::new(2.0, color32(*fill));
+                        painter.line_segment([c + egui::vec2(-r, -r), c + egui::vec2(r, r)], s);
+                        painter.line_segment([c + egui::vec2(-r, r), c + egui::vec2(r, -r)], s);
+                    }
+                }
             }
             Prim::Text {
                 color,

@@ -386,6 +386,7 @@ mod tests {
                     pos,
                     radius: r,
                     color: c,
+                    ..
                 } if *r == radius && *c == color => Some(*pos),
                 _ => None,
             })

@@ -17,7 +17,8 @@
 //! * with `clough_tocher`: the C¹ (cubic) or C² (sextic) interpolant on every split triangle,
 //!   its split edges, the error against the test function (a label), and for the triangle in
 //!   `split` the subtriangle nets and the ordinates of the construction steps up to `step`
-//!   (Fig. 9: •, ■, o, x; Fig. 11: six steps), coloured by step ([`STEP_COLORS`]);
+//!   coloured by step ([`STEP_COLORS`]) and, for Fig. 9, drawn with Farin's symbols •, ■, ○,
+//!   × ([`Marker`]; Fig. 11's six steps by colour alone);
 //! * each curve in the plane and, piece by piece between the triangle edges it crosses, its
 //!   exact image on the patches (`compose_triangle`, degree n·N; Lasser 1991, Remark 1). The
 //!   crossings are the roots in [0, 1] of the signed distances of the curve from the edge
@@ -37,7 +38,7 @@ use blossom::triangle::mesh;
 use blossom::triangle::scattered::Source;
 use blossom::triangle::{Bary, TrianglePatch, index_of, multi_indices};
 use blossom_render::display_list::{
-    Color, DisplayList, Item, LabelPlacement, Shading, segments_for_degree,
+    Color, DisplayList, Item, LabelPlacement, Marker, Shading, segments_for_degree,
 };
 
 /// Subdivisions per edge of a patch's surface mesh.
@@ -700,9 +701,9 @@ fn split_construction(
                     .collect(),
                 vec![
                     "• vertex data (V1)",
-                    "squares: edge data (E1)",
-                    "o C¹ inside",
-                    "x centroid",
+                    "square: edge data (E1)",
+                    "ring: C¹ inside",
+                    "× centroid",
                 ],
             ),
             Err(_) => return,
@@ -737,9 +738,19 @@ fn split_construction(
             net_lines(list, &pos, deg, Color::rgb(120, 100, 80), NET_WIDTH);
         }
     }
+    // Fig. 9's symbols •, ■, ○, × for the four C¹ steps; Fig. 11's are lost with the
+    // figure, so its six steps are told apart by colour alone.
+    let marker = |s: usize| match (scheme, s) {
+        (CtScheme::C1, 1) => Marker::Square,
+        (CtScheme::C1, 2) => Marker::Ring,
+        (CtScheme::C1, 3) => Marker::Cross,
+        _ => Marker::Disc,
+    };
     for (s, p, z) in &ords {
         if *s < shown {
-            list.point(p.extend(*z), 4.0, STEP_COLORS[*s % STEP_COLORS.len()]);
+            let m = marker(*s);
+            let radius = if m == Marker::Disc { 4.0 } else { 4.5 };
+            list.marker(p.extend(*z), radius, STEP_COLORS[*s % STEP_COLORS.len()], m);
         }
     }
     // A legend below the triangle's lowest corner, in the plane.
