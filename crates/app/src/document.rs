@@ -107,6 +107,9 @@ pub struct Document {
     /// files: older documents without it read as empty.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub caption: String,
+    /// Help ▸ About this scene: where the scene comes from and what to try in it. Optional.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub about: Option<About>,
     /// Outer maps: TP surfaces (Bézier or B-spline) and Bézier triangles.
     #[serde(default)]
     pub surfaces: Vec<Surface>,
@@ -122,6 +125,18 @@ pub struct Document {
     /// View settings.
     #[serde(default)]
     pub view: ViewSettings,
+}
+
+/// What Help ▸ About this scene says besides the caption (docs/FORMATS.md §5.1).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct About {
+    /// The paper and the theorem, figure or example the scene reproduces.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub source: String,
+    /// Things to try in the editor, one sentence each.
+    #[serde(default, rename = "try", skip_serializing_if = "Vec::is_empty")]
+    pub try_this: Vec<String>,
 }
 
 /// An outer map: a two-parameter `tensor`/`bspline` net or a `triangle`.
@@ -322,6 +337,7 @@ impl Default for Document {
             version: DOCUMENT_VERSION,
             title: String::new(),
             caption: String::new(),
+            about: None,
             surfaces: Vec::new(),
             curves: Vec::new(),
             volumes: Vec::new(),

@@ -215,3 +215,52 @@ fn built_in_files_serve_the_examples_menu_and_the_lessons() {
     assert_eq!(h.state().lesson_step(), Some(0));
     assert!(h.state().doc.title.contains("Morgan"));
 }
+
+/// Help ▸ About this scene says where the scene comes from, what it shows and what to try,
+/// and starts the lessons built on it; a new, empty scene has nothing to say, so the entry is
+/// disabled. Every example scene describes itself (a source and something to try).
+#[test]
+fn about_this_scene_names_its_source_and_starts_its_lesson() {
+    for (name, path) in blossom_app::gui::examples() {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let doc = blossom_app::document::Document::from_json(&text).unwrap();
+        let about = doc
+            .about
+            .unwrap_or_else(|| panic!("{name} has no \"about\""));
+        assert!(
+            about.source.contains("19"),
+            "{name}: source {:?}",
+            about.source
+        );
+        assert!(!about.try_this.is_empty(), "{name}: nothing to try");
+    }
+    let mut h = harness();
+    let about = h
+        .state()
+        .doc
+        .about
+        .clone()
+        .expect("the default scene describes itself");
+    h.get_by_label("Help").click();
+    h.run();
+    h.get_by_label("About this scene").click();
+    h.run();
+    assert!(h.state().show_scene_about);
+    h.get_by_label(&about.source);
+    h.get_by_label(&format!("• {}", about.try_this[0]));
+    h.get_by_label_contains("maps to the exact Bézier curve");
+    // The lesson on Theorem 1 uses this scene: one click starts it.
+    h.get_by_label("A curve on a surface is a Bézier curve")
+        .click();
+    h.run();
+    assert!(!h.state().show_scene_about);
+    assert!(h.state().learn.open);
+    assert_eq!(h.state().lesson_step(), Some(0));
+    // File ▸ New: no caption, no description.
+    h.get_by_label("Leave lesson").click();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::N);
+    h.run();
+    assert!(h.state().doc.about.is_none() && h.state().doc.caption.is_empty());
+    assert!(!h.state().scene_has_about());
+}

@@ -103,6 +103,22 @@ impl EditorApp {
         }
     }
 
+    /// The shipped lessons whose scene has the title `title` (the lessons built on a scene).
+    pub(super) fn lessons_on_scene(&mut self, title: &str) -> Vec<Lesson> {
+        if title.is_empty() {
+            return Vec::new();
+        }
+        self.load_lessons();
+        self.learn
+            .lessons
+            .iter()
+            .flatten()
+            .filter_map(|(_, l)| l.as_ref().ok())
+            .filter(|l| l.scene.title == title)
+            .cloned()
+            .collect()
+    }
+
     fn load_lessons(&mut self) {
         if self.learn.lessons.is_some() {
             return;

@@ -95,8 +95,10 @@ impl EditorApp {
         let mut doc = Document::default_scene();
         doc.curves.clear();
         doc.title = "untitled".into();
-        // The default scene's caption describes its curve, which a new scene does not have.
+        // The default scene's caption and description are about its curve, which a new scene
+        // does not have.
         doc.caption = String::new();
+        doc.about = None;
         self.set_document(doc, None);
         self.new_curve_pending = true;
         self.info("new scene: click in the domain to place the first curve's points");
@@ -351,6 +353,17 @@ impl EditorApp {
                 if ui.button("Shortcuts").clicked() {
                     self.show_shortcuts = true;
                 }
+                if ui
+                    .add_enabled(
+                        self.scene_has_about(),
+                        egui::Button::new("About this scene"),
+                    )
+                    .on_hover_text("Where this scene comes from, what it shows, what to try")
+                    .on_disabled_hover_text("This scene has no caption or description")
+                    .clicked()
+                {
+                    self.show_scene_about = true;
+                }
                 if ui.button("About Blossom").clicked() {
                     self.show_about = true;
                 }
@@ -546,6 +559,7 @@ impl EditorApp {
                     }
                 });
             });
+        self.scene_about_window(ctx);
         egui::Window::new("About Blossom")
             .open(&mut self.show_about)
             .collapsible(false)

@@ -9,6 +9,7 @@
 //! [`EditorApp::show`] draws one frame into any [`egui::Ui`]; the eframe window and the
 //! egui_kittest tests (no GPU) both call it.
 
+mod about;
 mod compute;
 pub mod dl_view;
 mod domain;
@@ -267,6 +268,8 @@ pub struct EditorApp {
     pub show_shortcuts: bool,
     /// Show the About window.
     pub show_about: bool,
+    /// Show Help ▸ About this scene.
+    pub show_scene_about: bool,
     /// Show the status message whole in a window (selectable, copyable).
     pub show_message: bool,
     /// Teaching view state.
@@ -330,6 +333,7 @@ impl EditorApp {
             view_rect: None,
             show_shortcuts: false,
             show_about: false,
+            show_scene_about: false,
             show_message: false,
             teaching: None,
             view3d: view3d::ViewState::default(),
