@@ -528,9 +528,9 @@ fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
         .items
         .iter()
         .filter_map(|i| match i {
-            Item::Point { pos, radius, color } if *radius == 5.5 && *color == Color::ROSE => {
-                Some(*pos)
-            }
+            Item::Point {
+                pos, radius, color, ..
+            } if *radius == 5.5 && *color == Color::ROSE => Some(*pos),
             _ => None,
         })
         .collect();
@@ -755,4 +755,103 @@ fn planar_surface_gets_a_2d_view_with_draggable_points() {
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run();
     assert_eq!(h.state().doc, original);
+}
+
+/// The domain view pans and zooms like the 2D view: the wheel (here a pinch) zooms about the
+/// pointer's view, a click lands where the zoomed picture shows the parameter point, a drag
+/// on empty space pans without editing anything, and *Fit* shows the whole square again.
+#[test]
+fn domain_view_pans_and_zooms_and_clicks_follow() {
+    let mut h = harness();
+    let rect = h.state().domain_rect.unwrap();
+    let whole = h.state().domain_map().unwrap();
+    assert_eq!(whole.square, DomainMap::fit(rect).square);
+    h.hover_at(rect.center());
+    h.run();
+    h.event(eframe::egui::Event::Zoom(2.0));
+    h.run();
+    let zoomed = h.state().domain_map().unwrap();
+    let ratio = zoomed.square.width() / whole.square.width();
+    assert!((ratio - 2.0).abs() < 1e-3, "zoom ×{ratio}");
+    // A click at the zoomed picture of (0.55, 0.45) adds the point (0.55, 0.45).
+    let n = h.state().doc.curve_net(0).unwrap().points.len();
+    let want = DVec2::new(0.55, 0.45);
+    click(&mut h, zoomed.to_screen(want));
+    let net = h.state().doc.curve_net(0).unwrap();
+    assert_eq!(net.points.len(), n + 1);
+    let tol = 1.5 / zoomed.square.width() as f64;
+    assert!(
+        net.points.iter().any(|p| (*p - want).length() < tol),
+        "{:?}",
+        net.points
+    );
+    // A drag that starts away from every control point pans the view.
+    let far = |q: Pos2| {
+        net.points
+            .iter()
+            .all(|p| zoomed.to_screen(*p).distance(q) > 40.0)
+    };
+    let from = (0..20)
+        .flat_map(|i| (0..20).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            rect.min
+                + eframe::egui::vec2(rect.width(), rect.height())
+                    * eframe::egui::vec2(0.2 + 0.03 * i as f32, 0.2 + 0.03 * j as f32)
+        })
+        .find(|q| far(*q))
+        .expect("a place without control points");
+    let doc = h.state().doc.clone();
+    drag(&mut h, from, from + eframe::egui::vec2(60.0, 0.0));
+    let panned = h.state().domain_map().unwrap();
+    let dx = panned.square.center().x - zoomed.square.center().x;
+    assert!((40.0..=61.0).contains(&dx), "panned by {dx} px");
+    assert_eq!(h.state().doc, doc, "panning edits nothing");
+    h.get_by_label("Fit").click();
+    h.run();
+    assert_eq!(h.state().domain_map().unwrap().square, whole.square);
+}
+
+/// While a control point of a planar surface is dragged past the edge of the 2D view, the
+/// view keeps its rectangle (no rescaling under the pointer); after the drop it frames the
+/// new geometry.
+#[test]
+fn the_2d_view_keeps_its_bounds_during_a_drag() {
+    use blossom_render::{View, frame::ViewMapper};
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/lasser-fig1.json");
+    let mut h = harness();
+    assert!(h.state_mut().open_path(path));
+    h.run();
+    let view = h.state().planar_view().expect("a 2D view");
+    let net = h.state().doc.surface_net(0).unwrap();
+    let rect = h.state().view_rect.unwrap();
+    let mapper = ViewMapper::new(
+        &view,
+        DVec2::ZERO,
+        DVec2::new(rect.width() as f64, rect.height() as f64),
+    );
+    let (q, _) = mapper.map(net.points[0]).unwrap();
+    let from = rect.min + eframe::egui::vec2(q.x as f32, q.y as f32);
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for k in 1..=6 {
+        h.hover_at(from + eframe::egui::vec2(-25.0, 20.0) * k as f32);
+        h.run();
+        assert_eq!(h.state().planar_view(), Some(view.clone()), "step {k}");
+    }
+    h.drop_at(from + eframe::egui::vec2(-150.0, 120.0));
+    h.run();
+    let moved = h.state().doc.surface_net(0).unwrap().points[0];
+    assert!((moved - net.points[0]).length() > 0.05, "the point moved");
+    let (View::Plane { min: a, .. }, Some(View::Plane { min: b, .. })) =
+        (&view, h.state().planar_view())
+    else {
+        panic!("a 2D view")
+    };
+    assert!(
+        b.x < a.x && b.y < a.y,
+        "after the drop the view frames the moved point"
+    );
 }

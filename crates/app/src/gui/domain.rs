@@ -1,21 +1,24 @@
 //! The domain view: the parameter square [0,1]² of the surface, where the user draws domain
 //! curves K(t) (Lasser's inner maps). Click adds a control point to the active curve (its degree
 //! follows the number of points), Shift+click inserts one into the nearest polygon leg, drag
-//! moves one (one undo step per drag), Delete removes the selected one.
+//! moves one (one undo step per drag), Delete removes the selected one. A drag on empty space
+//! (or with the right or middle button) pans and the wheel zooms, as in the 2D view; *Fit*
+//! shows the whole square again.
 //!
 //! The view is drawn from a display list ([`EditorApp::domain_list`]) through the
-//! [`super::dl_view`] widget (a fixed 2D plane view, [`DOMAIN_MARGIN`] pixels inside the
-//! rectangle, so that it maps the square exactly as [`DomainMap::fit`]); File ▸ Export renders
-//! the same list with tiny-skia or as SVG. The teaching view's Fig. 2a overlay is
+//! [`super::dl_view`] widget (a 2D plane view, [`DOMAIN_MARGIN`] pixels inside the rectangle,
+//! panned and zoomed by a [`PlaneNav`], so that it maps the square exactly as
+//! [`DomainMap::fit_nav`]); File ▸ Export renders the same list, the whole square, with
+//! tiny-skia or as SVG. The teaching view's Fig. 2a overlay is
 //! [`crate::picture::teaching::domain_items`], the one `blossom render` draws.
 
-use super::dl_view::{DlView, from_color32};
+use super::dl_view::{DlView, Navigation, PlaneNav, from_color32};
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, DomainCurve, Rgb, curve_object};
 use blossom::curve::{BezierCurve, RationalCurve};
 use blossom::glam::DVec2;
 use blossom::spline::BSplineCurve;
-use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement};
+use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement, View};
 use eframe::egui::{self, Color32, Pos2, Rect};
 
 /// Pixels between the domain view's rectangle and its square (on the smaller side).
@@ -35,6 +38,8 @@ pub const PALETTE: [Rgb; 6] = [
 #[derive(Debug, Default)]
 pub struct DomainState {
     dragging: Option<(usize, usize)>,
+    /// Pan and zoom of the view.
+    pub nav: PlaneNav,
 }
 
 /// Maps the unit square to a square screen rectangle (v upwards).
@@ -50,6 +55,17 @@ impl DomainMap {
         let side = (rect.width().min(rect.height()) - 2.0 * DOMAIN_MARGIN).max(10.0);
         DomainMap {
             square: Rect::from_center_size(rect.center(), egui::vec2(side, side)),
+        }
+    }
+
+    /// [`Self::fit`] after the pan and zoom `nav` of the domain view: the visible centre
+    /// (½, ½) + `nav.pan` is drawn at the centre of `rect`, at `nav.zoom` times the scale.
+    pub fn fit_nav(rect: Rect, nav: &PlaneNav) -> Self {
+        let base = Self::fit(rect).square;
+        let side = base.width() * nav.zoom as f32;
+        let centre = base.center() + egui::vec2(-(nav.pan.x as f32), nav.pan.y as f32) * side;
+        DomainMap {
+            square: Rect::from_center_size(centre, egui::vec2(side, side)),
         }
     }
 
@@ -184,14 +200,21 @@ impl EditorApp {
         }
     }
 
+    /// Where the domain view drew the parameter square in the last frame (with its pan and
+    /// zoom).
+    pub fn domain_map(&self) -> Option<DomainMap> {
+        self.domain_rect
+            .map(|r| DomainMap::fit_nav(r, &self.domain.nav))
+    }
+
     pub(super) fn domain_view(&mut self, ui: &mut egui::Ui, rect: Rect) {
-        let it = DlView::new("domain")
+        let mut it = DlView::new("domain")
             .label("Domain")
             .margin(DOMAIN_MARGIN)
             .interact(ui, rect);
         let resp = it.response.clone();
         self.domain_rect = Some(rect);
-        let map = DomainMap::fit(rect);
+        let map = DomainMap::fit_nav(rect, &self.domain.nav);
         let nets: Vec<Option<CurveNet>> = (0..self.doc.curves.len())
             .map(|i| self.doc.curve_net(i))
             .collect();
@@ -230,6 +253,18 @@ impl EditorApp {
         if resp.drag_stopped() && self.domain.dragging.take().is_some() {
             self.history.commit(&self.doc);
         }
+        // Pan (a drag on empty space, or with the right or middle button) and zoom (wheel).
+        let square = View::Plane {
+            min: DVec2::ZERO,
+            max: DVec2::ONE,
+        };
+        let grabbed = self.domain.dragging.is_some();
+        it.navigate(
+            ui,
+            &mut Navigation::Plane(&mut self.domain.nav),
+            &square,
+            !grabbed,
+        );
         if resp.clicked()
             && let Some(pos) = resp.interact_pointer_pos()
         {
@@ -251,14 +286,30 @@ impl EditorApp {
         let mut list = self.domain_list(&visuals);
         list.title = None;
         list.caption = None;
+        it.set_view(self.domain.nav.apply(&square));
         it.paint(ui, &list);
+        if self.domain.nav != PlaneNav::default() {
+            let bar = Rect::from_min_size(
+                rect.left_bottom() + egui::vec2(8.0, -30.0),
+                egui::vec2(rect.width() - 16.0, 24.0),
+            );
+            ui.scope_builder(egui::UiBuilder::new().max_rect(bar), |ui| {
+                if ui
+                    .small_button("Fit")
+                    .on_hover_text("show the whole parameter square")
+                    .clicked()
+                {
+                    self.domain.nav = PlaneNav::default();
+                }
+            });
+        }
         ui.painter_at(rect).text(
             rect.left_top() + egui::vec2(8.0, 6.0),
             egui::Align2::LEFT_TOP,
             if self.new_curve_pending {
                 "Domain — click to start a new curve"
             } else {
-                "Domain — click: add point · Shift+click: insert · drag: move · Del: delete"
+                "Domain — click: add · Shift+click: insert · drag: move or pan · wheel: zoom · Del: delete"
             },
             egui::FontId::proportional(12.0),
             visuals.text_color(),

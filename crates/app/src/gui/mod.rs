@@ -395,6 +395,7 @@ impl EditorApp {
         };
         self.new_curve_pending = false;
         self.teaching = None;
+        self.domain.nav = dl_view::PlaneNav::default();
     }
 
     /// Opens a scene file (asking first about unsaved changes); errors go to the status bar

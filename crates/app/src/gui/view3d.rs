@@ -28,6 +28,9 @@ pub struct ViewState {
     dragging: Option<Handle>,
     /// Pan and zoom of the 2D view of a planar surface.
     plane_nav: PlaneNav,
+    /// The 2D view's rectangle when the drag of a control point began: kept until it ends,
+    /// so that a point dragged past the edge does not rescale the view under the pointer.
+    plane_frozen: Option<View>,
 }
 
 /// A draggable 3-D control point.
@@ -100,8 +103,18 @@ impl EditorApp {
 
     /// The 2D view of the composition workspace when every surface maps into R² (control
     /// points with two coordinates, Lasser's "2D solid"): the rectangle around the surfaces
-    /// and their control points with a 6 % margin, before pan and zoom. `None` for a 3-D scene.
+    /// and their control points with a 6 % margin, before pan and zoom (while a control point
+    /// is dragged, the rectangle of the drag's start). `None` for a 3-D scene.
     pub fn planar_view(&self) -> Option<View> {
+        let fresh = self.planar_bounds()?;
+        Some(match (&self.view3d.plane_frozen, self.view3d.dragging) {
+            (Some(v), Some(_)) => v.clone(),
+            _ => fresh,
+        })
+    }
+
+    /// [`Self::planar_view`] from the current geometry.
+    fn planar_bounds(&self) -> Option<View> {
         if self.doc.view.workspace != Workspace::Composition || self.doc.surfaces.is_empty() {
             return None;
         }
@@ -347,6 +360,7 @@ impl EditorApp {
         {
             let pts: Vec<DVec3> = handles.iter().map(|h| h.1).collect();
             let best = before.pick(&pts, pos, 10.0).map(|k| handles[k].0);
+            self.view3d.plane_frozen = plane.clone();
             self.view3d.dragging = best;
             if let Some(h) = best {
                 self.history.begin(&self.doc);
@@ -380,6 +394,7 @@ impl EditorApp {
             }
         }
         if resp.drag_stopped() && self.view3d.dragging.take().is_some() {
+            self.view3d.plane_frozen = None;
             self.history.commit(&self.doc);
         }
         if self.view3d.dragging.is_some() {
