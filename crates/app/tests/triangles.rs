@@ -561,3 +561,58 @@ fn example_scenes_save_and_load_back() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// A drag that starts on a drawn ordinate moves that ordinate, never the camera: on an
+/// 8-vertex mesh with quartic C² patches (many ordinates, close together on screen), every
+/// sampled ordinate that is drawn in front grabs.
+#[test]
+fn drags_that_start_on_an_ordinate_grab_it() {
+    let mut h = with_example("Cubic C¹ patches");
+    let n0 = h.state().tri().unwrap().points.len();
+    for p in [
+        DVec2::new(0.35, 0.62),
+        DVec2::new(0.62, 0.3),
+        DVec2::new(0.5, 0.45),
+    ] {
+        if h.state().tri().unwrap().points.len() < 8 {
+            assert!(h.state_mut().tri_add_vertex(p), "{:?}", h.state().message);
+        }
+    }
+    assert!(h.state().tri().unwrap().points.len() >= n0.min(8));
+    assert!(h.state_mut().tri_set_degree(4));
+    assert!(h.state_mut().tri_set_smoothness(2));
+    h.run();
+    wait_for_dimension(&mut h);
+    let ords = h.state().triangles.drawn.ordinates.clone();
+    assert!(ords.len() > 60, "{} ordinates", ords.len());
+    let mut missed = Vec::new();
+    let mut tried = 0;
+    for o in ords.iter().step_by(ords.len() / 12) {
+        let before = h.state().doc.clone();
+        let proj = h.state().triangles.view_projector.unwrap();
+        let Some((from, _)) = proj.project(o.pos) else {
+            continue;
+        };
+        // Only ordinates that are the nearest drawn one at their own position (others lie
+        // behind or on top of them).
+        let pts: Vec<_> = ords.iter().map(|x| x.pos).collect();
+        let Some(k) = proj.pick(&pts, from, 10.0) else {
+            continue;
+        };
+        if ords[k].global != o.global {
+            continue;
+        }
+        tried += 1;
+        drag(&mut h, from, from + eframe::egui::vec2(0.0, -25.0));
+        let app = h.state();
+        if app.doc.view.camera != before.view.camera || app.doc == before {
+            missed.push((o.triangle, o.local, from));
+        }
+        h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+        h.run();
+        h.state_mut().doc.view.camera = before.view.camera;
+        h.run();
+    }
+    assert!(tried >= 6, "only {tried} ordinates could be tried");
+    assert!(missed.is_empty(), "drags that orbited instead: {missed:?}");
+}
