@@ -555,3 +555,27 @@ fn the_side_panel_keeps_its_width_across_workspaces() {
         "the inspector widened from {before} to {after} after a visit to Triangles"
     );
 }
+
+/// Opening a scene and looking at it changes nothing: after a few frames of every example
+/// the document is still unmodified (no "•" in the title, no question when closing).
+#[test]
+fn looking_at_an_example_leaves_it_unmodified() {
+    let mut h = harness();
+    let mut changed = Vec::new();
+    for (name, path) in examples() {
+        assert!(h.state_mut().open_path(path), "{name}");
+        for _ in 0..6 {
+            h.run();
+        }
+        if h.state().dirty() {
+            changed.push(name);
+            // Mark it saved, so that the next example opens without the unsaved-work question.
+            let doc = h.state().doc.clone();
+            h.state_mut().set_document(doc, None);
+        }
+    }
+    assert!(
+        changed.is_empty(),
+        "opened and modified by looking: {changed:?}"
+    );
+}

@@ -568,7 +568,8 @@ impl EditorApp {
         });
         if next_ct.split.is_some() {
             let count = next_ct.step_count();
-            let mut step = next_ct.step.unwrap_or(count).min(count);
+            let shown = next_ct.step.unwrap_or(count).min(count);
+            let mut step = shown;
             ui.horizontal(|ui| {
                 if ui.small_button("prev").clicked() && step > 1 {
                     step -= 1;
@@ -578,7 +579,11 @@ impl EditorApp {
                     step += 1;
                 }
             });
-            next_ct.step = Some(step);
+            // No step given means all of them: showing the slider at the last step is not an
+            // edit (the document stays unmodified until the user moves it).
+            if step != shown || next_ct.step.is_some() {
+                next_ct.step = Some(step);
+            }
         }
         if next_ct.step.is_some_and(|s| s > next_ct.step_count()) {
             next_ct.step = Some(next_ct.step_count());
