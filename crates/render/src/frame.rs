@@ -492,9 +492,13 @@ impl Frame {
                     placement,
                 } => {
                     if let Some((c, _)) = mapper.map(*pos) {
-                        let (x, y) = (
+                        let (x, y) = keep_inside(
+                            t,
+                            *size,
                             c.x as f32 + placement.offset.0,
                             c.y as f32 + placement.offset.1,
+                            placement.align,
+                            (opts.width as f32, opts.height as f32),
                         );
                         labels.push(text_prim(t, *size, x, y, placement.align, *color));
                     }
@@ -528,10 +532,85 @@ impl Frame {
     }
 }
 
+/// The anchor (`x`, baseline `y`) of a label moved just enough that the whole text lies
+/// inside the image of size `(w, h)` with a 2-pixel border: a label at the edge of a view (a
+/// legend, a control point's name) is shifted in, never cut off. A label wider than the
+/// image keeps its left end inside.
+fn keep_inside(t: &str, size: f32, x: f32, y: f32, align: f32, (w, h): (f32, f32)) -> (f32, f32) {
+    const BORDER: f32 = 2.0;
+    let width = text::measure(t, size);
+    let left = x - align * width;
+    let dx = if left + width > w - BORDER {
+        (w - BORDER - (left + width)).max(BORDER - left)
+    } else if left < BORDER {
+        BORDER - left
+    } else {
+        0.0
+    };
+    let top = y - text::ascent(size);
+    let dy = if y > h - BORDER {
+        h - BORDER - y
+    } else if top < BORDER {
+        BORDER - top
+    } else {
+        0.0
+    };
+    (x + dx, y + dy)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::camera::Camera;
+
+    /// Labels are shifted into the image, never cut off; a label inside stays where it is.
+    #[test]
+    fn labels_stay_inside_the_image() {
+        let mut list = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        for p in [
+            DVec2::new(1.0, 0.5),
+            DVec2::new(0.0, 1.0),
+            DVec2::new(0.5, 0.0),
+            DVec2::new(0.5, 0.5),
+        ] {
+            list.label(p, "a long label b₂₂");
+        }
+        let opts = RenderOptions {
+            titles: false,
+            ..RenderOptions::new(200, 200)
+        };
+        let f = Frame::build(&list, &opts);
+        let texts: Vec<(DVec2, f32, String)> = f
+            .prims
+            .iter()
+            .filter_map(|p| match p {
+                Prim::Text {
+                    anchor, size, text, ..
+                } => Some((*anchor, *size, text.clone())),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(texts.len(), 4);
+        for (a, size, t) in &texts {
+            let w = text::measure(t, *size) as f64;
+            assert!(
+                a.x >= 2.0 - 1e-3 && a.x + w <= 198.0 + 1e-3,
+                "{a} width {w}"
+            );
+            assert!(
+                a.y <= 198.0 + 1e-3 && a.y - text::ascent(*size) as f64 >= 2.0 - 1e-3,
+                "{a}"
+            );
+        }
+        // The one in the middle is where the placement puts it: 6 px right of and 6 px above
+        // the centre of the 200 × 200 image.
+        let mid = texts[3].0;
+        let centre = f.mapper.map(DVec3::new(0.5, 0.5, 0.0)).unwrap().0;
+        assert!(
+            (mid - (centre + DVec2::new(6.0, -6.0))).length() < 1e-3,
+            "{mid} vs {centre}"
+        );
+    }
 
     #[test]
     fn plane_view_keeps_aspect_and_centres() {

@@ -539,13 +539,21 @@ pub fn paint_frame(painter: &egui::Painter, frame: &Frame, offset: egui::Vec2) {
                 };
                 // The anchor's y is the baseline: place the bottom of the text a little below.
                 let pos = to_pos(*anchor, offset) + egui::vec2(0.0, 0.25 * size);
-                painter.text(
-                    pos,
-                    egui::Align2([a, egui::Align::Max]),
-                    text,
+                let galley = painter.layout_no_wrap(
+                    text.clone(),
                     egui::FontId::proportional(size * 1.1),
                     color32(*color),
                 );
+                let rect = egui::Align2([a, egui::Align::Max]).anchor_size(pos, galley.size());
+                // egui's text metrics differ a little from the frame's: keep the text inside
+                // the view here too (the frame already moved the anchor inside).
+                let clip = painter.clip_rect().shrink(2.0);
+                let dx = if rect.right() > clip.right() {
+                    (clip.right() - rect.right()).max(clip.left() - rect.left())
+                } else {
+                    (clip.left() - rect.left()).max(0.0)
+                };
+                painter.galley(rect.min + egui::vec2(dx, 0.0), galley, color32(*color));
             }
         }
     }
