@@ -414,11 +414,11 @@ impl EditorApp {
             rect.left_top() + egui::vec2(8.0, 6.0),
             egui::Align2::LEFT_TOP,
             if ffd {
-                "Free-form deformation — drag lattice points; drag: orbit · right-drag: pan · wheel: zoom"
+                "FFD — drag lattice points · drag: orbit · right-drag: pan · wheel: zoom"
             } else if plane.is_some() {
-                "Surface in R² (2-D view) — drag control points; drag: pan · wheel: zoom"
+                "Surface in R² (2-D view) — drag points · drag: pan · wheel: zoom"
             } else {
-                "Surface — drag control points (Shift: depth); drag: orbit · right-drag: pan · wheel: zoom"
+                "Surface — drag points (Shift: depth) · drag: orbit · right-drag: pan · wheel: zoom"
             },
             egui::FontId::proportional(12.0),
             visuals.text_color(),
