@@ -69,7 +69,7 @@ fn example_button_adds_cubic_c1_patches_that_pass_the_checker() {
     assert_eq!((t.degree, t.smoothness), (Some(3), 1));
     assert!(min_order(app).unwrap() >= 1);
     // The dimension panel shows the exact dimension.
-    h.get_by_label_contains("dim S_3^1 = ");
+    h.get_by_label_contains("dim S₃¹ = ");
 }
 
 #[test]
@@ -103,7 +103,7 @@ fn changing_r_projects_onto_the_new_space() {
     let t = h.state().tri().unwrap().clone();
     assert_eq!(t.smoothness, 2);
     assert!(min_order(h.state()).unwrap() >= 2, "projected onto C²");
-    h.get_by_label_contains("dim S_3^2 = ");
+    h.get_by_label_contains("dim S₃² = ");
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run();
     assert_eq!(h.state().tri().unwrap().smoothness, 1);
@@ -190,12 +190,12 @@ fn select_a_triangle_split_it_and_step_through_fig9() {
 #[test]
 fn morgan_scott_dimension_panel_shows_the_disagreement() {
     let h = with_example("Morgan–Scott");
-    h.get_by_label_contains("dim S_2^1 = 7");
+    h.get_by_label_contains("dim S₂¹ = 7");
     // Theorem 11 and the lower bound both say 6.
     h.get_by_label_contains("Schumaker's lower bound: 6 ≠ 7");
     h.get_by_label_contains("(theorem 11): 6 ≠ 7");
     let h = with_example("Quadrilateral + diagonals");
-    h.get_by_label_contains("dim S_2^1 = 8");
+    h.get_by_label_contains("dim S₂¹ = 8");
     h.get_by_label_contains("excluded by Theorem 11");
 }
 
@@ -204,7 +204,7 @@ fn the_dimension_arrives_from_the_worker_and_a_large_space_says_how_it_is_proven
     // Morgan–Scott: after the worker finished, the panel shows the exact result, current
     // (not greyed) and without the "computing" line.
     let mut h = with_example("Morgan–Scott");
-    h.get_by_label_contains("dim S_2^1 = 7");
+    h.get_by_label_contains("dim S₂¹ = 7");
     assert!(
         h.query_by_label_contains("computing the exact dimension")
             .is_none()
@@ -250,7 +250,7 @@ fn the_dimension_arrives_from_the_worker_and_a_large_space_says_how_it_is_proven
     h.state_mut().set_document(doc, None);
     h.state_mut().doc.view.workspace = Workspace::Triangles;
     wait_for_dimension(&mut h);
-    h.get_by_label_contains(&format!("dim S_8^0 = {want} "));
+    h.get_by_label_contains(&format!("dim S₈⁰ = {want} "));
     h.get_by_label_contains("proof: ");
 }
 

@@ -39,6 +39,22 @@ pub enum PathCmd {
     Close,
 }
 
+/// The decimal digits of `digits` as Unicode subscripts (for `sub`) or superscripts, the
+/// only sub- and superscript glyphs the shipped font has (`S₃¹`, `b₁₀₁`); other characters
+/// are kept as they are.
+pub fn script(digits: &str, sub: bool) -> String {
+    const SUB: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    digits
+        .chars()
+        .map(|c| match c.to_digit(10) {
+            Some(d) if sub => SUB[d as usize],
+            Some(d) => SUP[d as usize],
+            None => c,
+        })
+        .collect()
+}
+
 /// The advance width of `text` at height `size` px (ascent − descent = `size`), kerning
 /// included.
 pub fn measure(text: &str, size: f32) -> f32 {

@@ -442,14 +442,9 @@ pub fn flatten(spans: &[(String, Script)]) -> String {
 /// `s` in Unicode sub- or superscript digits (the glyphs the editor's and the pictures'
 /// fonts have), or `None` when it holds anything else.
 pub fn script(s: &str, sub: bool) -> Option<String> {
-    const SUB: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
-    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
     s.chars()
-        .map(|c| {
-            let d = c.to_digit(10)? as usize;
-            Some(if sub { SUB[d] } else { SUP[d] })
-        })
-        .collect()
+        .all(|c| c.is_ascii_digit())
+        .then(|| blossom_render::text::script(s, sub))
 }
 
 /// The lesson files of a folder, in the order of their names (`01-…`, `02-…`: the order of

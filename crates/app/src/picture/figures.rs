@@ -111,19 +111,7 @@ pub fn level_color(r: usize, n: usize) -> Color {
     }
 }
 
-/// `digits` written with Unicode subscripts (for `sub`) or superscripts.
-pub fn script(digits: &str, sub: bool) -> String {
-    const SUB: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
-    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-    digits
-        .chars()
-        .map(|c| match c.to_digit(10) {
-            Some(d) if sub => SUB[d as usize],
-            Some(d) => SUP[d as usize],
-            None => c,
-        })
-        .collect()
-}
+pub use blossom_render::text::script;
 
 /// The label of b_i^r (univariate) or b_{ijk}^r (`idx` = "ijk"), e.g. `b₁²`, `b¹₁₀₁`.
 pub fn ordinate_label(idx: &str, r: usize) -> String {

@@ -1084,7 +1084,9 @@ impl EditorApp {
         handles::draw_handles(&mut list, &self.triangles.handles);
         it.paint(ui, &list);
         let painter = ui.painter_at(rect);
-        let mut line = "Patches — drag an ordinate (the others follow in C^r); drag: orbit · right-drag: pan · wheel: zoom".to_string();
+        let mut line =
+            "Patches — drag an ordinate (the others follow in C^r) · drag: orbit · wheel: zoom"
+                .to_string();
         if let Some(e) = self.triangles.drawn.ct_error {
             line = format!("Clough–Tocher: max |CT − f| = {e:.2e} on the sample grid");
         }

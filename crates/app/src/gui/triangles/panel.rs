@@ -11,6 +11,7 @@ use crate::gui::EditorApp;
 use blossom::glam::DVec2;
 use blossom::triangle::dimension::DimensionReport;
 use blossom::triangle::scattered::Source;
+use blossom_render::text::script;
 use eframe::egui;
 
 /// Test functions offered for Clough–Tocher and scattered data: (name, `source` JSON).
@@ -722,9 +723,9 @@ fn dimension_rows(ui: &mut egui::Ui, rep: &DimensionReport) {
     let d = rep.dimension() as i64;
     let red = egui::Color32::from_rgb(220, 60, 60);
     ui.label(format!(
-        "dim S_{}^{} = {d} (rank: {} ordinates, {} conditions, rank {})",
-        rep.degree,
-        rep.smoothness,
+        "dim S{}{} = {d} (rank: {} ordinates, {} conditions, rank {})",
+        script(&rep.degree.to_string(), true),
+        script(&rep.smoothness.to_string(), false),
         rep.analysis.ordinates,
         rep.analysis.conditions,
         rep.analysis.rank
