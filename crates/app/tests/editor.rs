@@ -507,7 +507,7 @@ fn bezier_surface_point_is_edited_exactly_in_the_inspector() {
 fn teaching_overlay_draws_lassers_combination_at_the_composed_point() {
     use blossom_render::{Color, Item};
     let mut h = harness();
-    h.get_by_label("Teaching view (Lasser Figs. 2c-2f)").click();
+    h.get_by_label("Teaching view (Lasser Figs. 2c–2f)").click();
     h.run();
     let tv = h
         .state_mut()

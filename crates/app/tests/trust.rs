@@ -462,7 +462,10 @@ fn triangles_status_bar_and_interface_zoom() {
         t.effective_triangles().unwrap().len()
     );
     h.get_by_label(&facts);
-    h.get_by_label_contains(&format!("degree {n}, C^{} · dimension ", t.smoothness));
+    h.get_by_label_contains(&format!(
+        "degree {n}, C{} · dimension ",
+        blossom_render::text::script(&t.smoothness.to_string(), false)
+    ));
     assert!(h.query_by_label_contains("composed degree").is_none());
     // Interface zoom.
     let z0 = h.ctx.zoom_factor();
@@ -487,7 +490,7 @@ fn teaching_view_writes_lassers_weights_as_fractions() {
     h.state_mut().open_example(ex1);
     h.run();
     if h.state().doc.view.teaching.is_none() {
-        h.get_by_label("Teaching view (Lasser Figs. 2c-2f)").click();
+        h.get_by_label("Teaching view (Lasser Figs. 2c–2f)").click();
         h.run();
     }
     let tv = h

@@ -499,7 +499,7 @@ impl EditorApp {
 
     fn teaching_inspector(&mut self, ui: &mut egui::Ui) {
         let mut on = self.doc.view.teaching.is_some();
-        ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c-2f)")
+        ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c–2f)")
             .on_hover_text(
                 "Lasser's construction step by step: the auxiliary nets of each stage (Figs. \
                  2c–2e), and each composed control point B_R as a combination of them (Fig. 2f)",

@@ -402,7 +402,10 @@ impl EditorApp {
                 },
                 _ => "dimension: computing…".to_string(),
             };
-            out.push(format!("degree {n}, C^{r} · {dim}"));
+            out.push(format!(
+                "degree {n}, C{} · {dim}",
+                blossom_render::text::script(&r.to_string(), false)
+            ));
         }
         if let Some(e) = self.triangles.drawn.ct_error {
             out.push(format!("Clough–Tocher max |CT − f| = {e:.2e}"));
