@@ -409,10 +409,18 @@ impl EditorApp {
         if let Some(tr) = self.tri_mut() {
             let d = &mut tr.display;
             ui.horizontal_wrapped(|ui| {
-                ui.checkbox(&mut d.net, "net");
-                ui.checkbox(&mut d.surface, "surface");
-                ui.checkbox(&mut d.free, "free/determined");
-                ui.checkbox(&mut d.badges, "badges");
+                ui.checkbox(&mut d.net, "net")
+                    .on_hover_text("the Bézier nets of the patches and their ordinates");
+                ui.checkbox(&mut d.surface, "surface")
+                    .on_hover_text("the patches as shaded surfaces");
+                ui.checkbox(&mut d.free, "free/determined").on_hover_text(
+                    "colour the ordinates of a minimal determining set (free, blue) apart from \
+                     those the C^r conditions fix (grey); exact rank",
+                );
+                ui.checkbox(&mut d.badges, "badges").on_hover_text(
+                    "the continuity C^k that each interior edge actually reaches (green: at \
+                     least r, red: less), checked on the patches",
+                );
             });
             ui.horizontal(|ui| {
                 ui.selectable_value(&mut d.shading, SurfaceShading::Lambert, "Shaded");
