@@ -712,13 +712,7 @@ impl SplineSpace {
         for e in self.mesh.edges() {
             let Some(right) = e.right else { continue };
             let left = e.left;
-            let third = |t: usize| {
-                self.mesh.triangles()[t]
-                    .iter()
-                    .copied()
-                    .find(|&v| v != e.a && v != e.b)
-                    .unwrap_or(0)
-            };
+            let third = |t: usize| e.opposite(&self.mesh.triangles()[t]);
             let (pa, pb, pc, pd) = (&pts[e.a], &pts[e.b], &pts[third(left)], &pts[third(right)]);
             let q = [
                 area2(pa, pb, pc),
@@ -862,13 +856,7 @@ impl SplineSpace {
         for e in self.mesh.edges() {
             let Some(right) = e.right else { continue };
             let left = e.left;
-            let third = |t: usize| {
-                self.mesh.triangles()[t]
-                    .iter()
-                    .copied()
-                    .find(|&v| v != e.a && v != e.b)
-                    .unwrap_or(0)
-            };
+            let third = |t: usize| e.opposite(&self.mesh.triangles()[t]);
             let (c, d) = (third(left), third(right));
             let (pa, pb, pc, pd) = (coord(e.a), coord(e.b), coord(c), coord(d));
             let area = area2(&pa, &pb, &pc);

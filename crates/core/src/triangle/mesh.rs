@@ -39,6 +39,15 @@ pub struct MeshEdge {
 }
 
 impl MeshEdge {
+    /// The vertex of `triangle` (one of the edge's triangles) that is not on the edge.
+    pub fn opposite(&self, triangle: &[usize; 3]) -> usize {
+        triangle
+            .iter()
+            .copied()
+            .find(|&v| v != self.a && v != self.b)
+            .unwrap_or(0)
+    }
+
     /// Whether two triangles share this edge.
     pub fn is_interior(&self) -> bool {
         self.right.is_some()

@@ -472,17 +472,13 @@ fn ring_neighbours(adjacency: &[Vec<usize>], v: usize, want: usize) -> Vec<usize
     out
 }
 
-/// Local estimate of the jet of order `order` (1 ≤ order ≤ 6) at every point: the weighted
-/// least-squares polynomial of degree `order` through the point's own value, fitted to the
-/// values of its nearest rings of neighbours (at least twice as many as unknowns; weights
-/// 1/|h|² in units of the nearest distance). Exact for data from a polynomial of degree ≤
-/// `order` whenever the fit is unique. `adjacency[v]` lists the neighbours of point v.
-pub fn local_jets(
+/// The input checks of [`local_jets`] and [`local_jets_up_to`].
+fn check_jet_inputs(
     points: &[DVec2],
     values: &[f64],
     adjacency: &[Vec<usize>],
     order: usize,
-) -> Result<Vec<Jet>> {
+) -> Result<()> {
     check_points_values(points, values)?;
     if !(1..=6).contains(&order) {
         return Err(Error::Invalid(format!(
@@ -496,6 +492,21 @@ pub fn local_jets(
             adjacency.len(),
         ));
     }
+    Ok(())
+}
+
+/// Local estimate of the jet of order `order` (1 ≤ order ≤ 6) at every point: the weighted
+/// least-squares polynomial of degree `order` through the point's own value, fitted to the
+/// values of its nearest rings of neighbours (at least twice as many as unknowns; weights
+/// 1/|h|² in units of the nearest distance). Exact for data from a polynomial of degree ≤
+/// `order` whenever the fit is unique. `adjacency[v]` lists the neighbours of point v.
+pub fn local_jets(
+    points: &[DVec2],
+    values: &[f64],
+    adjacency: &[Vec<usize>],
+    order: usize,
+) -> Result<Vec<Jet>> {
+    check_jet_inputs(points, values, adjacency, order)?;
     (0..points.len())
         .map(|v| local_jet(points, values, adjacency, v, order))
         .collect()
@@ -512,19 +523,7 @@ pub fn local_jets_up_to(
     adjacency: &[Vec<usize>],
     order: usize,
 ) -> Result<(Vec<Jet>, Vec<usize>)> {
-    check_points_values(points, values)?;
-    if !(1..=6).contains(&order) {
-        return Err(Error::Invalid(format!(
-            "local jet order {order} (use 1 to 6)"
-        )));
-    }
-    if adjacency.len() != points.len() {
-        return Err(Error::count(
-            "adjacency lists (one per point)",
-            points.len(),
-            adjacency.len(),
-        ));
-    }
+    check_jet_inputs(points, values, adjacency, order)?;
     let mut jets = Vec::with_capacity(points.len());
     let mut orders = Vec::with_capacity(points.len());
     for v in 0..points.len() {
