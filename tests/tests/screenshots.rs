@@ -8,11 +8,16 @@
 //!   ([`blossom_render::snapshot`]), must equal `tests/snapshots/lists/<name>.txt` exactly; a
 //!   mismatch prints a line diff and writes `<name>.new.txt`.
 //!
+//! * **The editor's views**: each scene in the workspace it opens in, as the window shows it
+//!   ([`blossom_app::picture::editor`]), must match `tests/snapshots/editor-<name>-<view>.png`.
+//!
 //! `UPDATE_SNAPSHOTS=1 cargo test -p blossom-tests --test screenshots` rewrites both (look at
 //! every changed picture and diff before committing it).
 
 use blossom::curve::{BezierCurve, de_casteljau};
 use blossom::glam::{DVec2, DVec3};
+use blossom_app::document::Workspace;
+use blossom_app::picture::editor::{Theme, WorkspaceView, opened};
 use blossom_app::picture::scene::{Scene, SceneOptions};
 use blossom_render::{
     Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, check_snapshot,
@@ -184,6 +189,54 @@ fn example_scenes_match_their_goldens() {
         let text = snapshots().join("lists").join(format!("{name}.txt"));
         if let Err(e) = check_snapshot(&list, &text) {
             failures.push(e.to_string());
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The editor's views of every example scene in the workspace it opens in — the 3-D view and
+/// the domain view (the triangulation's plane in the triangles workspace; the FFD workspace
+/// has only its 3-D view) — rendered by tiny-skia at the golden size, must match
+/// `tests/snapshots/editor-<name>-3d.png` and `editor-<name>-domain.png`. These are the lists
+/// the window paints (the editor-equals-render test of the app checks that for every
+/// workspace), so the goldens guard the picture users see.
+#[test]
+fn editor_views_match_their_goldens() {
+    let mut failures = Vec::new();
+    for (name, text) in asset_scenes() {
+        let doc = match blossom_app::document::Document::from_json(&text) {
+            Ok(d) => d,
+            Err(e) => {
+                failures.push(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        let ws = doc.view.workspace;
+        let views: &[(WorkspaceView, &str)] = match ws {
+            Workspace::Ffd => &[(WorkspaceView::View3d, "3d")],
+            _ => &[
+                (WorkspaceView::View3d, "3d"),
+                (WorkspaceView::Domain, "domain"),
+            ],
+        };
+        for &(which, view) in views {
+            let list = match opened(&doc, ws, which, Theme::LIGHT) {
+                Ok(l) => l,
+                // A scene the editor shows by its own picture (Farin's Figs. 1, 3–5) has no
+                // domain view.
+                Err(e) if which == WorkspaceView::Domain && e.0.contains("no domain view") => {
+                    continue;
+                }
+                Err(e) => {
+                    failures.push(format!("{name} {view}: {e}"));
+                    continue;
+                }
+            };
+            let image = render(&list, &RenderOptions::new(SIZE.0, SIZE.1)).unwrap();
+            let golden = snapshots().join(format!("editor-{name}-{view}.png"));
+            if let Err(e) = check_golden(&image, &golden, Tolerance::default()) {
+                failures.push(e.to_string());
+            }
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

@@ -125,6 +125,11 @@ pub struct Document {
     /// View settings.
     #[serde(default)]
     pub view: ViewSettings,
+    /// How `blossom render` pictures the scene (docs/FORMATS.md §5.5: view, zoom, shading,
+    /// teaching, a construction figure). The editor keeps it as read and saves it back, so
+    /// that opening and saving a scene never loses its picture.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub render: Option<serde_json::Value>,
 }
 
 /// What Help ▸ About this scene says besides the caption (docs/FORMATS.md §5.1).
@@ -338,6 +343,7 @@ impl Default for Document {
             title: String::new(),
             caption: String::new(),
             about: None,
+            render: None,
             surfaces: Vec::new(),
             curves: Vec::new(),
             volumes: Vec::new(),
@@ -1066,6 +1072,24 @@ mod tests {
         assert_eq!((s.degree.0 + s.degree.1) * c.degree(), 18);
         let again = Document::from_json(&doc.to_json()).unwrap();
         assert_eq!(again, doc);
+    }
+
+    /// A scene's picture options survive the editor: read, saved, read again, equal; the
+    /// figure of Farin's Fig. 1 is still there after a save.
+    #[test]
+    fn the_render_object_is_saved_back() {
+        let text = r#"{"version": 1, "title": "t",
+            "render": {"figure": {"type": "de_casteljau", "ordinates": ["1/10", "9/10"], "t": "1/2"},
+                       "zoom": 1.5}}"#;
+        let doc = Document::from_json(text).unwrap();
+        let saved = doc.to_json();
+        let back: serde_json::Value = serde_json::from_str(&saved).unwrap();
+        assert_eq!(back["render"]["figure"]["ordinates"][0], "1/10");
+        assert_eq!(back["render"]["zoom"], 1.5);
+        assert_eq!(Document::from_json(&saved).unwrap(), doc);
+        // A document without one writes none.
+        let plain = Document::from_json(DEFAULT_SCENE).unwrap();
+        assert!(!plain.to_json().contains("\"render\""));
     }
 
     #[test]

@@ -1,7 +1,10 @@
 //! `blossom render SCENE -o OUT.png [--size WxH]` (docs/FORMATS.md §6.7): a headless picture of a
 //! saved scene, drawn by the tiny-skia back end of [`blossom_render`] — the same bytes every
-//! run on the same machine. An output name ending in `.svg` writes the SVG export instead.
-//! Prints `{"output": ..., "format": "png"|"svg", "width": w, "height": h, "items": n}`.
+//! run on the same machine. An output name ending in `.svg` writes the SVG export instead, one
+//! ending in `.txt` the display-list snapshot ([`blossom_render::snapshot`]: stable text, for
+//! regression tests that compare exactly). `--workspace W` draws what the editor shows in
+//! workspace W ([`crate::picture::editor::opened`]) instead of the scene picture.
+//! Prints `{"output": ..., "format": "png"|"svg"|"text", "width": w, "height": h, "items": n}`.
 //!
 //! `--animate WHAT` writes an animation for slides instead (docs/FORMATS.md §6.9): `teaching`
 //! steps through Lasser's construction (Figs. 2b–2f: every stage, then every composed point
@@ -11,8 +14,10 @@
 //! animated PNG, `.gif` an animated GIF, `.svg` numbered SVG frames `OUT-01.svg`, ….
 
 use super::CliError;
+use crate::document::Workspace;
 use crate::picture::animation;
 pub use crate::picture::animation::Animation;
+use crate::picture::editor::{self, Theme, WorkspaceView};
 use crate::picture::scene::{Scene, SceneOptions, SceneView};
 use blossom_render::{DisplayList, RenderOptions, render, to_svg};
 use serde_json::{Value, json};
@@ -32,6 +37,10 @@ pub struct RenderArgs {
     /// Which picture: `auto` (surface with its domain), `surface`, or `domain`.
     #[arg(long, default_value = "auto", value_parser = parse_view)]
     pub view: SceneView,
+    /// Draw what the editor shows in this workspace (`composition`, `ffd` or `triangles`)
+    /// after opening the scene: its 3-D view, or with `--view domain` its domain view.
+    #[arg(long, value_name = "W", value_parser = parse_workspace)]
+    pub workspace: Option<Workspace>,
     /// Leave out the title and caption.
     #[arg(long)]
     pub no_titles: bool,
@@ -79,18 +88,47 @@ fn parse_view(s: &str) -> Result<SceneView, String> {
     }
 }
 
+fn parse_workspace(s: &str) -> Result<Workspace, String> {
+    match s {
+        "composition" => Ok(Workspace::Composition),
+        "ffd" => Ok(Workspace::Ffd),
+        "triangles" => Ok(Workspace::Triangles),
+        _ => Err(format!(
+            "workspace \"{s}\": use composition, ffd or triangles"
+        )),
+    }
+}
+
+/// The display list `args` ask for: the scene's picture, or with `--workspace` the editor's.
+fn display_list(text: &str, args: &RenderArgs) -> Result<DisplayList, CliError> {
+    let scene = Scene::from_json(text).map_err(|e| CliError::Render(e.0))?;
+    let mut list = match args.workspace {
+        Some(w) => {
+            let which = match args.view {
+                SceneView::Domain => WorkspaceView::Domain,
+                SceneView::Auto | SceneView::Surface => WorkspaceView::View3d,
+            };
+            editor::opened(&scene.document, w, which, Theme::LIGHT)
+        }
+        None => scene.display_list(&SceneOptions {
+            view: args.view,
+            ..Default::default()
+        }),
+    }
+    .map_err(|e| CliError::Render(e.0))?;
+    if args.no_titles {
+        list.title = None;
+        list.caption = None;
+    }
+    Ok(list)
+}
+
 /// Renders the scene `text` as `args` say and writes the output file.
 pub fn run(text: &str, args: &RenderArgs) -> Result<Value, CliError> {
     if let Some(a) = args.animate {
         return animate(text, a, args);
     }
-    let scene = Scene::from_json(text).map_err(|e| CliError::Render(e.0))?;
-    let list = scene
-        .display_list(&SceneOptions {
-            view: args.view,
-            ..Default::default()
-        })
-        .map_err(|e| CliError::Render(e.0))?;
+    let list = display_list(text, args)?;
     let opts = RenderOptions {
         width: args.size.0,
         height: args.size.1,
@@ -98,10 +136,11 @@ pub fn run(text: &str, args: &RenderArgs) -> Result<Value, CliError> {
     };
     let out = &args.output;
     let name = out.display().to_string();
-    let is_svg = out
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    let bytes = if is_svg {
+    let ext = |x: &str| out.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
+    let (is_svg, is_text) = (ext("svg"), ext("txt"));
+    let bytes = if is_text {
+        blossom_render::snapshot::to_text(&list).into_bytes()
+    } else if is_svg {
         to_svg(&list, &opts).into_bytes()
     } else {
         let image = render(&list, &opts).map_err(|e| CliError::Render(e.to_string()))?;
@@ -113,7 +152,7 @@ pub fn run(text: &str, args: &RenderArgs) -> Result<Value, CliError> {
         .map_err(|e| CliError::Render(format!("cannot write {name}: {e}")))?;
     Ok(json!({
         "output": name,
-        "format": if is_svg { "svg" } else { "png" },
+        "format": if is_text { "text" } else if is_svg { "svg" } else { "png" },
         "width": opts.width,
         "height": opts.height,
         "items": list.items.len(),
@@ -195,6 +234,7 @@ mod tests {
                 size: (120, 80),
                 view: SceneView::Auto,
                 no_titles: false,
+                workspace: None,
                 animate: None,
                 frames: 24,
                 delay: 800,
@@ -211,6 +251,7 @@ mod tests {
             size: (10, 10),
             view: SceneView::Auto,
             no_titles: false,
+            workspace: None,
             animate: None,
             frames: 24,
             delay: 800,
@@ -233,6 +274,7 @@ mod tests {
             size: (160, 120),
             view: SceneView::Auto,
             no_titles: false,
+            workspace: None,
             animate: Some(what),
             frames: 5,
             delay: 500,

@@ -1,5 +1,5 @@
 //! The compositions of a document's domain curves with its surfaces, measured: one home
-//! for the editor (`gui::compute`, which caches them) and the headless renderer
+//! for the editor (`picture::derived`, which caches them) and the headless renderer
 //! (`picture::scene`).
 //!
 //! * a Bézier domain curve on a Bézier surface: Lasser 1991, Theorem 1/3

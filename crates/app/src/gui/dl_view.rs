@@ -40,24 +40,19 @@
 
 use crate::document::OrbitCamera;
 use blossom::glam::{DVec2, DVec3};
-use blossom_render::camera::Camera;
 use blossom_render::display_list::{Color, DisplayList, Marker, View};
 use blossom_render::frame::{BuildFlags, Frame, Prim, RenderOptions, ViewMapper};
 use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
 
-/// Vertical field of view of the editor's 3D views, degrees.
-pub const FOV_DEG: f64 = 35.0;
+pub use crate::picture::editor::{FOV_DEG, orbit_camera};
 
-/// The render camera of an orbit camera (eye on the sphere of radius `distance` around
-/// `target` at azimuth `yaw` and elevation `pitch`, z up, [`FOV_DEG`]).
-pub fn orbit_camera(cam: &OrbitCamera) -> Camera {
-    Camera::orbit(
-        DVec3::from_array(cam.target),
-        cam.distance.max(1e-3),
-        cam.yaw.to_degrees(),
-        cam.pitch.to_degrees(),
-        FOV_DEG,
-    )
+/// The picture colours of egui's `visuals` (background, text, separators).
+pub fn theme_of(visuals: &egui::Visuals) -> crate::picture::editor::Theme {
+    crate::picture::editor::Theme {
+        background: from_color32(visuals.extreme_bg_color),
+        text: from_color32(visuals.text_color()),
+        grid: from_color32(visuals.widgets.noninteractive.bg_stroke.color),
+    }
 }
 
 /// Pan and zoom of a 2D list: the visible rectangle is the list's [`View::Plane`] moved by

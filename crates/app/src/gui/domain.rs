@@ -5,34 +5,26 @@
 //! (or with the right or middle button) pans and the wheel zooms, as in the 2D view; *Fit*
 //! shows the whole square again.
 //!
-//! The view is drawn from a display list ([`EditorApp::domain_list`]) through the
+//! The view is drawn from the display list [`crate::picture::editor::domain`] (with the
+//! selected point ringed on top, the interaction overlay) through the
 //! [`super::dl_view`] widget (a 2D plane view, [`DOMAIN_MARGIN`] pixels inside the rectangle,
 //! panned and zoomed by a [`PlaneNav`], so that it maps the square exactly as
-//! [`DomainMap::fit_nav`]); File ▸ Export renders the same list, the whole square, with
-//! tiny-skia or as SVG. The teaching view's Fig. 2a overlay is
+//! [`DomainMap::fit_nav`]); File ▸ Export renders the same list (the square with a margin for
+//! its labels, or the panned and zoomed view) with tiny-skia or as SVG. The teaching view's Fig. 2a overlay is
 //! [`crate::picture::teaching::domain_items`], the one `blossom render` draws.
 
 use super::dl_view::{DlView, Navigation, PlaneNav, from_color32};
 use super::{EditorApp, Selection};
-use crate::document::{CurveNet, DomainCurve, Rgb, curve_object};
-use blossom::curve::{BezierCurve, RationalCurve};
+use crate::document::{CurveNet, DomainCurve, curve_object};
+use crate::picture::editor;
 use blossom::glam::DVec2;
-use blossom::spline::BSplineCurve;
-use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement, View};
-use eframe::egui::{self, Color32, Pos2, Rect};
+use blossom_render::display_list::{Color, DisplayList, View};
+use eframe::egui::{self, Pos2, Rect};
 
 /// Pixels between the domain view's rectangle and its square (on the smaller side).
 pub const DOMAIN_MARGIN: f32 = 30.0;
 
-/// Palette for new curves.
-pub const PALETTE: [Rgb; 6] = [
-    [230, 90, 120],
-    [80, 190, 120],
-    [240, 170, 60],
-    [150, 110, 230],
-    [60, 180, 220],
-    [220, 120, 60],
-];
+pub use crate::picture::editor::PALETTE;
 
 /// Interaction state of the domain view.
 #[derive(Debug, Default)]
@@ -85,40 +77,6 @@ impl DomainMap {
             ((q.x - r.left()) / r.width()) as f64,
             ((r.bottom() - q.y) / r.height()) as f64,
         )
-    }
-}
-
-/// Colour of curve `i`.
-pub fn curve_color(c: &DomainCurve, i: usize) -> Color32 {
-    let [r, g, b] = c.color.unwrap_or(PALETTE[i % PALETTE.len()]);
-    Color32::from_rgb(r, g, b)
-}
-
-/// Points along a (rational) Bézier domain curve, evaluated by de Casteljau (this is the
-/// inner map K(t) itself, not a composition).
-pub fn curve_polyline(net: &CurveNet, samples: usize) -> Vec<DVec2> {
-    if net.points.is_empty() {
-        return Vec::new();
-    }
-    let ts = (0..=samples).map(|k| k as f64 / samples as f64);
-    if let Some((p, knots)) = &net.spline {
-        let curve = match &net.weights {
-            Some(w) => BSplineCurve::rational(*p, knots.clone(), &net.points, w)
-                .map(|c| ts.map(|t| c.eval_projected(t)).collect()),
-            None => BSplineCurve::new(*p, knots.clone(), net.points.clone())
-                .map(|c| ts.map(|t| c.eval(t)).collect()),
-        };
-        return curve.unwrap_or_else(|_| net.points.clone());
-    }
-    match &net.weights {
-        Some(w) => match RationalCurve::new(net.points.clone(), w.clone()) {
-            Ok(c) => ts.map(|t| c.eval(t)).collect(),
-            Err(_) => net.points.clone(),
-        },
-        None => {
-            let c = BezierCurve::from_points_unchecked(net.points.clone());
-            ts.map(|t| c.eval(t)).collect()
-        }
     }
 }
 
@@ -286,6 +244,8 @@ impl EditorApp {
         let mut list = self.domain_list(&visuals);
         list.title = None;
         list.caption = None;
+        self.record_painted("domain", &list);
+        self.domain_overlay(&mut list, from_color32(visuals.text_color()));
         it.set_view(self.domain.nav.apply(&square));
         it.paint(ui, &list);
         if self.domain.nav != PlaneNav::default() {
@@ -316,114 +276,23 @@ impl EditorApp {
         );
     }
 
-    /// The display list of the domain view as it is now (theme colours of `visuals`): the
-    /// parameter square [0,1]² with its grid (or a B-spline surface's knot lines, Lasser §V),
-    /// the teaching view's parameter lines (Fig. 2a), every domain curve in its colour with
-    /// its control polygon, points (the selected one ringed, the active curve's larger) and
-    /// the breakpoints of its composition with their continuity C^e. What the window draws
-    /// and what File ▸ Export renders for the domain.
+    /// The display list of the domain view as it is now ([`editor::domain`] with this
+    /// editor's view state, colours of `visuals`): what the window draws under the
+    /// interaction overlay and what File ▸ Export renders for the domain.
     pub fn domain_list(&self, visuals: &egui::Visuals) -> DisplayList {
-        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
-        l.background = from_color32(visuals.extreme_bg_color);
-        let text = from_color32(visuals.text_color());
-        let grid = from_color32(visuals.widgets.noninteractive.bg_stroke.color);
-        let label = |l: &mut DisplayList, pos: DVec2, s: String, color, offset, align| {
-            l.push(Item::Label {
-                pos: pos.extend(0.0),
-                text: s,
-                size: 12.0,
-                color,
-                placement: LabelPlacement { offset, align },
-            });
-        };
-        let line = |l: &mut DisplayList, a: DVec2, b: DVec2, w: f32, c: Color| {
-            l.polyline(&[a, b], w, c);
-        };
-        // A B-spline surface shows its knot grid (the cells where it is one polynomial
-        // piece, Lasser §V); a Bézier surface a plain 10×10 grid.
-        let spline = (0..self.doc.surfaces.len()).find_map(|i| self.doc.spline_surface(i));
-        if let Some(sp) = &spline {
-            let (ku, kv) = sp.knot_lines();
-            let c = text.with_alpha(150);
-            for u in ku.iter().filter(|u| (0.0..=1.0).contains(*u)) {
-                line(&mut l, DVec2::new(*u, 0.0), DVec2::new(*u, 1.0), 1.2, c);
-            }
-            for v in kv.iter().filter(|v| (0.0..=1.0).contains(*v)) {
-                line(&mut l, DVec2::new(0.0, *v), DVec2::new(1.0, *v), 1.2, c);
-            }
-        }
-        if self.doc.view.show_grid && spline.is_none() {
-            for k in 1..10 {
-                let t = k as f64 / 10.0;
-                let w = if k == 5 { 1.0 } else { 0.5 };
-                line(&mut l, DVec2::new(t, 0.0), DVec2::new(t, 1.0), w, grid);
-                line(&mut l, DVec2::new(0.0, t), DVec2::new(1.0, t), w, grid);
-            }
-        }
-        let square = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y, DVec2::ZERO];
-        l.polyline(&square, 1.5, text);
-        label(&mut l, DVec2::ZERO, "0".into(), text, (0.0, 16.0), 0.0);
-        label(&mut l, DVec2::X, "u = 1".into(), text, (0.0, 16.0), 1.0);
-        label(&mut l, DVec2::Y, "v = 1".into(), text, (0.0, -4.0), 0.0);
-        let nets: Vec<Option<CurveNet>> = (0..self.doc.curves.len())
-            .map(|i| self.doc.curve_net(i))
-            .collect();
-        // Teaching view (Lasser Fig. 2a): the parameter lines through the active curve's
-        // control points and their intersections, the arguments of the blossom values.
-        if self.doc.view.teaching.is_some()
-            && let Some(Some(n)) = self.active_curve.and_then(|i| nets.get(i))
+        editor::domain(&self.doc, &self.derived, &self.editor_view(visuals))
+    }
+
+    /// The interaction overlay of the domain view: the selected control point ringed.
+    fn domain_overlay(&self, l: &mut DisplayList, text: Color) {
+        if let Some(Selection::CurvePoint { curve, point }) = self.selection
+            && let Some(n) = self.doc.curve_net(curve)
+            && let Some(&p) = n.points.get(point)
+            && let Some(c) = self.doc.curves.get(curve)
         {
-            crate::picture::teaching::domain_items(
-                &mut l,
-                &n.points,
-                DVec2::ZERO,
-                DVec2::ONE,
-                self.doc.view.show_labels,
-            );
+            let r = editor::domain_point_radius(self.active_curve == Some(curve));
+            l.point(p, r + 3.0, text);
+            l.point(p, r, editor::curve_color(c, curve));
         }
-        crate::picture::marks::items(&mut l, &self.doc.view.marks, true);
-        for (i, n) in nets.iter().enumerate() {
-            let Some(n) = n else { continue };
-            let col = from_color32(curve_color(&self.doc.curves[i], i));
-            let active = self.active_curve == Some(i);
-            if self.doc.view.show_nets {
-                l.polyline(&n.points, 1.0, col.with_alpha(150));
-            }
-            l.polyline(&curve_polyline(n, 160), if active { 3.0 } else { 2.0 }, col);
-            if let Some(Ok(k)) = self.derived.curves.get(i) {
-                for b in &k.breakpoints {
-                    l.point(b.param, 3.5, text);
-                    if self.doc.view.show_labels || active {
-                        label(
-                            &mut l,
-                            b.param,
-                            format!("C{}", b.continuity),
-                            text,
-                            (5.0, 16.0),
-                            0.0,
-                        );
-                    }
-                }
-            }
-            for (k, &p) in n.points.iter().enumerate() {
-                let selected = self.selection == Some(Selection::CurvePoint { curve: i, point: k });
-                let r = if active { 5.5 } else { 4.0 };
-                if selected {
-                    l.point(p, r + 3.0, text);
-                }
-                l.point(p, r, col);
-                if self.doc.view.show_labels {
-                    let w = n
-                        .weights
-                        .as_ref()
-                        .map(|w| format!(" w={:.3}", w[k]))
-                        .unwrap_or_default();
-                    label(&mut l, p, format!("k{k}{w}"), text, (7.0, -7.0), 0.0);
-                }
-            }
-        }
-        l.title = (!self.doc.title.is_empty()).then(|| self.doc.title.clone());
-        l.caption = (!self.doc.caption.is_empty()).then(|| self.doc.caption.clone());
-        l
     }
 }

@@ -310,7 +310,7 @@ impl EditorApp {
             let list = self.tri_view3d_list(&egui::Visuals::light());
             return (list, export_size(self.triangles.view_rect, (1280, 800)));
         }
-        self.derived.update(&self.doc);
+        self.update_derived();
         let list = self.view3d_list(&egui::Visuals::light());
         (list, export_size(self.view_rect, (1280, 800)))
     }
@@ -325,7 +325,7 @@ impl EditorApp {
             let list = self.tri_plane_export_list(&egui::Visuals::light());
             return (list, export_size(self.triangles.plane_rect, (800, 800)));
         }
-        self.derived.update(&self.doc);
+        self.update_derived();
         let list = self.domain_list(&egui::Visuals::light());
         (list, export_size(self.domain_rect, (800, 800)))
     }

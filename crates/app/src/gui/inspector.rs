@@ -6,11 +6,8 @@
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
-use crate::picture::teaching::{self, TeachingPicture};
-use blossom::compose::{InnerMap, Teaching};
-use blossom::glam::DVec3;
+use crate::picture::teaching::TeachingPicture;
 use blossom::tensor::TensorMap;
-use blossom_render::display_list::DisplayList;
 use eframe::egui;
 
 /// Cached data of the teaching view (its settings live in the document's view settings).
@@ -21,8 +18,6 @@ pub struct TeachingState {
     /// What the overlay draws besides the auxiliary points (Fig. 2d nets, Fig. 2f
     /// combination, de Casteljau at t).
     pub picture: TeachingPicture,
-    key: Option<(crate::document::SurfaceNet, CurveNet)>,
-    data: Option<Result<Teaching<DVec3>, String>>,
 }
 
 impl Default for TeachingState {
@@ -33,8 +28,6 @@ impl Default for TeachingState {
                 de_casteljau: true,
                 ..TeachingPicture::default()
             },
-            key: None,
-            data: None,
         }
     }
 }
@@ -189,7 +182,7 @@ impl EditorApp {
         let Some(net) = self.doc.surface_net(0) else {
             return;
         };
-        let Ok(map) = super::compute::surface_map(&net) else {
+        let Ok(map) = crate::picture::derived::surface_map(&net) else {
             return;
         };
         let elevated = match &map {
@@ -509,27 +502,18 @@ impl EditorApp {
             self.teaching = None;
             return;
         }
-        let key = self.active_curve.and_then(|i| {
-            Some((
-                self.doc.surface_net(self.doc.curves.get(i)?.surface)?,
-                self.doc.curve_net(i)?,
-            ))
-        });
+        if self.doc.view.teaching.is_none() {
+            self.doc.view.teaching = Some(TeachingView::default());
+        }
+        // The construction is a derived result, computed with the others.
+        self.derived.update_teaching(&self.doc, self.active_curve);
         let view = self
             .doc
             .view
             .teaching
             .get_or_insert_with(TeachingView::default);
         let st = self.teaching.get_or_insert_with(TeachingState::default);
-        if st.key != key || st.data.is_none() {
-            st.data = key.as_ref().map(|(s, c)| {
-                let outer = super::compute::surface_map(s)?;
-                let inner: InnerMap = super::compute::curve_inner(c)?;
-                blossom::compose::teaching(&outer, &inner).map_err(|e| e.to_string())
-            });
-            st.key = key;
-        }
-        match &st.data {
+        match &self.derived.teaching {
             None => {
                 ui.label("select a domain curve");
             }
@@ -597,27 +581,6 @@ impl EditorApp {
                 }
             }
         }
-    }
-
-    /// The teaching overlay of the 3-D view: [`teaching::world_items`] (the one home of
-    /// Lasser's Figs. 2b–2f as display-list items, also drawn by `blossom render`) for the
-    /// active curve, with what the inspector's checkboxes chose.
-    pub(super) fn teaching_items(&self, l: &mut DisplayList) {
-        let (Some(st), Some(view)) = (&self.teaching, &self.doc.view.teaching) else {
-            return;
-        };
-        let (Some(Ok(t)), Some((surface, _))) = (&st.data, &st.key) else {
-            return;
-        };
-        teaching::world_items(
-            l,
-            t,
-            view,
-            &st.picture,
-            &surface.points,
-            surface.degree,
-            self.doc.view.show_labels,
-        );
     }
 }
 

@@ -99,6 +99,7 @@ impl EditorApp {
         // does not have.
         doc.caption = String::new();
         doc.about = None;
+        doc.render = None;
         self.set_document(doc, None);
         self.new_curve_pending = true;
         self.info("new scene: click in the domain to place the first curve's points");

@@ -10,7 +10,6 @@
 //! egui_kittest tests (no GPU) both call it.
 
 mod about;
-mod compute;
 pub mod dl_view;
 mod domain;
 mod files;
@@ -24,7 +23,7 @@ mod view3d;
 #[cfg(target_arch = "wasm32")]
 mod web;
 
-pub use compute::{ComposedCurve, Derived};
+pub use crate::picture::derived::{ComposedCurve, Derived};
 pub use dl_view::{
     DlInteraction, DlResponse, DlView, Navigation, PlaneNav, ScreenProjector, orbit_camera,
 };
@@ -307,6 +306,12 @@ pub struct EditorApp {
     /// A file chosen in the browser's file picker, picked up by the next frame.
     #[cfg(target_arch = "wasm32")]
     uploaded: web::Uploaded,
+    /// Keep [`EditorApp::painted`] (tests that compare the window with `blossom render`).
+    pub record_painted: bool,
+    /// With [`EditorApp::record_painted`]: the picture each view painted in the last frame,
+    /// by view ("3d", "domain", "triangles-3d", "triangles-plane"), without the interaction
+    /// overlay and without title and caption.
+    pub painted: std::collections::BTreeMap<&'static str, blossom_render::DisplayList>,
 }
 
 impl EditorApp {
@@ -355,6 +360,52 @@ impl EditorApp {
             bundled: Vec::new(),
             #[cfg(target_arch = "wasm32")]
             uploaded: Default::default(),
+            record_painted: false,
+            painted: Default::default(),
+        }
+    }
+
+    /// The view state of this editor's pictures ([`crate::picture::editor::EditorView`]) in
+    /// the colours of `visuals`: the active curve, the FFD approximation switch, the teaching
+    /// picture, the 3-D view's pan and zoom of a planar surface, the domain view's pan and
+    /// zoom.
+    pub fn editor_view(&self, visuals: &egui::Visuals) -> crate::picture::editor::EditorView {
+        let domain_square = blossom_render::View::Plane {
+            min: blossom::glam::DVec2::ZERO,
+            max: blossom::glam::DVec2::ONE,
+        };
+        crate::picture::editor::EditorView {
+            theme: dl_view::theme_of(visuals),
+            active_curve: self.active_curve,
+            approx_ffd: self.show_approx_ffd,
+            teaching: self
+                .teaching
+                .as_ref()
+                .map(|t| t.picture)
+                .unwrap_or_else(|| {
+                    crate::picture::editor::EditorView::opening(
+                        &self.doc,
+                        dl_view::theme_of(visuals),
+                    )
+                    .teaching
+                }),
+            view3d: self.plane_view_3d(),
+            domain: (self.domain.nav != PlaneNav::default())
+                .then(|| self.domain.nav.apply(&domain_square)),
+        }
+    }
+
+    /// Brings the derived results up to date with the document (and the teaching view's
+    /// construction with the active curve): what the inspector, status bar and views read.
+    pub fn update_derived(&mut self) {
+        self.derived.update(&self.doc);
+        self.derived.update_teaching(&self.doc, self.active_curve);
+    }
+
+    /// Keeps `list` as what view `name` painted (with [`EditorApp::record_painted`]).
+    fn record_painted(&mut self, name: &'static str, list: &blossom_render::DisplayList) {
+        if self.record_painted {
+            self.painted.insert(name, list.clone());
         }
     }
 
@@ -612,7 +663,7 @@ impl EditorApp {
         });
         // Derived results (composed curves, tessellations) of the document as it is at the
         // start of the pass: the inspector and status bar, drawn first, show these numbers.
-        self.derived.update(&self.doc);
+        self.update_derived();
         let at_start = self.doc.clone();
         self.handle_shortcuts(&ctx);
         egui::Panel::top("menu_bar").show(ui, |ui| self.menu_bar(ui));
@@ -695,7 +746,11 @@ impl EditorApp {
         let half = (rect.width() - gap) / 2.0;
         let left = egui::Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
         let right = egui::Rect::from_min_max(egui::pos2(left.right() + gap, rect.top()), rect.max);
-        self.derived.update(&self.doc);
+        self.update_derived();
+        if self.stand_in_view(ui, rect, "3d") {
+            ui.allocate_rect(rect, egui::Sense::hover());
+            return;
+        }
         self.domain_view(ui, left);
         self.view_3d(ui, right);
         ui.allocate_rect(rect, egui::Sense::hover());
@@ -703,7 +758,7 @@ impl EditorApp {
 
     fn ffd_workspace(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
-        self.derived.update(&self.doc);
+        self.update_derived();
         self.view_3d(ui, rect);
         ui.allocate_rect(rect, egui::Sense::hover());
     }

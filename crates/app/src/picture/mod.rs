@@ -4,6 +4,11 @@
 //!
 //! * [`scene`]: a whole document ([`scene::Scene`], [`scene::display_list_from_document`]):
 //!   surfaces, composed curves (Lasser's Theorems 1–4, §V), FFD lattices, triangulations.
+//! * [`editor`]: the editor's views (composition, FFD and triangles workspaces) from the
+//!   document, its [`derived`] results and an explicit view state: what the window shows under
+//!   its interaction overlay, File ▸ Export writes and `blossom render --workspace` draws.
+//! * [`derived`]: the results the views read (composed curves, tessellations, deformed FFD
+//!   surfaces, the teaching construction), computed in one place and cached.
 //! * [`animation`]: frames of Lasser's construction, de Casteljau evaluations and lessons.
 //! * [`figures`]: construction figures of Farin's paper (de Casteljau schemes, Figs. 1, 5, 8,
 //!   10, the Theorem 11 configurations).
@@ -12,6 +17,8 @@
 //! * [`triangles`]: triangulations — Bézier patches, C^r badges, Clough–Tocher splits.
 
 pub mod animation;
+pub mod derived;
+pub mod editor;
 pub mod figures;
 pub mod marks;
 pub mod scene;

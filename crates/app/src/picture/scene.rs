@@ -103,15 +103,20 @@ impl Scene {
     /// it.
     pub fn from_json(text: &str) -> Result<Scene, SceneError> {
         let document = Document::from_json(text).map_err(|e| SceneError(e.to_string()))?;
+        Scene::of_document(document)
+    }
+
+    /// The scene of a document read already: its caption and its `"render"` object
+    /// ([`Document::render`]).
+    pub fn of_document(document: Document) -> Result<Scene, SceneError> {
         let caption = Some(document.caption.clone()).filter(|c| !c.is_empty());
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| SceneError(e.to_string()))?;
-        let options = match value.get("render") {
+        let options = match &document.render {
             None => SceneOptions::default(),
             Some(r) => render_options(r)?,
         };
-        let figure = value
-            .get("render")
+        let figure = document
+            .render
+            .as_ref()
             .and_then(|r| r.get("figure"))
             .map(super::figures::parse)
             .transpose()?;

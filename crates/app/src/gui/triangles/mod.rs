@@ -28,12 +28,12 @@ mod panel;
 mod worker;
 
 use super::EditorApp;
-use super::dl_view::{self, DlView, Navigation, PlaneNav, from_color32};
+use super::dl_view::{self, DlView, Navigation, PlaneNav};
 use crate::document::{Document, SceneTriangulation};
-use crate::picture::triangles::{DrawOptions, Drawn, TriangleModel, draw};
+use crate::picture::triangles::{Drawn, TriangleModel};
 use blossom::glam::{DVec2, DVec3};
 use blossom::triangle::dimension::{Projector, SplineSpace};
-use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement, View};
+use blossom_render::display_list::{Color, DisplayList, View};
 use eframe::egui::{self, Rect};
 
 pub use handles::{CtHandle, HandleKind};
@@ -636,8 +636,15 @@ impl EditorApp {
     pub(super) fn triangles_workspace(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
         if self.doc.triangulations.is_empty() {
+            let picture =
+                Rect::from_min_max(rect.min, egui::pos2(rect.right(), rect.bottom() - 70.0));
+            let shown = self.stand_in_view(ui, picture, "triangles-3d");
             ui.vertical_centered(|ui| {
-                ui.add_space(rect.height() * 0.4);
+                ui.add_space(if shown {
+                    rect.height() - 64.0
+                } else {
+                    rect.height() * 0.4
+                });
                 ui.label("No triangulation in this document.");
                 if ui.button("New triangulation").clicked() {
                     self.tri_new_example(Example::Cubic);
@@ -668,11 +675,7 @@ impl EditorApp {
     /// Export writes from this workspace. Records what was drawn (the ordinates that can be
     /// picked) in `self.triangles.drawn`.
     pub fn tri_view3d_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
-        let mut list = DisplayList::with_camera(dl_view::orbit_camera(&self.doc.view.camera));
-        list.background = from_color32(visuals.extreme_bg_color);
         let t = self.tri().cloned();
-        let nets = self.doc.view.show_nets;
-        let labels = self.doc.view.show_labels;
         let model = self.tri_model().cloned();
         let free = if t
             .as_ref()
@@ -685,51 +688,34 @@ impl EditorApp {
         } else {
             None
         };
-        if let Some(t) = &t {
-            self.triangles.drawn = draw(
-                &mut list,
-                t,
-                model.as_ref(),
-                &DrawOptions { nets, labels, free },
-            );
-        }
-        list.title = (!self.doc.title.is_empty()).then(|| self.doc.title.clone());
-        list.caption = (!self.doc.caption.is_empty()).then(|| self.doc.caption.clone());
+        let (list, drawn) = crate::picture::editor::triangles3d(
+            &self.doc,
+            t.as_ref(),
+            model.as_ref(),
+            free,
+            dl_view::theme_of(visuals),
+        );
+        self.triangles.drawn = drawn;
         list
     }
 
-    /// The display list of the triangles workspace's plane view (the triangulation, its
-    /// vertices, curves and the Clough–Tocher split) in the colours of `visuals`, with the
-    /// document's title and caption: what File ▸ Export writes as the workspace's domain view.
+    /// The display list of the triangles workspace's plane view
+    /// ([`crate::picture::editor::triangles_plane`]: the triangulation, its vertices, curves and
+    /// the Clough–Tocher split) in the colours of `visuals`, with the document's title and
+    /// caption: what File ▸ Export writes as the workspace's domain view.
     pub fn tri_plane_export_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
-        let mut l = self.plane_list(visuals);
-        l.title = (!self.doc.title.is_empty()).then(|| self.doc.title.clone());
-        l.caption = (!self.doc.caption.is_empty()).then(|| self.doc.caption.clone());
-        l
+        crate::picture::editor::triangles_plane(&self.doc, self.tri(), dl_view::theme_of(visuals))
     }
 
-    fn plane_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
-        let text = from_color32(visuals.text_color());
-        let t = self
-            .tri()
-            .cloned()
-            .unwrap_or_else(|| SceneTriangulation::from_points(&[]));
+    /// The interaction overlay of the plane view: the selected triangle filled, the selected
+    /// and pending vertices larger and orange.
+    fn plane_overlay(&self, l: &mut DisplayList) {
+        let Some(t) = self.tri() else { return };
         let verts = t.vertices();
         let tris = t.effective_triangles().unwrap_or_default();
-        let (lo, hi) = verts.iter().fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(a, b), p| (a.min(*p), b.max(*p)),
-        );
-        let (lo, hi) = if lo.x <= hi.x {
-            (lo, hi)
-        } else {
-            (DVec2::ZERO, DVec2::ONE)
-        };
-        let size = (hi - lo).max(DVec2::splat(0.2));
-        let mut l = DisplayList::plane(lo - size * 0.12, hi + size * 0.12);
-        l.background = from_color32(visuals.extreme_bg_color);
         if let Some(s) = self.triangles.selected_triangle
             && let Some(tr) = tris.get(s)
+            && tr.iter().all(|&i| i < verts.len())
         {
             l.mesh(
                 tr.iter().map(|&i| verts[i].extend(0.0)).collect(),
@@ -738,73 +724,21 @@ impl EditorApp {
                 blossom_render::Shading::Flat,
             );
         }
-        // Each edge once, as a segment (closed polylines of slivers get long miter spikes).
-        let mut edges: Vec<[usize; 2]> = tris
-            .iter()
-            .flat_map(|tr| {
-                (0..3).map(move |m| [tr[m].min(tr[(m + 1) % 3]), tr[m].max(tr[(m + 1) % 3])])
-            })
-            .collect();
-        edges.sort_unstable();
-        edges.dedup();
-        for [a, b] in edges {
-            if a < verts.len() && b < verts.len() {
-                l.polyline(&[verts[a], verts[b]], 1.2, text.with_alpha(200));
-            }
-        }
-        if let Some([a, b]) = t.display.join
-            && a < verts.len()
-            && b < verts.len()
-        {
-            l.polyline(&[verts[a], verts[b]], 3.5, crate::picture::triangles::JOIN);
-        }
-        // Clough–Tocher split of the chosen triangle.
-        if let Some(s) = t.clough_tocher.as_ref().and_then(|c| c.split)
-            && let Some(tr) = tris.get(s)
-        {
-            let c = (verts[tr[0]] + verts[tr[1]] + verts[tr[2]]) / 3.0;
-            for &v in tr {
-                l.dashed(&[verts[v], c], 1.0, text.with_alpha(160));
-            }
-        }
-        for c in 0..t.curves.len() {
-            if let Some(k) = t.curve_points(c)
-                && let Ok(bc) = blossom::curve::BezierCurve::new(k.clone())
-            {
-                let m = 96;
-                let pts: Vec<DVec2> = (0..=m).map(|s| bc.eval(s as f64 / m as f64)).collect();
-                l.polyline(&pts, 2.0, Color::ROSE);
-                l.dashed(&k, 1.0, Color::GREY);
-                for p in &k {
-                    l.point(*p, 3.5, Color::ROSE);
-                }
-            }
-        }
         for (i, p) in verts.iter().enumerate() {
-            let sel =
-                self.triangles.selected_vertex == Some(i) || self.triangles.pending.contains(&i);
-            l.point(
-                *p,
-                if sel { 6.0 } else { 4.5 },
-                if sel { Color::ORANGE } else { Color::BLUE },
-            );
-            if self.doc.view.show_labels {
-                l.push(Item::Label {
-                    pos: p.extend(0.0),
-                    text: format!("P{i}"),
-                    size: 11.0,
-                    color: text,
-                    placement: LabelPlacement::default(),
-                });
+            if self.triangles.selected_vertex == Some(i) || self.triangles.pending.contains(&i) {
+                l.point(*p, 6.0, Color::ORANGE);
             }
         }
-        l
     }
 
     fn plane_view(&mut self, ui: &mut egui::Ui, rect: Rect) {
         self.triangles.plane_rect = Some(rect);
         let visuals = ui.visuals().clone();
-        let list = self.plane_list(&visuals);
+        let mut list = self.tri_plane_export_list(&visuals);
+        list.title = None;
+        list.caption = None;
+        self.record_painted("triangles-plane", &list);
+        self.plane_overlay(&mut list);
         let mut it = DlView::new("triangles_plane")
             .label("triangulation")
             .margin(8.0)
@@ -992,7 +926,7 @@ impl EditorApp {
             .label("triangles 3-D view")
             .points_on_top(true)
             .interact(ui, rect);
-        let cam_view = View::Camera(dl_view::orbit_camera(&self.doc.view.camera));
+        let cam_view = View::Camera(crate::picture::editor::orbit_camera(&self.doc.view.camera));
         let before = it.projector_for(&cam_view);
         self.triangles.view_projector = Some(before);
         let resp = it.response.clone();
@@ -1073,6 +1007,9 @@ impl EditorApp {
             it.navigate(ui, &mut nav, &cam_view, orbit);
         }
         let mut list = self.tri_view3d_list(&visuals);
+        list.title = None;
+        list.caption = None;
+        self.record_painted("triangles-3d", &list);
         self.triangles.handles = match self.tri().cloned() {
             Some(t) => {
                 let model = self.tri_model().cloned();

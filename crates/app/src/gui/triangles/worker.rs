@@ -38,15 +38,7 @@ impl ReportEntry {
             .map_err(|e| e.to_string())
             .and_then(|m| SplineSpace::new(m, n, r).map_err(|e| e.to_string()))
             .and_then(|s| s.exact_report().map_err(|e| e.to_string()));
-        let free = report.as_ref().ok().map(|r| {
-            let mut f = vec![false; r.analysis.ordinates];
-            for &id in &r.analysis.determining_set {
-                if let Some(x) = f.get_mut(id) {
-                    *x = true;
-                }
-            }
-            f
-        });
+        let free = report.as_ref().ok().map(crate::picture::editor::free_flags);
         ReportEntry { report, free }
     }
 }

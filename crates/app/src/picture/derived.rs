@@ -13,7 +13,7 @@ pub use crate::document::compose::{
 use crate::document::{CurveNet, Document, SplineSurfaceNet, SurfaceNet};
 use crate::format::{ObjectJson, nums_f64, rows_f64};
 use blossom::bernstein::bernstein_all;
-use blossom::compose::{Deformer, InnerMap};
+use blossom::compose::{Deformer, InnerMap, Teaching};
 use blossom::glam::DVec3;
 use blossom::tensor::TensorMap;
 use web_time::Instant;
@@ -67,6 +67,11 @@ pub struct Derived {
     ffd: Vec<FfdCache>,
     /// Whether the FFD caches take the full matrix product every time (a benchmark baseline).
     full_recomposition: bool,
+    teaching_key: Option<(SurfaceNet, CurveNet)>,
+    /// The construction stages of the teaching view (Lasser's Figs. 2b–2f) of the curve it
+    /// explains, or why there are none; `None` while the view is off or explains no curve
+    /// ([`Derived::update_teaching`]).
+    pub teaching: Option<Result<Teaching<DVec3>, String>>,
 }
 
 /// What a surface's cached entries depend on.
@@ -506,6 +511,33 @@ impl Derived {
                 }
             }
         }
+    }
+
+    /// Brings [`Derived::teaching`] up to date: the construction of domain curve `curve` on
+    /// its Bézier surface (Lasser 1991, §III: the blossom values of Figs. 2b–2f) while the
+    /// document's teaching view is on, recomputed only when the surface or the curve changed.
+    pub fn update_teaching(&mut self, doc: &Document, curve: Option<usize>) {
+        let key = curve.filter(|_| doc.view.teaching.is_some()).and_then(|i| {
+            Some((
+                doc.surface_net(doc.curves.get(i)?.surface)?,
+                doc.curve_net(i)?,
+            ))
+        });
+        if key.is_none() {
+            self.teaching = None;
+        } else if self.teaching_key != key || self.teaching.is_none() {
+            self.teaching = key.as_ref().map(|(s, c)| {
+                let outer = surface_map(s)?;
+                let inner: InnerMap = curve_inner(c)?;
+                blossom::compose::teaching(&outer, &inner).map_err(|e| e.to_string())
+            });
+        }
+        self.teaching_key = key;
+    }
+
+    /// The surface whose construction [`Derived::teaching`] holds.
+    pub fn teaching_surface(&self) -> Option<&SurfaceNet> {
+        self.teaching_key.as_ref().map(|(s, _)| s)
     }
 
     /// A cache whose free-form deformations take the full matrix product on every change
