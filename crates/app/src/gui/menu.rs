@@ -1,34 +1,15 @@
-//! Menu bar, keyboard shortcuts, status bar and the small windows (shortcuts, About,
-//! recovery offer).
+//! Menu bar (its entries are [`Command`]s, with their shortcuts), status bar and the small
+//! windows (shortcuts, About, recovery offer, the command palette).
 
-use super::{EditorApp, ExportView, FileDialogKind, Selection, files};
-use crate::document::{Document, Theme, Workspace};
-use eframe::egui::{self, Key, KeyboardShortcut, Modifiers};
+use super::command::Command;
+use super::{EditorApp, ExportView, FileDialogKind, files};
+use crate::document::{Document, Workspace};
+use eframe::egui;
 
-const NEW: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::N);
-const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
-const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
-const SAVE_AS: KeyboardShortcut =
-    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::S);
-const UNDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
-const REDO: KeyboardShortcut =
-    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z);
-const REDO_Y: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
-const DELETE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Delete);
-const ESCAPE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Escape);
-
-/// The keys and gestures of every workspace, shown first in Help ▸ Shortcuts.
-pub const SHORTCUTS: &[(&str, &str)] = &[
-    ("Ctrl+N", "new scene (asks about unsaved changes)"),
-    ("Ctrl+O", "open a scene (or a STEP, IGES or .bpt file)"),
-    ("Ctrl+S / Ctrl+Shift+S", "save / save as"),
-    ("Ctrl+Z", "undo"),
-    ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
+/// The gestures of every workspace (the keys of the commands, [`Command::shortcuts`], are
+/// listed beside them in Help › Shortcuts).
+pub const GESTURES: &[(&str, &str)] = &[
     ("Ctrl+plus / Ctrl+minus", "zoom the interface"),
-    (
-        "Esc",
-        "clear the selection / stop adding points / close a dialog",
-    ),
     ("drag / right-drag / wheel (3-D view)", "orbit / pan / zoom"),
 ];
 
@@ -85,7 +66,7 @@ pub fn shortcuts_of(
 }
 
 impl EditorApp {
-    /// File ▸ New: a new scene (asking first about unsaved changes).
+    /// File › New: a new scene (asking first about unsaved changes).
     pub fn new_document(&mut self) {
         self.replace_document(super::Replacement::New);
     }
@@ -105,94 +86,15 @@ impl EditorApp {
         self.info("new scene: click in the domain to place the first curve's points");
     }
 
-    pub(super) fn handle_shortcuts(&mut self, ctx: &egui::Context) {
-        if self.pending_replacement().is_some() || self.pending_import_notes().is_some() {
-            // The unsaved-changes question is modal: its keys (Esc) are its own.
-            return;
-        }
-        let typing = ctx.egui_wants_keyboard_input();
-        let fire = |s: &KeyboardShortcut| ctx.input_mut(|i| i.consume_shortcut(s));
-        if fire(&NEW) {
-            self.new_document();
-        }
-        if fire(&OPEN) {
-            self.open_file_dialog(FileDialogKind::Open);
-        }
-        if fire(&SAVE_AS) {
-            self.open_file_dialog(FileDialogKind::SaveAs);
-        }
-        if fire(&SAVE) {
-            self.save();
-        }
-        if fire(&REDO) || fire(&REDO_Y) {
-            self.redo();
-        }
-        if fire(&UNDO) {
-            self.undo();
-        }
-        if typing {
-            return;
-        }
-        let backspace = KeyboardShortcut::new(Modifiers::NONE, Key::Backspace);
-        if fire(&DELETE) || fire(&backspace) {
-            self.delete_selected();
-        }
-        if fire(&ESCAPE) {
-            if self.file_dialog.is_some() {
-                self.file_dialog = None;
-            } else {
-                self.selection = None;
-                self.new_curve_pending = false;
-            }
-        }
-    }
-
     pub(super) fn menu_bar(&mut self, ui: &mut egui::Ui) {
-        let ctx = ui.ctx().clone();
-        let sc = |s: &KeyboardShortcut| ctx.format_shortcut(s);
-        let mut reset_view = false;
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
-                if ui
-                    .add(egui::Button::new("New").shortcut_text(sc(&NEW)))
-                    .clicked()
-                {
-                    self.new_document();
-                }
-                if ui
-                    .add(egui::Button::new("Open…").shortcut_text(sc(&OPEN)))
-                    .clicked()
-                {
-                    self.open_file_dialog(FileDialogKind::Open);
-                }
-                if ui
-                    .add(egui::Button::new("Save").shortcut_text(sc(&SAVE)))
-                    .clicked()
-                {
-                    self.save();
-                }
-                if ui
-                    .add(egui::Button::new("Save As…").shortcut_text(sc(&SAVE_AS)))
-                    .clicked()
-                {
-                    self.open_file_dialog(FileDialogKind::SaveAs);
+                for c in [Command::New, Command::Open, Command::Save, Command::SaveAs] {
+                    self.command_item(ui, c);
                 }
                 ui.separator();
-                if ui.button("Export PNG…").clicked() {
-                    self.open_file_dialog(FileDialogKind::ExportPng);
-                }
-                if ui.button("Export SVG…").clicked() {
-                    self.open_file_dialog(FileDialogKind::ExportSvg);
-                }
-                if ui
-                    .button("Export CAD…")
-                    .on_hover_text(
-                        "the exact composed geometry as STEP or IGES B-splines, or a glTF / OBJ \
-                         mesh (by the file's extension)",
-                    )
-                    .clicked()
-                {
-                    self.open_file_dialog(FileDialogKind::ExportCad);
+                for c in [Command::ExportPng, Command::ExportSvg, Command::ExportCad] {
+                    self.command_item(ui, c);
                 }
                 ui.menu_button("Export animation", |ui| {
                     use crate::picture::animation::Animation;
@@ -281,104 +183,34 @@ impl EditorApp {
                     }
                 });
             });
-            ui.menu_button("Edit", |ui| {
-                if ui
-                    .add_enabled(
-                        self.history.can_undo(),
-                        egui::Button::new("Undo").shortcut_text(sc(&UNDO)),
-                    )
-                    .clicked()
-                {
-                    self.undo();
-                }
-                if ui
-                    .add_enabled(
-                        self.history.can_redo(),
-                        egui::Button::new("Redo").shortcut_text(format!(
-                            "{} / {}",
-                            sc(&REDO),
-                            sc(&REDO_Y)
-                        )),
-                    )
-                    .clicked()
-                {
-                    self.redo();
-                }
-                if ui
-                    .add_enabled(
-                        matches!(self.selection, Some(Selection::CurvePoint { .. })),
-                        egui::Button::new("Delete").shortcut_text(sc(&DELETE)),
-                    )
-                    .clicked()
-                {
-                    self.delete_selected();
-                }
-                if ui
-                    .add(egui::Button::new("Clear selection").shortcut_text(sc(&ESCAPE)))
-                    .clicked()
-                {
-                    self.selection = None;
-                    self.new_curve_pending = false;
-                }
-            });
+            ui.menu_button("Edit", |ui| self.command_items(ui, "Edit"));
             ui.menu_button("View", |ui| {
-                let before = self.doc.view.clone();
-                let v = &mut self.doc.view;
-                ui.checkbox(&mut v.show_nets, "Control nets");
-                ui.checkbox(&mut v.show_composed_nets, "Composed control polygons");
-                ui.checkbox(&mut v.show_labels, "Labels");
-                ui.checkbox(&mut v.show_grid, "Grid");
-                ui.separator();
-                ui.radio_value(&mut v.workspace, Workspace::Composition, "Composition");
-                ui.radio_value(&mut v.workspace, Workspace::Ffd, "Free-form deformation");
-                ui.radio_value(&mut v.workspace, Workspace::Triangles, "Triangles");
-                ui.separator();
-                ui.radio_value(&mut v.theme, Theme::Dark, "Dark theme");
-                ui.radio_value(&mut v.theme, Theme::Light, "Light theme");
-                ui.separator();
-                if ui.button("Reset 3-D view").clicked() {
-                    reset_view = true;
-                }
-                if before != self.doc.view {
-                    // View settings are part of the document but not worth an undo step each.
+                for group in [
+                    &[
+                        Command::ToggleNets,
+                        Command::ToggleComposedNets,
+                        Command::ToggleLabels,
+                        Command::ToggleGrid,
+                    ][..],
+                    &[Command::Composition, Command::Ffd, Command::Triangles],
+                    &[Command::DarkTheme, Command::LightTheme],
+                    &[Command::ResetView],
+                ] {
+                    for &c in group {
+                        self.command_item(ui, c);
+                    }
+                    if group != [Command::ResetView] {
+                        ui.separator();
+                    }
                 }
             });
-            ui.menu_button("Help", |ui| {
-                if ui
-                    .button("Learn")
-                    .on_hover_text("Guided lessons through both papers")
-                    .clicked()
-                {
-                    self.learn.open = true;
-                }
-                if ui.button("Shortcuts").clicked() {
-                    self.show_shortcuts = true;
-                }
-                if ui
-                    .add_enabled(
-                        self.scene_has_about(),
-                        egui::Button::new("About this scene"),
-                    )
-                    .on_hover_text("Where this scene comes from, what it shows, what to try")
-                    .on_disabled_hover_text("This scene has no caption or description")
-                    .clicked()
-                {
-                    self.show_scene_about = true;
-                }
-                if ui.button("About Blossom").clicked() {
-                    self.show_about = true;
-                }
-            });
+            ui.menu_button("Help", |ui| self.command_items(ui, "Help"));
             // The Learn panel as a tab at the end of the menu bar, always one click away.
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 ui.toggle_value(&mut self.learn.open, "Lessons")
                     .on_hover_text("Show or hide the Learn panel (Help › Learn)");
             });
         });
-        if reset_view {
-            let home = crate::document::OrbitCamera::default();
-            self.frame_view(home.yaw, home.pitch);
-        }
     }
 
     /// The status bar's facts about the triangles workspace's active triangulation: its size,
@@ -556,7 +388,12 @@ impl EditorApp {
                 ui.separator();
                 ui.heading("Everywhere");
                 egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
-                    for (k, what) in SHORTCUTS {
+                    for &c in Command::ALL.iter().filter(|c| !c.shortcuts().is_empty()) {
+                        ui.strong(c.shortcut_text(ctx));
+                        ui.label(format!("{} › {}: {}", c.menu(), c.label(), c.tooltip()));
+                        ui.end_row();
+                    }
+                    for (k, what) in GESTURES {
                         ui.strong(*k);
                         ui.label(*what);
                         ui.end_row();
@@ -564,6 +401,7 @@ impl EditorApp {
                 });
             });
         self.scene_about_window(ctx);
+        self.palette_window(ctx);
         egui::Window::new("About Blossom")
             .open(&mut self.show_about)
             .collapsible(false)

@@ -10,6 +10,7 @@
 //! egui_kittest tests (no GPU) both call it.
 
 mod about;
+pub mod command;
 pub mod dl_view;
 mod domain;
 mod files;
@@ -306,6 +307,8 @@ pub struct EditorApp {
     /// A file chosen in the browser's file picker, picked up by the next frame.
     #[cfg(target_arch = "wasm32")]
     uploaded: web::Uploaded,
+    /// The command palette (Ctrl+K) while it is open.
+    pub palette: Option<command::PaletteState>,
     /// Keep [`EditorApp::painted`] (tests that compare the window with `blossom render`).
     pub record_painted: bool,
     /// With [`EditorApp::record_painted`]: the picture each view painted in the last frame,
@@ -360,6 +363,7 @@ impl EditorApp {
             bundled: Vec::new(),
             #[cfg(target_arch = "wasm32")]
             uploaded: Default::default(),
+            palette: None,
             record_painted: false,
             painted: Default::default(),
         }

@@ -1,0 +1,148 @@
+//! The editor's commands: the palette (Ctrl+K) finds and runs them, their shortcuts run them
+//! (the one with more modifiers wins), Help › Shortcuts lists every one that has keys.
+
+mod common;
+
+use blossom_app::document::{Theme, Workspace};
+use blossom_app::gui::FileDialogKind;
+use blossom_app::gui::command::Command;
+use common::harness;
+use eframe::egui::{Key, Modifiers};
+use egui_kittest::kittest::Queryable;
+
+#[test]
+fn the_palette_finds_a_command_by_a_few_letters_and_enter_runs_it() {
+    let mut h = harness();
+    assert_eq!(h.state().doc.view.theme, Theme::Dark);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::K);
+    h.run();
+    assert!(h.state().palette.is_some(), "Ctrl+K opens the palette");
+    h.get_by_label("Command:").type_text("light");
+    h.run();
+    assert_eq!(h.state().palette_matches(), vec![Command::LightTheme]);
+    h.key_press(Key::Enter);
+    h.run();
+    h.run();
+    assert_eq!(h.state().doc.view.theme, Theme::Light);
+    assert!(
+        h.state().palette.is_none(),
+        "running a command closes the palette"
+    );
+}
+
+#[test]
+fn the_palette_moves_with_the_arrows_and_escape_closes_it_doing_nothing() {
+    let mut h = harness();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::K);
+    h.run();
+    h.get_by_label("Command:").type_text("view");
+    h.run();
+    let found = h.state().palette_matches();
+    assert!(found.contains(&Command::Triangles), "{found:?}");
+    // Down to the triangles workspace, then Esc: nothing runs.
+    let k = found.iter().position(|c| *c == Command::Triangles).unwrap();
+    for _ in 0..k {
+        h.key_press(Key::ArrowDown);
+        h.run();
+    }
+    assert_eq!(h.state().palette.as_ref().unwrap().chosen, k);
+    h.key_press(Key::Escape);
+    h.run();
+    assert!(h.state().palette.is_none());
+    assert_eq!(h.state().doc.view.workspace, Workspace::Composition);
+    assert!(
+        h.state().selection.is_none() && !h.state().history.can_undo(),
+        "Esc in the palette is not Edit › Clear selection of the document"
+    );
+}
+
+#[test]
+fn names_match_before_descriptions_and_words_by_their_beginnings() {
+    use blossom_app::gui::command::match_rank;
+    assert_eq!(match_rank(Command::LightTheme, "the"), Some(0), "theme");
+    assert_eq!(
+        match_rank(Command::New, "the"),
+        Some(1),
+        "the default surface"
+    );
+    assert_eq!(
+        match_rank(Command::ExportCad, "view"),
+        None,
+        "no word begins with view"
+    );
+    assert_eq!(match_rank(Command::ToggleLabels, "view lab"), Some(0));
+    assert_eq!(match_rank(Command::Save, ""), Some(0));
+    let mut h = harness();
+    h.state_mut().palette = Some(Default::default());
+    h.state_mut().palette.as_mut().unwrap().query = "the".into();
+    let found = h.state().palette_matches();
+    assert_eq!(&found[..2], &[Command::DarkTheme, Command::LightTheme]);
+    assert!(found.len() > 2, "the descriptions' matches follow");
+}
+
+#[test]
+fn disabled_commands_are_not_offered_and_do_not_run() {
+    let mut h = harness();
+    assert!(!h.state().history.can_undo());
+    assert!(!h.state().command_enabled(Command::Undo));
+    h.state_mut().palette = Some(Default::default());
+    h.state_mut().palette.as_mut().unwrap().query = "undo".into();
+    h.run();
+    assert!(!h.state().palette_matches().contains(&Command::Undo));
+}
+
+#[test]
+fn shortcuts_with_more_modifiers_win_save_as_and_redo() {
+    let mut h = harness();
+    h.key_press_modifiers(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::S);
+    h.run();
+    let kind = h.state().file_dialog.as_ref().map(|d| d.kind);
+    assert_eq!(kind, Some(FileDialogKind::SaveAs));
+    h.key_press(Key::Escape);
+    h.run();
+    assert!(h.state().file_dialog.is_none(), "Esc closes the dialog");
+    // An edit, then Ctrl+Z undoes it and Ctrl+Shift+Z (not Ctrl+Z) redoes it.
+    let before = h.state().doc.clone();
+    h.state_mut()
+        .click_domain(blossom::glam::DVec2::new(0.5, 0.5), false);
+    h.run();
+    let after = h.state().doc.clone();
+    assert_ne!(after, before);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, before);
+    h.key_press_modifiers(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z);
+    h.run();
+    assert_eq!(h.state().doc, after);
+}
+
+#[test]
+fn help_shortcuts_lists_every_command_with_keys() {
+    let mut h = harness();
+    h.state_mut().run_command(Command::Shortcuts);
+    h.run();
+    for &c in Command::ALL.iter().filter(|c| !c.shortcuts().is_empty()) {
+        let line = format!("{} › {}: {}", c.menu(), c.label(), c.tooltip());
+        assert!(
+            h.query_by_label(&line).is_some(),
+            "Help › Shortcuts misses {line:?}"
+        );
+    }
+    h.get_by_label("Ctrl+K");
+}
+
+#[test]
+fn every_command_is_in_its_menu() {
+    for menu in ["File", "Edit", "View", "Help"] {
+        let mut h = harness();
+        h.get_by_label(menu).click();
+        h.run();
+        for &c in Command::ALL.iter().filter(|c| c.menu() == menu) {
+            let found: Vec<String> = h
+                .query_all_by_label_contains(c.label())
+                .map(|n| format!("{n:?}"))
+                .collect();
+            assert!(!found.is_empty(), "{menu} › {} is missing", c.label());
+        }
+    }
+}
