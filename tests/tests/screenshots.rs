@@ -17,7 +17,7 @@
 use blossom::curve::{BezierCurve, de_casteljau};
 use blossom::glam::{DVec2, DVec3};
 use blossom_app::document::Workspace;
-use blossom_app::picture::editor::{Theme, WorkspaceView, opened};
+use blossom_app::picture::editor::{ViewColors, WorkspaceView, opened};
 use blossom_app::picture::scene::{Scene, SceneOptions};
 use blossom_render::{
     Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, check_snapshot,
@@ -220,7 +220,7 @@ fn editor_views_match_their_goldens() {
             ],
         };
         for &(which, view) in views {
-            let list = match opened(&doc, ws, which, Theme::LIGHT) {
+            let list = match opened(&doc, ws, which, ViewColors::LIGHT) {
                 Ok(l) => l,
                 // A scene the editor shows by its own picture (Farin's Figs. 1, 3–5) has no
                 // domain view.

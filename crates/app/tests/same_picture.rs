@@ -153,3 +153,14 @@ fn a_different_view_state_paints_a_different_picture() {
     h.run();
     assert_ne!(to_text(&h.state().painted["3d"]), cli, "the approximation");
 }
+
+/// The colours `blossom render --workspace` uses are those of the window in the light theme,
+/// and the dark constants those of the dark theme.
+#[test]
+fn the_command_line_colours_are_the_windows() {
+    use blossom_app::gui::dl_view::view_colors;
+    use blossom_app::picture::editor::ViewColors;
+    use eframe::egui::Visuals;
+    assert_eq!(view_colors(&Visuals::light()), ViewColors::LIGHT);
+    assert_eq!(view_colors(&Visuals::dark()), ViewColors::DARK);
+}

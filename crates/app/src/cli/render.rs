@@ -17,7 +17,7 @@ use super::CliError;
 use crate::document::Workspace;
 use crate::picture::animation;
 pub use crate::picture::animation::Animation;
-use crate::picture::editor::{self, Theme, WorkspaceView};
+use crate::picture::editor::{self, ViewColors, WorkspaceView};
 use crate::picture::scene::{Scene, SceneOptions, SceneView};
 use blossom_render::{DisplayList, RenderOptions, render, to_svg};
 use serde_json::{Value, json};
@@ -108,7 +108,7 @@ fn display_list(text: &str, args: &RenderArgs) -> Result<DisplayList, CliError> 
                 SceneView::Domain => WorkspaceView::Domain,
                 SceneView::Auto | SceneView::Surface => WorkspaceView::View3d,
             };
-            editor::opened(&scene.document, w, which, Theme::LIGHT)
+            editor::opened(&scene.document, w, which, ViewColors::LIGHT)
         }
         None => scene.display_list(&SceneOptions {
             view: args.view,

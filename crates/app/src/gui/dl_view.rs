@@ -47,8 +47,8 @@ use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
 pub use crate::picture::editor::{FOV_DEG, orbit_camera};
 
 /// The picture colours of egui's `visuals` (background, text, separators).
-pub fn theme_of(visuals: &egui::Visuals) -> crate::picture::editor::Theme {
-    crate::picture::editor::Theme {
+pub fn view_colors(visuals: &egui::Visuals) -> crate::picture::editor::ViewColors {
+    crate::picture::editor::ViewColors {
         background: from_color32(visuals.extreme_bg_color),
         text: from_color32(visuals.text_color()),
         grid: from_color32(visuals.widgets.noninteractive.bg_stroke.color),

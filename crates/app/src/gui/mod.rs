@@ -379,7 +379,7 @@ impl EditorApp {
             max: blossom::glam::DVec2::ONE,
         };
         crate::picture::editor::EditorView {
-            theme: dl_view::theme_of(visuals),
+            colors: dl_view::view_colors(visuals),
             active_curve: self.active_curve,
             approx_ffd: self.show_approx_ffd,
             teaching: self
@@ -389,7 +389,7 @@ impl EditorApp {
                 .unwrap_or_else(|| {
                     crate::picture::editor::EditorView::opening(
                         &self.doc,
-                        dl_view::theme_of(visuals),
+                        dl_view::view_colors(visuals),
                     )
                     .teaching
                 }),

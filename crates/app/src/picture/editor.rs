@@ -69,7 +69,7 @@ pub const HANDLE: Color = Color::rgb(250, 210, 90);
 
 /// The colours a view takes from the editor's theme.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Theme {
+pub struct ViewColors {
     /// Background of the view.
     pub background: Color,
     /// Text, axes labels, frames, control nets (with alpha).
@@ -78,17 +78,17 @@ pub struct Theme {
     pub grid: Color,
 }
 
-impl Theme {
+impl ViewColors {
     /// The light theme (what File ▸ Export and `blossom render` use): the colours of egui's
     /// light visuals (background white, text grey 80, separators grey 190).
-    pub const LIGHT: Theme = Theme {
+    pub const LIGHT: ViewColors = ViewColors {
         background: Color::rgb(255, 255, 255),
         text: Color::rgb(80, 80, 80),
         grid: Color::rgb(190, 190, 190),
     };
     /// The dark theme: egui's dark visuals (background grey 10, text grey 140, separators
     /// grey 60).
-    pub const DARK: Theme = Theme {
+    pub const DARK: ViewColors = ViewColors {
         background: Color::rgb(10, 10, 10),
         text: Color::rgb(140, 140, 140),
         grid: Color::rgb(60, 60, 60),
@@ -101,7 +101,7 @@ impl Theme {
 #[derive(Debug, Clone, PartialEq)]
 pub struct EditorView {
     /// Colours.
-    pub theme: Theme,
+    pub colors: ViewColors,
     /// The curve the user works on: drawn wider, and explained by the teaching view.
     pub active_curve: Option<usize>,
     /// FFD: show the control-point-only approximation instead of the exact deformation.
@@ -119,9 +119,9 @@ pub struct EditorView {
 impl EditorView {
     /// The state of `doc` just opened in the editor: the first domain curve active, the exact
     /// FFD, the teaching view's de Casteljau construction, unpanned views.
-    pub fn opening(doc: &Document, theme: Theme) -> Self {
+    pub fn opening(doc: &Document, colors: ViewColors) -> Self {
         EditorView {
-            theme,
+            colors,
             active_curve: (!doc.curves.is_empty()).then_some(0),
             approx_ffd: false,
             teaching: TeachingPicture {
@@ -258,7 +258,7 @@ fn mesh_items(l: &mut DisplayList, m: &Mesh, c: Color, iso: bool, shading: Shadi
 /// The composed curves F∘K of the composition workspace: exact samples, breakpoints with
 /// their continuity, and with `show_composed_nets` the composed control polygons.
 fn composed_curves(l: &mut DisplayList, doc: &Document, derived: &Derived, view: &EditorView) {
-    let text = view.theme.text;
+    let text = view.colors.text;
     for (i, c) in doc.curves.iter().enumerate() {
         let col = curve_color(c, i);
         let Some(Ok(k)) = derived.curves.get(i) else {
@@ -335,8 +335,8 @@ pub fn view3d(doc: &Document, derived: &Derived, view: &EditorView) -> DisplayLi
     if let Some(v) = view.view3d.clone().or_else(|| planar.clone()) {
         l.view = v;
     }
-    l.background = view.theme.background;
-    let text = view.theme.text;
+    l.background = view.colors.background;
+    let text = view.colors.text;
     let shading = surface_shading(doc);
     if ffd {
         for (v, vol) in doc.volumes.iter().enumerate() {
@@ -464,8 +464,8 @@ pub fn domain(doc: &Document, derived: &Derived, view: &EditorView) -> DisplayLi
     if let Some(v) = &view.domain {
         l.view = v.clone();
     }
-    l.background = view.theme.background;
-    let text = view.theme.text;
+    l.background = view.colors.background;
+    let text = view.colors.text;
     let line = |l: &mut DisplayList, a: DVec2, b: DVec2, w: f32, c: Color| {
         l.polyline(&[a, b], w, c);
     };
@@ -491,14 +491,14 @@ pub fn domain(doc: &Document, derived: &Derived, view: &EditorView) -> DisplayLi
                 DVec2::new(t, 0.0),
                 DVec2::new(t, 1.0),
                 w,
-                view.theme.grid,
+                view.colors.grid,
             );
             line(
                 &mut l,
                 DVec2::new(0.0, t),
                 DVec2::new(1.0, t),
                 w,
-                view.theme.grid,
+                view.colors.grid,
             );
         }
     }
@@ -572,10 +572,10 @@ pub fn triangles3d(
     t: Option<&SceneTriangulation>,
     model: Option<&TriangleModel>,
     free: Option<Vec<bool>>,
-    theme: Theme,
+    colors: ViewColors,
 ) -> (DisplayList, Drawn) {
     let mut list = DisplayList::with_camera(orbit_camera(&doc.view.camera));
-    list.background = theme.background;
+    list.background = colors.background;
     let drawn = match t {
         Some(t) => super::triangles::draw(
             &mut list,
@@ -618,16 +618,16 @@ pub fn triangles_plane_view(t: &SceneTriangulation) -> View {
 pub fn triangles_plane(
     doc: &Document,
     t: Option<&SceneTriangulation>,
-    theme: Theme,
+    colors: ViewColors,
 ) -> DisplayList {
     let empty = SceneTriangulation::from_points(&[]);
     let t = t.unwrap_or(&empty);
-    let text = theme.text;
+    let text = colors.text;
     let verts = t.vertices();
     let tris = t.effective_triangles().unwrap_or_default();
     let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
     l.view = triangles_plane_view(t);
-    l.background = theme.background;
+    l.background = colors.background;
     // Each edge once, as a segment (closed polylines of slivers get long miter spikes).
     let mut edges: Vec<[usize; 2]> = tris
         .iter()
@@ -771,10 +771,10 @@ pub enum WorkspaceView {
 }
 
 /// The 3-D view's list of `doc` in its own workspace, computed from scratch.
-fn view3d_of(doc: &Document, theme: Theme) -> Result<DisplayList, SceneError> {
-    let view = EditorView::opening(doc, theme);
+fn view3d_of(doc: &Document, colors: ViewColors) -> Result<DisplayList, SceneError> {
+    let view = EditorView::opening(doc, colors);
     match doc.view.workspace {
-        Workspace::Triangles => Ok(triangles_of(doc, theme, WorkspaceView::View3d)?),
+        Workspace::Triangles => Ok(triangles_of(doc, colors, WorkspaceView::View3d)?),
         _ => {
             let mut derived = Derived::default();
             derived.update(doc);
@@ -786,12 +786,12 @@ fn view3d_of(doc: &Document, theme: Theme) -> Result<DisplayList, SceneError> {
 
 fn triangles_of(
     doc: &Document,
-    theme: Theme,
+    colors: ViewColors,
     which: WorkspaceView,
 ) -> Result<DisplayList, SceneError> {
     let t = doc.triangulations.first();
     if which == WorkspaceView::Domain {
-        return Ok(triangles_plane(doc, t, theme));
+        return Ok(triangles_plane(doc, t, colors));
     }
     let model = match t.filter(|t| t.needs_mesh()) {
         Some(t) => Some(TriangleModel::new(t)?),
@@ -811,13 +811,13 @@ fn triangles_of(
         }
         _ => None,
     };
-    Ok(triangles3d(doc, t, model.as_ref(), free, theme).0)
+    Ok(triangles3d(doc, t, model.as_ref(), free, colors).0)
 }
 
 /// What the editor shows of `doc` just opened (a saved camera that does not show the scene
 /// from its own workspace is reframed from the same direction, as the editor does on
 /// opening) and switched to `workspace`: the list of its 3-D view or domain view, in the
-/// colours of `theme`, with the document's title and caption. The triangles workspace shows
+/// colours of `colors`, with the document's title and caption. The triangles workspace shows
 /// the first triangulation, with its free ordinates computed exactly where the document asks
 /// for them; a scene without triangulations is an error there (the editor offers to start
 /// one). Where the workspace has nothing of its own, the scene's [`stand_in`] picture is the
@@ -826,10 +826,10 @@ pub fn opened(
     doc: &Document,
     workspace: Workspace,
     which: WorkspaceView,
-    theme: Theme,
+    colors: ViewColors,
 ) -> Result<DisplayList, SceneError> {
     let mut doc = doc.clone();
-    let own = view3d_of(&doc, theme)?;
+    let own = view3d_of(&doc, colors)?;
     let planar = {
         let mut d = Derived::default();
         d.update(&doc);
@@ -856,15 +856,15 @@ pub fn opened(
         ));
     }
     match (workspace, which) {
-        (Workspace::Triangles, _) => triangles_of(&doc, theme, which),
+        (Workspace::Triangles, _) => triangles_of(&doc, colors, which),
         (Workspace::Ffd, WorkspaceView::Domain) => Err(SceneError(
             "the FFD workspace has no domain view: use the 3-D view".into(),
         )),
-        (_, WorkspaceView::View3d) => view3d_of(&doc, theme),
+        (_, WorkspaceView::View3d) => view3d_of(&doc, colors),
         (_, WorkspaceView::Domain) => {
             let mut derived = Derived::default();
             derived.update(&doc);
-            Ok(domain(&doc, &derived, &EditorView::opening(&doc, theme)))
+            Ok(domain(&doc, &derived, &EditorView::opening(&doc, colors)))
         }
     }
 }

@@ -693,7 +693,7 @@ impl EditorApp {
             t.as_ref(),
             model.as_ref(),
             free,
-            dl_view::theme_of(visuals),
+            dl_view::view_colors(visuals),
         );
         self.triangles.drawn = drawn;
         list
@@ -704,7 +704,11 @@ impl EditorApp {
     /// the Clough–Tocher split) in the colours of `visuals`, with the document's title and
     /// caption: what File ▸ Export writes as the workspace's domain view.
     pub fn tri_plane_export_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
-        crate::picture::editor::triangles_plane(&self.doc, self.tri(), dl_view::theme_of(visuals))
+        crate::picture::editor::triangles_plane(
+            &self.doc,
+            self.tri(),
+            dl_view::view_colors(visuals),
+        )
     }
 
     /// The interaction overlay of the plane view: the selected triangle filled, the selected
