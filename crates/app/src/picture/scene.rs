@@ -457,315 +457,395 @@ fn draw_spline_composition(l: &mut DisplayList, k: &ComposedCurve, color: Color,
     }
 }
 
-/// Builds the display list of a document (see the module documentation).
+/// What the scene picture of a document draws, decided once from the document and the
+/// options ([`display_list_from_document`]).
+struct Style<'a> {
+    doc: &'a Document,
+    opts: &'a SceneOptions,
+    nets: bool,
+    composed_nets: bool,
+    labels: bool,
+}
+
+/// The domain curves of one surface with their indices.
+type CurvesOn<'a> = [(usize, &'a crate::document::DomainCurve)];
+
+/// The colour of domain curve `ci` in the scene picture.
+fn curve_color(ci: usize, c: &crate::document::DomainCurve) -> Color {
+    rgb(c.color, PALETTE[ci % PALETTE.len()])
+}
+
+/// Builds the display list of a document (see the module documentation): each surface with
+/// its composed curves ([`tensor_surface`], [`bspline_surface`], [`triangle_surface`]) and its
+/// parameter domain ([`domain_picture`]), the free-form deformations ([`volumes`]), the
+/// triangulations, then the arrangement of the view ([`arrange`]).
 pub fn display_list_from_document(
     doc: &Document,
     opts: &SceneOptions,
 ) -> Result<DisplayList, SceneError> {
-    let nets = opts.nets.unwrap_or(doc.view.show_nets);
-    let composed_nets = opts.composed_nets.unwrap_or(doc.view.show_composed_nets);
-    let labels = opts.labels.unwrap_or(doc.view.show_labels);
-
+    let st = Style {
+        doc,
+        opts,
+        nets: opts.nets.unwrap_or(doc.view.show_nets),
+        composed_nets: opts.composed_nets.unwrap_or(doc.view.show_composed_nets),
+        labels: opts.labels.unwrap_or(doc.view.show_labels),
+    };
     // Geometry in world coordinates, drawn into `world`; the domain picture into `dom`
     // (parameter coordinates), placed afterwards.
     let mut world = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
     let mut dom = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
     let mut geoms: Vec<SurfaceGeom> = Vec::new();
     let mut any_3d = false;
-
     for (si, s) in doc.surfaces.iter().enumerate() {
-        let what = format!("surfaces[{si}]");
-        let color = rgb(s.color, Color::SURFACE);
         let curves: Vec<(usize, &crate::document::DomainCurve)> = doc
             .curves
             .iter()
             .enumerate()
             .filter(|(_, c)| c.surface == si)
             .collect();
-        let curve_color =
-            |ci: usize, c: &crate::document::DomainCurve| rgb(c.color, PALETTE[ci % PALETTE.len()]);
         let geom = match &s.object {
-            ObjectJson::Tensor(_) => {
-                let net = doc.surface_net(si).ok_or_else(|| {
-                    SceneError(format!("{what}.object is not a valid tensor net"))
-                })?;
-                if net.points.len() != (net.degree.0 + 1) * (net.degree.1 + 1) {
-                    return Err(SceneError(format!(
-                        "{what}.object: a surface has 2 parameters"
-                    )));
-                }
-                let map = net.tensor_map().map_err(|e| err(&what, e))?;
-                let planar = net.dim == 2;
-                let f = |u: f64, v: f64| map.eval(&[u, v]).unwrap_or(DVec3::ZERO);
-                if !planar && !opts.shaded.unwrap_or(true) {
-                    // Only the boundary curves: the nets in front stay readable.
-                    world.isolines(f, 1, 64, 0.8, color.scaled(0.7));
-                } else if planar {
-                    world.isolines(f, ISOLINES, 64, 0.8, color.scaled(0.7));
-                } else {
-                    world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
-                    world.isolines(f, ISOLINES, 64, 0.6, color.scaled(0.55));
-                }
-                if nets {
-                    world.control_net(&net.points, net.degree.0 + 1, net.degree.1 + 1);
-                }
-                for (ci, c) in &curves {
-                    let cw = format!("curves[{ci}].object");
-                    let Some(cn) = doc.curve_net(*ci) else {
-                        continue;
-                    };
-                    if cn.spline.is_some() {
-                        // Lasser §V: the minimal composed B-spline.
-                        let k = compose_curve(&net, &cn).map_err(|e| err(&cw, e))?;
-                        draw_spline_composition(&mut world, &k, curve_color(*ci, c), composed_nets);
-                        continue;
-                    }
-                    {
-                        let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
-                        let composed = compose(&map, &inner).map_err(|e| err(&cw, e))?;
-                        draw_composed(
-                            &mut world,
-                            &composed,
-                            curve_color(*ci, c),
-                            composed_nets,
-                            labels,
-                        );
-                        // The teaching view follows the first Bézier curve of the document.
-                        if let Some(tv) = &doc.view.teaching
-                            && teaching_curve(doc) == Some(*ci)
-                        {
-                            let t = blossom::compose::teaching(&map, &inner)
-                                .map_err(|e| err("view.teaching", e))?;
-                            super::teaching::world_items(
-                                &mut world,
-                                &t,
-                                tv,
-                                &opts.teaching.unwrap_or_default(),
-                                &net.points,
-                                net.degree,
-                                labels,
-                            );
-                        }
-                    }
-                }
-                SurfaceGeom {
-                    domain: ParamDomain::Rect(DVec2::ZERO, DVec2::ONE),
-                    planar,
-                }
-            }
-            ObjectJson::Bspline(b) => {
-                let (spline, pts, dim) = bspline(&format!("{what}.object"), b, pad3)?;
-                let d = spline.domain();
-                if d.len() != 2 {
-                    return Err(SceneError(format!(
-                        "{what}.object: a surface has 2 parameters, this B-spline has {}",
-                        d.len()
-                    )));
-                }
-                let (u0, u1, v0, v1) = (d[0].0, d[0].1, d[1].0, d[1].1);
-                let f = |u: f64, v: f64| {
-                    spline
-                        .eval(&[u0 + (u1 - u0) * u, v0 + (v1 - v0) * v])
-                        .unwrap_or(DVec3::ZERO)
-                };
-                let planar = dim == 2;
-                if planar {
-                    world.isolines(f, ISOLINES, 96, 0.8, color.scaled(0.7));
-                } else {
-                    world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
-                    world.isolines(f, ISOLINES, 96, 0.6, color.scaled(0.55));
-                }
-                if nets {
-                    let counts: Vec<usize> = b
-                        .knots
-                        .iter()
-                        .zip(&b.degree)
-                        .map(|(k, p)| k.len().saturating_sub(p + 1))
-                        .collect();
-                    if counts.len() == 2 {
-                        world.control_net(&pts, counts[0], counts[1]);
-                    }
-                }
-                // Spline composition (Lasser §V, Theorem 6): every domain curve (Bézier or
-                // B-spline) composed exactly into the B-spline surface, split at its knot
-                // lines.
-                if let Some(sn) = doc.spline_surface(si) {
-                    for (ci, c) in &curves {
-                        let cw = format!("curves[{ci}].object");
-                        let Some(cn) = doc.curve_net(*ci) else {
-                            continue;
-                        };
-                        let k = compose_on_spline_surface(&sn, &cn).map_err(|e| err(&cw, e))?;
-                        draw_spline_composition(&mut world, &k, curve_color(*ci, c), composed_nets);
-                    }
-                }
-                SurfaceGeom {
-                    domain: ParamDomain::Rect(DVec2::new(u0, v0), DVec2::new(u1, v1)),
-                    planar,
-                }
-            }
-            ObjectJson::Triangle(t) => {
-                let (map, domain, planar) = triangle3(&format!("{what}.object"), t)?;
-                let f =
-                    |u: f64, v: f64, w: f64| map.eval(DVec3::new(u, v, w)).unwrap_or(DVec3::ZERO);
-                if planar {
-                    // The images of the domain's edges and of a few lines parallel to them.
-                    for e in 0..3 {
-                        for k in 0..=ISOLINES {
-                            let c = k as f64 / ISOLINES as f64;
-                            let line: Vec<DVec3> = (0..=48)
-                                .map(|s| {
-                                    let a = (1.0 - c) * s as f64 / 48.0;
-                                    let mut b = [c, a, 1.0 - c - a];
-                                    b.rotate_right(e);
-                                    f(b[0], b[1], b[2])
-                                })
-                                .collect();
-                            world.polyline(&line, 0.8, color.scaled(0.7));
-                        }
-                    }
-                } else {
-                    world.triangular_surface(f, TRIANGLE_GRID, color);
-                }
-                if nets {
-                    let pts = match &map {
-                        TriangleMap::Polynomial(p) => p.points().to_vec(),
-                        TriangleMap::Rational(p) => {
-                            p.points().iter().map(|h| h.project()).collect()
-                        }
-                    };
-                    triangle_net(&mut world, &pts, t.degree);
-                }
-                for (ci, c) in &curves {
-                    let cw = format!("curves[{ci}].object");
-                    if let Some(cn) = doc.curve_net(*ci).filter(|c| c.spline.is_none()) {
-                        let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
-                        let composed = compose_triangle(&map, &inner, Method::Product)
-                            .map_err(|e| err(&cw, e))?;
-                        draw_composed(
-                            &mut world,
-                            &composed,
-                            curve_color(*ci, c),
-                            composed_nets,
-                            labels,
-                        );
-                    }
-                }
-                SurfaceGeom {
-                    domain: ParamDomain::Triangle(domain.vertices()),
-                    planar,
-                }
-            }
+            ObjectJson::Tensor(_) => tensor_surface(&mut world, &st, si, &curves)?,
+            ObjectJson::Bspline(b) => bspline_surface(&mut world, &st, si, b, &curves)?,
+            ObjectJson::Triangle(t) => triangle_surface(&mut world, &st, si, t, &curves)?,
         };
         any_3d |= !geom.planar;
+        domain_picture(&mut dom, &st, si, &geom, &curves)?;
+        geoms.push(geom);
+    }
+    any_3d |= volumes(&mut world, &st)?;
+    for (ti, t) in doc.triangulations.iter().enumerate() {
+        let what = format!("triangulations[{ti}]");
+        any_3d |= super::triangles::draw_triangulation(&mut world, t, &what, st.nets, st.labels)?;
+    }
+    super::marks::items(&mut world, &doc.view.marks, false);
+    super::marks::items(&mut dom, &doc.view.marks, true);
+    let mut list = arrange(world, dom, &geoms, any_3d, &st);
+    list.title = (!doc.title.is_empty()).then(|| doc.title.clone());
+    list.caption = (!doc.caption.is_empty()).then(|| doc.caption.clone());
+    Ok(list)
+}
 
-        // The domain picture of this surface (used when it is the only one).
-        let outline = geom.domain.outline();
-        let mut closed = outline.clone();
-        closed.push(outline[0]);
-        // A light fill, finely split so that the painter's sort orders it correctly
-        // against the surface in 3D.
-        let fill = Color::rgb(246, 246, 250);
-        let before = dom.items.len();
-        match &geom.domain {
-            ParamDomain::Rect(a, b) => {
-                let (a, b) = (*a, *b);
-                dom.parametric_surface(
-                    |u, v| DVec3::new(a.x + (b.x - a.x) * u, a.y + (b.y - a.y) * v, 0.0),
-                    8,
-                    8,
-                    fill,
-                );
-            }
-            ParamDomain::Triangle(v) => {
-                let v = *v;
-                dom.triangular_surface(
-                    |a, b, c| (v[0] * a + v[1] * b + v[2] * c).extend(0.0),
-                    8,
-                    fill,
-                );
-            }
+/// A tensor-product Bézier surface (shaded, or by its isolines when planar or unshaded) with
+/// its net, and every domain curve on it composed exactly (Lasser, Theorems 1/3; a B-spline
+/// domain curve by §V), with the teaching view's construction of the first one.
+fn tensor_surface(
+    world: &mut DisplayList,
+    st: &Style,
+    si: usize,
+    curves: &CurvesOn,
+) -> Result<SurfaceGeom, SceneError> {
+    let opts = st.opts;
+    let doc = st.doc;
+    let what = format!("surfaces[{si}]");
+    let color = rgb(doc.surfaces[si].color, Color::SURFACE);
+    let (nets, composed_nets, labels) = (st.nets, st.composed_nets, st.labels);
+    let net = doc
+        .surface_net(si)
+        .ok_or_else(|| SceneError(format!("{what}.object is not a valid tensor net")))?;
+    if net.points.len() != (net.degree.0 + 1) * (net.degree.1 + 1) {
+        return Err(SceneError(format!(
+            "{what}.object: a surface has 2 parameters"
+        )));
+    }
+    let map = net.tensor_map().map_err(|e| err(&what, e))?;
+    let planar = net.dim == 2;
+    let f = |u: f64, v: f64| map.eval(&[u, v]).unwrap_or(DVec3::ZERO);
+    if !planar && !opts.shaded.unwrap_or(true) {
+        // Only the boundary curves: the nets in front stay readable.
+        world.isolines(f, 1, 64, 0.8, color.scaled(0.7));
+    } else if planar {
+        world.isolines(f, ISOLINES, 64, 0.8, color.scaled(0.7));
+    } else {
+        world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
+        world.isolines(f, ISOLINES, 64, 0.6, color.scaled(0.55));
+    }
+    if nets {
+        world.control_net(&net.points, net.degree.0 + 1, net.degree.1 + 1);
+    }
+    for (ci, c) in curves {
+        let cw = format!("curves[{ci}].object");
+        let Some(cn) = doc.curve_net(*ci) else {
+            continue;
+        };
+        if cn.spline.is_some() {
+            // Lasser §V: the minimal composed B-spline.
+            let k = compose_curve(&net, &cn).map_err(|e| err(&cw, e))?;
+            draw_spline_composition(world, &k, curve_color(*ci, c), composed_nets);
+            continue;
         }
-        for item in &mut dom.items[before..] {
-            if let blossom_render::display_list::Item::Mesh { shading, .. } = item {
-                *shading = blossom_render::display_list::Shading::Flat;
-            }
-        }
-        dom.polyline(&closed, 1.2, Color::rgb(60, 60, 75));
-        if doc.view.show_grid
-            && let ParamDomain::Rect(a, b) = &geom.domain
         {
-            for k in 1..ISOLINES {
-                let c = k as f64 / ISOLINES as f64;
-                let x = a.x + (b.x - a.x) * c;
-                let y = a.y + (b.y - a.y) * c;
-                let grey = Color::rgb(215, 215, 222);
-                dom.polyline(&[DVec2::new(x, a.y), DVec2::new(x, b.y)], 0.7, grey);
-                dom.polyline(&[DVec2::new(a.x, y), DVec2::new(b.x, y)], 0.7, grey);
+            let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
+            let composed = compose(&map, &inner).map_err(|e| err(&cw, e))?;
+            draw_composed(world, &composed, curve_color(*ci, c), composed_nets, labels);
+            // The teaching view follows the first Bézier curve of the document.
+            if let Some(tv) = &doc.view.teaching
+                && teaching_curve(doc) == Some(*ci)
+            {
+                let t = blossom::compose::teaching(&map, &inner)
+                    .map_err(|e| err("view.teaching", e))?;
+                super::teaching::world_items(
+                    world,
+                    &t,
+                    tv,
+                    &opts.teaching.unwrap_or_default(),
+                    &net.points,
+                    net.degree,
+                    labels,
+                );
             }
         }
-        // A B-spline surface's knot lines: the cells where it is one polynomial piece and
-        // where composed curves get their breakpoints (Lasser §V).
-        if let (Some(sn), ParamDomain::Rect(a, b)) = (doc.spline_surface(si), &geom.domain) {
-            let (ku, kv) = sn.knot_lines();
-            let ink = Color::rgb(120, 120, 140);
-            for u in ku {
-                dom.polyline(&[DVec2::new(u, a.y), DVec2::new(u, b.y)], 1.0, ink);
-            }
-            for v in kv {
-                dom.polyline(&[DVec2::new(a.x, v), DVec2::new(b.x, v)], 1.0, ink);
-            }
+    }
+    Ok(SurfaceGeom {
+        domain: ParamDomain::Rect(DVec2::ZERO, DVec2::ONE),
+        planar,
+    })
+}
+
+/// A tensor-product B-spline surface with its net, and every domain curve on it composed by
+/// the spline composition of Lasser §V (Theorem 6), split at the knot lines.
+fn bspline_surface(
+    world: &mut DisplayList,
+    st: &Style,
+    si: usize,
+    b: &BsplineJson,
+    curves: &CurvesOn,
+) -> Result<SurfaceGeom, SceneError> {
+    let doc = st.doc;
+    let what = format!("surfaces[{si}]");
+    let color = rgb(doc.surfaces[si].color, Color::SURFACE);
+    let (nets, composed_nets) = (st.nets, st.composed_nets);
+    let (spline, pts, dim) = bspline(&format!("{what}.object"), b, pad3)?;
+    let d = spline.domain();
+    if d.len() != 2 {
+        return Err(SceneError(format!(
+            "{what}.object: a surface has 2 parameters, this B-spline has {}",
+            d.len()
+        )));
+    }
+    let (u0, u1, v0, v1) = (d[0].0, d[0].1, d[1].0, d[1].1);
+    let f = |u: f64, v: f64| {
+        spline
+            .eval(&[u0 + (u1 - u0) * u, v0 + (v1 - v0) * v])
+            .unwrap_or(DVec3::ZERO)
+    };
+    let planar = dim == 2;
+    if planar {
+        world.isolines(f, ISOLINES, 96, 0.8, color.scaled(0.7));
+    } else {
+        world.parametric_surface(f, SURFACE_GRID, SURFACE_GRID, color);
+        world.isolines(f, ISOLINES, 96, 0.6, color.scaled(0.55));
+    }
+    if nets {
+        let counts: Vec<usize> = b
+            .knots
+            .iter()
+            .zip(&b.degree)
+            .map(|(k, p)| k.len().saturating_sub(p + 1))
+            .collect();
+        if counts.len() == 2 {
+            world.control_net(&pts, counts[0], counts[1]);
         }
-        for (ci, c) in &curves {
+    }
+    // Spline composition (Lasser §V, Theorem 6): every domain curve (Bézier or
+    // B-spline) composed exactly into the B-spline surface, split at its knot
+    // lines.
+    if let Some(sn) = doc.spline_surface(si) {
+        for (ci, c) in curves {
             let cw = format!("curves[{ci}].object");
-            let color = curve_color(*ci, c);
-            match &c.object {
-                ObjectJson::Tensor(_) => {
-                    let cn = doc
-                        .curve_net(*ci)
-                        .ok_or_else(|| SceneError(format!("{cw} is not a valid curve")))?;
-                    let k = curve_map(&cn).map_err(|e| err(&cw, e))?;
-                    let n = segments_for_degree(k.degree().first().copied().unwrap_or(0));
-                    let pts: Vec<DVec2> = (0..=n)
-                        .filter_map(|s| k.eval(&[s as f64 / n as f64]).ok())
-                        .collect();
-                    if doc.view.teaching.is_some()
-                        && teaching_curve(doc) == Some(*ci)
-                        && let ParamDomain::Rect(a, b) = &geom.domain
-                    {
-                        // Lasser's Fig. 2a: parameter lines and their intersections.
-                        super::teaching::domain_items(&mut dom, &k.points(), *a, *b, labels);
-                    }
-                    if nets {
-                        dom.dashed(&k.points(), 1.0, Color::GREY);
-                    }
-                    dom.polyline(&pts, 2.5, color);
-                    if nets {
-                        for (i, p) in k.points().iter().enumerate() {
-                            dom.point(*p, 3.0, Color::BLUE);
-                            if labels {
-                                dom.label(*p, format!("k{i}"));
-                            }
+            let Some(cn) = doc.curve_net(*ci) else {
+                continue;
+            };
+            let k = compose_on_spline_surface(&sn, &cn).map_err(|e| err(&cw, e))?;
+            draw_spline_composition(world, &k, curve_color(*ci, c), composed_nets);
+        }
+    }
+    Ok(SurfaceGeom {
+        domain: ParamDomain::Rect(DVec2::new(u0, v0), DVec2::new(u1, v1)),
+        planar,
+    })
+}
+
+/// A Bézier triangle (shaded, or by the images of lines parallel to its edges when planar)
+/// with its net, and every Bézier domain curve on it composed exactly (Lasser's Remark 1).
+fn triangle_surface(
+    world: &mut DisplayList,
+    st: &Style,
+    si: usize,
+    t: &TriangleJson,
+    curves: &CurvesOn,
+) -> Result<SurfaceGeom, SceneError> {
+    let doc = st.doc;
+    let what = format!("surfaces[{si}]");
+    let color = rgb(doc.surfaces[si].color, Color::SURFACE);
+    let (nets, composed_nets, labels) = (st.nets, st.composed_nets, st.labels);
+    let (map, domain, planar) = triangle3(&format!("{what}.object"), t)?;
+    let f = |u: f64, v: f64, w: f64| map.eval(DVec3::new(u, v, w)).unwrap_or(DVec3::ZERO);
+    if planar {
+        // The images of the domain's edges and of a few lines parallel to them.
+        for e in 0..3 {
+            for k in 0..=ISOLINES {
+                let c = k as f64 / ISOLINES as f64;
+                let line: Vec<DVec3> = (0..=48)
+                    .map(|s| {
+                        let a = (1.0 - c) * s as f64 / 48.0;
+                        let mut b = [c, a, 1.0 - c - a];
+                        b.rotate_right(e);
+                        f(b[0], b[1], b[2])
+                    })
+                    .collect();
+                world.polyline(&line, 0.8, color.scaled(0.7));
+            }
+        }
+    } else {
+        world.triangular_surface(f, TRIANGLE_GRID, color);
+    }
+    if nets {
+        let pts = match &map {
+            TriangleMap::Polynomial(p) => p.points().to_vec(),
+            TriangleMap::Rational(p) => p.points().iter().map(|h| h.project()).collect(),
+        };
+        triangle_net(world, &pts, t.degree);
+    }
+    for (ci, c) in curves {
+        let cw = format!("curves[{ci}].object");
+        if let Some(cn) = doc.curve_net(*ci).filter(|c| c.spline.is_none()) {
+            let inner = curve_inner(&cn).map_err(|e| err(&cw, e))?;
+            let composed =
+                compose_triangle(&map, &inner, Method::Product).map_err(|e| err(&cw, e))?;
+            draw_composed(world, &composed, curve_color(*ci, c), composed_nets, labels);
+        }
+    }
+    Ok(SurfaceGeom {
+        domain: ParamDomain::Triangle(domain.vertices()),
+        planar,
+    })
+}
+
+/// The picture of surface `si`'s parameter domain (used when it is the only surface): a light
+/// fill, its outline, the grid or a B-spline surface's knot lines, the domain curves with
+/// their control polygons, and the teaching view's parameter lines (Lasser's Fig. 2a).
+fn domain_picture(
+    dom: &mut DisplayList,
+    st: &Style,
+    si: usize,
+    geom: &SurfaceGeom,
+    curves: &CurvesOn,
+) -> Result<(), SceneError> {
+    let doc = st.doc;
+    let (nets, labels) = (st.nets, st.labels);
+    // The domain picture of this surface (used when it is the only one).
+    let outline = geom.domain.outline();
+    let mut closed = outline.clone();
+    closed.push(outline[0]);
+    // A light fill, finely split so that the painter's sort orders it correctly
+    // against the surface in 3D.
+    let fill = Color::rgb(246, 246, 250);
+    let before = dom.items.len();
+    match &geom.domain {
+        ParamDomain::Rect(a, b) => {
+            let (a, b) = (*a, *b);
+            dom.parametric_surface(
+                |u, v| DVec3::new(a.x + (b.x - a.x) * u, a.y + (b.y - a.y) * v, 0.0),
+                8,
+                8,
+                fill,
+            );
+        }
+        ParamDomain::Triangle(v) => {
+            let v = *v;
+            dom.triangular_surface(
+                |a, b, c| (v[0] * a + v[1] * b + v[2] * c).extend(0.0),
+                8,
+                fill,
+            );
+        }
+    }
+    for item in &mut dom.items[before..] {
+        if let blossom_render::display_list::Item::Mesh { shading, .. } = item {
+            *shading = blossom_render::display_list::Shading::Flat;
+        }
+    }
+    dom.polyline(&closed, 1.2, Color::rgb(60, 60, 75));
+    if doc.view.show_grid
+        && let ParamDomain::Rect(a, b) = &geom.domain
+    {
+        for k in 1..ISOLINES {
+            let c = k as f64 / ISOLINES as f64;
+            let x = a.x + (b.x - a.x) * c;
+            let y = a.y + (b.y - a.y) * c;
+            let grey = Color::rgb(215, 215, 222);
+            dom.polyline(&[DVec2::new(x, a.y), DVec2::new(x, b.y)], 0.7, grey);
+            dom.polyline(&[DVec2::new(a.x, y), DVec2::new(b.x, y)], 0.7, grey);
+        }
+    }
+    // A B-spline surface's knot lines: the cells where it is one polynomial piece and
+    // where composed curves get their breakpoints (Lasser §V).
+    if let (Some(sn), ParamDomain::Rect(a, b)) = (doc.spline_surface(si), &geom.domain) {
+        let (ku, kv) = sn.knot_lines();
+        let ink = Color::rgb(120, 120, 140);
+        for u in ku {
+            dom.polyline(&[DVec2::new(u, a.y), DVec2::new(u, b.y)], 1.0, ink);
+        }
+        for v in kv {
+            dom.polyline(&[DVec2::new(a.x, v), DVec2::new(b.x, v)], 1.0, ink);
+        }
+    }
+    for (ci, c) in curves {
+        let cw = format!("curves[{ci}].object");
+        let color = curve_color(*ci, c);
+        match &c.object {
+            ObjectJson::Tensor(_) => {
+                let cn = doc
+                    .curve_net(*ci)
+                    .ok_or_else(|| SceneError(format!("{cw} is not a valid curve")))?;
+                let k = curve_map(&cn).map_err(|e| err(&cw, e))?;
+                let n = segments_for_degree(k.degree().first().copied().unwrap_or(0));
+                let pts: Vec<DVec2> = (0..=n)
+                    .filter_map(|s| k.eval(&[s as f64 / n as f64]).ok())
+                    .collect();
+                if doc.view.teaching.is_some()
+                    && teaching_curve(doc) == Some(*ci)
+                    && let ParamDomain::Rect(a, b) = &geom.domain
+                {
+                    // Lasser's Fig. 2a: parameter lines and their intersections.
+                    super::teaching::domain_items(dom, &k.points(), *a, *b, labels);
+                }
+                if nets {
+                    dom.dashed(&k.points(), 1.0, Color::GREY);
+                }
+                dom.polyline(&pts, 2.5, color);
+                if nets {
+                    for (i, p) in k.points().iter().enumerate() {
+                        dom.point(*p, 3.0, Color::BLUE);
+                        if labels {
+                            dom.label(*p, format!("k{i}"));
                         }
                     }
                 }
-                ObjectJson::Bspline(cb) => {
-                    let (spline, pts, _) = bspline(&cw, cb, |r| DVec2::new(r[0], r[1]))?;
-                    let (t0, t1) = spline.domain().first().copied().unwrap_or((0.0, 1.0));
-                    let line: Vec<DVec2> = (0..=256)
-                        .filter_map(|s| spline.eval(&[t0 + (t1 - t0) * s as f64 / 256.0]))
-                        .collect();
-                    if nets {
-                        dom.dashed(&pts, 1.0, Color::GREY);
-                    }
-                    dom.polyline(&line, 2.5, color);
-                }
-                ObjectJson::Triangle(_) => {}
             }
+            ObjectJson::Bspline(cb) => {
+                let (spline, pts, _) = bspline(&cw, cb, |r| DVec2::new(r[0], r[1]))?;
+                let (t0, t1) = spline.domain().first().copied().unwrap_or((0.0, 1.0));
+                let line: Vec<DVec2> = (0..=256)
+                    .filter_map(|s| spline.eval(&[t0 + (t1 - t0) * s as f64 / 256.0]))
+                    .collect();
+                if nets {
+                    dom.dashed(&pts, 1.0, Color::GREY);
+                }
+                dom.polyline(&line, 2.5, color);
+            }
+            ObjectJson::Triangle(_) => {}
         }
-        geoms.push(geom);
     }
+    Ok(())
+}
 
+/// The free-form deformations: the exact composed surfaces lattice ∘ embedded (Lasser,
+/// Theorems 2/4) with the lattices. Whether anything was drawn (all of it is 3D).
+fn volumes(world: &mut DisplayList, st: &Style) -> Result<bool, SceneError> {
+    let doc = st.doc;
+    let nets = st.nets;
+    let mut any_3d = false;
     // Free-form deformations: the exact composed surfaces lattice ∘ embedded (Theorem 2/4).
     for (vi, v) in doc.volumes.iter().enumerate() {
         let what = format!("volumes[{vi}]");
@@ -792,21 +872,25 @@ pub fn display_list_from_document(
             world.isolines(f, lines, 2 * grid, 0.6, color.scaled(0.55));
         }
         if nets {
-            lattice_net(&mut world, &lattice.points(), lattice.degree());
+            lattice_net(world, &lattice.points(), lattice.degree());
         }
         any_3d = true;
     }
+    Ok(any_3d)
+}
 
-    for (ti, t) in doc.triangulations.iter().enumerate() {
-        let what = format!("triangulations[{ti}]");
-        any_3d |= super::triangles::draw_triangulation(&mut world, t, &what, nets, labels)?;
-    }
-
-    super::marks::items(&mut world, &doc.view.marks, false);
-    super::marks::items(&mut dom, &doc.view.marks, true);
-
+/// The view of the picture: the domain alone, the surfaces alone, or (automatic, one surface
+/// with domain curves) the domain as a plane below a 3D surface or beside a planar one.
+fn arrange(
+    mut world: DisplayList,
+    mut dom: DisplayList,
+    geoms: &[SurfaceGeom],
+    any_3d: bool,
+    st: &Style,
+) -> DisplayList {
+    let (doc, opts) = (st.doc, st.opts);
     let single_with_curves = geoms.len() == 1 && !doc.curves.is_empty();
-    let mut list = match opts.view {
+    match opts.view {
         SceneView::Domain => {
             dom.fit_plane(0.06);
             dom
@@ -840,10 +924,7 @@ pub fn display_list_from_document(
                 finish_world(world, false, doc, opts)
             }
         }
-    };
-    list.title = (!doc.title.is_empty()).then(|| doc.title.clone());
-    list.caption = (!doc.caption.is_empty()).then(|| doc.caption.clone());
-    Ok(list)
+    }
 }
 
 /// Grid cells and isolines per patch for a model of `patches` patches: [`SURFACE_GRID`] and

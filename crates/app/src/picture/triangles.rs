@@ -258,45 +258,21 @@ fn graph(p: &TrianglePatch<f64>, u: Bary) -> DVec3 {
     xy.extend(p.eval(u))
 }
 
-/// Draws one triangulation (see the module documentation) with the model built from it.
+/// Draws one triangulation (see the module documentation) with the model built from it: the
+/// triangulation in the plane below, the patches with their ordinates ([`patch_ordinates`]),
+/// the C^r badges of the edges ([`edge_badges`]), the curves on the patches, and the
+/// Clough–Tocher interpolant with its construction ([`clough_tocher_surfaces`]).
 pub fn draw(
     list: &mut DisplayList,
     t: &SceneTriangulation,
     model: Option<&TriangleModel>,
     opts: &DrawOptions,
 ) -> Drawn {
-    let verts = t.vertices();
     let values = t.values_f64();
-    let mut drawn = Drawn::default();
     let Some(model) = model else {
-        // A bare point set: the old picture (edges at the data heights).
-        let z = |i: usize| {
-            values
-                .as_ref()
-                .and_then(|v| v.get(i).copied())
-                .unwrap_or(0.0)
-        };
-        drawn.three_d = values.is_some();
-        for tri in &t.triangles {
-            let pts: Vec<DVec3> = tri
-                .iter()
-                .filter_map(|&i| verts.get(i).map(|p| p.extend(z(i))))
-                .collect();
-            if pts.len() == 3 {
-                list.push(Item::Polyline {
-                    points: pts,
-                    width: 1.0,
-                    color: MESH,
-                    closed: true,
-                    dashed: false,
-                });
-            }
-        }
-        for (i, p) in verts.iter().enumerate() {
-            list.point(p.extend(z(i)), 3.0, Color::BLUE);
-        }
-        return drawn;
+        return bare_points(list, t, values.as_deref());
     };
+    let mut drawn = Drawn::default();
     let disp = &t.display;
     let n = t.degree.unwrap_or(0);
     let r = t.smoothness;
@@ -330,98 +306,10 @@ pub fn draw(
                 surface(list, p, PATCH_GRID, color, disp.shading);
             }
         }
-        // Theorem 5 rows of the highlighted join: in each triangle at the edge, the
-        // ordinates at distance ≤ r from it.
-        let join_rows: Vec<(usize, usize)> = disp
-            .join
-            .and_then(|[a, b]| {
-                let (a, b) = (a.min(b), a.max(b));
-                mesh.edges().iter().find(|e| e.a == a && e.b == b)
-            })
-            .map(|e| {
-                let mut out = Vec::new();
-                for tr in std::iter::once(e.left).chain(e.right) {
-                    let tri = mesh.triangles()[tr];
-                    // The vertex of `tr` opposite the edge.
-                    let m = (0..3)
-                        .find(|&m| tri[m] != e.a && tri[m] != e.b)
-                        .unwrap_or(0);
-                    for (pos, ijk) in multi_indices(n).into_iter().enumerate() {
-                        if ijk[m] <= r {
-                            out.push((tr, pos));
-                        }
-                    }
-                }
-                out
-            })
-            .unwrap_or_default();
-        for (ti, p) in patches.iter().enumerate() {
-            let Some(abs) = p.abscissae() else { continue };
-            let pos: Vec<DVec3> = abs
-                .iter()
-                .zip(p.points())
-                .map(|(a, &z)| a.extend(z))
-                .collect();
-            if opts.nets && disp.net {
-                net_lines(list, &pos, n, Color::GREY, NET_WIDTH);
-            }
-            let ids = model.space.as_ref().map(|s| s.triangle_ordinates(ti));
-            for (local, &q) in pos.iter().enumerate() {
-                let global = ids.and_then(|ids| ids.get(local).copied());
-                drawn.ordinates.push(DrawnOrdinate {
-                    triangle: ti,
-                    local,
-                    global,
-                    pos: q,
-                });
-                if !(opts.nets && disp.net) {
-                    continue;
-                }
-                let in_join = join_rows.contains(&(ti, local));
-                let free = match (&opts.free, global) {
-                    (Some(f), Some(g)) if disp.free => f.get(g).copied().unwrap_or(true),
-                    _ => true,
-                };
-                let (color, radius) = if in_join {
-                    (JOIN, 4.5)
-                } else if free {
-                    (FREE, 3.5)
-                } else {
-                    (DETERMINED, 3.0)
-                };
-                list.point(q, radius, color);
-                if opts.labels {
-                    let [i, j, k] = multi_indices(n)[local];
-                    list.push(Item::Label {
-                        pos: q,
-                        text: format!("b{i}{j}{k}"),
-                        size: 10.0,
-                        color: Color::INK,
-                        placement: LabelPlacement::default(),
-                    });
-                }
-            }
-        }
+        let rows = join_rows(mesh, disp.join, n, r);
+        drawn.ordinates = patch_ordinates(list, t, model, patches, opts, &rows);
         if disp.badges {
-            for b in model.badges() {
-                let (pa, pb) = (mpts[b.edge[0]], mpts[b.edge[1]]);
-                let mid = (pa + pb) * 0.5;
-                let z = patches[b.triangles[0]].eval_at(mid).unwrap_or(base);
-                let (text, color) = match b.report.order {
-                    Some(k) => (format!("C{k}"), if k >= r { BADGE_OK } else { BADGE_LOW }),
-                    None => ("gap".to_string(), BADGE_LOW),
-                };
-                list.push(Item::Label {
-                    pos: mid.extend(z),
-                    text,
-                    size: 12.0,
-                    color,
-                    placement: LabelPlacement {
-                        offset: (0.0, -4.0),
-                        align: 0.5,
-                    },
-                });
-            }
+            edge_badges(list, model, patches, base, r);
         }
         // Curves composed onto the patches.
         for (c, curve) in t.curves.iter().enumerate() {
@@ -442,8 +330,182 @@ pub fn draw(
             }
         }
     }
+    drawn.ct_error = clough_tocher_surfaces(list, t, model, opts);
+    drawn
+}
 
-    // Clough–Tocher.
+/// A triangulation without a model (a bare point set): its edges and points at the data
+/// heights.
+fn bare_points(list: &mut DisplayList, t: &SceneTriangulation, values: Option<&[f64]>) -> Drawn {
+    let verts = t.vertices();
+    let mut drawn = Drawn::default();
+    // A bare point set: the old picture (edges at the data heights).
+    let z = |i: usize| {
+        values
+            .as_ref()
+            .and_then(|v| v.get(i).copied())
+            .unwrap_or(0.0)
+    };
+    drawn.three_d = values.is_some();
+    for tri in &t.triangles {
+        let pts: Vec<DVec3> = tri
+            .iter()
+            .filter_map(|&i| verts.get(i).map(|p| p.extend(z(i))))
+            .collect();
+        if pts.len() == 3 {
+            list.push(Item::Polyline {
+                points: pts,
+                width: 1.0,
+                color: MESH,
+                closed: true,
+                dashed: false,
+            });
+        }
+    }
+    for (i, p) in verts.iter().enumerate() {
+        list.point(p.extend(z(i)), 3.0, Color::BLUE);
+    }
+    drawn
+}
+
+/// The ordinates of Theorem 5 across the highlighted join edge `join`: in each triangle at the
+/// edge, those at distance ≤ r from it, as (triangle, local index).
+fn join_rows(
+    mesh: &mesh::Triangulation,
+    join: Option<[usize; 2]>,
+    n: usize,
+    r: usize,
+) -> Vec<(usize, usize)> {
+    join.and_then(|[a, b]| {
+        let (a, b) = (a.min(b), a.max(b));
+        mesh.edges().iter().find(|e| e.a == a && e.b == b)
+    })
+    .map(|e| {
+        let mut out = Vec::new();
+        for tr in std::iter::once(e.left).chain(e.right) {
+            let tri = mesh.triangles()[tr];
+            // The vertex of `tr` opposite the edge.
+            let m = (0..3)
+                .find(|&m| tri[m] != e.a && tri[m] != e.b)
+                .unwrap_or(0);
+            for (pos, ijk) in multi_indices(n).into_iter().enumerate() {
+                if ijk[m] <= r {
+                    out.push((tr, pos));
+                }
+            }
+        }
+        out
+    })
+    .unwrap_or_default()
+}
+
+/// The control nets and ordinates of the patches: joined (the rows of `rows`), free or
+/// determined (the dimension's minimal determining set) in their colours, with labels
+/// b_ijk; returns every ordinate drawn, for picking.
+fn patch_ordinates(
+    list: &mut DisplayList,
+    t: &SceneTriangulation,
+    model: &TriangleModel,
+    patches: &[TrianglePatch<f64>],
+    opts: &DrawOptions,
+    join_rows: &[(usize, usize)],
+) -> Vec<DrawnOrdinate> {
+    let disp = &t.display;
+    let n = t.degree.unwrap_or(0);
+    let mut ordinates = Vec::new();
+    for (ti, p) in patches.iter().enumerate() {
+        let Some(abs) = p.abscissae() else { continue };
+        let pos: Vec<DVec3> = abs
+            .iter()
+            .zip(p.points())
+            .map(|(a, &z)| a.extend(z))
+            .collect();
+        if opts.nets && disp.net {
+            net_lines(list, &pos, n, Color::GREY, NET_WIDTH);
+        }
+        let ids = model.space.as_ref().map(|s| s.triangle_ordinates(ti));
+        for (local, &q) in pos.iter().enumerate() {
+            let global = ids.and_then(|ids| ids.get(local).copied());
+            ordinates.push(DrawnOrdinate {
+                triangle: ti,
+                local,
+                global,
+                pos: q,
+            });
+            if !(opts.nets && disp.net) {
+                continue;
+            }
+            let in_join = join_rows.contains(&(ti, local));
+            let free = match (&opts.free, global) {
+                (Some(f), Some(g)) if disp.free => f.get(g).copied().unwrap_or(true),
+                _ => true,
+            };
+            let (color, radius) = if in_join {
+                (JOIN, 4.5)
+            } else if free {
+                (FREE, 3.5)
+            } else {
+                (DETERMINED, 3.0)
+            };
+            list.point(q, radius, color);
+            if opts.labels {
+                let [i, j, k] = multi_indices(n)[local];
+                list.push(Item::Label {
+                    pos: q,
+                    text: format!("b{i}{j}{k}"),
+                    size: 10.0,
+                    color: Color::INK,
+                    placement: LabelPlacement::default(),
+                });
+            }
+        }
+    }
+    ordinates
+}
+
+/// The badge of each interior edge: the continuity C^k its two patches attain (green when
+/// k ≥ r, red below, "gap" where they do not meet), at the edge's midpoint on the surface.
+fn edge_badges(
+    list: &mut DisplayList,
+    model: &TriangleModel,
+    patches: &[TrianglePatch<f64>],
+    base: f64,
+    r: usize,
+) {
+    let mpts = model.mesh.points();
+    for b in model.badges() {
+        let (pa, pb) = (mpts[b.edge[0]], mpts[b.edge[1]]);
+        let mid = (pa + pb) * 0.5;
+        let z = patches[b.triangles[0]].eval_at(mid).unwrap_or(base);
+        let (text, color) = match b.report.order {
+            Some(k) => (format!("C{k}"), if k >= r { BADGE_OK } else { BADGE_LOW }),
+            None => ("gap".to_string(), BADGE_LOW),
+        };
+        list.push(Item::Label {
+            pos: mid.extend(z),
+            text,
+            size: 12.0,
+            color,
+            placement: LabelPlacement {
+                offset: (0.0, -4.0),
+                align: 0.5,
+            },
+        });
+    }
+}
+
+/// The Clough–Tocher interpolant (Farin §IV): every split triangle's three cubic patches with
+/// their split edges, and the construction of the chosen triangle; the largest |CT − f| over
+/// the sample points when the data come from a test function.
+fn clough_tocher_surfaces(
+    list: &mut DisplayList,
+    t: &SceneTriangulation,
+    model: &TriangleModel,
+    opts: &DrawOptions,
+) -> Option<f64> {
+    let disp = &t.display;
+    let mesh = &model.mesh;
+    let mut ct_error = None;
     if let (Some(ct), Some(settings)) = (&model.ct, &t.clough_tocher) {
         let mut err = 0.0f64;
         for tr in 0..mesh.triangles().len() {
@@ -472,13 +534,13 @@ pub fn draw(
             }
         }
         if ct.source.is_some() {
-            drawn.ct_error = Some(err);
+            ct_error = Some(err);
         }
         if let Some(s) = settings.split {
             split_construction(list, ct, settings.scheme, s, settings.step, opts.nets);
         }
     }
-    drawn
+    ct_error
 }
 
 /// A patch's graph as a shaded mesh on the `grid`-fold subdivided triangle, with the exact
