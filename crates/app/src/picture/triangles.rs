@@ -464,7 +464,8 @@ fn patch_ordinates(
 }
 
 /// The badge of each interior edge: the continuity C^k its two patches attain (green when
-/// k ≥ r, red below, "gap" where they do not meet), at the edge's midpoint on the surface.
+/// k ≥ r, red below, "gap" where they do not meet), just above the edge's midpoint on the
+/// surface.
 fn edge_badges(
     list: &mut DisplayList,
     model: &TriangleModel,
@@ -487,12 +488,17 @@ fn edge_badges(
             size: 12.0,
             color,
             placement: LabelPlacement {
-                offset: (0.0, -4.0),
+                // Above the edge's midpoint, clear of the ordinate that sits there for an
+                // even degree (the ordinate discs have radius 3–4.5 px).
+                offset: (0.0, -BADGE_LIFT),
                 align: 0.5,
             },
         });
     }
 }
+
+/// Pixels between an edge's midpoint and the baseline of its continuity badge.
+const BADGE_LIFT: f32 = 9.0;
 
 /// The Clough–Tocher interpolant (Farin §IV): every split triangle's three cubic patches with
 /// their split edges, and the construction of the chosen triangle; the largest |CT − f| over
