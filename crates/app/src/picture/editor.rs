@@ -737,8 +737,9 @@ pub fn frame_camera(list: &DisplayList, cam: &mut OrbitCamera, yaw: f64, pitch: 
 /// The scene's own picture ([`super::scene::Scene::display_list`], what `blossom render
 /// SCENE` draws) where the workspace has nothing of the document to show: a construction
 /// figure of a scene without surfaces (Farin's Fig. 1) in the composition workspace, and
-/// Bézier triangles or a figure without a triangulation (Farin's Figs. 3–5) in the triangles
-/// workspace. The editor shows it in place of the empty views; `None` where the workspace
+/// Bézier triangle surfaces or a figure without a triangulation (Farin's Figs. 3–5) in the
+/// triangles workspace (tensor-product surfaces are not shown there: the workspace offers to
+/// start a triangulation). The editor shows it in place of the empty views; `None` where the workspace
 /// has its own picture.
 pub fn stand_in(doc: &Document) -> Option<DisplayList> {
     let figure = doc
@@ -748,7 +749,11 @@ pub fn stand_in(doc: &Document) -> Option<DisplayList> {
     let wanted = match doc.view.workspace {
         Workspace::Composition => figure && doc.surfaces.is_empty(),
         Workspace::Triangles => {
-            doc.triangulations.is_empty() && (figure || !doc.surfaces.is_empty())
+            let triangles = doc
+                .surfaces
+                .iter()
+                .any(|s| matches!(s.object, ObjectJson::Triangle(_)));
+            doc.triangulations.is_empty() && (figure || triangles)
         }
         Workspace::Ffd => false,
     };
@@ -866,5 +871,38 @@ pub fn opened(
             derived.update(&doc);
             Ok(domain(&doc, &derived, &EditorView::opening(&doc, colors)))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn asset(name: &str) -> Document {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../assets")
+            .join(name);
+        Document::load(&path).unwrap()
+    }
+
+    /// The scene picture stands in only where the workspace has nothing of its own: a figure
+    /// without surfaces, Bézier triangles without a triangulation — not a tensor surface in
+    /// the triangles workspace, not a scene the workspace draws itself.
+    #[test]
+    fn the_scene_picture_stands_in_only_for_empty_workspaces() {
+        let mut default = asset("default.json");
+        assert!(stand_in(&default).is_none());
+        default.view.workspace = Workspace::Triangles;
+        assert!(
+            stand_in(&default).is_none(),
+            "a tensor surface is not a triangle"
+        );
+        assert!(stand_in(&asset("farin-fig1-de-casteljau.json")).is_some());
+        assert!(stand_in(&asset("farin-fig3-triangle.json")).is_some());
+        assert!(stand_in(&asset("farin-example2-c1-join.json")).is_none());
+        let mut vase = asset("ffd-vase.json");
+        assert!(stand_in(&vase).is_none());
+        vase.view.workspace = Workspace::Composition;
+        assert!(stand_in(&vase).is_none(), "no figure");
     }
 }
