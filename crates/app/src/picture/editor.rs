@@ -776,16 +776,14 @@ pub enum WorkspaceView {
 }
 
 /// The 3-D view's list of `doc` in its own workspace, computed from scratch.
-fn view3d_of(doc: &Document, colors: ViewColors) -> Result<DisplayList, SceneError> {
-    let view = EditorView::opening(doc, colors);
+fn view3d_of(
+    doc: &Document,
+    derived: &Derived,
+    colors: ViewColors,
+) -> Result<DisplayList, SceneError> {
     match doc.view.workspace {
-        Workspace::Triangles => Ok(triangles_of(doc, colors, WorkspaceView::View3d)?),
-        _ => {
-            let mut derived = Derived::default();
-            derived.update(doc);
-            derived.update_teaching(doc, view.active_curve);
-            Ok(view3d(doc, &derived, &view))
-        }
+        Workspace::Triangles => triangles_of(doc, colors, WorkspaceView::View3d),
+        _ => Ok(view3d(doc, derived, &EditorView::opening(doc, colors))),
     }
 }
 
@@ -834,12 +832,13 @@ pub fn opened(
     colors: ViewColors,
 ) -> Result<DisplayList, SceneError> {
     let mut doc = doc.clone();
-    let own = view3d_of(&doc, colors)?;
-    let planar = {
-        let mut d = Derived::default();
-        d.update(&doc);
-        planar_view(&doc, &d).is_some()
-    };
+    // The derived results depend on the geometry only, not on the workspace or the camera:
+    // computed once for the framing and the picture.
+    let mut derived = Derived::default();
+    derived.update(&doc);
+    derived.update_teaching(&doc, EditorView::opening(&doc, colors).active_curve);
+    let own = view3d_of(&doc, &derived, colors)?;
+    let planar = planar_view(&doc, &derived).is_some();
     if !planar && !camera_shows(&own, &doc.view.camera) {
         let (yaw, pitch) = (doc.view.camera.yaw, doc.view.camera.pitch);
         frame_camera(&own, &mut doc.view.camera, yaw, pitch);
@@ -865,10 +864,8 @@ pub fn opened(
         (Workspace::Ffd, WorkspaceView::Domain) => Err(SceneError(
             "the FFD workspace has no domain view: use the 3-D view".into(),
         )),
-        (_, WorkspaceView::View3d) => view3d_of(&doc, colors),
+        (_, WorkspaceView::View3d) => view3d_of(&doc, &derived, colors),
         (_, WorkspaceView::Domain) => {
-            let mut derived = Derived::default();
-            derived.update(&doc);
             Ok(domain(&doc, &derived, &EditorView::opening(&doc, colors)))
         }
     }
