@@ -6,7 +6,7 @@
 //! what makes the PNG and the SVG of a scene the same picture.
 
 use super::camera::CameraProjector;
-use super::display_list::{Color, DisplayList, Item, Marker, Shading, View};
+use super::display_list::{Color, DisplayList, Item, LabelPlacement, Marker, Shading, View};
 use super::text::{self, PathCmd};
 use blossom::glam::{DVec2, DVec3};
 
@@ -408,8 +408,8 @@ impl Frame {
             }
         };
 
-        // Labels are collected for the end.
-        let mut labels = Vec::new();
+        // Labels are collected for the end, and placed apart from each other there.
+        let mut pending: Vec<PendingLabel> = Vec::new();
         for item in &list.items {
             match item {
                 Item::Polyline { dashed: false, .. } if !flags.solid_lines => {}
@@ -492,19 +492,43 @@ impl Frame {
                     placement,
                 } => {
                     if let Some((c, _)) = mapper.map(*pos) {
-                        let (x, y) = keep_inside(
-                            t,
-                            *size,
-                            c.x as f32 + placement.offset.0,
-                            c.y as f32 + placement.offset.1,
-                            placement.align,
-                            (opts.width as f32, opts.height as f32),
-                        );
-                        labels.push(text_prim(t, *size, x, y, placement.align, *color));
+                        pending.push(PendingLabel {
+                            anchor: c,
+                            text: t,
+                            size: *size,
+                            color: *color,
+                            placement: *placement,
+                        });
                     }
                 }
                 Item::Mesh { .. } => {}
             }
+        }
+        let mut labels = Vec::new();
+        for (l, placed) in pending.iter().zip(arrange_labels(
+            &pending,
+            (opts.width as f32, opts.height as f32),
+        )) {
+            let Some(placed) = placed else {
+                continue;
+            };
+            if let Some((from, to)) = placed.leader {
+                labels.push(Prim::Polyline {
+                    points: vec![from, to],
+                    width: LEADER_WIDTH,
+                    color: LEADER_COLOR,
+                    closed: false,
+                    dashed: false,
+                });
+            }
+            labels.push(text_prim(
+                l.text,
+                l.size,
+                placed.x,
+                placed.y,
+                placed.align,
+                l.color,
+            ));
         }
         // Sort the (depth, index) keys, not the primitives (stable: equal depths keep their
         // order, as a stable sort of the primitives would).
@@ -530,6 +554,147 @@ impl Frame {
             area: (origin, size),
         }
     }
+}
+
+/// A label waiting for its place: the projected anchor point and what to write there.
+struct PendingLabel<'a> {
+    anchor: DVec2,
+    text: &'a str,
+    size: f32,
+    color: Color,
+    placement: LabelPlacement,
+}
+
+/// Where a label was put: its text anchor (`x`, baseline `y`) with the alignment to draw it
+/// with, and the leader line from its anchor point to the text where the text had to move
+/// away from the point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PlacedLabel {
+    x: f32,
+    y: f32,
+    align: f32,
+    leader: Option<(DVec2, DVec2)>,
+}
+
+/// Width of a leader line in pixels.
+const LEADER_WIDTH: f32 = 0.8;
+/// Colour of a leader line: a quiet grey, so that it reads as a pointer and not as geometry.
+const LEADER_COLOR: Color = Color::rgb(120, 120, 132);
+
+/// Places labels so that no two overlap and each lies inside the image of size `(w, h)`.
+///
+/// Greedy, in the order of the display list (deterministic): a label keeps the place its
+/// [`LabelPlacement`] asks for when that place is free. Otherwise the eight places around
+/// its anchor point (upper right, upper left, lower right, lower left, right, left, above,
+/// below) are tried at a gap of 6 px, then in rings further out (one and a half text heights
+/// apart); the first free one wins, and a place outside the first ring gets a leader line
+/// from the anchor point to the nearest point of the text's box. "Free" means: clear of every
+/// label placed before and of every other label's anchor point (so a name never covers the
+/// point that another name belongs to). A label with no free place within the rings keeps its
+/// own place. Every place is first moved inside the image ([`keep_inside`]).
+///
+/// The same text at the same point (within half a pixel) is written once: a picture that
+/// names a control point twice (the net and a construction drawn over it) keeps the last,
+/// which is drawn on top, and gets `None` for the others instead of copies pushed aside.
+fn arrange_labels(labels: &[PendingLabel], (w, h): (f32, f32)) -> Vec<Option<PlacedLabel>> {
+    /// Half the side of the square kept clear around each anchor point.
+    const POINT_CLEAR: f32 = 3.0;
+    /// The gap between an anchor point and its text in the first ring.
+    const GAP: f32 = 6.0;
+    const RINGS: usize = 4;
+    let boxes_of = |l: &PendingLabel, x: f32, y: f32, align: f32| {
+        let width = text::measure(l.text, l.size);
+        let left = x - align * width;
+        let top = y - text::ascent(l.size);
+        [left, top, left + width, top + l.size]
+    };
+    let overlaps = |a: &[f32; 4], b: &[f32; 4]| {
+        a[0] < b[2] + 1.0 && b[0] < a[2] + 1.0 && a[1] < b[3] + 1.0 && b[1] < a[3] + 1.0
+    };
+    let point_box = |p: DVec2| {
+        let (x, y) = (p.x as f32, p.y as f32);
+        [
+            x - POINT_CLEAR,
+            y - POINT_CLEAR,
+            x + POINT_CLEAR,
+            y + POINT_CLEAR,
+        ]
+    };
+    let mut placed_boxes: Vec<[f32; 4]> = Vec::with_capacity(labels.len());
+    let mut out = Vec::with_capacity(labels.len());
+    for (i, l) in labels.iter().enumerate() {
+        let repeat = labels[i + 1..]
+            .iter()
+            .any(|o| o.text == l.text && (o.anchor - l.anchor).length() < 0.5);
+        if repeat {
+            out.push(None);
+            continue;
+        }
+        let (ax, ay) = (l.anchor.x as f32, l.anchor.y as f32);
+        let is_free = |b: &[f32; 4]| {
+            placed_boxes.iter().all(|p| !overlaps(p, b))
+                && labels
+                    .iter()
+                    .enumerate()
+                    .all(|(j, o)| j == i || !overlaps(&point_box(o.anchor), b))
+        };
+        let fit = |x: f32, y: f32, align: f32| keep_inside(l.text, l.size, x, y, align, (w, h));
+        // The label's own place first.
+        let (x0, y0) = fit(
+            ax + l.placement.offset.0,
+            ay + l.placement.offset.1,
+            l.placement.align,
+        );
+        let own = boxes_of(l, x0, y0, l.placement.align);
+        let mut chosen = PlacedLabel {
+            x: x0,
+            y: y0,
+            align: l.placement.align,
+            leader: None,
+        };
+        if !is_free(&own) {
+            let width = text::measure(l.text, l.size);
+            let asc = text::ascent(l.size);
+            let step = 1.5 * l.size;
+            'rings: for ring in 0..RINGS {
+                let g = GAP + ring as f32 * step;
+                // (left, baseline) of the text box for each direction.
+                let places = [
+                    (ax + g, ay - g),
+                    (ax - g - width, ay - g),
+                    (ax + g, ay + g + asc),
+                    (ax - g - width, ay + g + asc),
+                    (ax + g, ay + asc - 0.5 * l.size),
+                    (ax - g - width, ay + asc - 0.5 * l.size),
+                    (ax - 0.5 * width, ay - g),
+                    (ax - 0.5 * width, ay + g + asc),
+                ];
+                for (left, base) in places {
+                    let (x, y) = fit(left, base, 0.0);
+                    let b = boxes_of(l, x, y, 0.0);
+                    if is_free(&b) {
+                        let leader = (ring > 0).then(|| {
+                            let near = DVec2::new(
+                                ax.clamp(b[0], b[2]) as f64,
+                                ay.clamp(b[1], b[3]) as f64,
+                            );
+                            (l.anchor, near)
+                        });
+                        chosen = PlacedLabel {
+                            x,
+                            y,
+                            align: 0.0,
+                            leader,
+                        };
+                        break 'rings;
+                    }
+                }
+            }
+        }
+        placed_boxes.push(boxes_of(l, chosen.x, chosen.y, chosen.align));
+        out.push(Some(chosen));
+    }
+    out
 }
 
 /// The anchor (`x`, baseline `y`) of a label moved just enough that the whole text lies
@@ -602,14 +767,114 @@ mod tests {
                 "{a}"
             );
         }
-        // The one in the middle is where the placement puts it: 6 px right of and 6 px above
+        // A label with room is where the placement puts it: 6 px right of and 6 px above
         // the centre of the 200 × 200 image.
-        let mid = texts[3].0;
+        let mut alone = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        alone.label(DVec2::new(0.5, 0.5), "b₂₂");
+        let f = Frame::build(&alone, &opts);
+        let mid = match &f.prims[..] {
+            [Prim::Text { anchor, .. }] => *anchor,
+            other => panic!("{other:?}"),
+        };
         let centre = f.mapper.map(DVec3::new(0.5, 0.5, 0.0)).unwrap().0;
         assert!(
             (mid - (centre + DVec2::new(6.0, -6.0))).length() < 1e-3,
             "{mid} vs {centre}"
         );
+    }
+
+    /// Texts and boxes `[left, top, right, bottom]` of a frame's labels, with the frame's own
+    /// font metrics.
+    fn label_boxes(f: &Frame) -> Vec<(String, [f64; 4])> {
+        f.prims
+            .iter()
+            .filter_map(|p| match p {
+                Prim::Text {
+                    anchor,
+                    size,
+                    text: t,
+                    align,
+                    ..
+                } => {
+                    let w = text::measure(t, *size) as f64;
+                    let left = anchor.x - *align as f64 * w;
+                    let top = anchor.y - text::ascent(*size) as f64;
+                    Some((t.clone(), [left, top, left + w, top + *size as f64]))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Labels crowded around one spot (Lasser's teaching view puts "1/6", "b₀₂" and "4/6"
+    /// within a few pixels) are placed apart, none covers another label's point, and those
+    /// that had to move out of the first ring point back to their anchor with a leader line
+    /// that ends on their text. A label with room keeps exactly its own place, and a name
+    /// written twice at one point is drawn once.
+    #[test]
+    fn crowded_labels_are_placed_apart_with_leader_lines() {
+        let mut list = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        let anchors: Vec<DVec2> = (0..7)
+            .map(|k| DVec2::new(0.5 + 0.004 * k as f64, 0.5 - 0.003 * k as f64))
+            .collect();
+        let name = |k: usize| format!("b{}{} = {}/6", k, k + 1, k);
+        for (k, a) in anchors.iter().enumerate() {
+            list.label(*a, name(k));
+        }
+        list.label(DVec2::new(0.05, 0.05), "alone");
+        list.label(anchors[3], name(3));
+        let opts = RenderOptions {
+            titles: false,
+            ..RenderOptions::new(400, 400)
+        };
+        let f = Frame::build(&list, &opts);
+        let boxes = label_boxes(&f);
+        assert_eq!(boxes.len(), 8, "{boxes:?}");
+        for i in 0..boxes.len() {
+            for j in 0..i {
+                let (a, b) = (boxes[i].1, boxes[j].1);
+                let apart = a[2] <= b[0] || b[2] <= a[0] || a[3] <= b[1] || b[3] <= a[1];
+                assert!(apart, "labels {i} and {j} overlap: {a:?} {b:?}");
+            }
+        }
+        let pts: Vec<DVec2> = anchors
+            .iter()
+            .map(|a| f.mapper.map(a.extend(0.0)).unwrap().0)
+            .collect();
+        for (t, b) in &boxes {
+            for (j, p) in pts.iter().enumerate() {
+                let covers = p.x > b[0] && p.x < b[2] && p.y > b[1] && p.y < b[3];
+                assert!(*t == name(j) || !covers, "label {t} covers point {j}");
+            }
+        }
+        let leaders: Vec<[DVec2; 2]> = f
+            .prims
+            .iter()
+            .filter_map(|p| match p {
+                Prim::Polyline { points, color, .. } if *color == LEADER_COLOR => {
+                    Some([points[0], points[1]])
+                }
+                _ => None,
+            })
+            .collect();
+        assert!(
+            !leaders.is_empty(),
+            "seven labels in one spot need leader lines"
+        );
+        for [from, to] in &leaders {
+            assert!(pts.iter().any(|p| (*p - *from).length() < 1e-6), "{from}");
+            let on_a_box = boxes.iter().any(|(_, b)| {
+                to.x >= b[0] - 1e-3
+                    && to.x <= b[2] + 1e-3
+                    && to.y >= b[1] - 1e-3
+                    && to.y <= b[3] + 1e-3
+            });
+            assert!(on_a_box, "leader ends at {to}, on no label");
+        }
+        // The lone label: 6 px right of its point, as asked.
+        let alone = f.mapper.map(DVec3::new(0.05, 0.05, 0.0)).unwrap().0;
+        let b = boxes.iter().find(|(t, _)| t == "alone").unwrap().1;
+        assert!((b[0] - (alone.x + 6.0)).abs() < 1e-3, "{b:?} {alone}");
     }
 
     #[test]
