@@ -71,7 +71,14 @@ pub(crate) fn text_path(cmds: &[PathCmd]) -> Option<tiny_skia::Path> {
     pb.finish()
 }
 
-/// Paints a projected frame.
+/// Width in pixels of the halo of the background colour drawn around every letter (see
+/// [`rasterize`]); the SVG and window back ends draw the same halo.
+pub const TEXT_HALO: f32 = 2.5;
+/// Opacity of the text halo (0–255).
+pub const HALO_ALPHA: u8 = 200;
+
+/// Paints a projected frame. Text gets a halo of the background colour ([`TEXT_HALO`]) so
+/// that labels stay legible where they lie over a surface.
 pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
     let bad = RenderError::Size {
         width: frame.width,
@@ -177,6 +184,15 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
             }
             Prim::Text { path, color, .. } => {
                 if let Some(p) = text_path(path) {
+                    // The halo first: a round-joined stroke of the background under the
+                    // letters keeps a label legible over a surface or a net.
+                    let halo = Stroke {
+                        width: TEXT_HALO,
+                        line_join: LineJoin::Round,
+                        ..Stroke::default()
+                    };
+                    let bg = frame.background.with_alpha(HALO_ALPHA);
+                    pm.stroke_path(&p, &paint(bg), &halo, id, None);
                     pm.fill_path(&p, &paint(*color), FillRule::Winding, id, None);
                 }
             }

@@ -145,7 +145,20 @@ pub fn frame_to_svg(frame: &Frame) -> String {
                 out.push_str("/>");
             }
             Prim::Text { path, color, .. } => {
-                let _ = write!(out, r#"<path d="{}""#, path_data(path));
+                // The halo of the background colour, as the raster draws it.
+                let d = path_data(path);
+                let _ = write!(
+                    out,
+                    r#"<path d="{d}" fill="none" stroke-width="{}" stroke-linejoin="round""#,
+                    crate::raster::TEXT_HALO
+                );
+                paint_attr(
+                    &mut out,
+                    "stroke",
+                    frame.background.with_alpha(crate::raster::HALO_ALPHA),
+                );
+                out.push_str("/>\n");
+                let _ = write!(out, r#"<path d="{d}""#);
                 paint_attr(&mut out, "fill", *color);
                 out.push_str("/>");
             }
@@ -167,7 +180,7 @@ mod tests {
     use blossom::glam::DVec2;
 
     #[test]
-    fn svg_has_one_element_per_primitive() {
+    fn svg_has_one_element_per_primitive_and_a_halo_per_text() {
         let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE).titled("T");
         l.polyline(&[DVec2::ZERO, DVec2::ONE], 2.0, Color::ROSE.with_alpha(128));
         l.point(DVec2::new(0.5, 0.5), 3.0, Color::BLUE);
@@ -175,7 +188,9 @@ mod tests {
         assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
         assert_eq!(s.matches("<polyline").count(), 1);
         assert_eq!(s.matches("<circle").count(), 1);
-        assert_eq!(s.matches("<path").count(), 1); // the title
+        // The title: its halo of the background colour, then its letters.
+        assert_eq!(s.matches("<path").count(), 2);
+        assert!(s.contains(r#"fill="none" stroke-width="2.5""#), "{s}");
         assert!(s.contains(r#"stroke-opacity="0.502""#), "{s}");
     }
 }

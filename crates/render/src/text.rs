@@ -55,6 +55,23 @@ pub fn script(digits: &str, sub: bool) -> String {
         .collect()
 }
 
+/// `text` in index notation: every run of digits that directly follows a letter becomes
+/// subscript digits, so that `b(u0,u1,v0,v1)` reads b(u₀,u₁,v₀,v₁), `b012` reads b₀₁₂ and
+/// `B2` reads B₂; digits after anything else (`1/6`, `×4`, `w=0.5`) stay as they are.
+pub fn indices(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    let mut after_letter = false;
+    for c in text.chars() {
+        if after_letter && c.is_ascii_digit() {
+            out.push_str(&script(c.encode_utf8(&mut [0; 4]), true));
+        } else {
+            after_letter = c.is_alphabetic();
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// The advance width of `text` at height `size` px (ascent − descent = `size`), kerning
 /// included.
 pub fn measure(text: &str, size: f32) -> f32 {
@@ -186,6 +203,16 @@ mod tests {
         );
         // The check can fail: a character outside the font is reported once.
         assert_eq!(missing_glyphs("a\u{1F600}b\u{1F600}"), vec!['\u{1F600}']);
+    }
+
+    /// Index notation: digits after a letter are subscripts, all others stay.
+    #[test]
+    fn indices_are_written_as_subscripts() {
+        assert_eq!(indices("b(u0,u1,v0,v1) ×4"), "b(u₀,u₁,v₀,v₁) ×4");
+        assert_eq!(indices("b012"), "b₀₁₂");
+        assert_eq!(indices("B10 = 1/6"), "B₁₀ = 1/6");
+        assert_eq!(indices("u[1,2] w=0.5"), "u[1,2] w=0.5");
+        assert_eq!(missing_glyphs(&indices("b0123456789")), Vec::<char>::new());
     }
 
     #[test]

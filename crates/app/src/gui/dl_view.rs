@@ -548,7 +548,25 @@ pub fn paint_frame(painter: &egui::Painter, frame: &Frame, offset: egui::Vec2) {
                 } else {
                     (clip.left() - rect.left()).max(0.0)
                 };
-                painter.galley(rect.min + egui::vec2(dx, 0.0), galley, color32(*color));
+                let at = rect.min + egui::vec2(dx, 0.0);
+                // The halo of the background colour that the raster and SVG back ends draw
+                // (a stroke of the letters): here the galley in the background colour at
+                // eight offsets of about half the halo's width.
+                let bg = color32(
+                    frame
+                        .background
+                        .with_alpha(blossom_render::raster::HALO_ALPHA),
+                );
+                let r = 0.5 * blossom_render::raster::TEXT_HALO;
+                for k in 0..8 {
+                    let a = k as f32 * std::f32::consts::FRAC_PI_4;
+                    painter.galley_with_override_text_color(
+                        at + r * egui::vec2(a.cos(), a.sin()),
+                        galley.clone(),
+                        bg,
+                    );
+                }
+                painter.galley(at, galley, color32(*color));
             }
         }
     }

@@ -8,6 +8,7 @@ use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
 use crate::picture::teaching::TeachingPicture;
 use blossom::tensor::TensorMap;
+use blossom_render::text::indices;
 use eframe::egui;
 
 /// Cached data of the teaching view (its settings live in the document's view settings).
@@ -495,7 +496,8 @@ impl EditorApp {
         ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c–2f)")
             .on_hover_text(
                 "Lasser's construction step by step: the auxiliary nets of each stage (Figs. \
-                 2c–2e), and each composed control point B_R as a combination of them (Fig. 2f)",
+                 2c–2e), and each composed control point B₀, B₁, … as a convex combination of the \
+                 last stage's points (Fig. 2f)",
             );
         if !on {
             self.doc.view.teaching = None;
@@ -537,13 +539,16 @@ impl EditorApp {
                     .id_salt("aux")
                     .show(ui, |ui| {
                         for n in stage.nets.iter().take(200) {
-                            ui.monospace(format!("{} x{}", n.label, n.multiplicity));
+                            ui.label(format!("{} ×{}", indices(&n.label), n.multiplicity));
                         }
                     });
                 let nc = t.combinations.len().saturating_sub(1);
                 view.combination = view.combination.min(nc);
-                ui.add(egui::Slider::new(&mut view.combination, 0..=nc).text("B_R"))
-                    .on_hover_text("which composed control point B_R to write as a combination");
+                ui.add(egui::Slider::new(&mut view.combination, 0..=nc).text("composed point"))
+                    .on_hover_text(
+                        "which composed control point B₀, B₁, … (Lasser's B_R) to write as a \
+                         convex combination of the last stage's points",
+                    );
                 if let Some(c) = t.combinations.get(view.combination) {
                     // The weights are ratios of multinomials: shown as the paper writes them,
                     // fractions over their common denominator (1/6, 4/6, 1/6).
@@ -554,7 +559,9 @@ impl EditorApp {
                         .iter()
                         .zip(&fr)
                         .take(8)
-                        .map(|((k, _), w)| format!("{w}·{}", t.stages[last].nets[*k].label))
+                        .map(|((k, _), w)| {
+                            format!("{w}·{}", indices(&t.stages[last].nets[*k].label))
+                        })
                         .collect();
                     let index: Vec<String> = c.index.iter().map(|i| i.to_string()).collect();
                     ui.label(format!(
@@ -566,7 +573,7 @@ impl EditorApp {
                 }
                 ui.horizontal(|ui| {
                     ui.checkbox(&mut st.picture.nets, "nets (Fig. 2d)");
-                    ui.checkbox(&mut st.picture.combination, "B_R (Fig. 2f, last stage)");
+                    ui.checkbox(&mut st.picture.combination, "weights (Fig. 2f, last stage)");
                 });
                 ui.separator();
                 ui.checkbox(&mut st.picture.de_casteljau, "de Casteljau at t");

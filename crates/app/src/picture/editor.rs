@@ -32,6 +32,7 @@ use blossom::spline::BSplineCurve;
 use blossom::triangle::dimension::{DimensionReport, SplineSpace};
 use blossom_render::camera::Camera;
 use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement, Shading, View};
+use blossom_render::text::{indices, script};
 
 /// Vertical field of view of the editor's 3D views, degrees.
 pub const FOV_DEG: f64 = 35.0;
@@ -274,7 +275,7 @@ fn composed_curves(l: &mut DisplayList, doc: &Document, derived: &Derived, view:
             l.point(b.point, 3.5, text);
             l.push(Item::Label {
                 pos: b.point,
-                text: format!("C{}", b.continuity),
+                text: format!("C{}", script(&b.continuity.to_string(), false)),
                 size: 11.0,
                 color: text,
                 placement: LabelPlacement {
@@ -314,7 +315,7 @@ fn control_nets(l: &mut DisplayList, doc: &Document, text: Color) {
                 let m = deg[1] + 1;
                 l.push(Item::Label {
                     pos: p,
-                    text: format!("b{}{}", k / m, k % m),
+                    text: indices(&format!("b{}{}", k / m, k % m)),
                     size: 11.0,
                     color: text,
                     placement: LabelPlacement::default(),
@@ -543,7 +544,7 @@ pub fn domain(doc: &Document, derived: &Derived, view: &EditorView) -> DisplayLi
             for b in &k.breakpoints {
                 l.point(b.param, 3.5, text);
                 if doc.view.show_labels || active {
-                    let s = format!("C{}", b.continuity);
+                    let s = format!("C{}", script(&b.continuity.to_string(), false));
                     domain_label(&mut l, b.param, s, text, (5.0, 16.0));
                 }
             }
@@ -556,7 +557,13 @@ pub fn domain(doc: &Document, derived: &Derived, view: &EditorView) -> DisplayLi
                     .as_ref()
                     .map(|w| format!(" w={:.3}", w[k]))
                     .unwrap_or_default();
-                domain_label(&mut l, p, format!("k{k}{w}"), text, (7.0, -7.0));
+                domain_label(
+                    &mut l,
+                    p,
+                    format!("{}{w}", indices(&format!("k{k}"))),
+                    text,
+                    (7.0, -7.0),
+                );
             }
         }
     }
@@ -675,7 +682,7 @@ pub fn triangles_plane(
         if doc.view.show_labels {
             l.push(Item::Label {
                 pos: p.extend(0.0),
-                text: format!("P{i}"),
+                text: indices(&format!("P{i}")),
                 size: 11.0,
                 color: text,
                 placement: LabelPlacement::default(),

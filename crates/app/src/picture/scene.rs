@@ -431,7 +431,7 @@ fn draw_composed(
             if labels {
                 l.push(blossom_render::display_list::Item::Label {
                     pos: *p,
-                    text: format!("B{i}"),
+                    text: blossom_render::text::indices(&format!("B{i}")),
                     size: 10.0,
                     color,
                     placement: LabelPlacement::default(),

@@ -23,6 +23,7 @@ use blossom::compose::Teaching;
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
 use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement};
+use blossom_render::text::indices;
 
 /// What a teaching picture draws besides the auxiliary points of the chosen stage
 /// (the scene file's `"render": {"teaching": {...}}`).
@@ -109,14 +110,14 @@ pub fn domain_items(l: &mut DisplayList, k: &[DVec2], lo: DVec2, hi: DVec2, labe
         text(
             l,
             DVec2::new(p.x, hi.y).extend(0.0),
-            format!("u{i}"),
+            indices(&format!("u{i}")),
             LINES,
             above,
         );
         text(
             l,
             DVec2::new(lo.x, p.y).extend(0.0),
-            format!("v{i}"),
+            indices(&format!("v{i}")),
             LINES,
             left,
         );
@@ -132,7 +133,7 @@ pub fn domain_items(l: &mut DisplayList, k: &[DVec2], lo: DVec2, hi: DVec2, labe
                 text(
                     l,
                     x.extend(0.0),
-                    format!("(u{i},v{j})"),
+                    indices(&format!("(u{i},v{j})")),
                     Color::INK,
                     LabelPlacement::default(),
                 );
@@ -222,7 +223,7 @@ pub fn world_items(
                 text(
                     l,
                     *p,
-                    format!("b{i}{j}"),
+                    indices(&format!("b{i}{j}")),
                     Color::INK,
                     LabelPlacement::default(),
                 );
@@ -274,8 +275,10 @@ pub fn world_items(
                 let label = match weights[k].take() {
                     Some(w) => w,
                     None if pic.combination => continue,
-                    None if n.multiplicity > 1 => format!("{} ×{}", n.label, n.multiplicity),
-                    None => n.label.clone(),
+                    None if n.multiplicity > 1 => {
+                        format!("{} ×{}", indices(&n.label), n.multiplicity)
+                    }
+                    None => indices(&n.label),
                 };
                 text(l, *first, label, Color::INK, LabelPlacement::default());
             } else if pic.nets {
@@ -296,7 +299,7 @@ pub fn world_items(
                 } else {
                     *first
                 };
-                text(l, at, n.label.clone(), color, LabelPlacement::default());
+                text(l, at, indices(&n.label), color, LabelPlacement::default());
             }
         }
         if s == 1 && !pic.nets && stage.alpha == [1, 1] {
@@ -407,7 +410,7 @@ mod tests {
         let (scene, items) = items(include_str!("../../../../assets/lasser-fig2a.json"));
         let (_, k0, k1) = example1(&scene);
         let texts: Vec<String> = labels(&items).into_iter().map(|l| l.1).collect();
-        for t in ["u0", "u1", "v0", "v1", "(u0,v1)", "(u1,v0)"] {
+        for t in ["u₀", "u₁", "v₀", "v₁", "(u₀,v₁)", "(u₁,v₀)"] {
             assert!(texts.iter().any(|x| x == t), "{t} missing in {texts:?}");
         }
         let marks = points(&items, 3.5, Color::ORANGE);
@@ -436,7 +439,7 @@ mod tests {
         let count = |suffix: &str| texts.iter().filter(|t| t.ends_with(suffix)).count();
         // 16 = 4·1 + 4·2 + 1·4.
         assert_eq!((count("×2"), count("×4")), (4, 1), "{texts:?}");
-        assert!(texts.iter().any(|t| t == "b(u0,u1,v0,v1) ×4"), "{texts:?}");
+        assert!(texts.iter().any(|t| t == "b(u₀,u₁,v₀,v₁) ×4"), "{texts:?}");
     }
 
     #[test]

@@ -452,7 +452,7 @@ fn patch_ordinates(
                 let [i, j, k] = multi_indices(n)[local];
                 list.push(Item::Label {
                     pos: q,
-                    text: format!("b{i}{j}{k}"),
+                    text: blossom_render::text::indices(&format!("b{i}{j}{k}")),
                     size: 10.0,
                     color: Color::INK,
                     placement: LabelPlacement::default(),
@@ -479,7 +479,10 @@ fn edge_badges(
         let mid = (pa + pb) * 0.5;
         let z = patches[b.triangles[0]].eval_at(mid).unwrap_or(base);
         let (text, color) = match b.report.order {
-            Some(k) => (format!("C{k}"), if k >= r { BADGE_OK } else { BADGE_LOW }),
+            Some(k) => (
+                format!("C{}", blossom_render::text::script(&k.to_string(), false)),
+                if k >= r { BADGE_OK } else { BADGE_LOW },
+            ),
             None => ("gap".to_string(), BADGE_LOW),
         };
         list.push(Item::Label {
@@ -1009,7 +1012,7 @@ mod tests {
             .collect();
         assert_eq!(badges.len(), 1);
         assert!(
-            matches!(badges[0], Item::Label { text, color, .. } if text == "C1" && *color == BADGE_OK),
+            matches!(badges[0], Item::Label { text, color, .. } if text == "C¹" && *color == BADGE_OK),
             "{badges:?}"
         );
     }

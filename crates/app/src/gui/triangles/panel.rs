@@ -11,7 +11,7 @@ use crate::gui::EditorApp;
 use blossom::glam::DVec2;
 use blossom::triangle::dimension::DimensionReport;
 use blossom::triangle::scattered::Source;
-use blossom_render::text::script;
+use blossom_render::text::{indices, script};
 use eframe::egui;
 
 /// Test functions offered for Clough–Tocher and scattered data: (name, `source` JSON).
@@ -447,8 +447,14 @@ impl EditorApp {
                     |ui| {
                         for b in badges {
                             let txt = match b.report.order {
-                                Some(k) => format!("P{}–P{}: C{k}", b.edge[0], b.edge[1]),
-                                None => format!("P{}–P{}: not continuous", b.edge[0], b.edge[1]),
+                                Some(k) => {
+                                    indices(&format!("P{}–P{}: C", b.edge[0], b.edge[1]))
+                                        + &script(&k.to_string(), false)
+                                }
+                                None => indices(&format!(
+                                    "P{}–P{}: not continuous",
+                                    b.edge[0], b.edge[1]
+                                )),
                             };
                             let low = b.report.order.is_none_or(|k| k < t.smoothness);
                             if low {
@@ -614,7 +620,7 @@ impl EditorApp {
             let mut gr = g.unwrap_or([0.0, 0.0]);
             let mut given = g.is_some();
             ui.horizontal(|ui| {
-                let name = ui.label(format!("P{v}: value"));
+                let name = ui.label(indices(&format!("P{v}: value")));
                 ui.add(egui::DragValue::new(&mut value).speed(0.01))
                     .labelled_by(name.id);
             });
