@@ -227,6 +227,20 @@ pub struct DisplayList {
     pub title: Option<String>,
     /// A caption drawn at the bottom (wrapped to the image width).
     pub caption: Option<String>,
+    /// A legend: entries drawn in a band at the top of the picture (below the title), each
+    /// with its marker, so that the key to the symbols never lies over the geometry.
+    pub legend: Vec<LegendEntry>,
+}
+
+/// One entry of a [`DisplayList`]'s legend: a marker of the colour and the text after it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegendEntry {
+    /// What the marker stands for.
+    pub text: String,
+    /// The colour of the marker and the text.
+    pub color: Color,
+    /// The marker's shape.
+    pub marker: Marker,
 }
 
 /// Converts the point types of `blossom` to world coordinates (z = 0 for planar points).
@@ -263,6 +277,7 @@ impl DisplayList {
             items: Vec::new(),
             title: None,
             caption: None,
+            legend: Vec::new(),
         }
     }
 
@@ -274,6 +289,7 @@ impl DisplayList {
             items: Vec::new(),
             title: None,
             caption: None,
+            legend: Vec::new(),
         }
     }
 

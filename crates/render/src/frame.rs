@@ -62,6 +62,9 @@ pub struct BuildFlags {
     /// Emit solid (not dashed) polylines (a window that draws them on the GPU with the
     /// meshes leaves them out).
     pub solid_lines: bool,
+    /// Pixels at the top of the area that a window covers with its own header line: a
+    /// legend band starts below them (the picture of a list without a legend is unchanged).
+    pub header: f32,
 }
 
 impl Default for BuildFlags {
@@ -73,6 +76,7 @@ impl Default for BuildFlags {
             margin: None,
             points_on_top: false,
             solid_lines: true,
+            header: 0.0,
         }
     }
 }
@@ -318,6 +322,46 @@ impl Frame {
                 }
                 bottom = first - margin * 0.5;
             }
+        }
+        // The legend: entries side by side, wrapped, in a band at the top of the picture.
+        if !list.legend.is_empty() {
+            const SIZE: f32 = 11.0;
+            const R: f32 = 4.0;
+            // A window's fonts run up to a tenth wider than the frame's: space for them.
+            const ROOM: f32 = 1.15;
+            let line_h = SIZE * 1.45;
+            top += flags.header.max(0.0);
+            let left = margin.max(6.0);
+            let (mut x, mut row) = (left, 0usize);
+            for e in &list.legend {
+                let width = 2.0 * R + 5.0 + ROOM * text::measure(&e.text, SIZE);
+                if x > left && x + width > w - left {
+                    x = left;
+                    row += 1;
+                }
+                let mid = top + line_h * (row as f32 + 0.5);
+                text_prims.push(Prim::Disc {
+                    centre: DVec2::new((x + R) as f64, mid as f64),
+                    radius: R,
+                    fill: e.color,
+                    outline: match e.marker {
+                        Marker::Ring => list.background,
+                        _ => Color::rgb(25, 25, 35),
+                    },
+                    marker: e.marker,
+                });
+                let baseline = mid + 0.5 * text::ascent(SIZE) - 0.5;
+                text_prims.push(text_prim(
+                    &e.text,
+                    SIZE,
+                    x + 2.0 * R + 5.0,
+                    baseline,
+                    0.0,
+                    e.color,
+                ));
+                x += width + 14.0;
+            }
+            top += line_h * (row + 1) as f32 + 2.0;
         }
         let origin = DVec2::new(margin as f64, top as f64);
         let size = DVec2::new(
@@ -875,6 +919,45 @@ mod tests {
         let alone = f.mapper.map(DVec3::new(0.05, 0.05, 0.0)).unwrap().0;
         let b = boxes.iter().find(|(t, _)| t == "alone").unwrap().1;
         assert!((b[0] - (alone.x + 6.0)).abs() < 1e-3, "{b:?} {alone}");
+    }
+
+    /// The legend lies in its own band above the picture: its markers and texts are above
+    /// every point of the picture, wrapped into rows that fit the width, in the list's order,
+    /// with the marker shapes asked for.
+    #[test]
+    fn the_legend_has_a_band_of_its_own() {
+        let mut list = DisplayList::plane(DVec2::ZERO, DVec2::ONE).titled("T");
+        for p in [DVec2::ZERO, DVec2::ONE, DVec2::new(0.0, 1.0)] {
+            list.point(p, 3.0, Color::BLUE);
+        }
+        let shapes = [Marker::Disc, Marker::Square, Marker::Ring, Marker::Cross];
+        for (i, m) in shapes.iter().enumerate() {
+            list.legend.push(crate::display_list::LegendEntry {
+                text: format!("{}. step number {}", i + 1, i + 1),
+                color: Color::ROSE,
+                marker: *m,
+            });
+        }
+        let f = Frame::build(&list, &RenderOptions::new(240, 240));
+        let discs: Vec<(DVec2, Marker)> = f
+            .prims
+            .iter()
+            .filter_map(|p| match p {
+                Prim::Disc { centre, marker, .. } => Some((*centre, *marker)),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(discs.len(), 7);
+        let (pts, keys) = discs.split_at(3);
+        assert_eq!(keys.iter().map(|k| k.1).collect::<Vec<_>>(), shapes);
+        let lowest_key = keys.iter().map(|k| k.0.y).fold(f64::MIN, f64::max);
+        let highest_point = pts.iter().map(|p| p.0.y).fold(f64::MAX, f64::min);
+        assert!(lowest_key + 8.0 < highest_point, "{keys:?} {pts:?}");
+        // 240 px do not hold four entries in one row.
+        assert!(keys[3].0.y > keys[0].0.y, "{keys:?}");
+        for (t, b) in label_boxes(&f).iter().filter(|(t, _)| t.contains("step")) {
+            assert!(b[0] >= 0.0 && b[2] <= 240.0, "{t} {b:?}");
+        }
     }
 
     #[test]

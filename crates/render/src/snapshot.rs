@@ -36,6 +36,17 @@ use std::path::{Path, PathBuf};
 /// Polylines and meshes with at most this many vertices are written vertex by vertex.
 pub const FULL_POINTS: usize = 32;
 
+/// The snapshot's word for a marker shape: nothing for the default disc (so lists written
+/// before shapes existed read the same), ` square`, ` ring` or ` cross`.
+fn marker_name(m: Marker) -> &'static str {
+    match m {
+        Marker::Disc => "",
+        Marker::Square => " square",
+        Marker::Ring => " ring",
+        Marker::Cross => " cross",
+    }
+}
+
 /// The rounding step for coordinates of `list` (see the module documentation).
 pub fn quantum(list: &DisplayList) -> f64 {
     let extent = match &list.view {
@@ -179,6 +190,15 @@ pub fn to_text(list: &DisplayList) -> String {
     if let Some(c) = &list.caption {
         let _ = writeln!(out, "caption {c:?}");
     }
+    for e in &list.legend {
+        let _ = writeln!(
+            out,
+            "legend {:?} {}{}",
+            e.text,
+            color(e.color),
+            marker_name(e.marker)
+        );
+    }
     for (i, item) in list.items.iter().enumerate() {
         match item {
             Item::Polyline {
@@ -205,12 +225,7 @@ pub fn to_text(list: &DisplayList) -> String {
                 marker,
             } => {
                 // A disc, the default, is written as before; other shapes are named.
-                let shape = match marker {
-                    Marker::Disc => "",
-                    Marker::Square => " square",
-                    Marker::Ring => " ring",
-                    Marker::Cross => " cross",
-                };
+                let shape = marker_name(*marker);
                 let _ = writeln!(
                     out,
                     "{i} point {} radius {} {}{shape}",

@@ -309,6 +309,9 @@ impl DlInteraction {
             margin: Some(self.view.margin),
             points_on_top: self.view.points_on_top,
             solid_lines: true,
+            // Every view writes its hint line across the top (about 20 px): a legend goes
+            // below it.
+            header: 24.0,
         };
         (opts, flags)
     }

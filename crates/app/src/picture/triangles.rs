@@ -38,7 +38,7 @@ use blossom::triangle::mesh;
 use blossom::triangle::scattered::Source;
 use blossom::triangle::{Bary, TrianglePatch, index_of, multi_indices};
 use blossom_render::display_list::{
-    Color, DisplayList, Item, LabelPlacement, Marker, Shading, segments_for_degree,
+    Color, DisplayList, Item, LabelPlacement, LegendEntry, Marker, Shading, segments_for_degree,
 };
 
 /// Subdivisions per edge of a patch's surface mesh.
@@ -771,10 +771,10 @@ fn split_construction(
                     .map(|o| (o.step as usize, o.position, o.value))
                     .collect(),
                 vec![
-                    "• vertex data (V1)",
-                    "square: edge data (E1)",
-                    "ring: C¹ inside",
-                    "× centroid",
+                    "vertex data (V1)",
+                    "edge data (E1)",
+                    "C¹ inside",
+                    "centroid",
                 ],
             ),
             Err(_) => return,
@@ -824,26 +824,13 @@ fn split_construction(
             list.marker(p.extend(*z), radius, STEP_COLORS[*s % STEP_COLORS.len()], m);
         }
     }
-    // A legend below the triangle's lowest corner, in the plane.
-    let corner = subs
-        .iter()
-        .filter_map(|sp| sp.domain().map(|d| d.vertices()))
-        .flatten()
-        .fold(
-            DVec2::splat(f64::INFINITY),
-            |a, p| if p.y < a.y { p } else { a },
-        );
-    let zmin = ords.iter().map(|o| o.2).fold(0.0f64, f64::min);
+    // The legend, in the band the frame keeps for it above the picture: each step's
+    // marker and colour, in the order of the steps.
     for (i, name) in names.iter().enumerate().take(shown) {
-        list.push(Item::Label {
-            pos: corner.extend(zmin),
+        list.legend.push(LegendEntry {
             text: format!("{}. {name}", i + 1),
-            size: 11.0,
             color: STEP_COLORS[i % STEP_COLORS.len()],
-            placement: LabelPlacement {
-                offset: (10.0, 16.0 + 14.0 * i as f32),
-                align: 0.0,
-            },
+            marker: marker(i),
         });
     }
 }
