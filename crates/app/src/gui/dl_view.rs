@@ -40,7 +40,7 @@
 
 use crate::document::OrbitCamera;
 use blossom::glam::{DVec2, DVec3};
-use blossom_render::display_list::{Color, DisplayList, Marker, View};
+use blossom_render::display_list::{Color, DisplayList, Item, Marker, View};
 use blossom_render::frame::{BuildFlags, Frame, Prim, RenderOptions, ViewMapper};
 use eframe::egui::{self, Color32, Pos2, Rect, Sense, Stroke};
 
@@ -173,6 +173,94 @@ impl ScreenProjector {
             }
         }
         best.map(|b| b.0)
+    }
+}
+
+/// The surfaces that a view painted, kept for picking in the next frame: the meshes of its
+/// display list (moved out of it, not copied) and a depth tolerance of 0.5 % of the list's
+/// extent.
+#[derive(Debug, Clone, Default)]
+pub struct Occluders {
+    meshes: Vec<(Vec<DVec3>, Vec<[u32; 3]>)>,
+    tol: f64,
+}
+
+impl Occluders {
+    /// The meshes of `list`.
+    pub fn from_list(list: DisplayList) -> Self {
+        let tol = list
+            .bounds()
+            .map_or(0.0, |(lo, hi)| 0.005 * (hi - lo).length());
+        let meshes = list
+            .items
+            .into_iter()
+            .filter_map(|item| match item {
+                Item::Mesh {
+                    positions,
+                    triangles,
+                    ..
+                } => Some((positions, triangles)),
+                _ => None,
+            })
+            .collect();
+        Occluders { meshes, tol }
+    }
+
+    /// Whether the world point `p`, drawn at screen position `q` and depth `depth` by `proj`,
+    /// lies behind one of the surfaces: some triangle covers `q` on the screen with its depth
+    /// there (interpolated linearly between its corners) less than `depth − tol`.
+    fn hides(&self, proj: &ScreenProjector, q: Pos2, depth: f64) -> bool {
+        let q = DVec2::new(q.x as f64, q.y as f64);
+        self.meshes.iter().any(|(positions, triangles)| {
+            let mapped: Vec<Option<(Pos2, f64)>> =
+                positions.iter().map(|&v| proj.project(v)).collect();
+            triangles.iter().any(|t| {
+                let corner = |i: u32| mapped.get(i as usize).copied().flatten();
+                let (Some(a), Some(b), Some(c)) = (corner(t[0]), corner(t[1]), corner(t[2])) else {
+                    return false;
+                };
+                let v = |p: Pos2| DVec2::new(p.x as f64, p.y as f64);
+                let (pa, pb, pc) = (v(a.0), v(b.0), v(c.0));
+                let area = (pb - pa).perp_dot(pc - pa);
+                if area.abs() < 1e-9 {
+                    return false;
+                }
+                let wb = (q - pa).perp_dot(pc - pa) / area;
+                let wc = (pb - pa).perp_dot(q - pa) / area;
+                let wa = 1.0 - wb - wc;
+                let inside = wa >= 0.0 && wb >= 0.0 && wc >= 0.0;
+                inside && wa * a.1 + wb * b.1 + wc * c.1 < depth - self.tol
+            })
+        })
+    }
+}
+
+impl ScreenProjector {
+    /// As [`ScreenProjector::pick`], but a handle hidden behind one of `occluders`' surfaces
+    /// is taken only when no visible handle lies within `radius`: among the handles near
+    /// `pos`, the nearest visible one wins (a net point under a surface does not steal the
+    /// drag from the ordinate in front of it).
+    pub fn pick_visible(
+        &self,
+        points: &[DVec3],
+        pos: Pos2,
+        radius: f32,
+        occluders: &Occluders,
+    ) -> Option<usize> {
+        let mut near: Vec<(usize, f32, f64, Pos2)> = points
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| {
+                let (q, d) = self.project(*p)?;
+                let dist = q.distance(pos);
+                (dist <= radius).then_some((i, dist, d, q))
+            })
+            .collect();
+        near.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)));
+        near.iter()
+            .find(|(_, _, d, q)| !occluders.hides(self, *q, *d))
+            .or(near.first())
+            .map(|n| n.0)
     }
 }
 
@@ -574,4 +662,54 @@ pub fn paint_frame(painter: &egui::Painter, frame: &Frame, offset: egui::Vec2) {
         }
     }
     flush(&mut mesh);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use blossom_render::camera::Camera;
+    use blossom_render::display_list::Shading;
+
+    /// A handle under a surface does not steal the drag from a visible one next to it, and is
+    /// still taken when it is the only one near the pointer.
+    #[test]
+    fn picking_prefers_handles_in_front_of_the_surface() {
+        let cam = Camera::orbit(DVec3::ZERO, 6.0, 30.0, 75.0, 40.0);
+        let mut list = DisplayList::with_camera(cam);
+        list.push(Item::Mesh {
+            positions: vec![
+                DVec3::new(-2.0, -2.0, 0.0),
+                DVec3::new(2.0, -2.0, 0.0),
+                DVec3::new(2.0, 2.0, 0.0),
+                DVec3::new(-2.0, 2.0, 0.0),
+            ],
+            normals: None,
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            color: Color::BLUE,
+            shading: Shading::Lambert,
+        });
+        let proj = ScreenProjector {
+            mapper: ViewMapper::new(&View::Camera(cam), DVec2::ZERO, DVec2::new(400.0, 400.0)),
+            offset: egui::Vec2::ZERO,
+        };
+        let occ = Occluders::from_list(list);
+        let hidden = DVec3::new(0.0, 0.0, -0.4);
+        let visible = DVec3::new(0.04, 0.0, 0.1);
+        let (qh, _) = proj.project(hidden).unwrap();
+        let (qv, _) = proj.project(visible).unwrap();
+        let apart = qh.distance(qv);
+        assert!(apart > 1.0 && apart < 9.0, "{apart}");
+        let pts = [hidden, visible];
+        // The pointer right on the hidden one: the plain pick takes it, the visible pick
+        // takes the handle in front.
+        assert_eq!(proj.pick(&pts, qh, 10.0), Some(0));
+        assert_eq!(proj.pick_visible(&pts, qh, 10.0, &occ), Some(1));
+        // Alone near the pointer, the hidden handle is still taken (it is drawn on top).
+        assert_eq!(proj.pick_visible(&pts[..1], qh, 10.0, &occ), Some(0));
+        // Without surfaces nothing is hidden.
+        assert_eq!(
+            proj.pick_visible(&pts, qh, 10.0, &Occluders::default()),
+            Some(0)
+        );
+    }
 }

@@ -33,6 +33,8 @@ pub struct ViewState {
     /// The 2D view's rectangle when the drag of a control point began: kept until it ends,
     /// so that a point dragged past the edge does not rescale the view under the pointer.
     plane_frozen: Option<View>,
+    /// The surfaces painted last frame: a handle behind them yields to a visible one.
+    occluders: dl_view::Occluders,
 }
 
 /// A draggable 3-D control point.
@@ -159,7 +161,9 @@ impl EditorApp {
             && let Some(pos) = press
         {
             let pts: Vec<DVec3> = handles.iter().map(|h| h.1).collect();
-            let best = before.pick(&pts, pos, 10.0).map(|k| handles[k].0);
+            let best = before
+                .pick_visible(&pts, pos, 10.0, &self.view3d.occluders)
+                .map(|k| handles[k].0);
             self.view3d.plane_frozen = plane.clone();
             self.view3d.dragging = best;
             if let Some(h) = best {
@@ -210,6 +214,7 @@ impl EditorApp {
         self.record_painted("3d", &list);
         self.view3d_overlay(&mut list, dl_view::from_color32(visuals.text_color()));
         it.paint(ui, &list);
+        self.view3d.occluders = dl_view::Occluders::from_list(list);
         let ffd = self.doc.view.workspace == Workspace::Ffd;
         let painter = ui.painter_at(rect);
         painter.text(

@@ -109,6 +109,9 @@ pub struct TrianglesState {
     pub plane_projector: Option<dl_view::ScreenProjector>,
     /// The last frame's 3-D projector (before this frame's camera change).
     pub view_projector: Option<dl_view::ScreenProjector>,
+    /// The patches painted last frame in the 3-D view: an ordinate behind them yields to a
+    /// visible one when a drag starts.
+    occluders: dl_view::Occluders,
 }
 
 use worker::ReportKey;
@@ -138,6 +141,7 @@ impl Default for TrianglesState {
             seed: 1,
             plane_projector: None,
             view_projector: None,
+            occluders: dl_view::Occluders::default(),
         }
     }
 }
@@ -941,14 +945,14 @@ impl EditorApp {
             let ords = self.triangles.drawn.ordinates.clone();
             let pts: Vec<DVec3> = ords.iter().map(|o| o.pos).collect();
             self.triangles.drag = before
-                .pick(&pts, pos, 10.0)
+                .pick_visible(&pts, pos, 10.0, &self.triangles.occluders)
                 .and_then(|k| ords[k].global)
                 .map(Drag::Ordinate);
             if self.triangles.drag.is_none() {
                 // Clough–Tocher data handles: vertex values and gradient arrow tips.
                 let hs = self.triangles.handles.clone();
                 let pts: Vec<DVec3> = hs.iter().map(|h| h.pos).collect();
-                if let Some(k) = before.pick(&pts, pos, 10.0) {
+                if let Some(k) = before.pick_visible(&pts, pos, 10.0, &self.triangles.occluders) {
                     self.triangles.drag = Some(Drag::Handle(hs[k].kind, hs[k].vertex));
                     self.triangles.selected_vertex = Some(hs[k].vertex);
                     self.triangles.grab = before
@@ -1024,6 +1028,7 @@ impl EditorApp {
         // Interaction overlay: the Clough–Tocher data handles, on top of the picture.
         handles::draw_handles(&mut list, &self.triangles.handles);
         it.paint(ui, &list);
+        self.triangles.occluders = dl_view::Occluders::from_list(list);
         let painter = ui.painter_at(rect);
         let mut line =
             "Patches — drag an ordinate (the others follow in C^r) · drag: orbit · wheel: zoom"
