@@ -487,12 +487,16 @@ fn scattered_data_example_shows_the_interpolant_and_its_error() {
         .ct_error
         .expect("error against Franke");
     assert!(e > 0.0 && e < 0.5, "{e}");
+    // Franke's function as the data: nothing to explain.
+    assert!(h.query_by_label_contains("needs dense data").is_none());
     h.get_by_label("Generate (Franke, C²)").click();
     h.run();
     h.run();
     let t = h.state().tri().unwrap();
     assert_eq!(t.points.len(), 40);
     assert!(h.state().triangles.drawn.ct_error.is_some());
+    // C² from 40 values: the panel says why it may be less accurate than C¹.
+    assert!(h.query_by_label_contains("needs dense data").is_some());
 }
 
 /// The triangles examples saved as scene files load back as the same documents. With

@@ -14,6 +14,12 @@ use blossom::triangle::scattered::Source;
 use blossom_render::text::{indices, script};
 use eframe::egui;
 
+/// What the Clough–Tocher panel says when C² interpolates values alone.
+pub const C2_FROM_VALUES: &str = "C² from values alone needs dense data: it also uses the second \
+    and third derivatives estimated at each vertex (a local cubic fit, one-sided at the hull), \
+    which C¹ ignores. Near the hull, and everywhere when the points are few, C¹ can be the more \
+    accurate; inside a dense point set, C² is.";
+
 /// Test functions offered for Clough–Tocher and scattered data: (name, `source` JSON).
 pub const TEST_FUNCTIONS: [(&str, &str); 5] = [
     ("Franke", r#""franke""#),
@@ -512,6 +518,16 @@ impl EditorApp {
             ui.selectable_value(&mut next_ct.scheme, CtScheme::C1, "C¹ (Fig. 9)");
             ui.selectable_value(&mut next_ct.scheme, CtScheme::C2, "C² (Fig. 11)");
         });
+        if next_ct.scheme == CtScheme::C2 && ct.source.is_none() && t.values.is_some() {
+            // Why C² can be less accurate than C¹ on scattered values (docs/MATH.md,
+            // "Accuracy from values alone"): it uses the estimated second and third
+            // derivatives that C¹ ignores.
+            ui.label(
+                egui::RichText::new(C2_FROM_VALUES)
+                    .small()
+                    .color(ui.visuals().weak_text_color()),
+            );
+        }
         let current = ct
             .source
             .as_ref()
