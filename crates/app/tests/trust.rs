@@ -582,3 +582,34 @@ fn looking_at_an_example_leaves_it_unmodified() {
         "opened and modified by looking: {changed:?}"
     );
 }
+
+/// The controls a student would not understand from their names alone say what they do when
+/// the pointer rests on them (hovering shows the tooltip).
+#[test]
+fn controls_explain_themselves_on_hover() {
+    fn shows(h: &mut Harness<'_, EditorApp>, control: &str, words: &str) {
+        h.get_by_label(control).hover();
+        for _ in 0..40 {
+            h.step();
+            if h.query_by_label_contains(words).is_some() {
+                return;
+            }
+        }
+        panic!("hovering {control:?} shows no tooltip with {words:?}");
+    }
+    let mut h = harness();
+    shows(&mut h, "FFD", "deformed exactly");
+    shows(&mut h, "Replace", "flat net of degree");
+    shows(&mut h, "Rational curve (weights)", "Theorem 3");
+    h.get_by_label("Triangles").click();
+    h.run();
+    h.get_by_label("Cubic C¹ patches").click();
+    h.run();
+    shows(&mut h, "Bézier patches", "Theorem 5");
+    shows(&mut h, "Zebra", "reflection lines");
+    shows(&mut h, "Isophotes", "bands of equal light");
+    shows(&mut h, "Delaunay", "Delaunay triangulation");
+    shows(&mut h, "Draw triangles", "click three vertices");
+    shows(&mut h, "Clough–Tocher interpolant", "Theorem 9");
+    shows(&mut h, "Generate (Franke, C¹)", "Franke's test");
+}

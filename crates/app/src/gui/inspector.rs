@@ -3,6 +3,7 @@
 //! options, and the teaching view of Lasser's construction (Figs. 2c–2f) with an animated de
 //! Casteljau evaluation of the composed curve.
 
+use super::command::Command;
 use super::{EditorApp, Selection};
 use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
@@ -55,13 +56,16 @@ impl EditorApp {
                 &mut self.doc.view.workspace,
                 Workspace::Composition,
                 "Composition",
-            );
-            ui.selectable_value(&mut self.doc.view.workspace, Workspace::Ffd, "FFD");
+            )
+            .on_hover_text(Command::Composition.tooltip());
+            ui.selectable_value(&mut self.doc.view.workspace, Workspace::Ffd, "FFD")
+                .on_hover_text(Command::Ffd.tooltip());
             ui.selectable_value(
                 &mut self.doc.view.workspace,
                 Workspace::Triangles,
                 "Triangles",
-            );
+            )
+            .on_hover_text(Command::Triangles.tooltip());
         });
         ui.separator();
         if self.doc.view.workspace == Workspace::Ffd {
@@ -304,6 +308,10 @@ impl EditorApp {
             let mut rational = net.weights.is_some();
             if ui
                 .checkbox(&mut rational, "Rational curve (weights)")
+                .on_hover_text(
+                    "give the domain curve's control points weights: a rational curve on a \
+                     (rational) surface composes to a rational curve (Lasser Theorem 3)",
+                )
                 .changed()
             {
                 let before = self.doc.clone();
@@ -525,7 +533,12 @@ impl EditorApp {
             Some(Ok(t)) => {
                 let last = t.stages.len().saturating_sub(1);
                 view.stage = view.stage.min(last);
-                ui.add(egui::Slider::new(&mut view.stage, 0..=last).text("stage"));
+                ui.add(egui::Slider::new(&mut view.stage, 0..=last).text("stage"))
+                    .on_hover_text(
+                        "stage s: s de Casteljau steps in each direction of the surface at the \
+                         curve's blossom arguments (0: the net of F, Fig. 2b; 1: Fig. 2c; the \
+                         last: the points of Fig. 2e)",
+                    );
                 let stage = &t.stages[view.stage];
                 ui.label(format!(
                     "α = {:?}: {} auxiliary net(s) of degree ({}, {})",
@@ -572,14 +585,27 @@ impl EditorApp {
                     ));
                 }
                 ui.horizontal(|ui| {
-                    ui.checkbox(&mut st.picture.nets, "nets (Fig. 2d)");
-                    ui.checkbox(&mut st.picture.combination, "weights (Fig. 2f, last stage)");
+                    ui.checkbox(&mut st.picture.nets, "nets (Fig. 2d)")
+                        .on_hover_text(
+                            "draw the stage's auxiliary nets, each named by its blossom arguments",
+                        );
+                    ui.checkbox(&mut st.picture.combination, "weights (Fig. 2f, last stage)")
+                        .on_hover_text(
+                            "at the last stage, write the chosen composed point's convex-\
+                             combination weight next to each point it uses",
+                        );
                 });
                 ui.separator();
-                ui.checkbox(&mut st.picture.de_casteljau, "de Casteljau at t");
+                ui.checkbox(&mut st.picture.de_casteljau, "de Casteljau at t")
+                    .on_hover_text(
+                        "the de Casteljau construction of the composed curve at parameter t: \
+                         its point is the surface's point over the domain curve's point",
+                    );
                 ui.horizontal(|ui| {
-                    ui.add(egui::Slider::new(&mut view.t, 0.0..=1.0).text("t"));
-                    ui.checkbox(&mut st.play, "animate");
+                    ui.add(egui::Slider::new(&mut view.t, 0.0..=1.0).text("t"))
+                        .on_hover_text("the curve parameter of the de Casteljau construction");
+                    ui.checkbox(&mut st.play, "animate")
+                        .on_hover_text("sweep t from 0 to 1 over and over");
                 });
                 if st.play {
                     let dt = ui.input(|i| i.stable_dt).min(0.1) as f64;

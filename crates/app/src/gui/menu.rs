@@ -129,7 +129,10 @@ impl EditorApp {
                 });
                 ui.menu_button("CAD degree limit", |ui| {
                     let d = &mut self.cad_max_degree;
-                    ui.radio_value(d, None, "exact (any degree)");
+                    ui.radio_value(d, None, "exact (any degree)").on_hover_text(
+                        "write the composed Bézier surfaces as they are: exact, of the composed \
+                         degree (some CAD systems refuse degrees above 25)",
+                    );
                     for k in [25, 15, 9, 5] {
                         ui.radio_value(
                             d,
@@ -149,7 +152,8 @@ impl EditorApp {
                             "composition: the parameter square with the domain curves; \
                              triangles: the plane view of the triangulation",
                         );
-                    ui.radio_value(v, ExportView::Both, "Both side by side");
+                    ui.radio_value(v, ExportView::Both, "Both side by side")
+                        .on_hover_text("the 3-D view and the domain view in one picture");
                 });
                 ui.separator();
                 ui.menu_button("Examples", |ui| {

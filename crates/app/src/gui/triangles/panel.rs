@@ -352,13 +352,26 @@ impl EditorApp {
         ui.separator();
         ui.horizontal(|ui| {
             let st: &mut TrianglesState = &mut self.triangles;
-            ui.selectable_value(&mut st.tool, Tool::Vertices, "Vertices");
-            ui.selectable_value(&mut st.tool, Tool::DrawTriangles, "Draw triangles");
-            ui.selectable_value(&mut st.tool, Tool::Select, "Select");
+            ui.selectable_value(&mut st.tool, Tool::Vertices, "Vertices")
+                .on_hover_text("plane view: click to add a vertex, drag one to move it");
+            ui.selectable_value(&mut st.tool, Tool::DrawTriangles, "Draw triangles")
+                .on_hover_text("plane view: click three vertices to add the triangle between them");
+            ui.selectable_value(&mut st.tool, Tool::Select, "Select")
+                .on_hover_text(
+                    "plane view: click a triangle (to split it) or an edge (to show the rows of \
+                     Theorem 5 across it)",
+                );
         });
         ui.horizontal(|ui| {
-            ui.checkbox(&mut self.triangles.auto_delaunay, "Auto Delaunay");
-            if ui.button("Delaunay").clicked() {
+            ui.checkbox(&mut self.triangles.auto_delaunay, "Auto Delaunay")
+                .on_hover_text("triangulate the vertices again (Delaunay) after every edit");
+            if ui
+                .button("Delaunay")
+                .on_hover_text(
+                    "replace the triangles by the Delaunay triangulation of the vertices",
+                )
+                .clicked()
+            {
                 self.tri_delaunay();
             }
             if let Some(v) = self.triangles.selected_vertex
@@ -377,7 +390,14 @@ impl EditorApp {
 
         // Degree and smoothness.
         let mut patches = t.degree.is_some();
-        if ui.checkbox(&mut patches, "Bézier patches").changed() {
+        if ui
+            .checkbox(&mut patches, "Bézier patches")
+            .on_hover_text(
+                "a polynomial patch of degree n over every triangle, joined with C^r continuity \
+                 (Farin's Theorem 5); off: the triangulation alone",
+            )
+            .changed()
+        {
             if patches {
                 self.tri_set_degree(3);
             } else {
@@ -429,9 +449,17 @@ impl EditorApp {
                 );
             });
             ui.horizontal(|ui| {
-                ui.selectable_value(&mut d.shading, SurfaceShading::Lambert, "Shaded");
-                ui.selectable_value(&mut d.shading, SurfaceShading::Zebra, "Zebra");
-                ui.selectable_value(&mut d.shading, SurfaceShading::Isophote, "Isophotes");
+                ui.selectable_value(&mut d.shading, SurfaceShading::Lambert, "Shaded")
+                    .on_hover_text("diffuse light");
+                ui.selectable_value(&mut d.shading, SurfaceShading::Zebra, "Zebra")
+                    .on_hover_text(
+                        "reflection lines: continuous across a C¹ join, broken at a crease",
+                    );
+                ui.selectable_value(&mut d.shading, SurfaceShading::Isophote, "Isophotes")
+                    .on_hover_text(
+                        "bands of equal light: their edges turn smoothly across a C² join and \
+                         kink across a join that is only C¹",
+                    );
             });
             if let Some([a, b]) = d.join {
                 ui.horizontal(|ui| {
@@ -501,7 +529,14 @@ impl EditorApp {
 
     fn ct_panel(&mut self, ui: &mut egui::Ui, t: &SceneTriangulation) {
         let mut on = t.clough_tocher.is_some();
-        if ui.checkbox(&mut on, "Clough–Tocher interpolant").changed() {
+        if ui
+            .checkbox(&mut on, "Clough–Tocher interpolant")
+            .on_hover_text(
+                "split every triangle at its centroid and interpolate the vertex data with a \
+                 C¹ cubic (Farin's Theorem 9) or a C² sextic (Theorem 10) spline",
+            )
+            .changed()
+        {
             let has_values = t.values.is_some();
             self.tri_set_ct(|c| {
                 *c = on.then(|| CloughTocherSettings {
@@ -515,8 +550,12 @@ impl EditorApp {
         };
         let mut next_ct = ct.clone();
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut next_ct.scheme, CtScheme::C1, "C¹ (Fig. 9)");
-            ui.selectable_value(&mut next_ct.scheme, CtScheme::C2, "C² (Fig. 11)");
+            ui.selectable_value(&mut next_ct.scheme, CtScheme::C1, "C¹ (Fig. 9)")
+                .on_hover_text(
+                    "cubics on the split from values and gradients (V1) and edge data (E1)",
+                );
+            ui.selectable_value(&mut next_ct.scheme, CtScheme::C2, "C² (Fig. 11)")
+                .on_hover_text("sextics on the split from vertex 3-jets (V3) and edge data (E2)");
         });
         if next_ct.scheme == CtScheme::C2 && ct.source.is_none() && t.values.is_some() {
             // Why C² can be less accurate than C¹ on scattered values (docs/MATH.md,
@@ -587,12 +626,20 @@ impl EditorApp {
         }
         ui.horizontal(|ui| {
             if let Some(s) = self.triangles.selected_triangle
-                && ui.button(format!("Split triangle {s}")).clicked()
+                && ui
+                    .button(format!("Split triangle {s}"))
+                    .on_hover_text("show the construction of the selected triangle step by step")
+                    .clicked()
             {
                 next_ct.split = Some(s);
                 next_ct.step = Some(1);
             }
-            if next_ct.split.is_some() && ui.small_button("unsplit").clicked() {
+            if next_ct.split.is_some()
+                && ui
+                    .small_button("unsplit")
+                    .on_hover_text("leave the step-by-step construction")
+                    .clicked()
+            {
                 next_ct.split = None;
                 next_ct.step = None;
             }
@@ -605,7 +652,10 @@ impl EditorApp {
                 if ui.small_button("prev").clicked() && step > 1 {
                     step -= 1;
                 }
-                ui.add(egui::Slider::new(&mut step, 1..=count).text("step"));
+                ui.add(egui::Slider::new(&mut step, 1..=count).text("step"))
+                    .on_hover_text(
+                        "the ordinates fixed by the steps up to this one (see the legend)",
+                    );
                 if ui.small_button("next").clicked() && step < count {
                     step += 1;
                 }
@@ -641,7 +691,9 @@ impl EditorApp {
                     .labelled_by(name.id);
             });
             ui.horizontal(|ui| {
-                ui.checkbox(&mut given, "gradient");
+                ui.checkbox(&mut given, "gradient").on_hover_text(
+                    "prescribe the gradient at this vertex (off: estimated from the values)",
+                );
                 let fx = ui.label("fx");
                 ui.add_enabled(given, egui::DragValue::new(&mut gr[0]).speed(0.01))
                     .labelled_by(fx.id);
@@ -683,14 +735,28 @@ impl EditorApp {
     fn scattered_panel(&mut self, ui: &mut egui::Ui) {
         ui.label("Scattered data");
         ui.horizontal(|ui| {
-            ui.add(egui::Slider::new(&mut self.triangles.scatter_count, 10..=400).text("points"));
+            ui.add(egui::Slider::new(&mut self.triangles.scatter_count, 10..=400).text("points"))
+                .on_hover_text(
+                    "how many random points in the unit square the buttons below generate",
+                );
         });
         ui.horizontal(|ui| {
-            if ui.button("Generate (Franke, C¹)").clicked() {
+            if ui
+                .button("Generate (Franke, C¹)")
+                .on_hover_text(
+                    "a new triangulation of random points with the values of Franke's test \
+                     function, and its C¹ interpolant; the error against the function is shown",
+                )
+                .clicked()
+            {
                 let n = self.triangles.scatter_count;
                 self.tri_generate_scattered(n, 0, CtScheme::C1);
             }
-            if ui.button("Generate (Franke, C²)").clicked() {
+            if ui
+                .button("Generate (Franke, C²)")
+                .on_hover_text("the same with the C² interpolant")
+                .clicked()
+            {
                 let n = self.triangles.scatter_count;
                 self.tri_generate_scattered(n, 0, CtScheme::C2);
             }
@@ -702,13 +768,23 @@ impl EditorApp {
             let w = (ui.available_width() - 56.0).max(60.0);
             ui.add(egui::TextEdit::singleline(&mut self.triangles.load_path).desired_width(w))
                 .labelled_by(label.id);
-            if ui.button("Load").clicked() {
+            if ui
+                .button("Load")
+                .on_hover_text("points x y [z], one per line, or a JSON list of [x, y, z]")
+                .clicked()
+            {
                 let p = std::path::PathBuf::from(self.triangles.load_path.trim());
                 self.tri_load_points(&p);
             }
         });
         ui.horizontal(|ui| {
-            if ui.button("Add curve").clicked() {
+            if ui
+                .button("Add curve")
+                .on_hover_text(
+                    "a domain curve across the triangulation, composed exactly with the patches",
+                )
+                .clicked()
+            {
                 let before = self.doc.clone();
                 if let Some(t) = self.tri_mut() {
                     let v = t.vertices();
