@@ -152,6 +152,28 @@ fn examples_open_as_untitled_copies() {
         h.state().path.is_none(),
         "Save must not write into the examples"
     );
+    // Save As suggests the example's name in the user's documents (or home) folder, and
+    // Export the same name with the picture's extension; Open starts in that folder.
+    let folder = blossom_app::gui::default_folder();
+    assert!(folder.is_absolute() && folder.is_dir(), "{folder:?}");
+    let suggested = |h: &mut Harness<'_, EditorApp>, kind| {
+        h.state_mut().open_file_dialog(kind);
+        let p = std::path::PathBuf::from(&h.state().file_dialog.as_ref().unwrap().path);
+        h.state_mut().file_dialog = None;
+        p
+    };
+    let save_as = suggested(&mut h, blossom_app::gui::FileDialogKind::SaveAs);
+    assert_eq!(save_as, folder.join("ffd-vase.json"));
+    let png = suggested(&mut h, blossom_app::gui::FileDialogKind::ExportPng);
+    assert_eq!(png, folder.join("ffd-vase.png"));
+    let open = suggested(&mut h, blossom_app::gui::FileDialogKind::Open);
+    assert_eq!(open, folder);
+    // File ▸ New forgets the name.
+    h.state_mut().new_document();
+    assert_eq!(
+        suggested(&mut h, blossom_app::gui::FileDialogKind::SaveAs),
+        folder.join("scene.json")
+    );
 }
 
 /// After one frame of any edit the status bar and the inspector show the composed degree of

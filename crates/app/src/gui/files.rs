@@ -76,6 +76,27 @@ pub fn system_dialog_available() -> bool {
     }
 }
 
+/// Where dialogs start for an untitled scene: `$XDG_DOCUMENTS_DIR`, else `~/Documents`, else
+/// the home folder, else the working directory (each only if it is a folder). In the browser:
+/// nothing (files go through the page).
+pub fn default_folder() -> PathBuf {
+    if cfg!(target_arch = "wasm32") {
+        return PathBuf::new();
+    }
+    let home = std::env::var_os("HOME").map(PathBuf::from);
+    let candidates = [
+        std::env::var_os("XDG_DOCUMENTS_DIR").map(PathBuf::from),
+        home.as_ref().map(|h| h.join("Documents")),
+        home,
+        std::env::current_dir().ok(),
+    ];
+    candidates
+        .into_iter()
+        .flatten()
+        .find(|d| d.is_absolute() && d.is_dir())
+        .unwrap_or_default()
+}
+
 #[cfg(target_arch = "wasm32")]
 fn pick_with_system_dialog(_kind: FileDialogKind, _start: &str) -> Option<PathBuf> {
     None
@@ -85,11 +106,15 @@ fn pick_with_system_dialog(_kind: FileDialogKind, _start: &str) -> Option<PathBu
 fn pick_with_system_dialog(kind: FileDialogKind, start: &str) -> Option<PathBuf> {
     let mut d = rfd::FileDialog::new().add_filter(kind.extension(), &[kind.extension()]);
     let start = std::path::Path::new(start);
-    if let Some(dir) = start.parent().filter(|d| d.is_dir()) {
-        d = d.set_directory(dir);
-    }
-    if let Some(name) = start.file_name() {
-        d = d.set_file_name(name.to_string_lossy());
+    if start.is_dir() {
+        d = d.set_directory(start);
+    } else {
+        if let Some(dir) = start.parent().filter(|d| d.is_dir()) {
+            d = d.set_directory(dir);
+        }
+        if let Some(name) = start.file_name() {
+            d = d.set_file_name(name.to_string_lossy());
+        }
     }
     match kind {
         FileDialogKind::Open => d.pick_file(),
@@ -199,8 +224,23 @@ impl EditorApp {
         let suggested = match (&self.path, kind) {
             (Some(p), FileDialogKind::Open | FileDialogKind::SaveAs) => p.display().to_string(),
             (Some(p), _) => p.with_extension(kind.extension()).display().to_string(),
-            (None, FileDialogKind::Open) => String::new(),
-            (None, _) => format!("scene.{}", kind.extension()),
+            // An untitled scene: the user's documents folder, and for Save As and Export the
+            // name of the file the scene came from (an example's copy is saved there, never
+            // into the examples folder).
+            (None, FileDialogKind::Open) => {
+                let mut d = default_folder().display().to_string();
+                if !d.is_empty() && !d.ends_with(std::path::MAIN_SEPARATOR) {
+                    d.push(std::path::MAIN_SEPARATOR);
+                }
+                d
+            }
+            (None, _) => {
+                let name = self.untitled_name.as_deref().unwrap_or("scene");
+                default_folder()
+                    .join(format!("{name}.{}", kind.extension()))
+                    .display()
+                    .to_string()
+            }
         };
         let note = (!system_dialog_available())
             .then(|| "No desktop portal (D-Bus session) found: type a path.".to_string());

@@ -29,7 +29,7 @@ pub use dl_view::{
     DlInteraction, DlResponse, DlView, Navigation, PlaneNav, ScreenProjector, orbit_camera,
 };
 pub use domain::DomainMap;
-pub use files::{Autosave, ExportView, FileDialog, FileDialogKind, examples};
+pub use files::{Autosave, ExportView, FileDialog, FileDialogKind, default_folder, examples};
 pub use learn::{LearnState, Progress};
 pub use triangles::{
     CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState,
@@ -240,6 +240,9 @@ pub struct EditorApp {
     pub history: History,
     /// Where the document was opened from / saved to.
     pub path: Option<PathBuf>,
+    /// For an untitled scene opened from a file (an example, an import, an upload): that
+    /// file's name without its extension, which Save As and Export suggest.
+    pub untitled_name: Option<String>,
     /// The document as last saved or opened (for the unsaved-changes mark).
     pub saved: Document,
     /// The selected control point.
@@ -328,6 +331,7 @@ impl EditorApp {
             doc,
             history: History::new(),
             path: None,
+            untitled_name: None,
             selection: None,
             active_curve: Some(0),
             new_curve_pending: false,
@@ -441,6 +445,7 @@ impl EditorApp {
         self.saved = doc.clone();
         self.doc = doc;
         self.path = path;
+        self.untitled_name = None;
         self.history.clear();
         self.selection = None;
         self.active_curve = if self.doc.curves.is_empty() {

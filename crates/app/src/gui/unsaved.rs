@@ -118,6 +118,10 @@ impl EditorApp {
                             .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
                     ));
                     self.set_document(*doc, None);
+                    self.untitled_name = path
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .filter(|s| !s.is_empty());
                 }
                 // A saved camera that does not show the whole scene (or sits inside it) is
                 // replaced by one that frames it from the same direction.

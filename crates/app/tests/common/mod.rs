@@ -50,6 +50,9 @@ pub fn drag(h: &mut Harness<'_, EditorApp>, from: Pos2, to: Pos2) {
 pub fn open_through_the_dialog(h: &mut Harness<'_, EditorApp>, path: &Path) {
     h.key_press_modifiers(Modifiers::COMMAND, Key::O);
     h.run();
+    // The field starts with the documents folder: replace it.
+    h.state_mut().file_dialog.as_mut().unwrap().path.clear();
+    h.run();
     let field = h.get_by_label("Path:");
     field.focus();
     field.type_text(&path.display().to_string());
