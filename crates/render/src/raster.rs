@@ -77,6 +77,23 @@ pub const TEXT_HALO: f32 = 2.5;
 /// Opacity of the text halo (0–255).
 pub const HALO_ALPHA: u8 = 200;
 
+/// The halo colour of text of colour `text` on `background`: the background itself where the
+/// two differ enough in relative luminance (at least 0.3 apart, Rec. 709 weights on the
+/// sRGB values), else white or near-black, whichever is farther from the text, so that dark
+/// text drawn on a dark background (or light on light) still reads over a surface.
+pub fn halo_color(text: Color, background: Color) -> Color {
+    let lum = |c: Color| (0.2126 * c.r as f32 + 0.7152 * c.g as f32 + 0.0722 * c.b as f32) / 255.0;
+    let (lt, lb) = (lum(text), lum(background));
+    let c = if (lt - lb).abs() >= 0.3 {
+        background
+    } else if lt < 0.5 {
+        Color::rgb(250, 250, 252)
+    } else {
+        Color::rgb(18, 18, 24)
+    };
+    c.with_alpha(HALO_ALPHA)
+}
+
 /// Paints a projected frame. Text gets a halo of the background colour ([`TEXT_HALO`]) so
 /// that labels stay legible where they lie over a surface.
 pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
@@ -191,7 +208,7 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
                         line_join: LineJoin::Round,
                         ..Stroke::default()
                     };
-                    let bg = frame.background.with_alpha(HALO_ALPHA);
+                    let bg = halo_color(*color, frame.background);
                     pm.stroke_path(&p, &paint(bg), &halo, id, None);
                     pm.fill_path(&p, &paint(*color), FillRule::Winding, id, None);
                 }
@@ -226,6 +243,29 @@ mod tests {
         l.control_polygon(c.points());
         l.label(DVec2::new(0.5, 0.5), "b(0,1)");
         l
+    }
+
+    /// The halo contrasts with the text: the background where that already does, else
+    /// white under dark text and near-black under light text.
+    #[test]
+    fn text_halo_contrasts_with_the_text() {
+        let dark_bg = Color::rgb(27, 27, 27);
+        assert_eq!(
+            halo_color(Color::INK, Color::WHITE),
+            Color::WHITE.with_alpha(HALO_ALPHA)
+        );
+        assert_eq!(
+            halo_color(Color::WHITE, dark_bg),
+            dark_bg.with_alpha(HALO_ALPHA)
+        );
+        assert_eq!(
+            halo_color(Color::INK, dark_bg),
+            Color::rgb(250, 250, 252).with_alpha(HALO_ALPHA)
+        );
+        assert_eq!(
+            halo_color(Color::rgb(240, 240, 240), Color::WHITE),
+            Color::rgb(18, 18, 24).with_alpha(HALO_ALPHA)
+        );
     }
 
     #[test]

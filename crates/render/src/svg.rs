@@ -155,7 +155,7 @@ pub fn frame_to_svg(frame: &Frame) -> String {
                 paint_attr(
                     &mut out,
                     "stroke",
-                    frame.background.with_alpha(crate::raster::HALO_ALPHA),
+                    crate::raster::halo_color(*color, frame.background),
                 );
                 out.push_str("/>\n");
                 let _ = write!(out, r#"<path d="{d}""#);

@@ -643,11 +643,7 @@ pub fn paint_frame(painter: &egui::Painter, frame: &Frame, offset: egui::Vec2) {
                 // The halo of the background colour that the raster and SVG back ends draw
                 // (a stroke of the letters): here the galley in the background colour at
                 // eight offsets of about half the halo's width.
-                let bg = color32(
-                    frame
-                        .background
-                        .with_alpha(blossom_render::raster::HALO_ALPHA),
-                );
+                let bg = color32(blossom_render::raster::halo_color(*color, frame.background));
                 let r = 0.5 * blossom_render::raster::TEXT_HALO;
                 for k in 0..8 {
                     let a = k as f32 * std::f32::consts::FRAC_PI_4;

@@ -375,6 +375,7 @@ pub fn view3d(doc: &Document, derived: &Derived, view: &EditorView) -> DisplayLi
             &surface.points,
             surface.degree,
             doc.view.show_labels,
+            text,
         );
     }
     super::marks::items(&mut l, &doc.view.marks, false);
@@ -529,6 +530,7 @@ pub fn domain(doc: &Document, derived: &Derived, view: &EditorView) -> DisplayLi
             DVec2::ZERO,
             DVec2::ONE,
             doc.view.show_labels,
+            text,
         );
     }
     super::marks::items(&mut l, &doc.view.marks, true);

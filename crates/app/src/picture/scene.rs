@@ -591,6 +591,7 @@ fn tensor_surface(
                     &net.points,
                     net.degree,
                     labels,
+                    Color::INK,
                 );
             }
         }
@@ -808,7 +809,7 @@ fn domain_picture(
                     && let ParamDomain::Rect(a, b) = &geom.domain
                 {
                     // Lasser's Fig. 2a: parameter lines and their intersections.
-                    super::teaching::domain_items(dom, &k.points(), *a, *b, labels);
+                    super::teaching::domain_items(dom, &k.points(), *a, *b, labels, Color::INK);
                 }
                 if nets {
                     dom.dashed(&k.points(), 1.0, Color::GREY);

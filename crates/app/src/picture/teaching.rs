@@ -95,7 +95,16 @@ pub fn fractions(ws: &[f64]) -> Vec<String> {
 /// points `k` of the domain curve, labelled u_I (above the square) and v_I (left of it),
 /// and the intersections (u_I, v_J), I ≠ J, marked (and labelled when `labels`).
 /// `lo`/`hi` are the corners of the domain rectangle.
-pub fn domain_items(l: &mut DisplayList, k: &[DVec2], lo: DVec2, hi: DVec2, labels: bool) {
+///
+/// Labels are written in `ink` (the view's text colour).
+pub fn domain_items(
+    l: &mut DisplayList,
+    k: &[DVec2],
+    lo: DVec2,
+    hi: DVec2,
+    labels: bool,
+    ink: Color,
+) {
     let above = LabelPlacement {
         offset: (0.0, -5.0),
         align: 0.5,
@@ -134,7 +143,7 @@ pub fn domain_items(l: &mut DisplayList, k: &[DVec2], lo: DVec2, hi: DVec2, labe
                     l,
                     x.extend(0.0),
                     indices(&format!("(u{i},v{j})")),
-                    Color::INK,
+                    ink,
                     LabelPlacement::default(),
                 );
             }
@@ -199,7 +208,8 @@ fn parameter_images(l: &mut DisplayList, stage: &blossom::compose::Stage<DVec3>)
 
 /// Figs. 2b–2f in world coordinates for the composition F∘K of a surface whose control
 /// points are `surface` (degree `(l, m)`): see the module documentation. Labels are drawn
-/// when `labels` and the stage has at most 16 auxiliary nets.
+/// when `labels` and the stage has at most 16 auxiliary nets, in `ink` (the view's text
+/// colour).
 pub fn world_items(
     l: &mut DisplayList,
     t: &Teaching<DVec3>,
@@ -208,6 +218,7 @@ pub fn world_items(
     surface: &[DVec3],
     (lu, lv): (usize, usize),
     labels: bool,
+    ink: Color,
 ) {
     let Some(last) = t.stages.len().checked_sub(1) else {
         return;
@@ -224,7 +235,7 @@ pub fn world_items(
                     l,
                     *p,
                     indices(&format!("b{i}{j}")),
-                    Color::INK,
+                    ink,
                     LabelPlacement::default(),
                 );
             }
@@ -280,7 +291,7 @@ pub fn world_items(
                     }
                     None => indices(&n.label),
                 };
-                text(l, *first, label, Color::INK, LabelPlacement::default());
+                text(l, *first, label, ink, LabelPlacement::default());
             } else if pic.nets {
                 // Fig. 2d: each net named by its blossom arguments, at the corner of the
                 // net that points towards its arguments (the net of (u_I, v_J) at its
