@@ -581,6 +581,31 @@ fn the_side_panel_keeps_its_width_across_workspaces() {
     );
 }
 
+/// No example widens the side panel: every scene of the composition workspace puts the
+/// domain view where the default scene does (long curve names are cut short, whole on hover).
+#[test]
+fn no_example_widens_the_side_panel() {
+    let mut h = harness();
+    let left = |h: &Harness<'_, EditorApp>| h.state().domain_rect.unwrap().min.x;
+    let default = left(&h);
+    let mut checked = 0;
+    for (name, path) in examples() {
+        assert!(h.state_mut().open_path(path), "{name}");
+        h.run();
+        h.run();
+        if h.state().doc.view.workspace != Workspace::Composition {
+            continue;
+        }
+        checked += 1;
+        let x = left(&h);
+        assert!(
+            (x - default).abs() < 1.0,
+            "{name}: the domain view starts at {x}, at {default} for the default scene"
+        );
+    }
+    assert!(checked >= 10, "{checked}");
+}
+
 /// Opening a scene and looking at it changes nothing: after a few frames of every example
 /// the document is still unmodified (no "•" in the title, no question when closing).
 #[test]

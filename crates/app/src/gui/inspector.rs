@@ -241,20 +241,27 @@ impl EditorApp {
                     _ => String::new(),
                 };
                 let text = format!("{} (degree {deg}{composed})", c.name);
-                if ui
-                    .selectable_label(self.active_curve == Some(i), text)
-                    .clicked()
-                {
-                    self.active_curve = Some(i);
-                    self.new_curve_pending = false;
-                }
-                if ui
-                    .small_button("delete")
-                    .on_hover_text("delete this curve")
-                    .clicked()
-                {
-                    delete = Some(i);
-                }
+                // The delete button at the right edge, the name in the width left (cut short
+                // where it would widen the panel; the whole of it shows on hover).
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    if ui
+                        .small_button("delete")
+                        .on_hover_text("delete this curve")
+                        .clicked()
+                    {
+                        delete = Some(i);
+                    }
+                    let name = ui
+                        .add(
+                            egui::Button::selectable(self.active_curve == Some(i), &text)
+                                .truncate(),
+                        )
+                        .on_hover_text(&text);
+                    if name.clicked() {
+                        self.active_curve = Some(i);
+                        self.new_curve_pending = false;
+                    }
+                });
             });
         }
         if let Some(i) = delete {
@@ -326,7 +333,10 @@ impl EditorApp {
                 let marks: Vec<String> = k
                     .breakpoints
                     .iter()
-                    .map(|b| format!("t={:.3}: C{}", b.t, b.continuity))
+                    .map(|b| {
+                        let c = blossom_render::text::script(&b.continuity.to_string(), false);
+                        format!("t = {:.3}: C{c}", b.t)
+                    })
                     .collect();
                 ui.label(format!("composed B-spline knots: {}", marks.join(", ")));
             }
