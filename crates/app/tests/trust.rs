@@ -660,3 +660,26 @@ fn controls_explain_themselves_on_hover() {
     shows(&mut h, "Clough–Tocher interpolant", "Theorem 9");
     shows(&mut h, "Generate (Franke, C¹)", "Franke's test");
 }
+
+/// The window draws the notation the pictures use: after the first frame egui's fonts have
+/// the modifier letters, arrows and shapes that the shipped Ubuntu font lacks (Cʳ, Sₙʳ, →,
+/// ■, ○), from the same symbols font as the exported pictures.
+#[test]
+fn the_window_has_the_glyphs_of_the_notation() {
+    let mut h = harness();
+    h.run();
+    let text = "Cʳ Sₙʳ uᵢ → ∈ ■ ○ ▸ b₀₂ S₃¹ α ∂ ≠";
+    for family in [
+        eframe::egui::FontId::proportional(12.0),
+        eframe::egui::FontId::monospace(12.0),
+    ] {
+        let missing: Vec<char> = text
+            .chars()
+            .filter(|c| !c.is_whitespace())
+            .filter(|c| !h.ctx.fonts_mut(|f| f.has_glyph(&family, *c)))
+            .collect();
+        assert!(missing.is_empty(), "{family:?} lacks {missing:?}");
+    }
+    // The pictures' text has them too.
+    assert!(blossom_render::text::missing_glyphs(text).is_empty());
+}

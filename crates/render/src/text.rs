@@ -7,12 +7,44 @@
 //! glyph outlines. The outlines are laid out here as path commands in pixel coordinates;
 //! the raster back end fills them with tiny-skia (antialiased) and the SVG back end writes
 //! them as `<path>` elements, so PNG and SVG show identical letter shapes and the SVG needs no
-//! font either. Characters the font lacks are drawn as its `.notdef` glyph.
+//! font either. Characters the font lacks are taken from a second shipped font,
+//! `crates/render/fonts/BlossomSymbols.ttf` (a renamed subset of DejaVu Sans: modifier
+//! letters such as the r of Cʳ, letter sub- and superscripts, arrows, mathematical operators,
+//! geometric shapes; licence in `crates/render/fonts/BlossomSymbols-LICENSE.txt`); the window
+//! uses the same file as egui's fallback font. A character neither font has is drawn as the
+//! first font's `.notdef` glyph.
 
 use ab_glyph::{Font, FontRef, OutlineCurve, ScaleFont};
 use std::sync::OnceLock;
 
 static FONT_BYTES: &[u8] = include_bytes!("../fonts/Ubuntu-Light.ttf");
+
+/// The bytes of the fallback font for symbols the primary font lacks (see the module
+/// documentation); the window hands them to egui.
+pub static SYMBOLS_FONT_BYTES: &[u8] = include_bytes!("../fonts/BlossomSymbols.ttf");
+
+/// The fallback font (parsed once).
+pub fn symbols_font() -> &'static FontRef<'static> {
+    static FONT: OnceLock<FontRef<'static>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        FontRef::try_from_slice(SYMBOLS_FONT_BYTES).expect("the shipped symbols font parses")
+    })
+}
+
+/// The font that draws `c` and its glyph: the primary font where it has the character, else
+/// the symbols font where that has it, else the primary font's `.notdef`.
+fn glyph(c: char) -> (&'static FontRef<'static>, ab_glyph::GlyphId, bool) {
+    let id = font().glyph_id(c);
+    if id.0 != 0 {
+        return (font(), id, true);
+    }
+    let sid = symbols_font().glyph_id(c);
+    if sid.0 != 0 {
+        (symbols_font(), sid, false)
+    } else {
+        (font(), id, true)
+    }
+}
 
 /// The shipped font (parsed once).
 pub fn font() -> &'static FontRef<'static> {
@@ -75,16 +107,17 @@ pub fn indices(text: &str) -> String {
 /// The advance width of `text` at height `size` px (ascent − descent = `size`), kerning
 /// included.
 pub fn measure(text: &str, size: f32) -> f32 {
-    let f = font().as_scaled(size);
+    let primary = font().as_scaled(size);
     let mut w = 0.0;
     let mut prev = None;
     for c in text.chars() {
-        let id = f.glyph_id(c);
-        if let Some(p) = prev {
-            w += f.kern(p, id);
+        let (f, id, is_primary) = glyph(c);
+        // Kerning within the primary font only.
+        if let (Some(p), true) = (prev, is_primary) {
+            w += primary.kern(p, id);
         }
-        w += f.h_advance(id);
-        prev = Some(id);
+        w += f.as_scaled(size).h_advance(id);
+        prev = is_primary.then_some(id);
     }
     w
 }
@@ -120,16 +153,16 @@ pub fn wrap(text: &str, size: f32, max_width: f32) -> Vec<String> {
 /// The outlines of `text` at height `size` px with its baseline starting at (x, y), shifted
 /// left by `align` × its width (0 left, 0.5 centred, 1 right-aligned).
 pub fn layout(text: &str, size: f32, x: f32, y: f32, align: f32) -> Vec<PathCmd> {
-    let fnt = font();
-    let scaled = fnt.as_scaled(size);
-    let (sx, sy) = (scaled.h_scale_factor(), scaled.v_scale_factor());
+    let primary = font().as_scaled(size);
     let mut pen = x - align * measure(text, size);
     let mut out = Vec::new();
     let mut prev = None;
     for c in text.chars() {
-        let id = scaled.glyph_id(c);
-        if let Some(p) = prev {
-            pen += scaled.kern(p, id);
+        let (fnt, id, is_primary) = glyph(c);
+        let scaled = fnt.as_scaled(size);
+        let (sx, sy) = (scaled.h_scale_factor(), scaled.v_scale_factor());
+        if let (Some(p), true) = (prev, is_primary) {
+            pen += primary.kern(p, id);
         }
         if let Some(outline) = fnt.outline(id) {
             // Font units, y up → pixels, y down.
@@ -172,19 +205,18 @@ pub fn layout(text: &str, size: f32, x: f32, y: f32, align: f32) -> Vec<PathCmd>
             }
         }
         pen += scaled.h_advance(id);
-        prev = Some(id);
+        prev = is_primary.then_some(id);
     }
     out
 }
 
-/// The characters of `text` that the shipped font has no glyph for (they would be drawn as
-/// its `.notdef` box), each once, in order of appearance. Whitespace is not drawn and never
+/// The characters of `text` that neither shipped font has a glyph for (they would be drawn
+/// as the `.notdef` box), each once, in order of appearance. Whitespace is not drawn and never
 /// missing.
 pub fn missing_glyphs(text: &str) -> Vec<char> {
-    let f = font();
     let mut out: Vec<char> = Vec::new();
     for c in text.chars() {
-        if !c.is_whitespace() && f.glyph_id(c).0 == 0 && !out.contains(&c) {
+        if !c.is_whitespace() && glyph(c).1.0 == 0 && !out.contains(&c) {
             out.push(c);
         }
     }
@@ -200,6 +232,14 @@ mod tests {
         assert_eq!(
             missing_glyphs("AZaz09()[],.=+-/ΔαβγλμπΣ×·–²³ \n"),
             Vec::<char>::new()
+        );
+        // Letter scripts, arrows and set symbols come from the symbols font.
+        assert_eq!(missing_glyphs("Cʳ Sₙʳ uᵢ → ∈ ′ ▸ ■ ○"), Vec::<char>::new());
+        assert_eq!(font().glyph_id('ʳ').0, 0, "the primary font lacks ʳ");
+        assert!(measure("Cʳ", 20.0) > measure("C", 20.0));
+        assert!(
+            layout("ʳ", 20.0, 0.0, 20.0, 0.0).len() > 2,
+            "ʳ has an outline"
         );
         // The check can fail: a character outside the font is reported once.
         assert_eq!(missing_glyphs("a\u{1F600}b\u{1F600}"), vec!['\u{1F600}']);

@@ -172,7 +172,7 @@ impl Command {
             ToggleGrid => "the grid of the parameter square",
             Composition => "curves in the domain of a surface, composed exactly (Lasser)",
             Ffd => "surfaces inside a lattice, deformed exactly (Lasser, Theorem 2)",
-            Triangles => "Bézier triangles, C^r joins, Clough–Tocher splits (Farin)",
+            Triangles => "Bézier triangles, Cʳ joins, Clough–Tocher splits (Farin)",
             DarkTheme => "dark colours",
             LightTheme => "light colours (what exports use)",
             ResetView => "the initial 3-D view, framing the whole scene",

@@ -130,7 +130,7 @@ pub fn example_group(path: &std::path::Path) -> &'static str {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     if stem.starts_with("farin-") || stem.starts_with("theorem11-") {
-        "Farin 1980 — triangles and C^r splines"
+        "Farin 1980 — triangles and Cʳ splines"
     } else {
         "Lasser 1991 — composition"
     }

@@ -49,7 +49,7 @@ pub const TRIANGLES_SHORTCUTS: &[(&str, &str)] = &[
     ("click (plane, Select)", "pick a triangle or an edge"),
     (
         "drag an ordinate (3-D view)",
-        "move it; the others follow onto the C^r space",
+        "move it; the others follow onto the Cʳ space",
     ),
     ("right-drag / wheel (plane)", "pan / zoom"),
 ];
@@ -286,7 +286,7 @@ impl EditorApp {
                 for d in &self.derived.deformed {
                     if let Some(&(a, b)) = d.degrees.first() {
                         ui.label(format!(
-                            "FFD: {} patch(es) -> exact degree ({a}, {b}), compose {:.2} ms, \
+                            "FFD: {} patch(es) → exact degree ({a}, {b}), compose {:.2} ms, \
                              approximate-FFD error {:.2e}",
                             d.exact.len(),
                             d.compose_ms,
@@ -413,7 +413,7 @@ impl EditorApp {
                 ui.heading(format!("Blossom {}", env!("CARGO_PKG_VERSION")));
                 ui.label(
                     "Exact composition of tensor-product Bézier representations (Lasser 1991) \
-                     and Bézier triangles with C^r joins (Farin 1980), built on blossoming.",
+                     and Bézier triangles with Cʳ joins (Farin 1980), built on blossoming.",
                 );
             });
         if let Some((path, doc)) = self.recovery.clone() {

@@ -666,6 +666,7 @@ impl EditorApp {
     /// Draws one frame of the editor into `ui` (the whole window).
     pub fn show(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        install_symbols_font(&ctx);
         ctx.set_theme(match self.doc.view.theme {
             Theme::Dark => egui::Theme::Dark,
             Theme::Light => egui::Theme::Light,
@@ -805,4 +806,31 @@ impl eframe::App for EditorApp {
             a.remove();
         }
     }
+}
+
+/// Adds the picture module's symbols font (`blossom_render::text::SYMBOLS_FONT_BYTES`: the
+/// modifier letters of Cʳ and Sₙʳ, arrows, set symbols, ■ and ○) to egui's fonts as the last
+/// fallback of both families, once per context (it takes effect from the next frame), so the
+/// window draws the same characters as the exported pictures.
+pub fn install_symbols_font(ctx: &egui::Context) {
+    let id = egui::Id::unique("blossom_symbols_font");
+    if ctx.data(|d| d.get_temp::<bool>(id)).unwrap_or(false) {
+        return;
+    }
+    let mut fonts = egui::FontDefinitions::default();
+    fonts.font_data.insert(
+        "blossom-symbols".into(),
+        std::sync::Arc::new(egui::FontData::from_static(
+            blossom_render::text::SYMBOLS_FONT_BYTES,
+        )),
+    );
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        fonts
+            .families
+            .entry(family)
+            .or_default()
+            .push("blossom-symbols".into());
+    }
+    ctx.set_fonts(fonts);
+    ctx.data_mut(|d| d.insert_temp(id, true));
 }

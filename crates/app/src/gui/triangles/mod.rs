@@ -1031,7 +1031,7 @@ impl EditorApp {
         self.triangles.occluders = dl_view::Occluders::from_list(list);
         let painter = ui.painter_at(rect);
         let mut line =
-            "Patches — drag an ordinate (the others follow in C^r) · drag: orbit · wheel: zoom"
+            "Patches — drag an ordinate (the others follow in Cʳ) · drag: orbit · wheel: zoom"
                 .to_string();
         if let Some(e) = self.triangles.drawn.ct_error {
             line = format!("Clough–Tocher: max |CT − f| = {e:.2e} on the sample grid");

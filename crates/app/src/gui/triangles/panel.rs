@@ -393,7 +393,7 @@ impl EditorApp {
         if ui
             .checkbox(&mut patches, "Bézier patches")
             .on_hover_text(
-                "a polynomial patch of degree n over every triangle, joined with C^r continuity \
+                "a polynomial patch of degree n over every triangle, joined with Cʳ continuity \
                  (Farin's Theorem 5); off: the triangulation alone",
             )
             .changed()
@@ -420,8 +420,8 @@ impl EditorApp {
             }
             ui.add(egui::Slider::new(&mut r, 0..=nn).text("smoothness r"))
                 .on_hover_text(
-                    "the order of continuity C^r across every interior edge (Farin's Theorem 5); \
-                     changing it projects the patches onto the space S_n^r",
+                    "the order of continuity Cʳ across every interior edge (Farin's Theorem 5); \
+                     changing it projects the patches onto the space Sₙʳ",
                 );
             if r != t.smoothness && nn == n {
                 self.tri_set_smoothness(r);
@@ -441,7 +441,7 @@ impl EditorApp {
                     .on_hover_text("the patches as shaded surfaces");
                 ui.checkbox(&mut d.free, "free/determined").on_hover_text(
                     "colour the ordinates of a minimal determining set (free, blue) apart from \
-                     those the C^r conditions fix (grey); exact rank",
+                     those the Cʳ conditions fix (grey); exact rank",
                 );
                 ui.checkbox(&mut d.badges, "badges").on_hover_text(
                     "the continuity C^k that each interior edge actually reaches (green: at \
