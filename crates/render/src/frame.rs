@@ -151,6 +151,13 @@ pub struct Frame {
     /// The drawing area between the title band and the caption band: top-left corner and
     /// size, in pixels.
     pub area: (DVec2, DVec2),
+    /// The rows `[top, bottom)` that the picture may paint: the image's full height, less the
+    /// title and legend bands above and the caption band below where they are drawn.
+    pub picture_rows: (f32, f32),
+    /// How many of the leading `prims` belong to the picture and are clipped to
+    /// `picture_rows` (the rest are the bands' text and markers), so that geometry reaching
+    /// past the drawing area never covers the title or the caption.
+    pub clipped: usize,
 }
 
 /// How the view maps world points into the drawing area.
@@ -292,6 +299,10 @@ impl Frame {
         // Text bands.
         let mut top = margin;
         let mut bottom = h - margin;
+        // The lowest row of ink of the bands above the picture and the highest below it: the
+        // picture is clipped there (`Frame::picture_rows`), not at the drawing area, so that a
+        // handle on the area's edge keeps its whole disc.
+        let (mut ink_above, mut ink_below): (Option<f32>, Option<f32>) = (None, None);
         if opts.titles {
             if let Some(title) = list.title.as_deref().filter(|t| !t.is_empty()) {
                 let baseline = top + text::ascent(TITLE_SIZE);
@@ -303,6 +314,7 @@ impl Frame {
                     0.0,
                     Color::INK,
                 ));
+                ink_above = Some(top + TITLE_SIZE);
                 top += TITLE_SIZE * 1.35;
             }
             if let Some(caption) = list.caption.as_deref().filter(|t| !t.is_empty()) {
@@ -320,6 +332,7 @@ impl Frame {
                         Color::rgb(70, 70, 85),
                     ));
                 }
+                ink_below = Some(first);
                 bottom = first - margin * 0.5;
             }
         }
@@ -362,6 +375,7 @@ impl Frame {
                 x += width + 14.0;
             }
             top += line_h * (row + 1) as f32 + 2.0;
+            ink_above = Some(top - 2.0);
         }
         let origin = DVec2::new(margin as f64, top as f64);
         let size = DVec2::new(
@@ -588,7 +602,12 @@ impl Frame {
         prims.extend(overlay);
         prims.extend(on_top);
         prims.extend(labels);
+        let clipped = prims.len();
         prims.extend(text_prims);
+        let picture_rows = (
+            ink_above.map_or(0.0, |y| y + 1.0),
+            ink_below.map_or(h, |y| y - 1.0),
+        );
         Frame {
             width: opts.width,
             height: opts.height,
@@ -596,6 +615,8 @@ impl Frame {
             prims,
             mapper,
             area: (origin, size),
+            picture_rows,
+            clipped,
         }
     }
 }

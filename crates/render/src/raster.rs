@@ -15,7 +15,7 @@ use super::image::RgbaImage;
 use super::text::PathCmd;
 use blossom::glam::DVec2;
 use tiny_skia::{
-    FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, Stroke, StrokeDash, Transform,
+    FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, Stroke, StrokeDash, Transform,
 };
 
 /// What can go wrong when rendering.
@@ -105,22 +105,40 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
     if frame.width == 0 || frame.height == 0 || frame.width > MAX_SIDE || frame.height > MAX_SIDE {
         return Err(bad);
     }
-    let mut pm = Pixmap::new(frame.width, frame.height).ok_or(bad)?;
+    let mut pm = Pixmap::new(frame.width, frame.height).ok_or(bad.clone())?;
     let bg = frame.background;
     pm.fill(tiny_skia::Color::from_rgba8(bg.r, bg.g, bg.b, bg.a));
     let id = Transform::identity();
-    for prim in &frame.prims {
+    // The picture's rows, as a mask, where bands take some of the image.
+    let (top, bottom) = frame.picture_rows;
+    let mask = if top > 0.0 || bottom < frame.height as f32 {
+        let mut m = Mask::new(frame.width, frame.height).ok_or(bad)?;
+        let rows = tiny_skia::Rect::from_ltrb(0.0, top.max(0.0), frame.width as f32, bottom)
+            .map(PathBuilder::from_rect);
+        if let Some(r) = rows {
+            m.fill_path(&r, FillRule::Winding, false, id);
+        }
+        Some(m)
+    } else {
+        None
+    };
+    for (i, prim) in frame.prims.iter().enumerate() {
+        let clip = if i < frame.clipped {
+            mask.as_ref()
+        } else {
+            None
+        };
         match prim {
             Prim::Triangle { p, color } => {
                 if let Some(path) = polyline_path(p, true) {
                     let pt = paint(*color);
-                    pm.fill_path(&path, &pt, FillRule::Winding, id, None);
+                    pm.fill_path(&path, &pt, FillRule::Winding, id, clip);
                     let seam = Stroke {
                         width: 0.0, // hairline
                         line_join: LineJoin::Round,
                         ..Stroke::default()
                     };
-                    pm.stroke_path(&path, &pt, &seam, id, None);
+                    pm.stroke_path(&path, &pt, &seam, id, clip);
                 }
             }
             Prim::Polyline {
@@ -148,7 +166,7 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
                         dash,
                         ..Stroke::default()
                     };
-                    pm.stroke_path(&path, &paint(*color), &stroke, id, None);
+                    pm.stroke_path(&path, &paint(*color), &stroke, id, clip);
                 }
             }
             Prim::Disc {
@@ -177,14 +195,14 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
                                 .map(PathBuilder::from_rect)
                         };
                         if let Some(path) = path {
-                            pm.fill_path(&path, &paint(*fill), FillRule::Winding, id, None);
-                            pm.stroke_path(&path, &paint(*outline), &thin, id, None);
+                            pm.fill_path(&path, &paint(*fill), FillRule::Winding, id, clip);
+                            pm.stroke_path(&path, &paint(*outline), &thin, id, clip);
                         }
                     }
                     Marker::Ring => {
                         if let Some(path) = PathBuilder::from_circle(x, y, r) {
-                            pm.fill_path(&path, &paint(*outline), FillRule::Winding, id, None);
-                            pm.stroke_path(&path, &paint(*fill), &wide, id, None);
+                            pm.fill_path(&path, &paint(*outline), FillRule::Winding, id, clip);
+                            pm.stroke_path(&path, &paint(*fill), &wide, id, clip);
                         }
                     }
                     Marker::Cross => {
@@ -194,7 +212,7 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
                         pb.move_to(x - r, y + r);
                         pb.line_to(x + r, y - r);
                         if let Some(path) = pb.finish() {
-                            pm.stroke_path(&path, &paint(*fill), &wide, id, None);
+                            pm.stroke_path(&path, &paint(*fill), &wide, id, clip);
                         }
                     }
                 }
@@ -209,8 +227,8 @@ pub fn rasterize(frame: &Frame) -> Result<RgbaImage, RenderError> {
                         ..Stroke::default()
                     };
                     let bg = halo_color(*color, frame.background);
-                    pm.stroke_path(&p, &paint(bg), &halo, id, None);
-                    pm.fill_path(&p, &paint(*color), FillRule::Winding, id, None);
+                    pm.stroke_path(&p, &paint(bg), &halo, id, clip);
+                    pm.fill_path(&p, &paint(*color), FillRule::Winding, id, clip);
                 }
             }
         }
@@ -230,6 +248,55 @@ mod tests {
     use crate::display_list::{Item, Shading};
     use blossom::curve::BezierCurve;
     use blossom::glam::{DVec2, DVec3};
+
+    /// Geometry that reaches past the drawing area (a surface spike, a handle dragged out)
+    /// is cut at the bands: the title and caption rows keep the background, while without
+    /// bands the same line reaches the image's edge.
+    #[test]
+    fn the_picture_never_covers_the_title_or_the_caption() {
+        let line = |l: &mut DisplayList| {
+            l.polyline(
+                &[DVec2::new(0.9, -2.0), DVec2::new(0.9, 3.0)],
+                6.0,
+                Color::ROSE,
+            );
+        };
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE)
+            .titled("T")
+            .captioned("C");
+        line(&mut l);
+        let opts = RenderOptions::new(200, 200);
+        let f = Frame::build(&l, &opts);
+        let img = rasterize(&f).unwrap();
+        let x = f.mapper.map(DVec3::new(0.9, 0.5, 0.0)).unwrap().0.x as u32;
+        let (top, bottom) = f.picture_rows;
+        assert!(top > 5.0 && bottom < 195.0, "{top} {bottom}");
+        assert_eq!(
+            img.pixel(x, 2)[..3],
+            [255, 255, 255],
+            "the title row is painted over"
+        );
+        assert_eq!(
+            img.pixel(x, 198)[..3],
+            [255, 255, 255],
+            "the caption row is painted over"
+        );
+        assert_ne!(
+            img.pixel(x, 100)[..3],
+            [255, 255, 255],
+            "the line is drawn in the picture"
+        );
+        let mut bare = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        line(&mut bare);
+        let opts = RenderOptions {
+            titles: false,
+            ..RenderOptions::new(200, 200)
+        };
+        let f = Frame::build(&bare, &opts);
+        let x = f.mapper.map(DVec3::new(0.9, 0.5, 0.0)).unwrap().0.x as u32;
+        let img = rasterize(&f).unwrap();
+        assert_ne!(img.pixel(x, 2)[..3], [255, 255, 255], "no bands, no cut");
+    }
 
     fn sample_list() -> DisplayList {
         let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE).titled("Test");

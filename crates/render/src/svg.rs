@@ -56,7 +56,22 @@ pub fn frame_to_svg(frame: &Frame) -> String {
     let _ = write!(out, r#"<rect width="{w}" height="{h}""#);
     paint_attr(&mut out, "fill", frame.background);
     out.push_str("/>\n");
-    for prim in &frame.prims {
+    // The picture is clipped to its rows where bands take some of the image (as the raster
+    // does): a group with a clip path around the picture's primitives.
+    let (top, bottom) = frame.picture_rows;
+    let clip = (top > 0.0 || bottom < h as f32) && frame.clipped > 0;
+    if clip {
+        let _ = writeln!(
+            out,
+            r#"<clipPath id="picture"><rect x="0" y="{top:.2}" width="{w}" height="{:.2}"/></clipPath>"#,
+            (bottom - top).max(0.0)
+        );
+        out.push_str("<g clip-path=\"url(#picture)\">\n");
+    }
+    for (i, prim) in frame.prims.iter().enumerate() {
+        if clip && i == frame.clipped {
+            out.push_str("</g>\n");
+        }
         match prim {
             Prim::Triangle { p, color } => {
                 let _ = write!(out, r#"<polygon points="{}""#, points_attr(p));
@@ -164,6 +179,9 @@ pub fn frame_to_svg(frame: &Frame) -> String {
             }
         }
         out.push('\n');
+    }
+    if clip && frame.clipped == frame.prims.len() {
+        out.push_str("</g>\n");
     }
     out.push_str("</svg>\n");
     out
