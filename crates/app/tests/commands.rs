@@ -146,3 +146,41 @@ fn every_command_is_in_its_menu() {
         }
     }
 }
+
+/// The palette also opens example scenes by a word of their title or file name, after the
+/// commands; Enter on one opens it as an untitled copy.
+#[test]
+fn the_palette_opens_an_example_by_name() {
+    let mut h = harness();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::K);
+    h.run();
+    assert!(
+        h.state_mut().palette_examples().is_empty(),
+        "no examples for an empty query"
+    );
+    h.get_by_label("Command:").type_text("morgan");
+    h.run();
+    let commands = h.state().palette_matches();
+    let examples = h.state_mut().palette_examples();
+    assert_eq!(examples.len(), 1, "{examples:?}");
+    assert!(examples[0].1.ends_with("theorem11-morgan-scott.json"));
+    assert!(
+        h.query_by_label_contains("File › Examples › Theorem 11")
+            .is_some()
+    );
+    // Enter on the example (below the commands, if any match).
+    for _ in 0..commands.len() {
+        h.key_press(Key::ArrowDown);
+        h.run();
+    }
+    h.key_press(Key::Enter);
+    h.run();
+    h.run();
+    assert!(h.state().palette.is_none());
+    assert!(
+        h.state().doc.title.contains("Morgan–Scott"),
+        "{}",
+        h.state().doc.title
+    );
+    assert!(h.state().path.is_none(), "an untitled copy");
+}

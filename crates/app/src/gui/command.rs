@@ -442,17 +442,55 @@ impl EditorApp {
         found.into_iter().map(|(_, c)| c).collect()
     }
 
+    /// The example scenes (title, path) as File ▸ Examples lists them (found once).
+    pub fn example_list(&mut self) -> Vec<(String, std::path::PathBuf)> {
+        let bundled = &self.bundled;
+        self.examples
+            .get_or_insert_with(|| {
+                if bundled.is_empty() {
+                    super::files::examples()
+                } else {
+                    super::files::examples_in(bundled)
+                }
+            })
+            .clone()
+    }
+
+    /// The example scenes the palette offers after its commands: for a query that is not
+    /// empty, those whose title or file name has a word beginning with every word of it.
+    pub fn palette_examples(&mut self) -> Vec<(String, std::path::PathBuf)> {
+        let q = self
+            .palette
+            .as_ref()
+            .map_or("", |p| p.query.as_str())
+            .to_string();
+        if q.trim().is_empty() {
+            return Vec::new();
+        }
+        self.example_list()
+            .into_iter()
+            .filter(|(title, path)| {
+                let stem = path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy())
+                    .unwrap_or_default();
+                words_begin(&format!("example {title} {stem}"), &q)
+            })
+            .collect()
+    }
+
     /// The command palette window (Ctrl+K): a search field and the matching commands; Enter
     /// runs the highlighted one, ↑/↓ move, Esc closes.
     pub(super) fn palette_window(&mut self, ctx: &egui::Context) {
         let Some(mut st) = self.palette.take() else {
             return;
         };
-        let found = {
+        let (found, examples) = {
             self.palette = Some(st.clone());
-            self.palette_matches()
+            (self.palette_matches(), self.palette_examples())
         };
-        st.chosen = st.chosen.min(found.len().saturating_sub(1));
+        let total = found.len() + examples.len();
+        st.chosen = st.chosen.min(total.saturating_sub(1));
         let (enter, esc, up, down) = ctx.input(|i| {
             (
                 i.key_pressed(Key::Enter),
@@ -462,6 +500,7 @@ impl EditorApp {
             )
         });
         let mut run = None;
+        let mut open_example = None;
         let mut open = true;
         egui::Window::new("Command palette")
             .collapsible(false)
@@ -485,8 +524,8 @@ impl EditorApp {
                     st.chosen = 0;
                 }
                 ui.separator();
-                if found.is_empty() {
-                    ui.weak("no command matches");
+                if total == 0 {
+                    ui.weak("no command or example matches");
                 }
                 for (k, &c) in found.iter().enumerate() {
                     let text = format!("{} › {}", c.menu(), c.label());
@@ -499,19 +538,42 @@ impl EditorApp {
                         run = Some(c);
                     }
                 }
+                for (k, (title, path)) in examples.iter().enumerate() {
+                    let text = format!("File › Examples › {title}");
+                    let b = egui::Button::selectable(found.len() + k == st.chosen, text);
+                    if ui
+                        .add(b)
+                        .on_hover_text("open this example as an untitled copy")
+                        .clicked()
+                    {
+                        open_example = Some(path.clone());
+                    }
+                }
             });
-        if down && st.chosen + 1 < found.len() {
+        if down && st.chosen + 1 < total {
             st.chosen += 1;
         }
         if up {
             st.chosen = st.chosen.saturating_sub(1);
         }
-        if enter && run.is_none() {
-            run = found.get(st.chosen).copied();
+        if enter && run.is_none() && open_example.is_none() {
+            match found.get(st.chosen) {
+                Some(&c) => run = Some(c),
+                None => {
+                    open_example = examples
+                        .get(st.chosen - found.len().min(st.chosen))
+                        .map(|e| e.1.clone())
+                }
+            }
         }
-        self.palette = (open && !esc && run.is_none()).then_some(st);
+        let done = run.is_some() || open_example.is_some();
+        self.palette = (open && !esc && !done).then_some(st);
         if let Some(c) = run {
             self.run_command(c);
+        }
+        if let Some(path) = open_example {
+            // Asks first when there are unsaved changes, as File ▸ Examples does.
+            self.open_example(path);
         }
     }
 }

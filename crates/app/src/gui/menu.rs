@@ -157,17 +157,7 @@ impl EditorApp {
                 });
                 ui.separator();
                 ui.menu_button("Examples", |ui| {
-                    let bundled = &self.bundled;
-                    let examples = self
-                        .examples
-                        .get_or_insert_with(|| {
-                            if bundled.is_empty() {
-                                files::examples()
-                            } else {
-                                files::examples_in(bundled)
-                            }
-                        })
-                        .clone();
+                    let examples = self.example_list();
                     if examples.is_empty() {
                         ui.label("no scenes found under assets/");
                     }
