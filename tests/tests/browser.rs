@@ -402,6 +402,37 @@ fn the_editor_runs_in_headless_chromium() {
     assert!(msg.as_str().unwrap().contains("could not open"), "{msg}");
     assert_eq!(b.document(), before);
 
+    // Save and every export download a file: the page records each download's name and
+    // size (the blob handed to the anchor the editor clicks).
+    b.eval(
+        "window.__downloads = []; const made = URL.createObjectURL; \
+         URL.createObjectURL = (blob) => { window.__size = blob.size; return made(blob); }; \
+         HTMLAnchorElement.prototype.click = function () { \
+           window.__downloads.push([this.download, window.__size]); };",
+    );
+    for (k, name) in [
+        "scene.json",
+        "view.png",
+        "view.svg",
+        "surface.step",
+        "surface.igs",
+        "teaching.gif",
+    ]
+    .iter()
+    .enumerate()
+    {
+        b.eval(&format!("window.blossom.download('{name}')"));
+        b.wait_for(&format!("window.__downloads.length > {k}"), 60);
+        let got = b.eval(&format!("JSON.stringify(window.__downloads[{k}])"));
+        let got: Value = serde_json::from_str(got.as_str().unwrap()).unwrap();
+        assert_eq!(got[0], *name, "{got}");
+        assert!(got[1].as_u64().unwrap_or(0) > 100, "{name}: {got}");
+        b.wait_for(
+            &format!("window.blossom.message().includes('downloaded {name}')"),
+            20,
+        );
+    }
+
     let panics: Vec<&String> = b.errors.iter().filter(|e| !e.is_empty()).collect();
     assert!(panics.is_empty(), "console errors: {panics:?}");
 }

@@ -6,8 +6,9 @@
 //! site and opens it as an untitled copy, and `&workspace=composition|ffd|triangles` picks the
 //! workspace; `#lesson=02` (or the lesson's whole file name) starts that lesson in the Learn
 //! panel. `window.blossom.document()` returns the open document as JSON text and
-//! `window.blossom.open(name, text)` opens a file as a drop would (for tests and for scripts
-//! on the page). Autosave goes to the browser's local storage, with the same recovery
+//! `window.blossom.open(name, text)` opens a file as a drop would and
+//! `window.blossom.download(name)` saves or exports as File ▸ Save As / Export would (for
+//! tests and for scripts on the page). Autosave goes to the browser's local storage, with the same recovery
 //! offer on the next visit.
 
 use blossom_app::document::{Document, Workspace};
@@ -33,6 +34,31 @@ thread_local! {
     static FIRST_FRAME_MS: RefCell<Option<f64>> = const { RefCell::new(None) };
     /// A file handed over by `window.blossom.open(name, text)`, opened by the next frame.
     static HANDED: RefCell<Option<(String, String)>> = const { RefCell::new(None) };
+    /// A download asked for by `window.blossom.download(name)`, done by the next frame.
+    static DOWNLOAD: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Downloads the scene or an export of it as the file `name`, as File ▸ Save As and the
+/// Export commands do, by its extension: `.json` the scene, `.png`/`.svg` the view,
+/// `.step`/`.stp`/`.igs`/`.iges`/`.glb`/`.obj` the exact geometry for CAD, `.gif` the
+/// teaching animation. The outcome is in `window.blossom.message()`.
+#[wasm_bindgen]
+pub fn blossom_download(name: String) {
+    DOWNLOAD.with(|d| *d.borrow_mut() = Some(name));
+}
+
+/// The file action `window.blossom.download` takes for a file name, by its extension.
+fn download_kind(name: &str) -> Option<blossom_app::gui::FileDialogKind> {
+    use blossom_app::gui::FileDialogKind as K;
+    let ext = name.rsplit_once('.')?.1.to_ascii_lowercase();
+    Some(match ext.as_str() {
+        "json" => K::SaveAs,
+        "png" => K::ExportPng,
+        "svg" => K::ExportSvg,
+        "step" | "stp" | "igs" | "iges" | "glb" | "obj" => K::ExportCad,
+        "gif" => K::ExportAnimation(blossom_app::picture::animation::Animation::Teaching),
+        _ => return None,
+    })
 }
 
 /// The status-bar message (errors included), empty when there is none.
@@ -165,6 +191,16 @@ impl eframe::App for WebApp {
         }
         if let Some((name, text)) = HANDED.with(|h| h.borrow_mut().take()) {
             self.app.open_bytes(&name, text.as_bytes());
+        }
+        if let Some(name) = DOWNLOAD.with(|d| d.borrow_mut().take()) {
+            match download_kind(&name) {
+                Some(kind) => {
+                    self.app.file_action(kind, std::path::PathBuf::from(&name));
+                }
+                None => self.app.error(format!(
+                    "{name}: download a .json, .png, .svg, .step, .igs, .glb, .obj or .gif file"
+                )),
+            }
         }
         self.app.ui(ui, frame);
         // Keep repainting while a scene is being fetched.

@@ -203,12 +203,28 @@ pub fn encode(model: &CadModel, format: Format, name: &str) -> Result<Vec<u8>, C
 }
 
 /// Exports `doc` to `path` (the format by its extension): builds the exact model, applies
-/// the degree limit, writes the file atomically.
+/// the degree limit, writes the file atomically ([`export_document_bytes`], then the write).
 pub fn export_document(
     doc: &Document,
     path: &Path,
     opts: &ExportOptions,
 ) -> Result<ExportSummary, CadError> {
+    let (bytes, summary) = export_document_bytes(doc, path, opts)?;
+    crate::document::write_atomic(path, &bytes).map_err(|e| match e {
+        crate::document::DocumentError::Io { path, source, .. } => CadError::Write { path, source },
+        other => CadError::Scene(other.to_string()),
+    })?;
+    Ok(summary)
+}
+
+/// The file `doc` becomes for a file named `path` (the format by its extension; the name is
+/// recorded in the header), with what was written: the exact model, within the degree limit
+/// where one is set. Nothing is written (the browser downloads these bytes).
+pub fn export_document_bytes(
+    doc: &Document,
+    path: &Path,
+    opts: &ExportOptions,
+) -> Result<(Vec<u8>, ExportSummary), CadError> {
     let format = Format::from_path(path)?;
     if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
         return Err(CadError::Option(format!(
@@ -241,10 +257,6 @@ pub fn export_document(
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let bytes = encode(&model, format, &name)?;
-    crate::document::write_atomic(path, &bytes).map_err(|e| match e {
-        crate::document::DocumentError::Io { path, source, .. } => CadError::Write { path, source },
-        other => CadError::Scene(other.to_string()),
-    })?;
     let max_degree_written = model
         .surfaces
         .iter()
@@ -252,7 +264,7 @@ pub fn export_document(
         .chain(model.curves.iter().map(|c| c.degree))
         .max()
         .unwrap_or(0);
-    Ok(ExportSummary {
+    let summary = ExportSummary {
         format,
         surfaces: model.surfaces.len(),
         curves: model.curves.len(),
@@ -260,7 +272,8 @@ pub fn export_document(
         notes,
         max_error,
         max_degree_written,
-    })
+    };
+    Ok((bytes, summary))
 }
 
 /// `x` as the shortest decimal that reads back to the same `f64`, with a decimal point and,

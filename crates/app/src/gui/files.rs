@@ -295,34 +295,10 @@ impl EditorApp {
         what: crate::picture::animation::Animation,
         path: PathBuf,
     ) -> bool {
-        use crate::picture::animation::{self, Animation};
-        use crate::picture::scene::{Scene, SceneOptions};
-        let opts = SceneOptions::default();
-        let frames = match what {
-            Animation::Lesson => match &self.learn.progress {
-                Some(p) => animation::lesson_frames(&p.lesson, &opts),
-                None => Err("start a lesson first (Help › Learn)".to_string()),
-            },
-            _ => {
-                let mut doc = self.doc.clone();
-                doc.view.theme = crate::document::Theme::Light;
-                let scene = Scene {
-                    caption: Some(doc.caption.clone()).filter(|c| !c.is_empty()),
-                    document: doc,
-                    options: SceneOptions::default(),
-                    figure: None,
-                };
-                animation::scene_frames(&scene, what, 24, &opts)
-            }
-        };
-        let render = blossom_render::RenderOptions {
-            width: 960,
-            height: 640,
-            titles: true,
-        };
-        match frames.and_then(|f| {
+        let render = animation_render_options();
+        match self.animation_frames(what).and_then(|f| {
             let n = f.len();
-            animation::write(&f, &render, &path, 800).map(|w| (n, w))
+            crate::picture::animation::write(&f, &render, &path, 800).map(|w| (n, w))
         }) {
             Ok((n, w)) => {
                 self.info(format!(
@@ -337,6 +313,34 @@ impl EditorApp {
             Err(e) => {
                 self.error(format!("could not export the animation: {e}"));
                 false
+            }
+        }
+    }
+
+    /// The frames of File ▸ Export animation `what`: the scene's construction or the lesson's
+    /// steps, in the light theme.
+    pub fn animation_frames(
+        &self,
+        what: crate::picture::animation::Animation,
+    ) -> Result<Vec<blossom_render::DisplayList>, String> {
+        use crate::picture::animation::{self, Animation};
+        use crate::picture::scene::{Scene, SceneOptions};
+        let opts = SceneOptions::default();
+        match what {
+            Animation::Lesson => match &self.learn.progress {
+                Some(p) => animation::lesson_frames(&p.lesson, &opts),
+                None => Err("start a lesson first (Help › Learn)".to_string()),
+            },
+            _ => {
+                let mut doc = self.doc.clone();
+                doc.view.theme = crate::document::Theme::Light;
+                let scene = Scene {
+                    caption: Some(doc.caption.clone()).filter(|c| !c.is_empty()),
+                    document: doc,
+                    options: SceneOptions::default(),
+                    figure: None,
+                };
+                animation::scene_frames(&scene, what, 24, &opts)
             }
         }
     }
@@ -411,39 +415,26 @@ impl EditorApp {
         blossom_render::SideBySide::new(parts)
     }
 
+    /// The options of File ▸ Export CAD: the default tolerance and File ▸ CAD degree limit.
+    pub fn cad_export_options(&self) -> crate::cad::ExportOptions {
+        crate::cad::ExportOptions {
+            max_degree: self.cad_max_degree,
+            ..crate::cad::ExportOptions::default()
+        }
+    }
+
     /// File ▸ Export CAD: the scene's exact geometry in the format of `path`'s extension
     /// ([`crate::cad::export_document`]), exact, or within File ▸ CAD degree limit
     /// ([`EditorApp::cad_max_degree`]) with the error reached; what was left out is named in
     /// the status bar, errors too.
     pub fn export_cad(&mut self, path: PathBuf) -> bool {
-        let opts = crate::cad::ExportOptions {
-            max_degree: self.cad_max_degree,
-            ..crate::cad::ExportOptions::default()
-        };
+        let opts = self.cad_export_options();
         match crate::cad::export_document(&self.doc, &path, &opts) {
             Ok(s) => {
-                let how = match s.max_error {
-                    Some(e) => format!("approximated within {e:.2e} of the exact composition"),
-                    None => "exact".to_string(),
-                };
-                let mut text = format!(
-                    "exported {} ({} surface(s), {} curve(s), degree ≤ {}, {how})",
-                    path.display(),
-                    s.surfaces,
-                    s.curves,
-                    s.max_degree_written
-                );
-                if s.max_degree_written > 25 {
-                    text.push_str(
-                        "; some CAD kernels read degree ≤ 25 only: File › CAD degree limit \
-                         writes an approximation within a tolerance",
-                    );
-                }
-                for n in &s.notes {
-                    text.push_str("; ");
-                    text.push_str(n);
-                }
-                self.info(text);
+                self.info(cad_export_message(
+                    &format!("exported {}", path.display()),
+                    &s,
+                ));
                 true
             }
             Err(e) => {
@@ -702,6 +693,40 @@ mod web_storage {
             let _ = s.remove_item(&key.display().to_string());
         }
     }
+}
+
+/// The size of File ▸ Export animation's frames (960×640, with title and caption).
+pub fn animation_render_options() -> blossom_render::RenderOptions {
+    blossom_render::RenderOptions {
+        width: 960,
+        height: 640,
+        titles: true,
+    }
+}
+
+/// The status-bar line after a CAD export: `done` ("exported x.step"), what was written, how
+/// (exact, or within the error reached under the degree limit), the degree-25 warning, and
+/// what was left out.
+pub fn cad_export_message(done: &str, s: &crate::cad::ExportSummary) -> String {
+    let how = match s.max_error {
+        Some(e) => format!("approximated within {e:.2e} of the exact composition"),
+        None => "exact".to_string(),
+    };
+    let mut text = format!(
+        "{done} ({} surface(s), {} curve(s), degree ≤ {}, {how})",
+        s.surfaces, s.curves, s.max_degree_written
+    );
+    if s.max_degree_written > 25 {
+        text.push_str(
+            "; some CAD kernels read degree ≤ 25 only: File › CAD degree limit writes an \
+             approximation within a tolerance",
+        );
+    }
+    for n in &s.notes {
+        text.push_str("; ");
+        text.push_str(n);
+    }
+    text
 }
 
 #[cfg(test)]

@@ -62,8 +62,9 @@ pub fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
 }
 
 impl super::EditorApp {
-    /// File actions in the browser: Open uses the page's file picker, Save As and Export
-    /// PNG/SVG download the file under the name typed; `None` for the actions that have no
+    /// File actions in the browser: Open uses the page's file picker; Save As, Export PNG/SVG,
+    /// Export CAD and Export animation (GIF or animated PNG) download the file under the name
+    /// typed; `None` for the actions that have no
     /// browser form.
     pub(super) fn web_file_action(
         &mut self,
@@ -91,23 +92,93 @@ impl super::EditorApp {
                     }
                 }
             }
-            _ => {
-                self.error("this export is not available in the browser; use the desktop editor");
-                return Some(false);
+            K::ExportCad => {
+                let opts = self.cad_export_options();
+                match crate::cad::export_document_bytes(&self.doc, path, &opts) {
+                    Ok((b, summary)) => {
+                        let done = super::files::cad_export_message(
+                            &format!("downloaded {name}"),
+                            &summary,
+                        );
+                        return Some(self.finish_download(&name, &b, cad_mime(&name), done));
+                    }
+                    Err(e) => {
+                        self.error(format!("could not export {name}: {e}"));
+                        return Some(false);
+                    }
+                }
+            }
+            K::ExportAnimation(what) => {
+                let ext = path
+                    .extension()
+                    .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                    .unwrap_or_default();
+                if ext != "gif" && ext != "png" {
+                    self.error(format!(
+                        "{name}: in the browser an animation is downloaded as .gif or .png \
+                         (animated PNG)"
+                    ));
+                    return Some(false);
+                }
+                let bytes = self.animation_frames(what).and_then(|f| {
+                    crate::picture::animation::encode(
+                        &f,
+                        &super::files::animation_render_options(),
+                        &ext,
+                        800,
+                    )
+                    .map(|b| (b, f.len()))
+                });
+                match bytes {
+                    Ok((b, n)) => {
+                        let mime = if ext == "gif" {
+                            "image/gif"
+                        } else {
+                            "image/apng"
+                        };
+                        let done = format!("downloaded {name} ({n} frames)");
+                        return Some(self.finish_download(&name, &b, mime, done));
+                    }
+                    Err(e) => {
+                        self.error(format!("could not export the animation: {e}"));
+                        return Some(false);
+                    }
+                }
             }
         };
-        match download(&name, &bytes, mime) {
+        let done = format!("downloaded {name}");
+        let ok = self.finish_download(&name, &bytes, mime, done);
+        if ok && kind == K::SaveAs {
+            self.saved = self.doc.clone();
+        }
+        Some(ok)
+    }
+
+    /// Downloads `bytes` as `name` and says `done` in the status bar (or why not).
+    fn finish_download(&mut self, name: &str, bytes: &[u8], mime: &str, done: String) -> bool {
+        match download(name, bytes, mime) {
             Ok(()) => {
-                if kind == K::SaveAs {
-                    self.saved = self.doc.clone();
-                }
-                self.info(format!("downloaded {name}"));
-                Some(true)
+                self.info(done);
+                true
             }
             Err(e) => {
                 self.error(e);
-                Some(false)
+                false
             }
         }
+    }
+}
+
+/// The media type of a CAD file by its extension.
+fn cad_mime(name: &str) -> &'static str {
+    let lower = name.to_ascii_lowercase();
+    if lower.ends_with(".step") || lower.ends_with(".stp") {
+        "model/step"
+    } else if lower.ends_with(".igs") || lower.ends_with(".iges") {
+        "model/iges"
+    } else if lower.ends_with(".glb") {
+        "model/gltf-binary"
+    } else {
+        "text/plain"
     }
 }

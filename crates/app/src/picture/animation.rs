@@ -158,6 +158,31 @@ pub struct Written {
     pub files: Vec<PathBuf>,
 }
 
+/// The frames as one animated file in memory: `ext` "gif" (GIF) or "png" (animated PNG),
+/// `delay_ms` per frame; the browser downloads these bytes.
+pub fn encode(
+    frames: &[DisplayList],
+    opts: &RenderOptions,
+    ext: &str,
+    delay_ms: u16,
+) -> Result<Vec<u8>, String> {
+    let images = frames
+        .iter()
+        .map(|l| render(l, opts))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
+    match ext {
+        "gif" => blossom_render::animation::encode_gif(&images, delay_ms),
+        "png" => blossom_render::animation::encode_apng(&images, delay_ms),
+        other => {
+            return Err(format!(
+                "an animation is encoded as gif or png, not {other}"
+            ));
+        }
+    }
+    .map_err(|e| e.to_string())
+}
+
 /// Writes `frames` to `out`: `.png` an animated PNG, `.gif` an animated GIF, `.svg` numbered
 /// SVG files `OUT-01.svg`, …; each frame shows `delay_ms`. Another extension is an error.
 pub fn write(
@@ -186,17 +211,7 @@ pub fn write(
             "svg"
         }
         "png" | "gif" => {
-            let images = frames
-                .iter()
-                .map(|l| render(l, opts))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| e.to_string())?;
-            let bytes = if ext == "gif" {
-                blossom_render::animation::encode_gif(&images, delay_ms)
-            } else {
-                blossom_render::animation::encode_apng(&images, delay_ms)
-            }
-            .map_err(|e| e.to_string())?;
+            let bytes = encode(frames, opts, &ext, delay_ms)?;
             put(out, &bytes)?;
             files.push(out.to_path_buf());
             if ext == "gif" { "gif" } else { "apng" }
