@@ -242,6 +242,18 @@ impl Browser {
         }
     }
 
+    /// Presses and releases a key (`key` as the DOM names it, with its key code).
+    fn key(&mut self, key: &str, code: u32) {
+        for kind in ["keyDown", "keyUp"] {
+            self.call(
+                "Input.dispatchKeyEvent",
+                json!({"type": kind, "key": key, "code": key, "windowsVirtualKeyCode": code,
+                       "nativeVirtualKeyCode": code}),
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
     /// Drags with the left button from `a` to `b` in 40 steps and returns the editor's CPU
     /// frame times meanwhile (`window.blossom.frames()`).
     fn drag_frames(&mut self, a: (f64, f64), b: (f64, f64)) -> Value {
@@ -432,6 +444,32 @@ fn the_editor_runs_in_headless_chromium() {
             20,
         );
     }
+
+    // Autosave and recovery: an edit of the default scene lands in the page's local storage
+    // within the autosave interval (20 s); reloading the page offers it, and Enter (Recover)
+    // brings the edit back.
+    b.open(&format!("{base}/index.html"));
+    b.eval("localStorage.clear()");
+    b.click(0.365 * w as f64, 0.42 * h as f64);
+    b.wait_for(
+        "JSON.parse(window.blossom.document()).curves[0].object.points.length === 5",
+        20,
+    );
+    b.wait_for("localStorage.getItem('blossom/recovery.json') !== null", 40);
+    b.open(&format!("{base}/index.html?again"));
+    assert_eq!(
+        b.document()["curves"][0]["object"]["points"]
+            .as_array()
+            .map(Vec::len),
+        Some(4),
+        "a fresh page opens the default scene"
+    );
+    std::thread::sleep(Duration::from_secs(1));
+    b.key("Enter", 13);
+    b.wait_for(
+        "JSON.parse(window.blossom.document()).curves[0].object.points.length === 5",
+        20,
+    );
 
     let panics: Vec<&String> = b.errors.iter().filter(|e| !e.is_empty()).collect();
     assert!(panics.is_empty(), "console errors: {panics:?}");
