@@ -206,32 +206,43 @@ impl Occluders {
         Occluders { meshes, tol }
     }
 
-    /// Whether the world point `p`, drawn at screen position `q` and depth `depth` by `proj`,
-    /// lies behind one of the surfaces: some triangle covers `q` on the screen with its depth
-    /// there (interpolated linearly between its corners) less than `depth − tol`.
-    fn hides(&self, proj: &ScreenProjector, q: Pos2, depth: f64) -> bool {
+    /// The meshes' vertices as `proj` draws them (screen position and depth), once per pick.
+    fn project(&self, proj: &ScreenProjector) -> Vec<Vec<Option<(Pos2, f64)>>> {
+        self.meshes
+            .iter()
+            .map(|(positions, _)| positions.iter().map(|&v| proj.project(v)).collect())
+            .collect()
+    }
+
+    /// Whether a point drawn at screen position `q` and depth `depth` lies behind one of the
+    /// surfaces (their vertices `mapped` by [`Occluders::project`]): some triangle covers `q`
+    /// on the screen with its depth there (interpolated linearly between its corners) less
+    /// than `depth − tol`.
+    fn hides(&self, mapped: &[Vec<Option<(Pos2, f64)>>], q: Pos2, depth: f64) -> bool {
         let q = DVec2::new(q.x as f64, q.y as f64);
-        self.meshes.iter().any(|(positions, triangles)| {
-            let mapped: Vec<Option<(Pos2, f64)>> =
-                positions.iter().map(|&v| proj.project(v)).collect();
-            triangles.iter().any(|t| {
-                let corner = |i: u32| mapped.get(i as usize).copied().flatten();
-                let (Some(a), Some(b), Some(c)) = (corner(t[0]), corner(t[1]), corner(t[2])) else {
-                    return false;
-                };
-                let v = |p: Pos2| DVec2::new(p.x as f64, p.y as f64);
-                let (pa, pb, pc) = (v(a.0), v(b.0), v(c.0));
-                let area = (pb - pa).perp_dot(pc - pa);
-                if area.abs() < 1e-9 {
-                    return false;
-                }
-                let wb = (q - pa).perp_dot(pc - pa) / area;
-                let wc = (pb - pa).perp_dot(q - pa) / area;
-                let wa = 1.0 - wb - wc;
-                let inside = wa >= 0.0 && wb >= 0.0 && wc >= 0.0;
-                inside && wa * a.1 + wb * b.1 + wc * c.1 < depth - self.tol
+        self.meshes
+            .iter()
+            .zip(mapped)
+            .any(|((_, triangles), mapped)| {
+                triangles.iter().any(|t| {
+                    let corner = |i: u32| mapped.get(i as usize).copied().flatten();
+                    let (Some(a), Some(b), Some(c)) = (corner(t[0]), corner(t[1]), corner(t[2]))
+                    else {
+                        return false;
+                    };
+                    let v = |p: Pos2| DVec2::new(p.x as f64, p.y as f64);
+                    let (pa, pb, pc) = (v(a.0), v(b.0), v(c.0));
+                    let area = (pb - pa).perp_dot(pc - pa);
+                    if area.abs() < 1e-9 {
+                        return false;
+                    }
+                    let wb = (q - pa).perp_dot(pc - pa) / area;
+                    let wc = (pb - pa).perp_dot(q - pa) / area;
+                    let wa = 1.0 - wb - wc;
+                    let inside = wa >= 0.0 && wb >= 0.0 && wc >= 0.0;
+                    inside && wa * a.1 + wb * b.1 + wc * c.1 < depth - self.tol
+                })
             })
-        })
     }
 }
 
@@ -257,8 +268,13 @@ impl ScreenProjector {
             })
             .collect();
         near.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)));
+        if near.len() < 2 {
+            // Nothing to choose between: no need to look at the surfaces.
+            return near.first().map(|n| n.0);
+        }
+        let mapped = occluders.project(self);
         near.iter()
-            .find(|(_, _, d, q)| !occluders.hides(self, *q, *d))
+            .find(|(_, _, d, q)| !occluders.hides(&mapped, *q, *d))
             .or(near.first())
             .map(|n| n.0)
     }
