@@ -252,6 +252,18 @@ pub struct Drawn {
     pub ct_error: Option<f64>,
 }
 
+/// The control net of a functional patch in space: each ordinate above its abscissa (the
+/// domain point of its Bézier ordinate, Farin eq. (24)); `None` without a domain triangle.
+fn net_points(p: &TrianglePatch<f64>) -> Option<Vec<DVec3>> {
+    let abs = p.abscissae()?;
+    Some(
+        abs.iter()
+            .zip(p.points())
+            .map(|(a, &z)| a.extend(z))
+            .collect(),
+    )
+}
+
 /// The graph point (x, y, X) of a functional patch at barycentric u.
 fn graph(p: &TrianglePatch<f64>, u: Bary) -> DVec3 {
     let xy = p.domain().map_or(DVec2::ZERO, |d| d.cartesian(u));
@@ -414,12 +426,7 @@ fn patch_ordinates(
     let n = t.degree.unwrap_or(0);
     let mut ordinates = Vec::new();
     for (ti, p) in patches.iter().enumerate() {
-        let Some(abs) = p.abscissae() else { continue };
-        let pos: Vec<DVec3> = abs
-            .iter()
-            .zip(p.points())
-            .map(|(a, &z)| a.extend(z))
-            .collect();
+        let Some(pos) = net_points(p) else { continue };
         if opts.nets && disp.net {
             net_lines(list, &pos, n, Color::GREY, NET_WIDTH);
         }
@@ -800,12 +807,7 @@ fn split_construction(
     let shown = step.unwrap_or(names.len()).min(names.len());
     if nets {
         for sp in &subs {
-            let Some(abs) = sp.abscissae() else { continue };
-            let pos: Vec<DVec3> = abs
-                .iter()
-                .zip(sp.points())
-                .map(|(a, &z)| a.extend(z))
-                .collect();
+            let Some(pos) = net_points(sp) else { continue };
             net_lines(list, &pos, deg, Color::rgb(120, 100, 80), NET_WIDTH);
         }
     }
