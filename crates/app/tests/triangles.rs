@@ -143,6 +143,34 @@ fn dragging_an_ordinate_keeps_cr_and_is_one_undo_step() {
     assert_eq!(h.state().doc, before, "one undo step restores the drag");
 }
 
+/// The degree slider reaches 15; a drag there moves the ordinate and keeps C² through all
+/// its frames (the first frame projects in full, the later ones add the dragged ordinate's
+/// projector column).
+#[test]
+fn a_drag_at_degree_fifteen_keeps_c2() {
+    let mut h = with_example("Cubic C¹ patches");
+    assert!(h.state_mut().tri_set_degree(15), "{:?}", h.state().message);
+    assert!(
+        h.state_mut().tri_set_smoothness(2),
+        "{:?}",
+        h.state().message
+    );
+    h.run();
+    assert_eq!(min_order(h.state()), Some(2));
+    let before = h.state().doc.clone();
+    let ords = h.state().triangles.drawn.ordinates.clone();
+    let mine: Vec<_> = ords.iter().filter(|o| o.triangle == 0).collect();
+    assert_eq!(mine.len(), 136, "(15+1)(15+2)/2 ordinates on triangle 0");
+    let o = *mine[mine.len() / 2];
+    let proj = h.state().triangles.view_projector.unwrap();
+    let from = proj.project(o.pos).unwrap().0;
+    drag(&mut h, from, from + eframe::egui::vec2(0.0, -40.0));
+    let app = h.state();
+    assert_ne!(app.doc, before, "an ordinate moved");
+    assert_eq!(app.doc.view.camera, before.view.camera);
+    assert_eq!(min_order(app), Some(2), "still C² after the drag");
+}
+
 #[test]
 fn select_a_triangle_split_it_and_step_through_fig9() {
     let mut h = with_example("Cubic C¹ patches");

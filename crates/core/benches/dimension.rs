@@ -207,7 +207,7 @@ fn main() {
     // projection per mouse move with the dragged ordinate kept fixed.
     for (tris, n, r) in [(20, 5, 1), (50, 6, 2)] {
         let sp = SplineSpace::new(mesh(tris, false), n, r).expect("valid space");
-        let (t_build, pr) = median(runs, || sp.projector());
+        let (t_build, pr) = median(runs, || sp.projector().expect("projector"));
         let x: Vec<f64> = (0..sp.ordinate_count())
             .map(|i| (i as f64 * 0.37).sin())
             .collect();

@@ -77,6 +77,8 @@
 //!   exceeds both. [`DimensionReport`] shows all these numbers beside the exact dimension.
 
 pub mod modular;
+mod projector;
+pub use projector::{DragColumn, Projector};
 
 use super::exact::Echelon;
 use super::mesh::Triangulation;
@@ -1012,14 +1014,9 @@ impl SplineSpace {
         self.modular_analysis(primes, false)
     }
 
-    fn modular_analysis(&self, primes: &[u64], random: bool) -> Result<Analysis> {
-        let fields = modular::fields(primes).map_err(|p| {
-            Error::Invalid(format!(
-                "modular rank: {p} is not an odd prime below 2^62 (primes {primes:?})"
-            ))
-        })?;
-        let edges = self.edge_data();
-        let columns = self.condition_columns();
+    /// The column order of the modular elimination: nested dissection of the abscissae, the
+    /// first triangle's ordinates last (so that they stay free).
+    fn elimination_order(&self, columns: &[Vec<usize>]) -> Vec<usize> {
         let abs: Vec<[f64; 2]> = self.abscissae().iter().map(|p| [p.x, p.y]).collect();
         let last: Vec<usize> = self
             .tri_ids
@@ -1031,7 +1028,18 @@ impl SplineSpace {
                 v
             })
             .unwrap_or_default();
-        let order = modular::dissection_order(&abs, &columns, &last);
+        modular::dissection_order(&abs, columns, &last)
+    }
+
+    fn modular_analysis(&self, primes: &[u64], random: bool) -> Result<Analysis> {
+        let fields = modular::fields(primes).map_err(|p| {
+            Error::Invalid(format!(
+                "modular rank: {p} is not an odd prime below 2^62 (primes {primes:?})"
+            ))
+        })?;
+        let edges = self.edge_data();
+        let columns = self.condition_columns();
+        let order = self.elimination_order(&columns);
         let results = modular::eliminate_many(&fields, self.count, &order, |f| {
             self.conditions_modular(&edges, &columns, f)
         });
@@ -1044,6 +1052,7 @@ impl SplineSpace {
                 prime: 0,
                 rank: 0,
                 free_columns: (0..self.count).collect(),
+                pivot_rows: Vec::new(),
             });
         let dimension = self.count - best.rank;
         let k = primes.len();
@@ -1094,10 +1103,42 @@ impl SplineSpace {
         })
     }
 
-    /// The least-change projector onto the space (f64; see [`Projector`]). The numerical rank
-    /// uses the relative singular value threshold 1e−9 on row-normalised conditions.
-    pub fn projector(&self) -> Projector {
-        Projector::from_rows(&self.conditions_f64(), self.count, 1e-9)
+    /// The least-change projector onto the space (f64; see [`Projector`]). The sparse
+    /// factor on the rows that one elimination modulo a random prime finds independent,
+    /// accepted when a projected test vector satisfies every condition to
+    /// [`PROJECTOR_RESIDUAL`] (a second prime is tried once); otherwise, up to
+    /// [`DENSE_PROJECTOR_UNKNOWNS`] global ordinates, a dense SVD with the relative singular
+    /// value threshold 1e−9; above, an error.
+    pub fn projector(&self) -> Result<Projector> {
+        let rows = self.conditions_f64();
+        if rows.is_empty() {
+            return Projector::from_independent_rows(&[], self.count);
+        }
+        let edges = self.edge_data();
+        let columns = self.condition_columns();
+        let order = self.elimination_order(&columns);
+        for _ in 0..2 {
+            let Some(field) = modular::Field::new(modular::random_prime()) else {
+                continue;
+            };
+            let modrows = self.conditions_modular(&edges, &columns, &field);
+            let rank = modular::eliminate(&modrows, self.count, &order, &field);
+            let independent: Vec<Vec<(usize, f64)>> =
+                rank.pivot_rows.iter().map(|&i| rows[i].clone()).collect();
+            if let Ok(p) = Projector::from_independent_rows(&independent, self.count)
+                && p.residual(&rows) <= PROJECTOR_RESIDUAL
+            {
+                return Ok(p);
+            }
+        }
+        if self.count <= DENSE_PROJECTOR_UNKNOWNS {
+            return Ok(Projector::from_rows(&rows, self.count, 1e-9));
+        }
+        Err(Error::Invalid(format!(
+            "S_{}^{}: the C^{} conditions are too ill-conditioned in floating point for the \
+             sparse projector, and {} ordinates exceed the dense limit {}",
+            self.n, self.r, self.r, self.count, DENSE_PROJECTOR_UNKNOWNS
+        )))
     }
 
     /// The full report of the exact dimension beside Farin's and Schumaker's counts.
@@ -1116,6 +1157,13 @@ impl SplineSpace {
         Ok(self.report())
     }
 }
+
+/// The largest [`Projector::residual`] on all the conditions (the dependent ones too) that
+/// [`SplineSpace::projector`] accepts.
+pub const PROJECTOR_RESIDUAL: f64 = 1e-8;
+
+/// The most global ordinates for which [`SplineSpace::projector`] falls back to a dense SVD.
+pub const DENSE_PROJECTOR_UNKNOWNS: usize = 3000;
 
 /// The exact dimension beside Farin's counts and the lower bound.
 #[derive(Debug, Clone)]
@@ -1248,134 +1296,6 @@ pub fn ct_table(max_n: usize) -> Vec<CtRow> {
         }
     }
     out
-}
-
-/// The least-change (orthogonal) projection onto the kernel of a set of linear conditions,
-/// in f64: `project(x)` is the spline nearest to x in the Euclidean norm of the global
-/// ordinates. Built once per space (an SVD of the row-normalised conditions); each projection
-/// then costs O(rank · N) per coordinate.
-#[derive(Debug, Clone)]
-pub struct Projector {
-    n: usize,
-    /// Orthonormal basis of the row space, `rank` rows of length n.
-    q: Vec<Vec<f64>>,
-}
-
-impl Projector {
-    /// From sparse rows over `n` unknowns; singular values below `rel_tol·σ_max` count as 0.
-    pub fn from_rows(rows: &[Vec<(usize, f64)>], n: usize, rel_tol: f64) -> Projector {
-        let m = rows.len();
-        if m == 0 || n == 0 {
-            return Projector { n, q: Vec::new() };
-        }
-        let mut a = nalgebra::DMatrix::<f64>::zeros(m, n);
-        for (i, row) in rows.iter().enumerate() {
-            let norm = row.iter().map(|x| x.1 * x.1).sum::<f64>().sqrt();
-            if norm == 0.0 {
-                continue;
-            }
-            for &(c, v) in row {
-                a[(i, c)] += v / norm;
-            }
-        }
-        let svd = a.svd(false, true);
-        let smax = svd.singular_values.iter().copied().fold(0.0, f64::max);
-        let mut q = Vec::new();
-        if let Some(vt) = svd.v_t.as_ref() {
-            for (k, &s) in svd.singular_values.iter().enumerate() {
-                if s > rel_tol * smax {
-                    q.push(vt.row(k).iter().copied().collect());
-                }
-            }
-        }
-        Projector { n, q }
-    }
-
-    /// The numerical rank of the conditions.
-    pub fn rank(&self) -> usize {
-        self.q.len()
-    }
-
-    /// The dimension of the space (unknowns − rank).
-    pub fn dimension(&self) -> usize {
-        self.n - self.q.len()
-    }
-
-    fn project_coord(&self, x: &mut [f64]) {
-        for q in &self.q {
-            let d: f64 = q.iter().zip(x.iter()).map(|(a, b)| a * b).sum();
-            for (xi, qi) in x.iter_mut().zip(q) {
-                *xi -= d * qi;
-            }
-        }
-    }
-
-    /// The element of the space nearest to `x` (coordinate by coordinate).
-    pub fn project<P: Point>(&self, x: &[P]) -> Result<Vec<P>> {
-        self.project_fixed(x, &[])
-    }
-
-    /// The element of the space nearest to `x` among those that keep the ordinates `fixed`
-    /// at their values in `x` (the dragged ordinate): `y = Px + P E_f μ` with
-    /// `P_ff μ = x_f − (Px)_f`, P the orthogonal projector onto the space. When the fixed
-    /// values are incompatible, they are met in the least-squares sense.
-    pub fn project_fixed<P: Point>(&self, x: &[P], fixed: &[usize]) -> Result<Vec<P>> {
-        if x.len() != self.n {
-            return Err(Error::count("ordinates to project", self.n, x.len()));
-        }
-        if let Some(&f) = fixed.iter().find(|&&f| f >= self.n) {
-            return Err(Error::Invalid(format!(
-                "fixed ordinate {f} does not exist (there are {})",
-                self.n
-            )));
-        }
-        let k = fixed.len();
-        // P_ff = I − Q_f^T Q_f (k × k), its pseudo-inverse once for all coordinates.
-        let pinv = if k > 0 {
-            let mut pff = nalgebra::DMatrix::<f64>::identity(k, k);
-            for q in &self.q {
-                for a in 0..k {
-                    for b in 0..k {
-                        pff[(a, b)] -= q[fixed[a]] * q[fixed[b]];
-                    }
-                }
-            }
-            Some(
-                pff.pseudo_inverse(1e-12)
-                    .map_err(|e| Error::Invalid(format!("projection failed: {e}")))?,
-            )
-        } else {
-            None
-        };
-        let mut out = vec![vec![0.0; self.n]; P::DIM];
-        for (d, col) in out.iter_mut().enumerate() {
-            for (c, p) in col.iter_mut().zip(x) {
-                *c = p.coord(d);
-            }
-            let orig: Vec<f64> = fixed.iter().map(|&f| col[f]).collect();
-            self.project_coord(col);
-            if let Some(pinv) = &pinv {
-                let rhs: Vec<f64> = (0..k).map(|a| orig[a] - col[fixed[a]]).collect();
-                let mu: Vec<f64> = (0..k)
-                    .map(|a| (0..k).map(|b| pinv[(a, b)] * rhs[b]).sum())
-                    .collect();
-                let mut corr = vec![0.0; self.n];
-                for a in 0..k {
-                    corr[fixed[a]] += mu[a];
-                }
-                self.project_coord(&mut corr);
-                for (c, v) in col.iter_mut().zip(&corr) {
-                    *c += v;
-                }
-            }
-        }
-        Ok((0..self.n)
-            .map(|i| {
-                let c: Vec<f64> = (0..P::DIM).map(|d| out[d][i]).collect();
-                P::from_coords(&c)
-            })
-            .collect())
-    }
 }
 
 #[cfg(test)]

@@ -55,9 +55,11 @@
 //!   [`mesh::Triangulation::delaunay`]; [`dimension::SplineSpace::new`]`(mesh, n, r)`;
 //!   global ordinates `x` with positions [`dimension::SplineSpace::abscissae`];
 //!   [`dimension::SplineSpace::patches`]`(&x)` for drawing, and while the user drags ordinate
-//!   `id`: build `let p = space.projector()` once, then per mouse move
-//!   `x = p.project_fixed(&x, &[id])?` (the nearest C^r spline that keeps the dragged value;
-//!   a fraction of a millisecond for hundreds of ordinates — see `benches/dimension.rs`).
+//!   `id`: build `let p = space.projector()?` once (a sparse QR factorisation), on the first
+//!   mouse move `let (y, col) = p.drag_start(&x, id)?` (the nearest C^r spline that keeps the
+//!   dragged value, and that ordinate's projector column), then per mouse move
+//!   `col.step(&mut y, value)?` (O(N): microseconds even on a thousand triangles — see
+//!   `benches/projector.rs`); `p.project_fixed(&x, &[id])` projects an arbitrary x.
 //!   [`dimension::SplineSpace::report`] gives the exact dimension beside Farin's and
 //!   Schumaker's counts, and `analysis.determining_set` the ordinates that may be chosen
 //!   freely.

@@ -32,7 +32,7 @@ use super::dl_view::{self, DlView, Navigation, PlaneNav};
 use crate::document::{Document, SceneTriangulation};
 use crate::picture::triangles::{Drawn, TriangleModel};
 use blossom::glam::{DVec2, DVec3};
-use blossom::triangle::dimension::{Projector, SplineSpace};
+use blossom::triangle::dimension::{DragColumn, Projector, SplineSpace};
 use blossom_render::display_list::{Color, DisplayList, View};
 use eframe::egui::{self, Rect};
 
@@ -103,7 +103,10 @@ pub struct TrianglesState {
     grab: egui::Vec2,
     model: Option<ModelCache>,
     report: worker::DimensionWorker,
-    projector: Option<(ReportKey, Projector)>,
+    projectors: worker::ProjectorWorker,
+    /// The dragged ordinate's projector column while an ordinate is dragged (set by the
+    /// drag's first frame, cleared when a drag starts).
+    drag_column: Option<(ReportKey, DragColumn)>,
     seed: u64,
     /// The last frame's plane projector (where world points of the plane view were drawn).
     pub plane_projector: Option<dl_view::ScreenProjector>,
@@ -137,7 +140,8 @@ impl Default for TrianglesState {
             grab: egui::Vec2::ZERO,
             model: None,
             report: worker::DimensionWorker::default(),
-            projector: None,
+            projectors: worker::ProjectorWorker::default(),
+            drag_column: None,
             seed: 1,
             plane_projector: None,
             view_projector: None,
@@ -207,16 +211,37 @@ impl EditorApp {
         self.triangles.report.busy()
     }
 
-    /// The least-change projector onto the active C^r space (cached on mesh, n and r).
-    fn tri_projector(&mut self) -> Option<(SplineSpace, Projector)> {
-        let t = self.tri()?.clone();
-        let key = report_key(&t)?;
-        let space = SplineSpace::new(t.mesh().ok()?, key.2, key.3).ok()?;
-        if self.triangles.projector.as_ref().is_none_or(|p| p.0 != key) {
-            self.triangles.projector = Some((key, space.projector()));
+    /// The least-change projector onto the active C^r space: built ahead on a worker thread
+    /// while the space is shown ([`Self::tri_prefetch_projector`]), cached on (mesh, n, r);
+    /// built here when it is needed before that (an edit that projects at once).
+    fn tri_projector(&mut self) -> Result<(SplineSpace, Projector), String> {
+        let t = self.tri().ok_or("no triangulation")?.clone();
+        let key = report_key(&t).ok_or("no spline space")?;
+        let mesh = t.mesh().map_err(|e| e.to_string())?;
+        let space = SplineSpace::new(mesh, key.2, key.3).map_err(|e| e.to_string())?;
+        let p = match self.triangles.projectors.cached(&key) {
+            Some(p) => p,
+            None => {
+                let built = space.projector().map_err(|e| e.to_string());
+                self.triangles.projectors.insert(key, built)
+            }
+        };
+        let p = p.as_ref().clone()?;
+        Ok((space, p))
+    }
+
+    /// Asks the worker for the active space's projector, so that the first drag finds it
+    /// built (not while a vertex is dragged: the mesh changes every frame).
+    fn tri_prefetch_projector(&mut self) {
+        let Some(t) = self.tri().cloned() else {
+            return;
+        };
+        if t.degree.is_none() || matches!(self.triangles.drag, Some(Drag::Vertex(_))) {
+            return;
         }
-        let p = self.triangles.projector.as_ref()?.1.clone();
-        Some((space, p))
+        if let Some(key) = report_key(&t) {
+            self.triangles.projectors.get(key, &t, true);
+        }
     }
 
     /// Projects the active triangulation's patches onto its C^r space (least change).
@@ -232,9 +257,7 @@ impl EditorApp {
             .patches(&mesh)
             .map_err(|e| e.to_string())?
             .unwrap_or_default();
-        let (space, proj) = self
-            .tri_projector()
-            .ok_or_else(|| "the spline space could not be built".to_string())?;
+        let (space, proj) = self.tri_projector()?;
         let x = space.gather(&patches).map_err(|e| e.to_string())?;
         let x = proj.project(&x).map_err(|e| e.to_string())?;
         let ps = space.patches(&x).map_err(|e| e.to_string())?;
@@ -562,22 +585,34 @@ impl EditorApp {
     }
 
     /// Moves global ordinate `id` by `dz` and projects the others back onto C^r with the
-    /// smallest change that keeps the dragged value (one frame of a drag).
+    /// smallest change that keeps the dragged value (one frame of a drag). The first frame of
+    /// a drag projects in full and keeps the ordinate's projector column; the later frames
+    /// add a multiple of that column ([`DragColumn::step`]: the same least change, O(N)).
     pub fn tri_move_ordinate(&mut self, id: usize, dz: f64) -> Result<(), String> {
         let t = self.tri().cloned().ok_or("no triangulation")?;
+        let key = report_key(&t).ok_or("no spline space")?;
         let mesh = t.mesh().map_err(|e| e.to_string())?;
         let patches = t
             .patches(&mesh)
             .map_err(|e| e.to_string())?
             .ok_or("no patches")?;
-        let (space, proj) = self.tri_projector().ok_or("no spline space")?;
+        let (space, proj) = self.tri_projector()?;
         let mut x = space.gather(&patches).map_err(|e| e.to_string())?;
-        let cur = x.get_mut(id).ok_or("no such ordinate")?;
-        *cur += dz;
-        if !cur.is_finite() {
+        let target = x.get(id).ok_or("no such ordinate")? + dz;
+        if !target.is_finite() {
             return Err("the ordinate is not finite".into());
         }
-        let x = proj.project_fixed(&x, &[id]).map_err(|e| e.to_string())?;
+        match &self.triangles.drag_column {
+            Some((k, col)) if *k == key && col.ordinate() == id => {
+                col.step(&mut x, target).map_err(|e| e.to_string())?;
+            }
+            _ => {
+                x[id] = target;
+                let (y, col) = proj.drag_start(&x, id).map_err(|e| e.to_string())?;
+                x = y;
+                self.triangles.drag_column = Some((key, col));
+            }
+        }
         let ps = space.patches(&x).map_err(|e| e.to_string())?;
         let ords: Vec<Vec<f64>> = ps.iter().map(|p| p.points().to_vec()).collect();
         if let Some(t) = self.tri_mut() {
@@ -928,6 +963,7 @@ impl EditorApp {
     }
 
     fn tri_view3d(&mut self, ui: &mut egui::Ui, rect: Rect) {
+        self.tri_prefetch_projector();
         self.triangles.view_rect = Some(rect);
         let visuals = ui.visuals().clone();
         let mut it = DlView::new("triangles_3d")
@@ -948,6 +984,7 @@ impl EditorApp {
                 .pick_visible(&pts, pos, 10.0, &self.triangles.occluders)
                 .and_then(|k| ords[k].global)
                 .map(Drag::Ordinate);
+            self.triangles.drag_column = None;
             if self.triangles.drag.is_none() {
                 // Clough–Tocher data handles: vertex values and gradient arrow tips.
                 let hs = self.triangles.handles.clone();

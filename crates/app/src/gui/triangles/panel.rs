@@ -14,6 +14,10 @@ use blossom::triangle::scattered::Source;
 use blossom_render::text::{indices, script};
 use eframe::egui;
 
+/// The highest degree the degree slider offers (a file with more keeps its degree): the
+/// sparse projector keeps drags interactive there (see `docs/PERFORMANCE.md`).
+pub const MAX_EDITOR_DEGREE: usize = 15;
+
 /// What the Clough–Tocher panel says when C² interpolates values alone.
 pub const C2_FROM_VALUES: &str = "C² from values alone needs dense data: it also uses the second \
     and third derivatives estimated at each vertex (a local cubic fit, one-sided at the hull), \
@@ -413,7 +417,7 @@ impl EditorApp {
         if let Some(n) = t.degree {
             let mut nn = n;
             let mut r = t.smoothness;
-            ui.add(egui::Slider::new(&mut nn, 1..=8).text("degree n"))
+            ui.add(egui::Slider::new(&mut nn, 1..=MAX_EDITOR_DEGREE.max(n)).text("degree n"))
                 .on_hover_text("the degree of every patch; raising it is exact (degree elevation)");
             if nn != n {
                 self.tri_set_degree(nn);

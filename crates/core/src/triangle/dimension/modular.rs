@@ -300,6 +300,10 @@ pub struct ModRank {
     /// The non-pivot columns (original numbering, increasing): a minimal determining set of
     /// the kernel mod p, and of the rational kernel whenever the rank is the rational rank.
     pub free_columns: Vec<usize>,
+    /// The rows (indices into the input, increasing) that were taken as pivots: `rank` rows
+    /// independent modulo p, hence independent over ℚ (a non-zero minor mod p is a non-zero
+    /// integer), spanning the row space whenever the rank is the rational rank.
+    pub pivot_rows: Vec<usize>,
 }
 
 /// The rank of the residue `rows` (columns < `ncols`) modulo the prime of `field`, columns
@@ -310,8 +314,10 @@ pub fn eliminate(rows: &[ModRow], ncols: usize, order: &[usize], field: &Field) 
         pos_of[c] = pos as u32;
     }
     let mut store: Vec<Vec<(u32, u64)>> = Vec::with_capacity(rows.len());
+    // Input index of each stored row.
+    let mut input: Vec<usize> = Vec::with_capacity(rows.len());
     let mut bucket: Vec<Vec<u32>> = vec![Vec::new(); ncols];
-    for row in rows {
+    for (index, row) in rows.iter().enumerate() {
         let mut r: Vec<(u32, u64)> = row
             .cols
             .iter()
@@ -338,8 +344,10 @@ pub fn eliminate(rows: &[ModRow], ncols: usize, order: &[usize], field: &Field) 
         }
         bucket[r[0].0 as usize].push(store.len() as u32);
         store.push(r);
+        input.push(index);
     }
     let mut rank = 0;
+    let mut pivot_rows = Vec::new();
     let mut free_pos = Vec::new();
     let mut buf: Vec<(u32, u64)> = Vec::new();
     for pos in 0..ncols {
@@ -349,6 +357,7 @@ pub fn eliminate(rows: &[ModRow], ncols: usize, order: &[usize], field: &Field) 
             continue;
         };
         rank += 1;
+        pivot_rows.push(input[best as usize]);
         let mut piv = std::mem::take(&mut store[best as usize]);
         let inv = field.inv(piv[0].1).unwrap_or(0);
         for x in piv.iter_mut() {
@@ -392,10 +401,12 @@ pub fn eliminate(rows: &[ModRow], ncols: usize, order: &[usize], field: &Field) 
     }
     let mut free_columns: Vec<usize> = free_pos.into_iter().map(|p| order[p]).collect();
     free_columns.sort_unstable();
+    pivot_rows.sort_unstable();
     ModRank {
         prime: field.modulus(),
         rank,
         free_columns,
+        pivot_rows,
     }
 }
 

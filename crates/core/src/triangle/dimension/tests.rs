@@ -390,12 +390,23 @@ fn determining_set_determines_a_cr_spline() {
     }
 }
 
+/// The exact spline whose free ordinates are e_k (the k-th of the determining set), in f64.
+fn basis_spline(a: &Analysis, k: usize) -> Vec<f64> {
+    let mut v = vec![BigRational::zero(); a.dimension];
+    v[k] = q(1, 1);
+    a.spline_from_free(&v)
+        .unwrap()
+        .iter()
+        .map(crate::triangle::mesh::rational_f64)
+        .collect()
+}
+
 #[test]
 fn projector_matches_exact_dimension_and_is_least_change() {
     let m = random_mesh();
     let sp = SplineSpace::new(m.clone(), 4, 1).unwrap();
     let a = sp.analyze();
-    let p = sp.projector();
+    let p = sp.projector().unwrap();
     assert_eq!(p.dimension(), a.dimension);
     let nn = sp.ordinate_count();
     let x: Vec<f64> = (0..nn)
@@ -415,14 +426,7 @@ fn projector_matches_exact_dimension_and_is_least_change() {
     assert!(y.iter().zip(&yy).all(|(a, b)| (a - b).abs() < 1e-12));
     // Least change: x − y is orthogonal to every element of the space (exact basis vectors).
     for k in 0..a.dimension.min(8) {
-        let mut v = vec![BigRational::zero(); a.dimension];
-        v[k] = q(1, 1);
-        let s: Vec<f64> = a
-            .spline_from_free(&v)
-            .unwrap()
-            .iter()
-            .map(crate::triangle::mesh::rational_f64)
-            .collect();
+        let s = basis_spline(&a, k);
         let dot: f64 = x
             .iter()
             .zip(&y)
@@ -438,6 +442,156 @@ fn projector_matches_exact_dimension_and_is_least_change() {
     assert!(res(&z) < 1e-10);
     assert!(p.project_fixed(&x, &[nn]).is_err());
     assert!(p.project(&x[1..]).is_err());
+}
+
+/// max_i |a_i − b_i|.
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// max |a·v| over the f64 conditions of `sp`.
+fn max_residual(sp: &SplineSpace, v: &[f64]) -> f64 {
+    sp.conditions_f64()
+        .iter()
+        .map(|row| row.iter().map(|(id, c)| c * v[*id]).sum::<f64>().abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn sparse_projector_equals_the_dense_svd_projector() {
+    // Two independent constructions of the same orthogonal projector: the sparse Cholesky
+    // factor on exactly independent rows, and the SVD of all rows with a numerical rank.
+    for (m, n, r) in [
+        (random_mesh(), 4, 1),
+        (random_mesh(), 5, 2),
+        (morgan_scott(false), 2, 1),
+        (morgan_scott(true), 2, 1),
+        (clough_tocher_split(), 5, 3),
+    ] {
+        let sp = SplineSpace::new(m, n, r).unwrap();
+        let sparse = sp.projector().unwrap();
+        let dense = Projector::from_rows(&sp.conditions_f64(), sp.ordinate_count(), 1e-9);
+        assert_eq!(sparse.dimension(), dense.dimension(), "n={n} r={r}");
+        assert_eq!(sparse.dimension(), sp.analyze().dimension, "n={n} r={r}");
+        let x: Vec<DVec3> = (0..sp.ordinate_count())
+            .map(|i| {
+                let t = i as f64;
+                DVec3::new((0.7 * t).sin(), (1.3 * t).cos(), 0.1 * t - 1.0)
+            })
+            .collect();
+        let f = sp.triangle_ordinates(1)[2];
+        for fixed in [vec![], vec![f]] {
+            let a = sparse.project_fixed(&x, &fixed).unwrap();
+            let b = dense.project_fixed(&x, &fixed).unwrap();
+            let d = a
+                .iter()
+                .zip(&b)
+                .map(|(p, q)| (*p - *q).length())
+                .fold(0.0, f64::max);
+            assert!(d < 1e-9, "n={n} r={r} fixed={fixed:?}: {d}");
+        }
+    }
+}
+
+#[test]
+fn projector_keeps_the_seventh_morgan_scott_spline() {
+    // In the symmetric position the exact dimension is 7 (against the generic 6): the
+    // projector must keep the extra spline, not project it away with the generic rank.
+    let sp = SplineSpace::new(morgan_scott(false), 2, 1).unwrap();
+    let a = sp.analyze();
+    assert_eq!(a.dimension, 7);
+    let p = sp.projector().unwrap();
+    assert_eq!(p.dimension(), 7);
+    // Every exact basis spline is fixed by P.
+    for k in 0..7 {
+        let s = basis_spline(&a, k);
+        let ps = p.project(&s).unwrap();
+        let d = s
+            .iter()
+            .zip(&ps)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 1e-12, "basis spline {k}: {d}");
+    }
+}
+
+#[test]
+fn projector_on_a_few_hundred_triangles_meets_every_condition() {
+    // S_6^2 on a Delaunay mesh of random dyadic points: the size where the dense SVD took
+    // seconds. The projection meets all conditions, including the dependent ones left out of
+    // the factor, and is idempotent.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut pts: Vec<glam::DVec2> = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| glam::DVec2::new(x, y))
+        .collect();
+    while pts.len() < 160 {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let c = glam::DVec2::new(
+            (seed % 1025) as f64 / 1024.0,
+            ((seed >> 20) % 1025) as f64 / 1024.0,
+        );
+        if !pts.contains(&c) {
+            pts.push(c);
+        }
+    }
+    let m = Triangulation::delaunay(pts).unwrap();
+    assert!(m.triangles().len() > 250);
+    let sp = SplineSpace::new(m, 6, 2).unwrap();
+    let p = sp.projector().unwrap();
+    assert_eq!(p.dimension() as i64, schumaker_lower_bound(sp.mesh(), 6, 2));
+    let x: Vec<f64> = (0..sp.ordinate_count())
+        .map(|i| (i as f64 * 0.37).sin())
+        .collect();
+    let id = sp.triangle_ordinates(10)[12];
+    let y = p.project_fixed(&x, &[id]).unwrap();
+    assert!(max_residual(&sp, &y) < 1e-9, "{}", max_residual(&sp, &y));
+    assert!((y[id] - x[id]).abs() < 1e-12);
+    let yy = p.project_fixed(&y, &[id]).unwrap();
+    assert!(y.iter().zip(&yy).all(|(a, b)| (a - b).abs() < 1e-10));
+    // Later frames of the drag: one column added; the same as the full projection of the
+    // moved spline with the ordinate kept, frame after frame.
+    let col = p.drag_column(id).unwrap();
+    let (y0, col0) = p.drag_start(&x, id).unwrap();
+    assert!(y0.iter().zip(&y).all(|(a, b)| (a - b).abs() < 1e-13));
+    let mut z = y.clone();
+    let mut z0 = y.clone();
+    col0.step(&mut z0, y[id] + 1.0).unwrap();
+    for frame in 1..=20 {
+        let v = y[id] + 0.05 * frame as f64;
+        col.step(&mut z, v).unwrap();
+        assert_eq!(z[id], v);
+        let mut moved = z.clone();
+        moved[id] = v;
+        let full = p.project_fixed(&moved, &[id]).unwrap();
+        assert!(max_diff(&z, &full) < 1e-9, "frame {frame}");
+    }
+    assert!(max_residual(&sp, &z) < 1e-9);
+    // Against the full projection from the start of the drag.
+    let mut moved = y.clone();
+    moved[id] += 1.0;
+    let full = p.project_fixed(&moved, &[id]).unwrap();
+    assert!(max_diff(&z, &full) < 1e-9);
+    assert!(max_diff(&z, &z0) < 1e-9);
+    assert!(p.drag_column(sp.ordinate_count()).is_err());
+    assert!(col.step(&mut z[1..].to_vec(), 0.0).is_err());
+}
+
+#[test]
+fn dependent_rows_are_refused_by_the_sparse_factor() {
+    let rows = vec![vec![(0, 1.0), (1, -1.0)], vec![(1, 2.0), (0, -2.0)]];
+    assert!(Projector::from_independent_rows(&rows, 2).is_err());
+    assert!(Projector::from_independent_rows(&[vec![(2, 1.0)]], 2).is_err());
+    // The dense one finds the numerical rank 1 instead.
+    let d = Projector::from_rows(&rows, 2, 1e-9);
+    assert_eq!(d.rank(), 1);
+    let y = d.project(&[1.0, 0.0]).unwrap();
+    assert!((y[0] - 0.5).abs() < 1e-12 && (y[1] - 0.5).abs() < 1e-12);
 }
 
 #[test]
@@ -466,11 +620,11 @@ fn global_polynomials_lie_in_every_space() {
         let s: f64 = row.iter().map(|(id, c)| c * x[*id]).sum();
         assert!(s.abs() < 1e-9, "{s}");
     }
-    let y = sp.projector().project(&x).unwrap();
+    let y = sp.projector().unwrap().project(&x).unwrap();
     assert!(x.iter().zip(&y).all(|(a, b)| (a - b).abs() < 1e-9));
     // Point-valued ordinates project coordinate by coordinate.
     let pts: Vec<DVec3> = x.iter().map(|&v| DVec3::new(v, 2.0 * v, -v)).collect();
-    let py = sp.projector().project(&pts).unwrap();
+    let py = sp.projector().unwrap().project(&pts).unwrap();
     assert!((py[5] - pts[5]).length() < 1e-9);
 }
 
