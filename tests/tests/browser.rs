@@ -395,6 +395,44 @@ fn the_editor_runs_in_headless_chromium() {
         .save_png(out.join("morgan-scott.png"))
         .unwrap();
 
+    // A long exact dimension (S_16^14 on a Clough–Tocher split whose inner vertex has
+    // binary-float coordinates, taken exactly: rational elimination of 399 rows with long
+    // integers, seconds in the page) is computed in slices between frames: the page keeps
+    // drawing and no frame takes long.
+    let long = json!({
+        "version": 1,
+        "title": "long dimension",
+        "triangulations": [{
+            "points": [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.3, 0.35]],
+            "triangles": [[0, 1, 3], [1, 2, 3], [2, 0, 3]],
+            "values": [0.0, 0.5, 1.0, 0.25],
+            "degree": 16,
+            "smoothness": 14
+        }],
+        "view": {"workspace": "triangles"}
+    });
+    b.eval("window.blossom.framesReset()");
+    b.eval(&format!(
+        "window.blossom.open('long.json', {})",
+        serde_json::to_string(&long.to_string()).unwrap()
+    ));
+    b.wait_for("window.blossom.busy()", 20);
+    b.wait_for("!window.blossom.busy()", 120);
+    let stats: Value =
+        serde_json::from_str(b.eval("window.blossom.frames()").as_str().unwrap()).unwrap();
+    eprintln!("frames while the exact dimension of S_16^14 was computed: {stats}");
+    assert!(
+        stats["frames"].as_u64().unwrap_or(0) >= 10,
+        "the page stopped drawing: {stats}"
+    );
+    assert!(
+        stats["max_ms"].as_f64().unwrap_or(f64::INFINITY) < 250.0,
+        "a frame took the whole computation: {stats}"
+    );
+    b.screenshot()
+        .save_png(out.join("long-dimension.png"))
+        .unwrap();
+
     // A lesson from the address, with its scene built into the page.
     b.open(&format!(
         "{base}/index.html?lesson#lesson=02-lasser-example1"

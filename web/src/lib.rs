@@ -7,8 +7,9 @@
 //! workspace; `#lesson=02` (or the lesson's whole file name) starts that lesson in the Learn
 //! panel. `window.blossom.document()` returns the open document as JSON text and
 //! `window.blossom.open(name, text)` opens a file as a drop would and
-//! `window.blossom.download(name)` saves or exports as File ▸ Save As / Export would (for
-//! tests and for scripts on the page). Autosave goes to the browser's local storage, with the same recovery
+//! `window.blossom.download(name)` saves or exports as File ▸ Save As / Export would, and
+//! `window.blossom.busy()` says whether the exact dimension is being computed (for tests and
+//! for scripts on the page). Autosave goes to the browser's local storage, with the same recovery
 //! offer on the next visit.
 
 use blossom_app::document::{Document, Workspace};
@@ -36,6 +37,26 @@ thread_local! {
     static HANDED: RefCell<Option<(String, String)>> = const { RefCell::new(None) };
     /// A download asked for by `window.blossom.download(name)`, done by the next frame.
     static DOWNLOAD: RefCell<Option<String>> = const { RefCell::new(None) };
+    /// Whether the exact dimension was being computed at the last frame.
+    static BUSY: RefCell<bool> = const { RefCell::new(false) };
+    /// The editor's context, to wake an idle page when a hook hands it work.
+    static CONTEXT: RefCell<Option<eframe::egui::Context>> = const { RefCell::new(None) };
+}
+
+/// Asks for a frame now (an idle page draws only on input).
+fn wake() {
+    CONTEXT.with(|c| {
+        if let Some(ctx) = c.borrow().as_ref() {
+            ctx.request_repaint();
+        }
+    });
+}
+
+/// Whether the exact dimension of the shown space is being computed (in slices between
+/// frames: the page keeps drawing meanwhile).
+#[wasm_bindgen]
+pub fn blossom_busy() -> bool {
+    BUSY.with(|b| *b.borrow())
 }
 
 /// Downloads the scene or an export of it as the file `name`, as File ▸ Save As and the
@@ -45,6 +66,7 @@ thread_local! {
 #[wasm_bindgen]
 pub fn blossom_download(name: String) {
     DOWNLOAD.with(|d| *d.borrow_mut() = Some(name));
+    wake();
 }
 
 /// The file action `window.blossom.download` takes for a file name, by its extension.
@@ -101,6 +123,7 @@ pub fn blossom_frames_reset() {
 #[wasm_bindgen]
 pub fn blossom_open(name: String, text: String) {
     HANDED.with(|h| *h.borrow_mut() = Some((name, text)));
+    wake();
 }
 
 /// The open document as JSON.
@@ -176,6 +199,11 @@ struct WebApp {
 
 impl eframe::App for WebApp {
     fn ui(&mut self, ui: &mut eframe::egui::Ui, frame: &mut eframe::Frame) {
+        CONTEXT.with(|c| {
+            if c.borrow().is_none() {
+                *c.borrow_mut() = Some(ui.ctx().clone());
+            }
+        });
         let arrived = self.fetched.borrow_mut().take();
         if let Some((name, text)) = arrived {
             self.fetching = false;
@@ -214,6 +242,7 @@ impl eframe::App for WebApp {
             .map(|m| m.text.clone())
             .unwrap_or_default();
         MESSAGE.with(|m| *m.borrow_mut() = text);
+        BUSY.with(|b| *b.borrow_mut() = self.app.tri_report_busy());
         if let Some(cpu) = frame.info().cpu_usage {
             FRAMES.with(|f| {
                 let mut f = f.borrow_mut();

@@ -215,7 +215,7 @@ impl EditorApp {
         };
         let mut out = vec![format!(
             "{}: {} vertices, {} triangles",
-            t.name,
+            super::triangles::display_name(self.triangles.active, &t),
             t.points.len(),
             t.effective_triangles().map_or(0, |v| v.len())
         )];

@@ -78,9 +78,11 @@
 
 pub mod modular;
 mod projector;
+mod task;
 pub use projector::{DragColumn, Projector};
+pub use task::AnalysisTask;
 
-use super::exact::Echelon;
+use super::exact::{Echelon, IntRow};
 use super::mesh::Triangulation;
 use super::{TrianglePatch, index, multi_indices, ordinate_count};
 use crate::bernstein::check_degree;
@@ -960,19 +962,72 @@ impl SplineSpace {
     /// The exact analysis by fraction-free rational elimination ([`super::exact`]), whatever
     /// the size; [`Certainty::ExactRational`].
     pub fn analyze_rational(&self) -> Analysis {
-        // Column of each global ordinate: reverse discovery order, so that pivots (determined
-        // ordinates) are taken late in the discovery and the first triangles stay free.
+        let (col_of, rows) = self.rational_rows();
+        let mut ech = Echelon::new(self.count);
+        let count = rows.len();
+        for row in rows {
+            ech.insert(row);
+        }
+        self.rational_conclusion(ech, col_of, count)
+    }
+
+    /// The exact conditions as integer rows (each condition of order k multiplied by A^k,
+    /// the same rows as [`Self::conditions_modular`] without the reduction: no rational
+    /// arithmetic), with each global ordinate mapped to its elimination column: reverse
+    /// discovery order, so that pivots (determined ordinates) are taken late in the discovery
+    /// and the first triangles stay free. Returns (column of each ordinate, rows).
+    fn rational_rows(&self) -> (Vec<usize>, Vec<IntRow>) {
         let mut col_of = vec![0usize; self.count];
         for (pos, &id) in self.discovery.iter().enumerate() {
             col_of[id] = self.count - 1 - pos;
         }
-        let rows = self.conditions_exact();
-        let mut ech = Echelon::new(self.count);
-        for row in &rows {
-            let mapped: Vec<(usize, BigRational)> =
-                row.iter().map(|(id, v)| (col_of[*id], v.clone())).collect();
-            ech.insert_rational(&mapped);
+        let (n, r) = (self.n, self.r);
+        let edges = self.edge_data();
+        let columns = self.condition_columns();
+        // Multinomials k!/(l1! l2! l3!) as binomial products.
+        let binom = |a: usize, b: usize| -> BigInt {
+            (0..b).fold(BigInt::one(), |acc, i| acc * (a - i) / (i + 1))
+        };
+        let mut rows = Vec::with_capacity(columns.len());
+        let mut cols = columns.iter();
+        for ints in &edges {
+            let pw: Vec<Vec<BigInt>> = ints
+                .iter()
+                .map(|x| {
+                    let mut v = vec![BigInt::one(); r + 1];
+                    for p in 1..=r {
+                        v[p] = &v[p - 1] * x;
+                    }
+                    v
+                })
+                .collect();
+            for k in 1..=r {
+                for _ in 0..=n - k {
+                    let Some(c) = cols.next() else {
+                        return (col_of, rows);
+                    };
+                    let mut entries = Vec::with_capacity(c.len());
+                    entries.push((col_of[c[0]], pw[0][k].clone()));
+                    let mut at = c[1..].iter();
+                    for l3 in 0..=k {
+                        for l2 in 0..=k - l3 {
+                            let l1 = k - l2 - l3;
+                            let m = binom(k, l1) * binom(k - l1, l2);
+                            let v = m * &pw[1][l1] * &pw[2][l2] * &pw[3][l3];
+                            if let Some(&id) = at.next() {
+                                entries.push((col_of[id], -v));
+                            }
+                        }
+                    }
+                    rows.push(IntRow::from_integers(entries));
+                }
+            }
         }
+        (col_of, rows)
+    }
+
+    /// The analysis once every row of [`Self::rational_rows`] is in `ech`.
+    fn rational_conclusion(&self, ech: Echelon, col_of: Vec<usize>, rows: usize) -> Analysis {
         let mut free: Vec<usize> = ech.free_columns();
         free.reverse(); // increasing discovery position
         let determining_set = free
@@ -981,7 +1036,7 @@ impl SplineSpace {
             .collect();
         Analysis {
             ordinates: self.count,
-            conditions: rows.len(),
+            conditions: rows,
             rank: ech.rank(),
             dimension: self.count - ech.rank(),
             determining_set,
@@ -1043,6 +1098,19 @@ impl SplineSpace {
         let results = modular::eliminate_many(&fields, self.count, &order, |f| {
             self.conditions_modular(&edges, &columns, f)
         });
+        Ok(self.modular_conclusion(&edges, columns.len(), &fields, results, random))
+    }
+
+    /// The analysis from the ranks modulo the primes of `fields` (`results`, one each) of
+    /// the `conditions` rows, with the certainty that they allow.
+    fn modular_conclusion(
+        &self,
+        edges: &[[BigInt; 4]],
+        conditions: usize,
+        fields: &[modular::Field],
+        results: Vec<ModRank>,
+        random: bool,
+    ) -> Analysis {
         // rank_p ≤ rank over ℚ for every p: the largest is the best lower bound.
         let best = results
             .iter()
@@ -1055,13 +1123,13 @@ impl SplineSpace {
                 pivot_rows: Vec::new(),
             });
         let dimension = self.count - best.rank;
-        let k = primes.len();
+        let k = fields.len();
         let schumaker = Topology::of(&self.mesh)
             .simply_connected()
             .then(|| schumaker_lower_bound(&self.mesh, self.n, self.r));
-        let log2_h = self.log2_hadamard(&edges);
+        let log2_h = self.log2_hadamard(edges);
         // Every row is non-zero over ℚ (its entry of the right triangle is A^k ≠ 0).
-        let certainty = if best.rank == columns.len() {
+        let certainty = if best.rank == conditions {
             Certainty::Proven {
                 primes: k,
                 reason: ProofReason::RowsIndependent,
@@ -1091,16 +1159,16 @@ impl SplineSpace {
         }
         let mut determining_set = best.free_columns;
         determining_set.sort_unstable_by_key(|&id| disc_pos[id]);
-        Ok(Analysis {
+        Analysis {
             ordinates: self.count,
-            conditions: columns.len(),
+            conditions,
             rank: best.rank,
             dimension,
             determining_set,
             certainty,
             echelon: None,
             col_of: Vec::new(),
-        })
+        }
     }
 
     /// The least-change projector onto the space (f64; see [`Projector`]). The sparse
@@ -1143,18 +1211,36 @@ impl SplineSpace {
 
     /// The full report of the exact dimension beside Farin's and Schumaker's counts.
     pub fn report(&self) -> DimensionReport {
-        let a = self.analyze();
-        DimensionReport::new(&self.mesh, self.n, self.r, a)
+        self.report_of(self.analyze())
+    }
+
+    /// The report of an analysis of this space (from [`Self::analyze`] or an
+    /// [`AnalysisTask`]).
+    pub fn report_of(&self, analysis: Analysis) -> DimensionReport {
+        DimensionReport::new(&self.mesh, self.n, self.r, analysis)
     }
 
     /// [`Self::report`] after [`check_exact_size`] and [`check_condition_size`]: the dimension
     /// of a space within [`MAX_EXACT_ORDINATES`] and [`MAX_CONDITION_ENTRIES`] (with its
     /// [`Certainty`]), else the size error (before the conditions are built).
     pub fn exact_report(&self) -> Result<DimensionReport> {
+        self.check_sizes()?;
+        Ok(self.report())
+    }
+
+    /// [`check_exact_size`] and [`check_condition_size`] for this space.
+    fn check_sizes(&self) -> Result<()> {
         check_exact_size(self.mesh.triangles().len(), self.n)?;
         let interior = self.mesh.edges().iter().filter(|e| e.is_interior()).count();
         check_condition_size(interior, self.n, self.r)?;
-        Ok(self.report())
+        Ok(())
+    }
+
+    /// [`Self::analyze`] as a task done in steps ([`AnalysisTask`]) after the size checks of
+    /// [`Self::exact_report`]: for a caller that must stay responsive without threads.
+    pub fn analysis_task(&self) -> Result<AnalysisTask> {
+        self.check_sizes()?;
+        Ok(AnalysisTask::new(self.clone()))
     }
 }
 

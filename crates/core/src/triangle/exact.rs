@@ -28,26 +28,31 @@ impl IntRow {
     /// A primitive integer row (coprime entries, positive leading entry) proportional to the
     /// rational row `entries` (any order; repeated columns are summed; zeros dropped).
     pub fn from_rational(entries: &[(usize, BigRational)]) -> IntRow {
-        let mut e: Vec<(usize, BigRational)> = entries.to_vec();
-        e.sort_by_key(|x| x.0);
-        let mut merged: Vec<(usize, BigRational)> = Vec::with_capacity(e.len());
-        for (c, v) in e {
+        let lcm = entries
+            .iter()
+            .fold(BigInt::one(), |acc, x| acc.lcm(x.1.denom()));
+        IntRow::from_integers(
+            entries
+                .iter()
+                .map(|(c, v)| (*c, v.numer() * (&lcm / v.denom())))
+                .collect(),
+        )
+    }
+
+    /// The primitive integer row proportional to the integer row `entries` (any order;
+    /// repeated columns are summed; zeros dropped).
+    pub fn from_integers(mut entries: Vec<(usize, BigInt)>) -> IntRow {
+        entries.sort_by_key(|x| x.0);
+        let mut merged: Vec<(usize, BigInt)> = Vec::with_capacity(entries.len());
+        for (c, v) in entries {
             match merged.last_mut() {
                 Some(last) if last.0 == c => last.1 += v,
                 _ => merged.push((c, v)),
             }
         }
         merged.retain(|x| !x.1.is_zero());
-        let lcm = merged
-            .iter()
-            .fold(BigInt::one(), |acc, x| acc.lcm(x.1.denom()));
-        let mut row = IntRow {
-            cols: merged.iter().map(|x| x.0).collect(),
-            vals: merged
-                .iter()
-                .map(|x| x.1.numer() * (&lcm / x.1.denom()))
-                .collect(),
-        };
+        let (cols, vals) = merged.into_iter().unzip();
+        let mut row = IntRow { cols, vals };
         row.normalize();
         row
     }
@@ -109,6 +114,13 @@ impl IntRow {
     }
 }
 
+/// A row being inserted into an [`Echelon`] step by step ([`Echelon::begin`]).
+#[derive(Debug, Clone)]
+pub struct PendingRow {
+    id: usize,
+    row: IntRow,
+}
+
 /// An incrementally built row echelon form over ℚ (see the module documentation).
 #[derive(Debug, Clone, Default)]
 pub struct Echelon {
@@ -130,27 +142,50 @@ impl Echelon {
     /// Reduces `row` against the stored pivots; stores it and returns `true` when it is
     /// independent of the rows inserted so far.
     pub fn insert(&mut self, row: IntRow) -> bool {
+        let mut pending = self.begin(row);
+        loop {
+            if let Some(independent) = self.step(&mut pending) {
+                return independent;
+            }
+        }
+    }
+
+    /// Starts inserting `row`, to be reduced by [`Self::step`] (an insertion spread over
+    /// time; the rows must be finished one after the other, in the order they were begun).
+    pub fn begin(&mut self, row: IntRow) -> PendingRow {
         let id = self.inserted;
         self.inserted += 1;
         let mut row = row;
         row.normalize();
-        while let Some(&lead) = row.cols.first() {
-            match self.pivots.get(&lead) {
-                None => {
-                    self.pivots.insert(lead, row);
-                    self.independent.push(id);
-                    return true;
-                }
-                Some(p) => {
-                    let g = p.vals[0].gcd(&row.vals[0]);
-                    let a = &p.vals[0] / &g;
-                    let b = &row.vals[0] / &g;
-                    row = row.combine(&a, p, &b);
-                    row.normalize();
+        PendingRow { id, row }
+    }
+
+    /// One reduction of a pending row by the pivot of its leading column; `Some(true)` when
+    /// it became a new pivot (independent), `Some(false)` when it reduced to zero, `None`
+    /// while it is not done.
+    pub fn step(&mut self, pending: &mut PendingRow) -> Option<bool> {
+        let Some(&lead) = pending.row.cols.first() else {
+            return Some(false);
+        };
+        match self.pivots.get(&lead) {
+            None => {
+                self.pivots.insert(lead, std::mem::take(&mut pending.row));
+                self.independent.push(pending.id);
+                Some(true)
+            }
+            Some(p) => {
+                let g = p.vals[0].gcd(&pending.row.vals[0]);
+                let a = &p.vals[0] / &g;
+                let b = &pending.row.vals[0] / &g;
+                pending.row = pending.row.combine(&a, p, &b);
+                pending.row.normalize();
+                if pending.row.cols.is_empty() {
+                    Some(false)
+                } else {
+                    None
                 }
             }
         }
-        false
     }
 
     /// Inserts a rational row (see [`IntRow::from_rational`]).

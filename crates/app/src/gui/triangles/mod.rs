@@ -150,6 +150,15 @@ impl Default for TrianglesState {
     }
 }
 
+/// The name a triangulation is shown by: its own, else "triangulation i".
+pub fn display_name(i: usize, t: &SceneTriangulation) -> String {
+    if t.name.is_empty() {
+        format!("triangulation {i}")
+    } else {
+        t.name.clone()
+    }
+}
+
 fn report_key(t: &SceneTriangulation) -> Option<ReportKey> {
     let tris = t.effective_triangles().ok()?;
     Some((t.points.clone(), tris, t.degree?, t.smoothness))
@@ -701,9 +710,11 @@ impl EditorApp {
         self.plane_view(ui, left);
         self.tri_view3d(ui, right);
         if self.tri_report_busy() {
-            // Look for the worker's answer (the panel may be hidden).
+            // Look for the worker's answer (the panel may be hidden); in the browser the
+            // next frame advances the computation by one slice.
+            let wait = if cfg!(target_arch = "wasm32") { 0 } else { 50 };
             ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(50));
+                .request_repaint_after(std::time::Duration::from_millis(wait));
         }
         ui.allocate_rect(rect, egui::Sense::hover());
     }

@@ -326,7 +326,7 @@ impl EditorApp {
             .enumerate()
             .map(|(i, t)| {
                 if t.name.is_empty() {
-                    format!("triangulation {i}")
+                    super::display_name(i, t)
                 } else {
                     format!("{i}: {}", t.name)
                 }

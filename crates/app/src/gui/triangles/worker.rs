@@ -7,13 +7,18 @@
 //! dimension`) it may still take seconds. The projector ([`SplineSpace::projector`], a
 //! sparse QR factorisation) takes milliseconds on the examples and up to a fraction of a
 //! second on a thousand triangles. Each (mesh, n, r) is computed once on a worker thread
-//! (`std::thread` with a channel back; in the browser, at once); the results are cached by
-//! that key (the last [`CACHE`] spaces), so toggling r back and forth is instant. While a
-//! space is computed the panel shows "computing…" and keeps the previous result greyed.
+//! (`std::thread` with a channel back); the results are cached by that key (the last
+//! [`CACHE`] spaces), so toggling r back and forth is instant. While a space is computed the
+//! panel shows "computing…" and keeps the previous result greyed.
+//!
+//! The browser has no threads: there each computation is a [`Job`] advanced in slices of
+//! about [`SLICE`] between frames (the exact dimension through
+//! [`blossom::triangle::dimension::AnalysisTask`], the same arithmetic as on a thread), so
+//! the page keeps drawing and answering while a large space is analysed.
 
 use crate::document::SceneTriangulation;
 use crate::format::Num;
-use blossom::triangle::dimension::{DimensionReport, Projector, SplineSpace};
+use blossom::triangle::dimension::{AnalysisTask, DimensionReport, Projector, SplineSpace};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
 
@@ -24,6 +29,71 @@ pub(super) type ReportKey = (Vec<Vec<Num>>, Vec<[usize; 3]>, usize, usize);
 pub const CACHE: usize = 16;
 /// How many spaces are computed at the same time at most (the others wait their turn).
 const PARALLEL: usize = 2;
+/// The time a frame gives to a sliced computation (the browser).
+pub const SLICE: std::time::Duration = std::time::Duration::from_millis(8);
+/// The units of work (rows, column positions) between two looks at the clock.
+const SLICE_UNITS: usize = 1;
+
+/// A computation advanced in slices between frames (where there are no threads).
+pub(super) trait Job<T> {
+    /// Works on for about `units` steps; the result once done.
+    fn advance(&mut self, units: usize) -> Option<T>;
+}
+
+/// Starts the sliced form of a computation.
+type Start<T> = fn(&SceneTriangulation, usize, usize) -> Box<dyn Job<T>>;
+
+/// A job done in one slice.
+struct AtOnce<T> {
+    compute: Compute<T>,
+    input: Option<(SceneTriangulation, usize, usize)>,
+}
+
+impl<T> Job<T> for AtOnce<T> {
+    fn advance(&mut self, _units: usize) -> Option<T> {
+        let (t, n, r) = self.input.take()?;
+        Some((self.compute)(&t, n, r))
+    }
+}
+
+/// The exact dimension in slices: the size checks and the conditions when it starts, then
+/// the elimination a few rows or columns at a time.
+struct DimensionJob {
+    task: Result<AnalysisTask, Option<String>>,
+}
+
+impl DimensionJob {
+    fn start(t: &SceneTriangulation, n: usize, r: usize) -> Box<dyn Job<ReportEntry>> {
+        let task = t
+            .exact_mesh()
+            .map_err(|e| e.to_string())
+            .and_then(|m| SplineSpace::new(m, n, r).map_err(|e| e.to_string()))
+            .and_then(|s| s.analysis_task().map_err(|e| e.to_string()));
+        Box::new(DimensionJob {
+            task: task.map_err(Some),
+        })
+    }
+}
+
+impl Job<ReportEntry> for DimensionJob {
+    fn advance(&mut self, units: usize) -> Option<ReportEntry> {
+        match &mut self.task {
+            Err(e) => Some(ReportEntry {
+                report: Err(e.take().unwrap_or_default()),
+                free: None,
+            }),
+            Ok(task) => {
+                let a = task.advance(units)?;
+                let report = task.space().report_of(a);
+                let free = Some(crate::picture::editor::free_flags(&report));
+                Some(ReportEntry {
+                    report: Ok(report),
+                    free,
+                })
+            }
+        }
+    }
+}
 
 /// The exact analysis of one space.
 #[derive(Debug)]
@@ -88,7 +158,6 @@ pub type ReportView = Shown<ReportEntry>;
 type Compute<T> = fn(&SceneTriangulation, usize, usize) -> T;
 
 /// Cache, running workers and the channel they answer on, for one kind of value per space.
-#[derive(Debug)]
 pub(super) struct SpaceWorker<T> {
     cache: Vec<(ReportKey, Arc<T>)>,
     running: Vec<ReportKey>,
@@ -97,6 +166,23 @@ pub(super) struct SpaceWorker<T> {
     rx: Receiver<(ReportKey, T)>,
     compute: Compute<T>,
     failed: fn() -> T,
+    /// The sliced form, where there are no threads (`None`: the computation in one slice).
+    start: Option<Start<T>>,
+    /// Whether computations are sliced between frames instead of run on threads.
+    sliced: bool,
+    /// The sliced computations, oldest first (the first one advances).
+    jobs: Vec<(ReportKey, Box<dyn Job<T>>)>,
+}
+
+impl<T> std::fmt::Debug for SpaceWorker<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpaceWorker")
+            .field("cached", &self.cache.len())
+            .field("running", &self.running.len())
+            .field("sliced", &self.sliced)
+            .field("jobs", &self.jobs.len())
+            .finish()
+    }
 }
 
 /// The exact dimension of each space.
@@ -106,7 +192,9 @@ pub(super) type ProjectorWorker = SpaceWorker<Result<Projector, String>>;
 
 impl Default for DimensionWorker {
     fn default() -> Self {
-        SpaceWorker::new(ReportEntry::compute, ReportEntry::failed)
+        let mut w = SpaceWorker::new(ReportEntry::compute, ReportEntry::failed);
+        w.start = Some(DimensionJob::start);
+        w
     }
 }
 
@@ -127,6 +215,43 @@ impl<T: Send + 'static> SpaceWorker<T> {
             rx,
             compute,
             failed,
+            start: None,
+            sliced: cfg!(target_arch = "wasm32"),
+            jobs: Vec::new(),
+        }
+    }
+
+    /// Slices computations between frames even where threads exist (what the browser does;
+    /// for tests).
+    #[cfg(test)]
+    pub fn slice_between_frames(&mut self) {
+        self.sliced = true;
+    }
+
+    /// Advances the oldest sliced computation for about [`SLICE`].
+    fn work_slice(&mut self) {
+        let Some((key, job)) = self.jobs.first_mut() else {
+            return;
+        };
+        let t0 = web_time::Instant::now();
+        loop {
+            let step =
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| job.advance(SLICE_UNITS)));
+            let done = match step {
+                Ok(Some(v)) => Some(v),
+                Ok(None) => None,
+                Err(_) => Some((self.failed)()),
+            };
+            if let Some(v) = done {
+                let key = key.clone();
+                self.jobs.remove(0);
+                self.running.retain(|k| *k != key);
+                self.insert(key, v);
+                return;
+            }
+            if t0.elapsed() >= SLICE {
+                return;
+            }
         }
     }
 
@@ -151,7 +276,7 @@ impl<T: Send + 'static> SpaceWorker<T> {
         v
     }
 
-    /// Takes the results that arrived into the cache.
+    /// Takes the results that arrived from threads into the cache.
     fn poll(&mut self) {
         while let Ok((key, entry)) = self.rx.try_recv() {
             self.running.retain(|k| *k != key);
@@ -167,6 +292,7 @@ impl<T: Send + 'static> SpaceWorker<T> {
     /// The result for `key` (of triangulation `t`): cached, or (with `request`) requested
     /// from a worker; the last shown result is returned as stale meanwhile.
     pub fn get(&mut self, key: ReportKey, t: &SceneTriangulation, request: bool) -> Shown<T> {
+        self.work_slice();
         if let Some(e) = self.cached(&key) {
             self.shown = Some(e.clone());
             return Shown {
@@ -176,16 +302,29 @@ impl<T: Send + 'static> SpaceWorker<T> {
         }
         if request && !self.running.contains(&key) && self.running.len() < PARALLEL {
             self.running.push(key.clone());
+            if self.sliced {
+                let (n, r) = (key.2, key.3);
+                let job: Box<dyn Job<T>> = match self.start {
+                    Some(start) => start(t, n, r),
+                    None => Box::new(AtOnce {
+                        compute: self.compute,
+                        input: Some((t.clone(), n, r)),
+                    }),
+                };
+                self.jobs.push((key, job));
+                return Shown {
+                    entry: self.shown.clone(),
+                    current: false,
+                };
+            }
             let tx = self.tx.clone();
             let t = t.clone();
             let (compute, failed) = (self.compute, self.failed);
-            // In the browser there are no threads: the result is computed at once.
+            // (The browser slices instead: see above; a thread there would not start.)
             #[cfg(target_arch = "wasm32")]
             let spawn = |f: Box<dyn FnOnce()>| f();
             #[cfg(not(target_arch = "wasm32"))]
-            type Job = Box<dyn FnOnce() + Send>;
-            #[cfg(not(target_arch = "wasm32"))]
-            let spawn = |f: Job| {
+            let spawn = |f: Box<dyn FnOnce() + Send>| {
                 std::thread::spawn(f);
             };
             spawn(Box::new(move || {
@@ -201,5 +340,64 @@ impl<T: Send + 'static> SpaceWorker<T> {
             entry: self.shown.clone(),
             current: false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sliced_dimension_equals_the_threaded_one() {
+        // What the browser does: the analysis advances a slice per frame (per `get`), and
+        // the panel sees "computing…" until it is done; the result is the thread's.
+        let t = crate::picture::figures::theorem11_example(false).expect("the example scene");
+        for (n, r) in [(2, 1), (9, 4)] {
+            let key: ReportKey = (
+                t.points.clone(),
+                t.effective_triangles().expect("a mesh"),
+                n,
+                r,
+            );
+            let mut w = DimensionWorker::default();
+            w.slice_between_frames();
+            let first = w.get(key.clone(), &t, true);
+            assert!(!first.current && w.busy(), "started, not done");
+            let mut frames = 1;
+            let shown = loop {
+                let s = w.get(key.clone(), &t, true);
+                if s.current {
+                    break s;
+                }
+                frames += 1;
+                assert!(frames < 100_000, "the sliced analysis does not finish");
+            };
+            assert!(!w.busy());
+            let sliced = shown.entry.expect("a result");
+            let direct = ReportEntry::compute(&t, n, r);
+            let (a, b) = (
+                sliced.report.as_ref().expect("a report"),
+                direct.report.as_ref().expect("a report"),
+            );
+            assert_eq!(a.dimension(), b.dimension(), "n={n} r={r}");
+            assert_eq!(sliced.free, direct.free, "n={n} r={r}");
+            if (n, r) == (2, 1) {
+                assert_eq!(a.dimension(), 7, "Morgan–Scott in its special position");
+            }
+        }
+    }
+
+    #[test]
+    fn a_sliced_size_error_arrives_as_the_message() {
+        let t = crate::picture::figures::theorem11_example(false).expect("the example scene");
+        // 7 triangles of degree 300: 318 157 local ordinates, above the exact limit.
+        let key: ReportKey = (t.points.clone(), t.effective_triangles().unwrap(), 300, 1);
+        let mut w = DimensionWorker::default();
+        w.slice_between_frames();
+        w.get(key.clone(), &t, true);
+        let s = w.get(key, &t, true);
+        let e = s.entry.unwrap_or_else(|| panic!("not done: {w:?}"));
+        let msg = e.report.as_ref().expect_err("too large");
+        assert!(msg.contains("318157") && msg.contains("limit"), "{msg}");
     }
 }

@@ -309,104 +309,172 @@ pub struct ModRank {
 /// The rank of the residue `rows` (columns < `ncols`) modulo the prime of `field`, columns
 /// taken in `order` (a permutation of 0..ncols; see the module documentation).
 pub fn eliminate(rows: &[ModRow], ncols: usize, order: &[usize], field: &Field) -> ModRank {
-    let mut pos_of = vec![0u32; ncols];
-    for (pos, &c) in order.iter().enumerate() {
-        pos_of[c] = pos as u32;
-    }
-    let mut store: Vec<Vec<(u32, u64)>> = Vec::with_capacity(rows.len());
-    // Input index of each stored row.
-    let mut input: Vec<usize> = Vec::with_capacity(rows.len());
-    let mut bucket: Vec<Vec<u32>> = vec![Vec::new(); ncols];
-    for (index, row) in rows.iter().enumerate() {
-        let mut r: Vec<(u32, u64)> = row
-            .cols
-            .iter()
-            .zip(&row.vals)
-            .map(|(&c, &v)| (pos_of[c], v))
-            .filter(|x| x.1 != 0)
-            .collect();
-        if r.is_empty() {
-            continue;
+    let mut e = Elimination::new(rows, ncols, order, *field);
+    e.run(usize::MAX);
+    e.finish()
+}
+
+/// [`eliminate`] in steps that can be spread over time (one column position a step), for a
+/// caller that must stay responsive without threads (the editor in the browser).
+#[derive(Debug, Clone)]
+pub struct Elimination {
+    field: Field,
+    order: Vec<usize>,
+    /// Rows left, as (position, value) sorted by position; emptied when used as a pivot.
+    store: Vec<Vec<(u32, u64)>>,
+    /// Input index of each stored row.
+    input: Vec<usize>,
+    /// The rows whose leading position is each position.
+    bucket: Vec<Vec<u32>>,
+    rank: usize,
+    pivot_rows: Vec<usize>,
+    free_pos: Vec<usize>,
+    /// The next position to eliminate.
+    pos: usize,
+    buf: Vec<(u32, u64)>,
+}
+
+impl Elimination {
+    /// Takes the rows (repeated columns summed, zero entries and rows dropped) in `order`.
+    pub fn new(rows: &[ModRow], ncols: usize, order: &[usize], field: Field) -> Elimination {
+        let mut pos_of = vec![0u32; ncols];
+        for (pos, &c) in order.iter().enumerate() {
+            pos_of[c] = pos as u32;
         }
-        r.sort_unstable_by_key(|x| x.0);
-        // A repeated column is the sum of its entries.
-        r.dedup_by(|later, kept| {
-            if later.0 == kept.0 {
-                kept.1 = field.add(kept.1, later.1);
-                true
-            } else {
-                false
-            }
-        });
-        r.retain(|x| x.1 != 0);
-        if r.is_empty() {
-            continue;
-        }
-        bucket[r[0].0 as usize].push(store.len() as u32);
-        store.push(r);
-        input.push(index);
-    }
-    let mut rank = 0;
-    let mut pivot_rows = Vec::new();
-    let mut free_pos = Vec::new();
-    let mut buf: Vec<(u32, u64)> = Vec::new();
-    for pos in 0..ncols {
-        let ids = std::mem::take(&mut bucket[pos]);
-        let Some(&best) = ids.iter().min_by_key(|&&i| store[i as usize].len()) else {
-            free_pos.push(pos);
-            continue;
-        };
-        rank += 1;
-        pivot_rows.push(input[best as usize]);
-        let mut piv = std::mem::take(&mut store[best as usize]);
-        let inv = field.inv(piv[0].1).unwrap_or(0);
-        for x in piv.iter_mut() {
-            x.1 = field.mul(x.1, inv);
-        }
-        for &id in &ids {
-            if id == best {
+        let mut store: Vec<Vec<(u32, u64)>> = Vec::with_capacity(rows.len());
+        let mut input: Vec<usize> = Vec::with_capacity(rows.len());
+        let mut bucket: Vec<Vec<u32>> = vec![Vec::new(); ncols];
+        for (index, row) in rows.iter().enumerate() {
+            let mut r: Vec<(u32, u64)> = row
+                .cols
+                .iter()
+                .zip(&row.vals)
+                .map(|(&c, &v)| (pos_of[c], v))
+                .filter(|x| x.1 != 0)
+                .collect();
+            if r.is_empty() {
                 continue;
             }
-            let row = std::mem::take(&mut store[id as usize]);
-            let f = row[0].1;
-            buf.clear();
-            let (a, b) = (&row[1..], &piv[1..]);
-            let (mut i, mut j) = (0, 0);
-            while i < a.len() && j < b.len() {
-                let (pa, pb) = (a[i].0, b[j].0);
-                if pa < pb {
-                    buf.push(a[i]);
-                    i += 1;
-                } else if pb < pa {
-                    buf.push((pb, field.sub(0, field.mul(f, b[j].1))));
-                    j += 1;
+            r.sort_unstable_by_key(|x| x.0);
+            // A repeated column is the sum of its entries.
+            r.dedup_by(|later, kept| {
+                if later.0 == kept.0 {
+                    kept.1 = field.add(kept.1, later.1);
+                    true
                 } else {
-                    let v = field.sub(a[i].1, field.mul(f, b[j].1));
-                    if v != 0 {
-                        buf.push((pa, v));
-                    }
-                    i += 1;
-                    j += 1;
+                    false
                 }
+            });
+            r.retain(|x| x.1 != 0);
+            if r.is_empty() {
+                continue;
             }
-            buf.extend_from_slice(&a[i..]);
-            for x in &b[j..] {
-                buf.push((x.0, field.sub(0, field.mul(f, x.1))));
-            }
-            if let Some(&(lead, _)) = buf.first() {
-                bucket[lead as usize].push(id);
-                store[id as usize] = buf.clone();
-            }
+            bucket[r[0].0 as usize].push(store.len() as u32);
+            store.push(r);
+            input.push(index);
+        }
+        Elimination {
+            field,
+            order: order.to_vec(),
+            store,
+            input,
+            bucket,
+            rank: 0,
+            pivot_rows: Vec::new(),
+            free_pos: Vec::new(),
+            pos: 0,
+            buf: Vec::new(),
         }
     }
-    let mut free_columns: Vec<usize> = free_pos.into_iter().map(|p| order[p]).collect();
-    free_columns.sort_unstable();
-    pivot_rows.sort_unstable();
-    ModRank {
-        prime: field.modulus(),
-        rank,
-        free_columns,
-        pivot_rows,
+
+    /// How many column positions are done, of [`Self::total`].
+    pub fn done(&self) -> usize {
+        self.pos
+    }
+
+    /// The number of column positions.
+    pub fn total(&self) -> usize {
+        self.bucket.len()
+    }
+
+    /// Eliminates at most `steps` more column positions; true when all are done.
+    pub fn run(&mut self, steps: usize) -> bool {
+        let field = self.field;
+        let end = self.pos.saturating_add(steps).min(self.bucket.len());
+        while self.pos < end {
+            let pos = self.pos;
+            self.pos += 1;
+            let ids = std::mem::take(&mut self.bucket[pos]);
+            let store = &mut self.store;
+            let Some(&best) = ids.iter().min_by_key(|&&i| store[i as usize].len()) else {
+                self.free_pos.push(pos);
+                continue;
+            };
+            self.rank += 1;
+            self.pivot_rows.push(self.input[best as usize]);
+            let mut piv = std::mem::take(&mut store[best as usize]);
+            let inv = field.inv(piv[0].1).unwrap_or(0);
+            for x in piv.iter_mut() {
+                x.1 = field.mul(x.1, inv);
+            }
+            let buf = &mut self.buf;
+            for &id in &ids {
+                if id == best {
+                    continue;
+                }
+                let row = std::mem::take(&mut store[id as usize]);
+                let f = row[0].1;
+                buf.clear();
+                let (a, b) = (&row[1..], &piv[1..]);
+                let (mut i, mut j) = (0, 0);
+                while i < a.len() && j < b.len() {
+                    let (pa, pb) = (a[i].0, b[j].0);
+                    if pa < pb {
+                        buf.push(a[i]);
+                        i += 1;
+                    } else if pb < pa {
+                        buf.push((pb, field.sub(0, field.mul(f, b[j].1))));
+                        j += 1;
+                    } else {
+                        let v = field.sub(a[i].1, field.mul(f, b[j].1));
+                        if v != 0 {
+                            buf.push((pa, v));
+                        }
+                        i += 1;
+                        j += 1;
+                    }
+                }
+                buf.extend_from_slice(&a[i..]);
+                for x in &b[j..] {
+                    buf.push((x.0, field.sub(0, field.mul(f, x.1))));
+                }
+                if let Some(&(lead, _)) = buf.first() {
+                    self.bucket[lead as usize].push(id);
+                    store[id as usize] = buf.clone();
+                }
+            }
+        }
+        self.pos >= self.bucket.len()
+    }
+
+    /// The outcome (the positions not yet done count as free: call after [`Self::run`]
+    /// returned true).
+    pub fn finish(self) -> ModRank {
+        let mut free_columns: Vec<usize> = self
+            .free_pos
+            .into_iter()
+            .chain(self.pos..self.bucket.len())
+            .map(|p| self.order[p])
+            .collect();
+        free_columns.sort_unstable();
+        let mut pivot_rows = self.pivot_rows;
+        pivot_rows.sort_unstable();
+        ModRank {
+            prime: self.field.modulus(),
+            rank: self.rank,
+            free_columns,
+            pivot_rows,
+        }
     }
 }
 

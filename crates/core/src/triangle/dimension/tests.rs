@@ -462,8 +462,9 @@ fn max_residual(sp: &SplineSpace, v: &[f64]) -> f64 {
 
 #[test]
 fn sparse_projector_equals_the_dense_svd_projector() {
-    // Two independent constructions of the same orthogonal projector: the sparse Cholesky
-    // factor on exactly independent rows, and the SVD of all rows with a numerical rank.
+    // Two independent constructions of the same orthogonal projector: the sparse QR
+    // factorisation on exactly independent rows, and the SVD of all rows with a numerical
+    // rank.
     for (m, n, r) in [
         (random_mesh(), 4, 1),
         (random_mesh(), 5, 2),
@@ -988,4 +989,86 @@ fn certainty_statements() {
     let c = Certainty::RankLowerBound { primes: 1 };
     assert!(!c.is_proof() && c.failure_log2().is_none());
     assert!(c.describe().starts_with("upper bound of the dimension"));
+}
+
+/// Runs `task` in steps of `work` units; the analysis and the number of calls.
+fn run_task(mut task: AnalysisTask, work: usize) -> (Analysis, usize) {
+    let mut calls = 1;
+    loop {
+        if let Some(a) = task.advance(work) {
+            return (a, calls);
+        }
+        let (done, total) = task.progress();
+        assert!(done <= total, "{done} of {total}");
+        calls += 1;
+    }
+}
+
+#[test]
+fn the_analysis_in_steps_equals_the_analysis_at_once() {
+    // Every path of analyze: rational (small), modular with a proof (Schumaker's bound, a
+    // large mesh), and modular without a proof followed by the rational elimination (a mesh
+    // with a hole, between the rational and the proof limits).
+    let mut big_pts = Vec::new();
+    for i in 0..9i64 {
+        for j in 0..8i64 {
+            big_pts.push((16 * i + (i * j) % 5, 16 * j + (i + 2 * j) % 7, 16));
+        }
+    }
+    let f: Vec<glam::DVec2> = big_pts
+        .iter()
+        .map(|&(x, y, d)| glam::DVec2::new(x as f64 / d as f64, y as f64 / d as f64))
+        .collect();
+    let tris = crate::triangle::mesh::delaunay_triangles(&f).unwrap();
+    let big = exact_mesh(&big_pts, tris.clone());
+    // The same mesh with an interior triangle removed: a hole, so no Schumaker bound, and
+    // interior vertices, so dependent rows: the modular rank is no proof.
+    let mut holed = tris;
+    let inner = holed
+        .iter()
+        .position(|t| {
+            t.iter().all(|&v| {
+                let (x, y, _) = big_pts[v];
+                (40..=90).contains(&x) && (40..=80).contains(&y)
+            })
+        })
+        .unwrap();
+    holed.remove(inner);
+    let holed = exact_mesh(&big_pts, holed);
+    assert!(!Topology::of(&holed).simply_connected());
+    let cases = [
+        (random_mesh(), 4, 1, "exact rational"),
+        (morgan_scott(false), 2, 1, "exact rational"),
+        (clough_tocher_split(), 9, 6, "exact rational"),
+        (big.clone(), 5, 1, "modular"),
+        (holed, 5, 1, "exact rational"),
+        (annulus(), 12, 2, "exact rational"),
+    ];
+    for (m, n, r, method) in cases {
+        let sp = SplineSpace::new(m, n, r).unwrap();
+        let at_once = sp.analyze();
+        let (stepped, calls) = run_task(sp.analysis_task().unwrap(), 5);
+        assert!(calls > 3, "n={n} r={r}: done in {calls} calls");
+        assert_eq!(stepped.dimension, at_once.dimension, "n={n} r={r}");
+        assert_eq!(stepped.rank, at_once.rank, "n={n} r={r}");
+        assert_eq!(stepped.conditions, at_once.conditions, "n={n} r={r}");
+        assert_eq!(
+            stepped.determining_set, at_once.determining_set,
+            "n={n} r={r}"
+        );
+        assert_eq!(
+            stepped.certainty.method(),
+            at_once.certainty.method(),
+            "n={n} r={r}"
+        );
+        assert!(
+            stepped.certainty.method().contains(method),
+            "n={n} r={r}: {}",
+            stepped.certainty.describe()
+        );
+        assert!(stepped.certainty.is_proof(), "n={n} r={r}");
+    }
+    // The size checks come first, as for exact_report.
+    let huge = SplineSpace::new(clough_tocher_split(), 60, 1).unwrap();
+    assert_eq!(huge.analysis_task().is_err(), huge.exact_report().is_err());
 }
