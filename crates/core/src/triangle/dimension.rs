@@ -89,7 +89,7 @@ use crate::bernstein::check_degree;
 use crate::point::Point;
 use crate::{Error, Result};
 use glam::DVec2;
-use modular::ModRank;
+use modular::{Elimination, ModRank};
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
@@ -445,6 +445,15 @@ pub struct SplineSpace {
     tri_ids: Vec<Vec<usize>>,
     /// Global ordinates in the order the triangles are met (breadth first from triangle 0).
     discovery: Vec<usize>,
+}
+
+/// What every modular elimination of a space starts from: the integer data of each interior
+/// edge ([`SplineSpace::edge_data`]), the columns of each condition and the column order.
+#[derive(Debug, Clone)]
+struct ModularSetup {
+    edges: Vec<[BigInt; 4]>,
+    columns: Vec<Vec<usize>>,
+    order: Vec<usize>,
 }
 
 /// Analysis of a spline space: rank, dimension, determining set and how they are known.
@@ -1092,13 +1101,29 @@ impl SplineSpace {
                 "modular rank: {p} is not an odd prime below 2^62 (primes {primes:?})"
             ))
         })?;
+        let setup = self.modular_setup();
+        let results = modular::eliminate_many(&fields, self.count, &setup.order, |f| {
+            self.conditions_modular(&setup.edges, &setup.columns, f)
+        });
+        Ok(self.modular_conclusion(&setup.edges, setup.columns.len(), &fields, results, random))
+    }
+
+    /// What every modular elimination of this space starts from.
+    fn modular_setup(&self) -> ModularSetup {
         let edges = self.edge_data();
         let columns = self.condition_columns();
         let order = self.elimination_order(&columns);
-        let results = modular::eliminate_many(&fields, self.count, &order, |f| {
-            self.conditions_modular(&edges, &columns, f)
-        });
-        Ok(self.modular_conclusion(&edges, columns.len(), &fields, results, random))
+        ModularSetup {
+            edges,
+            columns,
+            order,
+        }
+    }
+
+    /// The elimination of the conditions modulo the prime of `field`, not yet run.
+    fn modular_elimination(&self, setup: &ModularSetup, field: modular::Field) -> Elimination {
+        let rows = self.conditions_modular(&setup.edges, &setup.columns, &field);
+        Elimination::new(&rows, self.count, &setup.order, field)
     }
 
     /// The analysis from the ranks modulo the primes of `fields` (`results`, one each) of
@@ -1182,15 +1207,14 @@ impl SplineSpace {
         if rows.is_empty() {
             return Projector::from_independent_rows(&[], self.count);
         }
-        let edges = self.edge_data();
-        let columns = self.condition_columns();
-        let order = self.elimination_order(&columns);
+        let setup = self.modular_setup();
         for _ in 0..2 {
             let Some(field) = modular::Field::new(modular::random_prime()) else {
                 continue;
             };
-            let modrows = self.conditions_modular(&edges, &columns, &field);
-            let rank = modular::eliminate(&modrows, self.count, &order, &field);
+            let mut elimination = self.modular_elimination(&setup, field);
+            elimination.run(usize::MAX);
+            let rank = elimination.finish();
             let independent: Vec<Vec<(usize, f64)>> =
                 rank.pivot_rows.iter().map(|&i| rows[i].clone()).collect();
             if let Ok(p) = Projector::from_independent_rows(&independent, self.count)

@@ -12,9 +12,8 @@
 //! every kind of case).
 
 use super::modular::{self, Elimination, ModRank};
-use super::{Analysis, PRIMES, PROOF_ORDINATES, RATIONAL_ORDINATES, SplineSpace};
+use super::{Analysis, ModularSetup, PRIMES, PROOF_ORDINATES, RATIONAL_ORDINATES, SplineSpace};
 use crate::triangle::exact::{Echelon, IntRow, PendingRow};
-use num_bigint::BigInt;
 
 /// [`SplineSpace::analyze`] in steps: [`Self::advance`] until it returns the analysis.
 #[derive(Debug, Clone)]
@@ -34,9 +33,7 @@ enum Stage {
         ech: Echelon,
     },
     Modular {
-        edges: Vec<[BigInt; 4]>,
-        columns: Vec<Vec<usize>>,
-        order: Vec<usize>,
+        setup: ModularSetup,
         fields: Vec<modular::Field>,
         current: Box<Elimination>,
         results: Vec<ModRank>,
@@ -52,15 +49,10 @@ impl AnalysisTask {
             let fields: Vec<modular::Field> = (0..PRIMES.max(1))
                 .filter_map(|_| modular::Field::new(modular::random_prime()))
                 .collect();
-            let edges = space.edge_data();
-            let columns = space.condition_columns();
-            let order = space.elimination_order(&columns);
-            let rows = space.conditions_modular(&edges, &columns, &fields[0]);
-            let current = Box::new(Elimination::new(&rows, space.count, &order, fields[0]));
+            let setup = space.modular_setup();
+            let current = Box::new(space.modular_elimination(&setup, fields[0]));
             Stage::Modular {
-                edges,
-                columns,
-                order,
+                setup,
                 fields,
                 current,
                 results: Vec::new(),
@@ -125,9 +117,7 @@ impl AnalysisTask {
                     Stage::Done(Box::new(a))
                 }
                 Stage::Modular {
-                    edges,
-                    columns,
-                    order,
+                    setup,
                     fields,
                     current,
                     results,
@@ -144,13 +134,12 @@ impl AnalysisTask {
                     );
                     results.push(e.finish());
                     if let Some(&f) = fields.get(results.len()) {
-                        let rows = self.space.conditions_modular(edges, columns, &f);
-                        **current = Elimination::new(&rows, self.space.count, order, f);
+                        **current = self.space.modular_elimination(setup, f);
                         continue;
                     }
                     let m = self.space.modular_conclusion(
-                        edges,
-                        columns.len(),
+                        &setup.edges,
+                        setup.columns.len(),
                         fields,
                         std::mem::take(results),
                         true,
