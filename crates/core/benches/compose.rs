@@ -17,7 +17,7 @@ use blossom::tensor::{TensorMap, TensorNet};
 use blossom::{Point, Result};
 use std::hint::black_box;
 mod common;
-use common::{FastEval, fmt_ns, time_ns};
+use common::{FastEval, fmt_ns, madds, peak_madds_per_ns, peak_round, time_ns, time_pair_ns};
 
 fn outer_net(degree: &[usize], rational: bool) -> TensorMap<DVec3> {
     let n: usize = degree.iter().map(|d| d + 1).product();
@@ -112,6 +112,11 @@ struct Row {
     direct: Option<f64>,
     sampling: f64,
     sampling_fast: f64,
+    /// The core's peak rate (fused multiply-adds per ns), measured side by side with `cached`.
+    peak: f64,
+    /// Multiply-adds of the product algorithm (without the tables when cached).
+    madds: f64,
+    madds_cached: f64,
 }
 
 fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool, ri: bool) -> Row {
@@ -132,12 +137,19 @@ fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool
             .unwrap();
         black_box(&pts);
     });
+    // The cached run side by side with the core's peak multiply-add kernel.
     let mut warm = Composer::new();
-    let cached = time_ns(|| {
-        warm.points_into(black_box(&outer), black_box(&inner), &mut pts, &mut w)
-            .unwrap();
-        black_box(&pts);
-    });
+    let (cached, peak) = time_pair_ns(
+        || {
+            warm.points_into(black_box(&outer), black_box(&inner), &mut pts, &mut w)
+                .unwrap();
+            black_box(&pts);
+        },
+        || {
+            black_box(peak_round(true, PEAK_ROUNDS));
+        },
+    );
+    let peak = peak_round(true, PEAK_ROUNDS) as f64 / peak;
     let g: f64 = inner_deg.iter().map(|d| (d + 1) as f64).product();
     let terms: f64 = outer_deg
         .iter()
@@ -170,9 +182,18 @@ fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool
             &mut u,
         ));
     });
+    let n = match *inner_deg {
+        [n] => [0, n],
+        [n0, n1] => [n0, n1],
+        _ => [0, 0],
+    };
+    let dim = if ro || ri { 4 } else { 3 };
     Row {
         name: name.to_string(),
         degree,
+        peak,
+        madds: madds(outer_deg, n, dim),
+        madds_cached: madds(outer_deg, n, dim) - madds(outer_deg, n, 0),
         product,
         reused,
         cached,
@@ -181,6 +202,9 @@ fn case<Q: Point>(name: &str, outer_deg: &[usize], inner_deg: &[usize], ro: bool
         sampling_fast,
     }
 }
+
+/// Rounds of the peak kernel per call (12·lanes·rounds multiply-adds, about 10 µs).
+const PEAK_ROUNDS: usize = 2000;
 
 fn main() {
     // `cargo bench` passes `--bench`; any other argument filters the cases by name.
@@ -277,7 +301,7 @@ fn main() {
         ),
     ];
     println!(
-        "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9}",
+        "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "case",
         "degree",
         "product",
@@ -289,16 +313,22 @@ fn main() {
         "prod/smp",
         "prod/fast",
         "dir/prod",
-        "dir/reuse"
+        "dir/reuse",
+        "madds",
+        "cach/peak"
     );
+    let mut rows = Vec::new();
     for (name, run) in cases {
         if !want(name) {
             continue;
         }
-        let r = run();
+        rows.push(run());
+    }
+    let (fused, unfused) = (peak_madds_per_ns(true), peak_madds_per_ns(false));
+    for r in rows {
         let deg = format!("{:?}", r.degree);
         println!(
-            "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9}",
+            "{:<56} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
             r.name,
             deg,
             fmt_ns(r.product),
@@ -313,6 +343,8 @@ fn main() {
                 .map_or("-".to_string(), |d| format!("{:.0}x", d / r.product)),
             r.direct
                 .map_or("-".to_string(), |d| format!("{:.0}x", d / r.reused)),
+            format!("{:.3e}", r.madds),
+            format!("{:.1} %", 100.0 * r.madds_cached / r.cached / r.peak),
         );
     }
     println!(
@@ -320,6 +352,10 @@ fn main() {
          Composer without cache, output into reused vectors; cached: Composer with the inner-map \
          tables cached (an outer net dragged); sampling: outer(inner(t)) at the (degree+1)^J grid \
          with TensorNet::eval_basis; samp.fast: the same with an allocation-free evaluator. \
-         Times are minima over 0.5 ms batches."
+         Times are minima over 0.5 ms batches. madds: multiply-adds of the product \
+         algorithm; cach/peak: the cached run's rate (its multiply-adds without the tables) as \
+         a fraction of this core's peak multiply-add rate, measured side by side with it \
+         (alone at the end of the run: {fused:.1} fused multiply-adds per ns, {unfused:.1} \
+         unfused as the library computes)."
     );
 }

@@ -28,7 +28,7 @@ use blossom::tensor::{TensorMap, TensorNet};
 use std::hint::black_box;
 use std::time::Instant;
 mod common;
-use common::{FastEval, fmt_ns, time_ns};
+use common::{FastEval, fmt_ns, madds, time_ns};
 
 fn outer(degree: &[usize]) -> TensorMap<DVec3> {
     let n: usize = degree.iter().map(|d| d + 1).product();
@@ -104,41 +104,6 @@ fn sampling(o: &TensorMap<DVec3>, i: &InnerMap, out_deg: &[usize]) -> f64 {
         }
         black_box(acc);
     })
-}
-
-/// The multiply-adds of the product algorithm for outer degrees `l` and inner degree `n`
-/// (J ≤ 2 as (n0, n1)), `dim` coordinates — counted the way `compose/composer.rs` runs it
-/// (tables, the last direction by scaling, the others by basis products or de Casteljau,
-/// whichever is cheaper), ignoring skipped zeros.
-fn madds(l: &[usize], n: [usize; 2], dim: usize) -> f64 {
-    let len = |a: usize, b: usize| ((a + 1) * (b + 1)) as f64;
-    let ln = |i: usize| len(i * n[0], i * n[1]);
-    let mut c = 0.0;
-    for &ld in l {
-        // powers of U and W − U, then the basis products A_{d,i}
-        c += 2.0 * (1..=ld).map(|i| ln(1) * ln(i - 1)).sum::<f64>();
-        c += (0..=ld).map(|i| ln(i) * ln(ld - i)).sum::<f64>();
-    }
-    let k = l.len();
-    let mut prefix: f64 = l[..k - 1].iter().map(|&x| (x + 1) as f64).product();
-    c += prefix * (l[k - 1] + 1) as f64 * ln(l[k - 1]) * dim as f64;
-    let mut cur = [l[k - 1] * n[0], l[k - 1] * n[1]];
-    for d in (0..k - 1).rev() {
-        let ld = l[d] + 1;
-        let basis = ld as f64 * len(cur[0], cur[1]) * ln(l[d]);
-        let cast: f64 = (1..ld)
-            .map(|r| {
-                (ld - r) as f64
-                    * 2.0
-                    * len(cur[0] + (r - 1) * n[0], cur[1] + (r - 1) * n[1])
-                    * ln(1)
-            })
-            .sum();
-        prefix /= ld as f64;
-        c += prefix * basis.min(cast) * dim as f64;
-        cur = [cur[0] + l[d] * n[0], cur[1] + l[d] * n[1]];
-    }
-    c
 }
 
 /// Least-squares slope of log y against log x.

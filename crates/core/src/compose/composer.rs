@@ -29,6 +29,8 @@
 //! [`super::product_net`] and [`super::compose`] use a per-thread [`Composer`] without
 //! the inner cache, so they take the fast path too (allocating only the result).
 
+mod kernel;
+
 use super::InnerMap;
 use super::product::product_net_general;
 use super::shape::{check_shapes, composed_degree};
@@ -36,6 +38,7 @@ use crate::bernstein::{MAX_DEGREE, binomial};
 use crate::point::{Hom, Point};
 use crate::tensor::{RationalTensorNet, TensorMap, TensorNet};
 use crate::{Error, Result};
+use kernel::{Scratch, conv_sum, scale_sum};
 
 /// Reusable scratch space (and an optional cache of the inner map's Bernstein power tables)
 /// for composition by the `product` algorithm. Keep one across a drag: after the first call
@@ -48,6 +51,8 @@ use crate::{Error, Result};
 #[derive(Debug, Clone)]
 pub struct Composer {
     cache: bool,
+    /// The instruction set of the arithmetic (the widest vectors of this CPU).
+    arch: pulp::Arch,
     /// Binomial rows (n, C(n, 0..=n)), computed with [`binomial`].
     rows: Vec<(usize, Vec<f64>)>,
     /// Whether `u`, `s`, `basis` hold the tables of the inner map described by the key.
@@ -68,11 +73,18 @@ pub struct Composer {
     pu: Vec<f64>,
     ps: Vec<f64>,
     offs: Vec<usize>,
-    /// Structure-of-arrays polynomials of the contraction, and de Casteljau levels.
+    /// W − U_d and U_d side by side for each direction (the two "parameters" of a de
+    /// Casteljau step): direction d at `2·d·(N + 1)`.
+    su: Vec<f64>,
+    /// Polynomials of the contraction, and de Casteljau levels.
     cur: Vec<f64>,
     next: Vec<f64>,
     ca: Vec<f64>,
     cb: Vec<f64>,
+    /// Scratch of the convolutions (zero-padded rows) and of the first contraction step (the
+    /// outer points of one basis-polynomial sum).
+    pad: Scratch,
+    xs: Vec<f64>,
 }
 
 impl Default for Composer {
@@ -95,41 +107,6 @@ fn add(a: Deg, b: Deg) -> Deg {
 
 fn times(a: Deg, k: usize) -> Deg {
     [a[0] * k, a[1] * k]
-}
-
-/// Adds the product of two polynomials in the scaled Bernstein basis (a plain convolution,
-/// row-major) to `out` (of degree da + db); the coefficients of `b` and `out` are points of
-/// `dim` interleaved coordinates, those of `a` scalars. Per output number the additions come
-/// in the order of the general path's tensor convolution (a's index outermost), so each
-/// coordinate gets the same sums.
-#[inline]
-fn conv(a: &[f64], da: Deg, b: &[f64], db: Deg, out: &mut [f64], dim: usize) {
-    if b.len() == dim {
-        // One-term b: out has a's shape.
-        for (o, &x) in out.chunks_exact_mut(dim).zip(a) {
-            if x != 0.0 {
-                for (oc, &y) in o.iter_mut().zip(b) {
-                    *oc += y * x;
-                }
-            }
-        }
-        return;
-    }
-    let (ra, rb) = (da[1] + 1, db[1] + 1);
-    let ro = (ra + rb - 1) * dim;
-    let rbd = rb * dim;
-    for (ia, &x) in a.iter().enumerate() {
-        if x == 0.0 {
-            continue;
-        }
-        let (i0, i1) = (ia / ra, ia % ra);
-        for (j0, src) in b.chunks_exact(rbd).enumerate() {
-            let base = (i0 + j0) * ro + i1 * dim;
-            for (o, &p) in out[base..base + rbd].iter_mut().zip(src) {
-                *o += p * x;
-            }
-        }
-    }
 }
 
 fn zeroed(v: &mut Vec<f64>, n: usize) {
@@ -208,6 +185,7 @@ impl Composer {
     pub fn new() -> Self {
         Composer {
             cache: true,
+            arch: pulp::Arch::new(),
             rows: Vec::new(),
             valid: false,
             key_outer: Vec::new(),
@@ -222,10 +200,13 @@ impl Composer {
             pu: Vec::new(),
             ps: Vec::new(),
             offs: Vec::new(),
+            su: Vec::new(),
             cur: Vec::new(),
             next: Vec::new(),
             ca: Vec::new(),
             cb: Vec::new(),
+            pad: Scratch::default(),
+            xs: Vec::new(),
         }
     }
 
@@ -435,38 +416,64 @@ impl Composer {
         zeroed(&mut self.basis, self.basis_off[k]);
         zeroed(&mut self.pu, self.offs[lmax + 1]);
         zeroed(&mut self.ps, self.offs[lmax + 1]);
+        self.su.clear();
+        for d in 0..k {
+            self.su.extend_from_slice(&self.s[d * nl..(d + 1) * nl]);
+            self.su.extend_from_slice(&self.u[d * nl..(d + 1) * nl]);
+        }
         let offs = &self.offs;
-        let fill = |p: &[f64], buf: &mut [f64], upto: usize| {
+        let fill = |p: &[f64], buf: &mut [f64], upto: usize, pad: &mut Scratch| {
             buf[..offs[upto + 1]].iter_mut().for_each(|x| *x = 0.0);
             buf[0] = 1.0;
             for i in 1..=upto {
                 let (prev, next) = buf.split_at_mut(offs[i]);
-                let li = len(times(n, i));
-                conv(
+                let prev = &prev[offs[i - 1]..];
+                conv_sum(
+                    self.arch,
                     p,
-                    n,
-                    &prev[offs[i - 1]..],
-                    times(n, i - 1),
-                    &mut next[..li],
+                    0,
+                    prev,
+                    0,
                     1,
+                    n,
+                    times(n, i - 1),
+                    1,
+                    next,
+                    pad,
                 );
             }
         };
         for d in 0..k {
             let ld = l[d];
-            fill(&self.u[d * nl..(d + 1) * nl], &mut self.pu, ld);
-            fill(&self.s[d * nl..(d + 1) * nl], &mut self.ps, ld);
+            fill(
+                &self.u[d * nl..(d + 1) * nl],
+                &mut self.pu,
+                ld,
+                &mut self.pad,
+            );
+            fill(
+                &self.s[d * nl..(d + 1) * nl],
+                &mut self.ps,
+                ld,
+                &mut self.pad,
+            );
             let la = len(times(n, ld));
             let rl = row(&mut self.rows, ld);
             let a = &mut self.basis[self.basis_off[d]..self.basis_off[d + 1]];
             for (i, ai) in a.chunks_exact_mut(la).enumerate() {
-                conv(
-                    &self.pu[offs[i]..offs[i + 1]],
-                    times(n, i),
-                    &self.ps[offs[ld - i]..offs[ld - i + 1]],
-                    times(n, ld - i),
-                    ai,
+                let (pu, ps) = (&self.pu[offs[i]..], &self.ps[offs[ld - i]..]);
+                conv_sum(
+                    self.arch,
+                    pu,
+                    0,
+                    ps,
+                    0,
                     1,
+                    times(n, i),
+                    times(n, ld - i),
+                    1,
+                    ai,
+                    &mut self.pad,
                 );
                 let c = self.rows[rl].1[i];
                 ai.iter_mut().for_each(|x| *x *= c);
@@ -529,22 +536,18 @@ impl Composer {
         let mut cur_deg = times(n, l[last]);
         let mut sz = len(cur_deg);
         let mut prefix = npts / len_last;
-        zeroed(&mut self.cur, prefix * sz * dim);
+        // Written whole below: no zeroing.
+        self.cur.resize(prefix * sz * dim, 0.0);
         let basis_last = &self.basis[self.basis_off[last]..self.basis_off[last + 1]];
-        let mut x = [0.0; MAX_STACK_DIM];
+        zeroed(&mut self.xs, len_last * dim);
         for p in 0..prefix {
-            let dst = &mut self.cur[p * sz * dim..(p + 1) * sz * dim];
-            for i in 0..len_last {
-                let a = &basis_last[i * sz..(i + 1) * sz];
-                for (c, xc) in x[..dim].iter_mut().enumerate() {
-                    *xc = coord(p * len_last + i, c);
-                }
-                for (o, &ai) in dst.chunks_exact_mut(dim).zip(a) {
-                    for (oc, &xc) in o.iter_mut().zip(&x[..dim]) {
-                        *oc += xc * ai;
-                    }
+            for (f, x) in self.xs.chunks_exact_mut(dim).enumerate() {
+                for (c, xc) in x.iter_mut().enumerate() {
+                    *xc = coord(p * len_last + f, c);
                 }
             }
+            let dst = &mut self.cur[p * sz * dim..(p + 1) * sz * dim];
+            scale_sum(self.arch, basis_last, &self.xs, len_last, sz, dim, dst);
         }
         // Step 3: the remaining directions (the same choice of method as the general path).
         let nlen = len(n);
@@ -555,53 +558,77 @@ impl Composer {
             let new_deg = add(cur_deg, deg_a);
             let new_sz = len(new_deg);
             let new_prefix = prefix / len_d;
-            zeroed(&mut self.next, new_prefix * new_sz * dim);
+            // Written whole below: no zeroing.
+            self.next.resize(new_prefix * new_sz * dim, 0.0);
             let cost_basis = len_d * sz * la;
             let cost_casteljau: usize = (1..len_d)
                 .map(|r| (len_d - r) * 2 * len(add(cur_deg, times(n, r - 1))) * nlen)
                 .sum();
-            let (ud, sd) = (
-                &self.u[d * nlen..(d + 1) * nlen],
-                &self.s[d * nlen..(d + 1) * nlen],
-            );
+            let su = &self.su[2 * d * nlen..2 * (d + 1) * nlen];
             let (psz, nsz) = (sz * dim, new_sz * dim);
             if cost_casteljau < cost_basis {
-                zeroed(&mut self.ca, len_d * nsz);
-                zeroed(&mut self.cb, len_d * nsz);
+                // Every level is written before it is read: no zeroing.
+                self.ca.resize(len_d * nsz, 0.0);
+                self.cb.resize(len_d * nsz, 0.0);
                 let (mut a, mut b) = (&mut self.ca, &mut self.cb);
                 for q in 0..new_prefix {
-                    for i in 0..len_d {
-                        let s0 = (q * len_d + i) * psz;
-                        a[i * nsz..i * nsz + psz].copy_from_slice(&self.cur[s0..s0 + psz]);
+                    let p0 = &self.cur[q * len_d * psz..(q + 1) * len_d * psz];
+                    let next = &mut self.next[q * nsz..(q + 1) * nsz];
+                    if len_d == 1 {
+                        next.copy_from_slice(p0);
+                        continue;
                     }
                     for r in 1..len_d {
                         let dp = add(cur_deg, times(n, r - 1));
-                        let (lp, ln) = (len(dp) * dim, len(add(dp, n)) * dim);
                         for i in 0..len_d - r {
-                            let dst = &mut b[i * nsz..i * nsz + ln];
-                            dst.iter_mut().for_each(|x| *x = 0.0);
-                            conv(sd, n, &a[i * nsz..i * nsz + lp], dp, dst, dim);
-                            conv(ud, n, &a[(i + 1) * nsz..(i + 1) * nsz + lp], dp, dst, dim);
+                            // (W − U_d)·P_i + U_d·P_{i+1}: the first level reads the
+                            // polynomials in place, the last writes the result in place.
+                            let (src, stride) = if r == 1 {
+                                (&p0[i * psz..], psz)
+                            } else {
+                                (&a[i * nsz..], nsz)
+                            };
+                            let dst = if r == len_d - 1 {
+                                &mut *next
+                            } else {
+                                &mut b[i * nsz..]
+                            };
+                            conv_sum(
+                                self.arch,
+                                su,
+                                nlen,
+                                src,
+                                stride,
+                                2,
+                                n,
+                                dp,
+                                dim,
+                                dst,
+                                &mut self.pad,
+                            );
                         }
                         std::mem::swap(&mut a, &mut b);
                     }
-                    self.next[q * nsz..(q + 1) * nsz].copy_from_slice(&a[..nsz]);
                 }
             } else {
                 let basis = &self.basis[self.basis_off[d]..self.basis_off[d + 1]];
                 for q in 0..new_prefix {
+                    // Σ_i A_{d,i}·P_i
                     let dst = &mut self.next[q * nsz..(q + 1) * nsz];
-                    for i in 0..len_d {
-                        let s0 = (q * len_d + i) * psz;
-                        conv(
-                            &basis[i * la..(i + 1) * la],
-                            deg_a,
-                            &self.cur[s0..s0 + psz],
-                            cur_deg,
-                            dst,
-                            dim,
-                        );
-                    }
+                    let src = &self.cur[q * len_d * psz..];
+                    conv_sum(
+                        self.arch,
+                        basis,
+                        la,
+                        src,
+                        psz,
+                        len_d,
+                        deg_a,
+                        cur_deg,
+                        dim,
+                        dst,
+                        &mut self.pad,
+                    );
                 }
             }
             std::mem::swap(&mut self.cur, &mut self.next);
@@ -664,13 +691,19 @@ impl Composer {
                 let src = &self.cur[q * lq..(q + 1) * lq];
                 for i in 0..=ld {
                     let o = (q * (ld + 1) + i) * nl;
-                    conv(
-                        &basis[i * la..(i + 1) * la],
-                        deg_a,
+                    let (a, out) = (&basis[i * la..], &mut self.next[o..o + nl]);
+                    conv_sum(
+                        self.arch,
+                        a,
+                        0,
                         src,
-                        deg,
-                        &mut self.next[o..o + nl],
+                        0,
                         1,
+                        deg_a,
+                        deg,
+                        1,
+                        out,
+                        &mut self.pad,
                     );
                 }
             }
