@@ -1,8 +1,9 @@
 //! The arithmetic of the composer: sums of products of two-parameter polynomials in the scaled
 //! Bernstein basis, where a product is a plain convolution of the coefficient arrays
-//! (docs/MATH.md §2: (Σ a_i C(m, i) t^i (1−t)^{m−i})·(Σ b_j C(n, j) …) has the coefficients
-//! Σ_{i+j=k} a_i b_j in the scaled basis), and the first step of the contraction, where each
-//! coefficient of a basis polynomial is multiplied by an outer control point.
+//! (docs/MATH.md §2.2: in the scaled basis p(t) = Σ a_i t^i (1−t)^{m−i}, the product with
+//! q(t) = Σ b_j t^j (1−t)^{n−j} has the coefficients Σ_{i+j=k} a_i b_j), and the first step
+//! of the contraction, where each coefficient of a basis polynomial is multiplied by an outer
+//! control point.
 //!
 //! Both run *register-blocked*: each output number is summed in a register over all its terms
 //! and stored once, instead of being read and written once per term. A convolution computes
