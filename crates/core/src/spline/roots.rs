@@ -10,7 +10,9 @@
 //! 1. an interval whose coefficients all exceed δ (or all lie below −δ) holds no root;
 //! 2. an interval with both end values beyond δ and exactly one sign change in its
 //!    coefficients holds exactly one simple root (Descartes' rule of signs for the Bernstein
-//!    basis); it is found by bisection of the *original* polynomial to full precision;
+//!    basis); it is refined on the *original* polynomial to full precision (regula falsi
+//!    with the Illinois modification and a bisection every third step, until the bracket's
+//!    ends are neighbouring floats);
 //! 3. otherwise the interval is clipped to the hull ∩ band; if that does not halve it, it is
 //!    split in two (Bézier clipping with a subdivision fallback);
 //! 4. an interval on which every coefficient lies in the band (f is numerically zero there),
@@ -234,22 +236,50 @@ fn sub_segment(c: &[f64], s0: f64, s1: f64) -> Vec<f64> {
     left.subdivide(s0 / s1).1.into_points()
 }
 
-/// Bisection of the polynomial `c` (on [0, 1]) in [lo, hi], where it is negative at lo iff
-/// `neg_at_lo`; runs until the interval cannot shrink.
+/// The sign change of the polynomial `c` (on [0, 1]) in [lo, hi], where it is negative at lo
+/// iff `neg_at_lo`, to full precision: the bracket shrinks until its ends are neighbouring
+/// floats. Steps are Illinois-modified regula falsi (superlinear on a simple root: a handful
+/// of evaluations instead of the ~52 of bisection), and every third step is a bisection, so
+/// the bracket at least halves every three steps whatever the values do.
 fn bisect(c: &[f64], mut lo: f64, mut hi: f64, neg_at_lo: bool) -> f64 {
-    for _ in 0..200 {
+    // g < 0 at lo and g > 0 at hi (when rounding agrees).
+    let g = |t: f64| {
+        let v = de_casteljau(c, t);
+        if neg_at_lo { v } else { -v }
+    };
+    let (mut glo, mut ghi) = (g(lo), g(hi));
+    let mut last_side = 0i8;
+    for step in 0..600 {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
             break;
         }
-        let v = de_casteljau(c, mid);
-        if v == 0.0 {
-            return mid;
+        let mut x = mid;
+        if step % 3 != 2 && glo < 0.0 && ghi > 0.0 {
+            let s = lo + (hi - lo) * (glo / (glo - ghi));
+            if s > lo && s < hi {
+                x = s;
+            }
         }
-        if (v < 0.0) == neg_at_lo {
-            lo = mid;
+        let v = g(x);
+        if v == 0.0 {
+            return x;
+        }
+        if v < 0.0 {
+            lo = x;
+            glo = v;
+            // Illinois: the end that stayed twice has its value halved.
+            if last_side == -1 {
+                ghi *= 0.5;
+            }
+            last_side = -1;
         } else {
-            hi = mid;
+            hi = x;
+            ghi = v;
+            if last_side == 1 {
+                glo *= 0.5;
+            }
+            last_side = 1;
         }
     }
     // The end with the smaller value.
@@ -405,6 +435,33 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        /// The regula-falsi steps end where plain bisection ends: at the sign change, to
+        /// the rounding of the polynomial's values.
+        fn refinement_agrees_with_plain_bisection(c in proptest::collection::vec(-2.0f64..2.0, 2..9)) {
+            let n = c.len() - 1;
+            // One sign change: exactly one root (Descartes), the case `bisect` is used for.
+            prop_assume!(c[0] < -0.1 && c[n] > 0.1 && sign_changes(&c) == 1);
+            fn plain(c: &[f64]) -> f64 {
+                let (mut lo, mut hi) = (0.0f64, 1.0f64);
+                loop {
+                    let mid = 0.5 * (lo + hi);
+                    if mid <= lo || mid >= hi {
+                        return lo;
+                    }
+                    if de_casteljau(c, mid) < 0.0 { lo = mid } else { hi = mid }
+                }
+            }
+            let t = bisect(&c, 0.0, 1.0, true);
+            let r = plain(&c);
+            // The polynomial's values are known to δ; |f'| bounds how far that moves a root.
+            let delta = 16.0 * (n + 1) as f64 * f64::EPSILON * 2.0;
+            prop_assert!(de_casteljau(&c, t).abs() <= delta, "f({t}) = {}", de_casteljau(&c, t));
+            let d: Vec<f64> = (1..=n).map(|i| n as f64 * (c[i] - c[i - 1])).collect();
+            let slope = de_casteljau(&d, r).abs();
+            prop_assert!((t - r).abs() <= 2.0 * delta / slope + 4.0 * f64::EPSILON, "{t} vs {r} (slope {slope})");
+        }
+
         #[test]
         fn separated_simple_roots_found(k in 1usize..7, seed in proptest::collection::vec(0.0f64..1.0, 7), extra in -1.0f64..1.0) {
             // k roots at least 0.05 apart inside (0, 1).
