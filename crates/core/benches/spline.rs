@@ -2,8 +2,11 @@
 //! B-spline surface with several knot lines crossed. Measured in the same run and printed as
 //! ratios:
 //!
-//! * `full`: [`compose_bspline_curve`] — root isolation at every knot line, per-piece product
-//!   composition, continuity bookkeeping, minimal reassembly;
+//! * `full`: [`compose_bspline_curve`] — Bézier extraction of the outer spline, root isolation
+//!   at every knot line, per-piece product composition, continuity bookkeeping, minimal
+//!   reassembly;
+//! * `cached`: the same with the outer spline's Bézier cells extracted once beforehand
+//!   ([`OuterSpline`]), what composing many curves on one surface pays per curve;
 //! * `pieces only`: the per-piece Bézier compositions alone, with the split points known in
 //!   advance (what a peer returning the redundant C⁰ form at least pays);
 //! * `extraction`: the Bézier extraction of the outer spline alone (part of `full`);
@@ -16,7 +19,7 @@
 use blossom::compose::{InnerMap, product_net};
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
-use blossom::spline::compose::{SplineComposeOptions, compose_bspline_curve};
+use blossom::spline::compose::{OuterSpline, SplineComposeOptions, compose_bspline_curve};
 use blossom::spline::{BSplineCurve, BSplineTensor};
 use blossom::tensor::TensorNet;
 use std::hint::black_box;
@@ -66,15 +69,17 @@ fn inner(pieces: usize) -> BSplineCurve<DVec2> {
 fn main() {
     println!("spline composition (cubic curve on a bicubic B-spline surface, degree 18)");
     println!(
-        "{:>6} {:>7} {:>6} {:>12} {:>14} {:>12} {:>12} {:>10} {:>10}",
+        "{:>6} {:>7} {:>6} {:>12} {:>12} {:>14} {:>12} {:>12} {:>10} {:>10} {:>10}",
         "cells",
         "pieces",
         "bps",
         "full",
+        "cached",
         "pieces only",
         "extraction",
         "sampling",
         "full/pcs",
+        "cach/pcs",
         "full/smp"
     );
     for (cells, pieces) in [(2, 2), (4, 4), (8, 8)] {
@@ -104,6 +109,11 @@ fn main() {
             .collect();
         let full = time_ns(|| {
             black_box(compose_bspline_curve(&o, &c, &opts).unwrap());
+        });
+        let prepared = OuterSpline::new(&o).unwrap();
+        let bzc = c.to_bezier();
+        let cached = time_ns(|| {
+            black_box(prepared.compose_curve(&bzc, &opts).unwrap());
         });
         let pieces_only = time_ns(|| {
             for (j, s0, s1, cell) in &subs {
@@ -136,15 +146,17 @@ fn main() {
             }
         });
         println!(
-            "{:>6} {:>7} {:>6} {:>12} {:>14} {:>12} {:>12} {:>10.2} {:>10.2}",
+            "{:>6} {:>7} {:>6} {:>12} {:>12} {:>14} {:>12} {:>12} {:>10.2} {:>10.2} {:>10.2}",
             format!("{cells}x{cells}"),
             subs.len(),
             part.breakpoints.len(),
             fmt_ns(full),
+            fmt_ns(cached),
             fmt_ns(pieces_only),
             fmt_ns(extract),
             fmt_ns(sampling),
             full / pieces_only,
+            cached / pieces_only,
             full / sampling
         );
     }

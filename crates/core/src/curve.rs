@@ -209,16 +209,26 @@ pub fn de_casteljau<P: Point>(points: &[P], t: f64) -> P {
         0 => P::zero(),
         1 => points[0],
         2 => P::lerp(points[0], points[1], t),
-        _ => {
-            let mut b = points.to_vec();
-            for len in (1..b.len()).rev() {
-                for i in 0..len {
-                    b[i] = P::lerp(b[i], b[i + 1], t);
-                }
-            }
-            b[0]
+        n if n <= STACK_POINTS => {
+            let mut buf = [P::zero(); STACK_POINTS];
+            buf[..n].copy_from_slice(points);
+            de_casteljau_in_place(&mut buf[..n], t)
+        }
+        _ => de_casteljau_in_place(&mut points.to_vec(), t),
+    }
+}
+
+/// Point lists up to this length are evaluated in a stack buffer (no allocation: root
+/// finding and blossoms call these routines many times on short lists).
+const STACK_POINTS: usize = 24;
+
+fn de_casteljau_in_place<P: Point>(b: &mut [P], t: f64) -> P {
+    for len in (1..b.len()).rev() {
+        for i in 0..len {
+            b[i] = P::lerp(b[i], b[i + 1], t);
         }
     }
+    b[0]
 }
 
 /// The blossom of a Bézier point list: level r of de Casteljau uses `args[r]`.
@@ -227,14 +237,23 @@ pub fn blossom_slice<P: Point>(points: &[P], args: &[f64]) -> P {
     if points.is_empty() {
         return P::zero();
     }
-    let mut b = points.to_vec();
-    for (level, len) in (1..b.len()).rev().enumerate() {
-        let t = args.get(level).copied().unwrap_or(0.0);
-        for i in 0..len {
-            b[i] = P::lerp(b[i], b[i + 1], t);
+    let blossom = |b: &mut [P]| {
+        for (level, len) in (1..b.len()).rev().enumerate() {
+            let t = args.get(level).copied().unwrap_or(0.0);
+            for i in 0..len {
+                b[i] = P::lerp(b[i], b[i + 1], t);
+            }
         }
+        b[0]
+    };
+    let n = points.len();
+    if n <= STACK_POINTS {
+        let mut buf = [P::zero(); STACK_POINTS];
+        buf[..n].copy_from_slice(points);
+        blossom(&mut buf[..n])
+    } else {
+        blossom(&mut points.to_vec())
     }
-    b[0]
 }
 
 /// Forward differences Δ^r b_i, i = 0, …, n − r.

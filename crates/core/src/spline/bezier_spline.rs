@@ -226,20 +226,86 @@ impl<P: Point> BezierSpline<P> {
         self.defects_in_units(k, hl.min(hr))
     }
 
-    fn defects_in_units(&self, k: usize, h: f64) -> Vec<f64> {
+    /// What reassembly needs at x_k, computed only as far as it is needed: the continuity
+    /// attained, max(`guaranteed`, [`continuity_within`]`(`[`Self::join_defects`]`(k), eps)`),
+    /// and the self-check [`Self::join_defects_local`]`(k)[guaranteed]`. The end differences
+    /// Δ^q are built one order at a time (the same subtractions in the same order as the full
+    /// table, so the same bits) and stop at the first order past `guaranteed` whose defect
+    /// exceeds `eps`: O(n·r) work for a C^r join of degree n instead of O(n²).
+    pub fn joint_check(&self, k: usize, guaranteed: usize, eps: f64) -> (usize, f64) {
         let n = self.degree;
         let hl = self.breaks[k] - self.breaks[k - 1];
         let hr = self.breaks[k + 1] - self.breaks[k];
+        let (long, short) = (hl.max(hr), hl.min(hr));
         let (left, right) = (&self.pieces[k - 1], &self.pieces[k]);
-        let mut defects = Vec::with_capacity(n + 1);
-        let mut worst: f64 = 0.0;
+        // dl[j] = Δ^j b^L_{n−q} and dr[j] = Δ^j b^R_{q−j} after order q has been added.
+        let mut dl: Vec<P> = Vec::with_capacity(n + 1);
+        let mut dr: Vec<P> = Vec::with_capacity(n + 1);
+        let (mut worst_long, mut worst_short): (f64, f64) = (0.0, 0.0);
+        let mut measured = None;
+        let mut check = 0.0;
         for q in 0..=n {
-            let dl = forward_differences(&left[n - q..], q)[0] * (h / hl).powi(q as i32);
-            let dr = forward_differences(&right[..=q], q)[0] * (h / hr).powi(q as i32);
-            worst = worst.max((dl - dr).norm() / 2f64.powi(q as i32));
-            defects.push(worst);
+            let mut l = left[n - q];
+            for j in 0..q {
+                let next = dl[j] - l;
+                dl[j] = l;
+                l = next;
+            }
+            dl.push(l);
+            let mut r = right[q];
+            for j in 0..q {
+                let next = r - dr[j];
+                dr[j] = r;
+                r = next;
+            }
+            dr.push(r);
+            let norm = 2f64.powi(q as i32);
+            let gap =
+                |h: f64| (l * (h / hl).powi(q as i32) - r * (h / hr).powi(q as i32)).norm() / norm;
+            worst_long = worst_long.max(gap(long));
+            worst_short = worst_short.max(gap(short));
+            if q == guaranteed {
+                check = worst_short;
+            }
+            if measured.is_none() && worst_long > eps {
+                measured = Some(q.saturating_sub(1));
+            }
+            if q >= guaranteed && measured.is_some() {
+                break;
+            }
         }
-        defects
+        (guaranteed.max(measured.unwrap_or(n)), check)
+    }
+
+    fn defects_in_units(&self, k: usize, h: f64) -> Vec<f64> {
+        let hl = self.breaks[k] - self.breaks[k - 1];
+        let hr = self.breaks[k + 1] - self.breaks[k];
+        let (dl, dr) = self.end_differences(k);
+        defects_from(&dl, &dr, h, hl, hr)
+    }
+
+    /// The end differences at x_k, q = 0..=n: Δ^q b^L_{n−q} of the left piece and Δ^q b^R_0
+    /// of the right one. One in-place difference table per piece (O(n²) subtractions, the
+    /// same ones in the same order as [`forward_differences`] of the end points, so the same
+    /// bits).
+    fn end_differences(&self, k: usize) -> (Vec<P>, Vec<P>) {
+        let n = self.degree;
+        let mut left = self.pieces[k - 1].clone();
+        let mut right = self.pieces[k].clone();
+        let mut dl = Vec::with_capacity(n + 1);
+        let mut dr = Vec::with_capacity(n + 1);
+        dl.push(left[n]);
+        dr.push(right[0]);
+        for q in 1..=n {
+            // Level q of the table: entries 0..=n−q.
+            for i in 0..=n - q {
+                left[i] = left[i + 1] - left[i];
+                right[i] = right[i + 1] - right[i];
+            }
+            dl.push(left[n - q]);
+            dr.push(right[0]);
+        }
+        (dl, dr)
     }
 
     /// The size of the control points, max |b| (at least 1), used to make tolerances relative.
@@ -258,13 +324,7 @@ impl<P: Point> BezierSpline<P> {
     pub fn measured_continuity(&self, tol: f64) -> Vec<usize> {
         let eps = tol * self.scale();
         (1..self.pieces.len())
-            .map(|k| {
-                let d = self.join_defects(k);
-                d.iter()
-                    .take_while(|&&x| x <= eps)
-                    .count()
-                    .saturating_sub(1)
-            })
+            .map(|k| continuity_within(&self.join_defects(k), eps))
             .collect()
     }
 
@@ -280,6 +340,33 @@ impl<P: Point> BezierSpline<P> {
         let local: Vec<f64> = args.iter().map(|&x| (x - a) / (b - a)).collect();
         blossom_slice(&self.pieces[k], &local)
     }
+}
+
+/// The largest r whose join defects up to order r are all at most `eps` (0 if none is):
+/// the continuity a row of [`BezierSpline::join_defects`] shows.
+pub fn continuity_within(defects: &[f64], eps: f64) -> usize {
+    defects
+        .iter()
+        .take_while(|&&x| x <= eps)
+        .count()
+        .saturating_sub(1)
+}
+
+/// The join defects (module doc, [`BezierSpline::join_defects`]) from the end differences of
+/// the two pieces, in the units of a piece of length `h`: entry q is
+/// max_{j ≤ q} |(h/h_L)^j Δ^j b^L_{n−j} − (h/h_R)^j Δ^j b^R_0| / 2^j.
+fn defects_from<P: Point>(dl: &[P], dr: &[P], h: f64, hl: f64, hr: f64) -> Vec<f64> {
+    let mut worst: f64 = 0.0;
+    dl.iter()
+        .zip(dr)
+        .enumerate()
+        .map(|(q, (&l, &r))| {
+            let l = l * (h / hl).powi(q as i32);
+            let r = r * (h / hr).powi(q as i32);
+            worst = worst.max((l - r).norm() / 2f64.powi(q as i32));
+            worst
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -327,6 +414,36 @@ mod tests {
                 }
                 let (a, b) = s.one_sided_derivatives(k, c[k - 1] + 1);
                 prop_assert!((a - b).length() > 1e-6, "generic data should break C^{}", c[k-1]+1);
+            }
+        }
+
+        /// The join defects from the difference tables equal, bit for bit, the definition
+        /// evaluated order by order with [`forward_differences`] of the end points.
+        #[test]
+        fn join_defects_equal_their_definition(n in 1usize..12, free in pts(), h in 0.05f64..4.0) {
+            let breaks = [0.0, 1.0, 1.0 + h];
+            let s = build(n, &breaks, &[0], &free);
+            let (left, right) = (&s.pieces()[0], &s.pieces()[1]);
+            let h = breaks[2] - breaks[1];
+            for units in [h.max(1.0), h.min(1.0)] {
+                let mut worst: f64 = 0.0;
+                let reference: Vec<f64> = (0..=n)
+                    .map(|q| {
+                        let dl = forward_differences(&left[n - q..], q)[0] * units.powi(q as i32);
+                        let dr = forward_differences(&right[..=q], q)[0] * (units / h).powi(q as i32);
+                        worst = worst.max((dl - dr).norm() / 2f64.powi(q as i32));
+                        worst
+                    })
+                    .collect();
+                let got = if units == h.max(1.0) { s.join_defects(1) } else { s.join_defects_local(1) };
+                prop_assert_eq!(&got, &reference);
+            }
+            for g in 0..=n {
+                for eps in [0.0, 1e-9, 1e-3, 10.0] {
+                    let (attained, check) = s.joint_check(1, g, eps);
+                    prop_assert_eq!(attained, g.max(continuity_within(&s.join_defects(1), eps)));
+                    prop_assert_eq!(check, s.join_defects_local(1)[g]);
+                }
             }
         }
 

@@ -89,20 +89,96 @@ pub fn derivative_points<P: Point>(p: usize, knots: &[f64], pts: &[P]) -> Vec<P>
         .collect()
 }
 
-/// One knot insertion of u (Boehm); `u` must satisfy t_p ≤ u ≤ t_n.
-fn insert_once<P: Point>(p: usize, knots: &[f64], pts: &[P], u: f64) -> (Vec<f64>, Vec<P>) {
+/// One knot insertion of u (Boehm), in place; `u` must satisfy t_p ≤ u ≤ t_n. With k the
+/// span, the new points are P_0 … P_{k−p}, then α_i P_i + (1 − α_i) P_{i−1} for
+/// i = k − p + 1 … k with α_i = (u − t_i)/(t_{i+p} − t_i), then P_k … P_n: they are written
+/// from the top down, so every P_{i−1} is still the old one when it is read.
+fn insert_once<P: Point>(p: usize, knots: &mut Vec<f64>, pts: &mut Vec<P>, u: f64) {
     // Any nonempty span with t_k ≤ u ≤ t_{k+1} works (at t_{k+1} the α's reach 1).
     let k = find_span(p, knots, pts.len(), u);
-    let mut q = Vec::with_capacity(pts.len() + 1);
-    q.extend_from_slice(&pts[..=k - p]);
-    for i in k - p + 1..=k {
+    pts.insert(k, pts[k]);
+    for i in (k - p + 1..=k).rev() {
         let a = (u - knots[i]) / (knots[i + p] - knots[i]);
-        q.push(pts[i] * a + pts[i - 1] * (1.0 - a));
+        pts[i] = pts[i] * a + pts[i - 1] * (1.0 - a);
     }
-    q.extend_from_slice(&pts[k..]);
-    let mut kn = knots.to_vec();
-    kn.insert(k + 1, u);
-    (kn, q)
+    knots.insert(k + 1, u);
+}
+
+/// Bézier extraction of a B-spline of degree p over one knot vector, planned once and
+/// applied to any number of point columns (every column of a tensor-product net shares the
+/// knots, hence the spans and the α's): each interior knot u of multiplicity m is inserted
+/// p − m times ([`insert_once`]'s formulas, in the same order), after which every nonempty
+/// span [t_k, t_{k+1}] carries the Bézier points P_{k−p} … P_k of its piece.
+struct Extraction {
+    p: usize,
+    /// Per insertion: the span k and α_{k−p+1} … α_k.
+    steps: Vec<(usize, Vec<f64>)>,
+    /// The span index k of each piece after the insertions.
+    spans: Vec<usize>,
+    breaks: Vec<f64>,
+    continuity: Vec<usize>,
+}
+
+impl Extraction {
+    fn new(p: usize, knots: &[f64], npts: usize) -> Self {
+        let (a, b) = (knots[p], knots[npts]);
+        let distinct: Vec<(f64, usize)> = multiplicities(knots)
+            .into_iter()
+            .filter(|&(u, _)| u >= a && u <= b)
+            .collect();
+        let mut kn = knots.to_vec();
+        let mut n = npts;
+        let mut steps = Vec::new();
+        for &(u, m) in &distinct {
+            for _ in m..p {
+                let k = find_span(p, &kn, n, u);
+                let alphas = (k - p + 1..=k)
+                    .map(|i| (u - kn[i]) / (kn[i + p] - kn[i]))
+                    .collect();
+                steps.push((k, alphas));
+                kn.insert(k + 1, u);
+                n += 1;
+            }
+        }
+        let mut breaks = Vec::new();
+        let mut spans = Vec::new();
+        for k in p..n {
+            if kn[k + 1] > kn[k] {
+                if breaks.is_empty() {
+                    breaks.push(kn[k]);
+                }
+                breaks.push(kn[k + 1]);
+                spans.push(k);
+            }
+        }
+        let continuity = distinct[1..distinct.len() - 1]
+            .iter()
+            .map(|&(_, m)| p - m)
+            .collect();
+        Extraction {
+            p,
+            steps,
+            spans,
+            breaks,
+            continuity,
+        }
+    }
+
+    /// The Bézier points of one column, piece after piece ((p + 1) per piece); `pts` is
+    /// used as the work space.
+    fn apply<P: Point>(&self, pts: &mut Vec<P>, out: &mut Vec<P>) {
+        let p = self.p;
+        for (k, alphas) in &self.steps {
+            let k = *k;
+            pts.insert(k, pts[k]);
+            for (i, &a) in (k - p + 1..k + 1).zip(alphas).rev() {
+                pts[i] = pts[i] * a + pts[i - 1] * (1.0 - a);
+            }
+        }
+        for &k in &self.spans {
+            out.extend_from_slice(&pts[k - p..=k]);
+        }
+    }
 }
 
 /// The alphas of one removal: for i ∈ [r−p, r−s], α_i = (u − t'_i)/(t'_{i+p} − t'_i) with t'
@@ -388,36 +464,12 @@ impl<P: Point> BSplineCurve<P> {
     /// with stated continuity p − μ at each interior knot.
     pub fn to_bezier(&self) -> BezierSpline<P> {
         let p = self.degree;
-        let (a, b) = self.domain();
-        let distinct: Vec<(f64, usize)> = multiplicities(&self.knots)
-            .into_iter()
-            .filter(|&(u, _)| u >= a && u <= b)
-            .collect();
-        let (mut kn, mut pts) = (self.knots.clone(), self.points.clone());
-        for &(u, m) in &distinct {
-            for _ in m..p {
-                let (k2, p2) = insert_once(p, &kn, &pts, u);
-                kn = k2;
-                pts = p2;
-            }
-        }
-        let mut breaks = Vec::new();
-        let mut pieces = Vec::new();
-        for k in p..pts.len() {
-            if kn[k + 1] > kn[k] {
-                if breaks.is_empty() {
-                    breaks.push(kn[k]);
-                }
-                breaks.push(kn[k + 1]);
-                pieces.push(pts[k - p..=k].to_vec());
-            }
-        }
-        let continuity = distinct[1..distinct.len() - 1]
-            .iter()
-            .map(|&(_, m)| p - m)
-            .collect();
+        let plan = Extraction::new(p, &self.knots, self.points.len());
+        let mut flat = Vec::with_capacity(plan.spans.len() * (p + 1));
+        plan.apply(&mut self.points.clone(), &mut flat);
+        let pieces = flat.chunks(p + 1).map(<[P]>::to_vec).collect();
         // Every invariant of `BezierSpline::new` holds by construction.
-        BezierSpline::new(p, breaks, pieces, continuity).expect("Bézier extraction")
+        BezierSpline::new(p, plan.breaks, pieces, plan.continuity).expect("Bézier extraction")
     }
 
     /// Nominal and measured continuity at each distinct interior knot (`tol` relative to the
@@ -475,9 +527,7 @@ fn insert_checked<P: Point>(
     }
     let (mut kn, mut q) = (knots.to_vec(), pts.to_vec());
     for _ in 0..times {
-        let (k2, q2) = insert_once(p, &kn, &q, u);
-        kn = k2;
-        q = q2;
+        insert_once(p, &mut kn, &mut q, u);
     }
     Ok((kn, q))
 }
@@ -839,56 +889,45 @@ impl<P: Point> BSplineTensor<P> {
         let mut continuity = Vec::with_capacity(k);
         // After extraction along d, direction d holds L_d·(p_d+1) points, piece-major.
         for d in 0..k {
-            let p = self.degrees[d];
-            let kn = self.knots[d].clone();
-            let mut bk = Vec::new();
-            let mut ct = Vec::new();
+            let plan = Extraction::new(self.degrees[d], &self.knots[d], dims[d]);
             let (next, m) = map_columns(&pts, &dims, d, |c| {
-                let curve = BSplineCurve {
-                    degree: p,
-                    knots: kn.clone(),
-                    points: c.to_vec(),
-                };
-                let bz = curve.to_bezier();
-                if bk.is_empty() {
-                    bk = bz.breaks().to_vec();
-                    ct = bz.continuity().to_vec();
-                }
-                bz.pieces().iter().flatten().copied().collect()
+                let mut out = Vec::with_capacity(plan.spans.len() * (plan.p + 1));
+                plan.apply(&mut c.to_vec(), &mut out);
+                out
             });
             pts = next;
             dims[d] = m;
-            breaks.push(bk);
-            continuity.push(ct);
+            breaks.push(plan.breaks);
+            continuity.push(plan.continuity);
         }
         // Regroup: index along d is (cell_d, local_d).
         let shape: Vec<usize> = breaks.iter().map(|b| b.len() - 1).collect();
         let local: Vec<usize> = self.degrees.iter().map(|p| p + 1).collect();
         let ncells: usize = shape.iter().product();
         let nloc: usize = local.iter().product();
-        let mut cells = vec![Vec::with_capacity(nloc); ncells];
-        let mut cell_idx = vec![0usize; k];
-        for c in 0..ncells {
-            // Decompose c (row-major).
-            let mut rem = c;
-            for d in (0..k).rev() {
-                cell_idx[d] = rem % shape[d];
-                rem /= shape[d];
-            }
-            for l in 0..nloc {
-                let mut rem = l;
-                let mut flat = 0usize;
-                let mut li = vec![0usize; k];
-                for d in (0..k).rev() {
-                    li[d] = rem % local[d];
-                    rem /= local[d];
-                }
-                for d in 0..k {
-                    flat = flat * dims[d] + cell_idx[d] * local[d] + li[d];
-                }
-                cells[c].push(pts[flat]);
-            }
+        // Flat index in `pts` of (cell c, local l): Σ_d (c_d·(p_d+1) + l_d)·stride_d, split
+        // into a per-cell base and a per-local offset.
+        let mut stride = vec![1usize; k];
+        for d in (0..k.saturating_sub(1)).rev() {
+            stride[d] = stride[d + 1] * dims[d + 1];
         }
+        let offsets = |sizes: &[usize], scale: &[usize], count: usize| -> Vec<usize> {
+            (0..count)
+                .map(|mut rem| {
+                    let mut flat = 0;
+                    for d in (0..k).rev() {
+                        flat += (rem % sizes[d]) * scale[d] * stride[d];
+                        rem /= sizes[d];
+                    }
+                    flat
+                })
+                .collect()
+        };
+        let local_off = offsets(&local, &vec![1; k], nloc);
+        let cells: Vec<Vec<P>> = offsets(&shape, &local, ncells)
+            .into_iter()
+            .map(|base| local_off.iter().map(|&o| pts[base + o]).collect())
+            .collect();
         BezierCells {
             degrees: self.degrees.clone(),
             breaks,
@@ -1047,17 +1086,16 @@ impl<P: Point> BezierSpline<P> {
                 if b > sb {
                     break;
                 }
-                let reach = args
-                    .iter()
-                    .map(|&x| (a - x).max(x - b).max(0.0))
-                    .fold(0.0, f64::max)
-                    / (b - a);
+                // max_x max(a − x, x − b, 0) over the sorted arguments: their ends decide.
+                let reach = (a - args[0]).max(args[n - 1] - b).max(0.0) / (b - a);
                 if best.is_none_or(|(d, _)| reach < d) {
                     best = Some((reach, piece));
                 }
-                cands.push(piece);
+                if eps.is_finite() {
+                    cands.push(piece);
+                }
             }
-            let best = best.map(|(d, piece)| (d, self.piece_blossom(piece, args)));
+            let best = best.map(|(d, piece)| (d, self.blossom_at_knots(piece, args)));
             let vals: Vec<P> = if eps.is_finite() {
                 cands.iter().map(|&c| self.piece_blossom(c, args)).collect()
             } else {
@@ -1085,6 +1123,18 @@ impl<P: Point> BezierSpline<P> {
             points.push(v);
         }
         BSplineCurve::new(n, knots, points)
+    }
+
+    /// The blossom of piece k at the knots `args` (sorted). When every argument is an end of
+    /// the piece, a^{n−j} b^j, that is the Bézier point b_j itself (the de Casteljau steps
+    /// at local parameters 0 and 1 only select), which is taken directly: most B-spline
+    /// points of a spline with high knot multiplicities are such points.
+    fn blossom_at_knots(&self, k: usize, args: &[f64]) -> P {
+        let (a, b) = (self.breaks()[k], self.breaks()[k + 1]);
+        if args.iter().all(|&x| x == a || x == b) {
+            return self.pieces()[k][args.iter().filter(|&&x| x == b).count()];
+        }
+        self.piece_blossom(k, args)
     }
 }
 
@@ -1168,6 +1218,26 @@ mod tests {
     fn sample(c: &BSplineCurve<DVec2>, k: usize) -> Vec<f64> {
         let (a, b) = c.domain();
         (0..=k).map(|j| a + (b - a) * j as f64 / k as f64).collect()
+    }
+
+    /// At the ends of a piece the blossom is the Bézier point: b(a^{n−j}, b^j) = b_j, and the
+    /// shortcut gives exactly the bits of the de Casteljau blossom.
+    #[test]
+    fn blossom_at_piece_ends_is_the_bezier_point() {
+        let n = 7;
+        let pts: Vec<DVec2> = (0..=n)
+            .map(|i| DVec2::new((i as f64 * 1.3).sin() * 3.0, (i as f64 * 0.7).cos() - 0.5))
+            .collect();
+        let s = BezierSpline::new(n, vec![0.3, 1.1], vec![pts.clone()], vec![]).unwrap();
+        for j in 0..=n {
+            let mut args = vec![0.3; n - j];
+            args.extend(vec![1.1; j]);
+            assert_eq!(s.blossom_at_knots(0, &args), pts[j]);
+            assert_eq!(s.piece_blossom(0, &args), pts[j]);
+        }
+        // An interior argument takes the general blossom.
+        let args = [0.3, 0.3, 0.5, 1.1, 1.1, 1.1, 1.1];
+        assert_eq!(s.blossom_at_knots(0, &args), s.piece_blossom(0, &args));
     }
 
     proptest! {

@@ -256,7 +256,75 @@ pub fn compose_spline_curve<T: MaybeHom, Q: MaybeHom>(
     inner: &BezierSpline<Q>,
     opts: &SplineComposeOptions,
 ) -> Result<Vec<ComposedSpline<T>>> {
-    let k = outer.params();
+    OuterSpline::new(outer)?.compose_curve(inner, opts)
+}
+
+/// The outer spline of a composition with its Bézier cells extracted once (Theorem 6
+/// composes cell by cell). Extraction costs about as much as composing a few pieces, so a
+/// caller composing many inner curves or surfaces with one outer spline (a drag in an
+/// editor, a family of curves) builds this once; [`compose_spline_curve`] and
+/// [`compose_tensor_spline`] build it on every call.
+#[derive(Debug, Clone)]
+pub struct OuterSpline<T> {
+    degrees: Vec<usize>,
+    domain: Vec<(f64, f64)>,
+    /// The cell grid (breaks, continuity); its point lists moved into `nets`.
+    cells: BezierCells<T>,
+    nets: Vec<TensorNet<T>>,
+}
+
+impl<T: MaybeHom> OuterSpline<T> {
+    /// Extracts the Bézier cells of `outer` ([`BSplineTensor::to_bezier_cells`]).
+    pub fn new(outer: &BSplineTensor<T>) -> Result<Self> {
+        let mut cells = outer.to_bezier_cells();
+        let nets = std::mem::take(&mut cells.cells)
+            .into_iter()
+            .map(|c| TensorNet::new(cells.degrees.clone(), c))
+            .collect::<Result<_>>()?;
+        Ok(OuterSpline {
+            degrees: outer.degrees().to_vec(),
+            domain: outer.domain(),
+            cells,
+            nets,
+        })
+    }
+
+    /// The distinct knots per direction (the cell boundaries).
+    pub fn breaks(&self) -> &[Vec<f64>] {
+        &self.cells.breaks
+    }
+
+    /// The Bézier patch of each cell, row-major over the cell index (last direction fastest),
+    /// as in [`BezierCells::cells`].
+    pub fn nets(&self) -> &[TensorNet<T>] {
+        &self.nets
+    }
+
+    /// [`compose_spline_curve`] with this outer spline.
+    pub fn compose_curve<Q: MaybeHom>(
+        &self,
+        inner: &BezierSpline<Q>,
+        opts: &SplineComposeOptions,
+    ) -> Result<Vec<ComposedSpline<T>>> {
+        compose_curve_cells(self, inner, opts)
+    }
+
+    /// [`compose_tensor_spline`] with this outer spline.
+    pub fn compose_tensor<Q: MaybeHom>(
+        &self,
+        inner: &BSplineTensor<Q>,
+        opts: &SplineComposeOptions,
+    ) -> Result<ComposedTensor<T>> {
+        compose_tensor_cells(self, inner, opts)
+    }
+}
+
+fn compose_curve_cells<T: MaybeHom, Q: MaybeHom>(
+    outer: &OuterSpline<T>,
+    inner: &BezierSpline<Q>,
+    opts: &SplineComposeOptions,
+) -> Result<Vec<ComposedSpline<T>>> {
+    let k = outer.degrees.len();
     if Q::euclid_dim() < k {
         return Err(Error::Shape(format!(
             "the inner curve's points have {} coordinates, the outer spline has {k} parameters",
@@ -269,7 +337,7 @@ pub fn compose_spline_curve<T: MaybeHom, Q: MaybeHom>(
         ));
     }
     let n = inner.degree();
-    let dsum: usize = outer.degrees().iter().sum();
+    let dsum: usize = outer.degrees.iter().sum();
     let deg = n * dsum;
     check_degree("composed degree", deg)?;
     if deg == 0 {
@@ -277,13 +345,7 @@ pub fn compose_spline_curve<T: MaybeHom, Q: MaybeHom>(
             "the composed curve would have degree 0 (constant inner curve)".into(),
         ));
     }
-    let cells = outer.to_bezier_cells();
-    let dom = outer.domain();
-    let nets: Vec<TensorNet<T>> = cells
-        .cells
-        .iter()
-        .map(|c| TensorNet::new(cells.degrees.clone(), c.clone()))
-        .collect::<Result<_>>()?;
+    let (cells, dom, nets) = (&outer.cells, &outer.domain, &outer.nets);
 
     // 1. Events (knot-line and boundary crossings) per inner piece.
     const MERGE: f64 = 1e-12;
@@ -431,7 +493,7 @@ pub fn compose_spline_curve<T: MaybeHom, Q: MaybeHom>(
         let mut joints = Vec::new();
         for q in start..=end {
             breaks.push(subs[q].t1);
-            pieces.push(composed[q].clone().unwrap_or_default());
+            pieces.push(composed[q].take().unwrap_or_default());
             if q < end {
                 let (a, b) = (&subs[q], &subs[q + 1]);
                 let (inner_c, evs): (Option<usize>, Vec<Event>) = if a.piece != b.piece {
@@ -530,24 +592,22 @@ fn assemble<T: Point>(
     cells: Vec<Vec<usize>>,
     tol: f64,
 ) -> Result<ComposedSpline<T>> {
-    let bz = BezierSpline::new(deg, breaks, pieces, guaranteed.clone())?;
+    let mut bz = BezierSpline::new(deg, breaks, pieces, guaranteed.clone())?;
     let scale = bz.scale();
+    // Per joint, from one difference table: the self-check of the guaranteed order (in the
+    // shorter piece's units) and the continuity the pieces actually have (blossom join
+    // defects ≤ tol·max|b| in the longer piece's units, the stable form of the knot-removal
+    // test), never below the guaranteed one.
     let mut max_defect: f64 = 0.0;
+    let mut attained = Vec::with_capacity(guaranteed.len());
     for (q, &e) in guaranteed.iter().enumerate() {
-        let d = bz.join_defects_local(q + 1);
-        max_defect = max_defect.max(d[e.min(deg)] / scale);
+        let (a, check) = bz.joint_check(q + 1, e.min(deg), tol * scale);
+        max_defect = max_defect.max(check / scale);
+        attained.push(a);
     }
-    // Surplus: the continuity the pieces actually have (blossom join defects ≤ tol·max|b|,
-    // the stable form of the knot-removal test), never below the guaranteed one.
-    let measured = bz.measured_continuity(tol);
-    let attained: Vec<usize> = guaranteed
-        .iter()
-        .zip(&measured)
-        .map(|(&g, &m)| g.max(m))
-        .collect();
-    let mut minimal = bz.clone();
-    minimal.set_continuity(attained.clone())?;
-    let spline = minimal.to_bspline_tol(f64::INFINITY)?;
+    bz.set_continuity(attained.clone())?;
+    let spline = bz.to_bspline_tol(f64::INFINITY)?;
+    bz.set_continuity(guaranteed)?;
     for (q, jt) in joints.iter_mut().enumerate() {
         jt.continuity = attained[q];
         jt.multiplicity = deg - attained[q];
@@ -615,7 +675,15 @@ pub fn compose_tensor_spline<T: MaybeHom, Q: MaybeHom>(
     inner: &BSplineTensor<Q>,
     opts: &SplineComposeOptions,
 ) -> Result<ComposedTensor<T>> {
-    let k = outer.params();
+    OuterSpline::new(outer)?.compose_tensor(inner, opts)
+}
+
+fn compose_tensor_cells<T: MaybeHom, Q: MaybeHom>(
+    outer: &OuterSpline<T>,
+    inner: &BSplineTensor<Q>,
+    opts: &SplineComposeOptions,
+) -> Result<ComposedTensor<T>> {
+    let k = outer.degrees.len();
     let j = inner.params();
     if Q::euclid_dim() < k {
         return Err(Error::Shape(format!(
@@ -628,18 +696,12 @@ pub fn compose_tensor_spline<T: MaybeHom, Q: MaybeHom>(
             "a rational inner map needs the outer spline in homogeneous form".into(),
         ));
     }
-    let dsum: usize = outer.degrees().iter().sum();
+    let dsum: usize = outer.degrees.iter().sum();
     let degrees: Vec<usize> = inner.degrees().iter().map(|n| n * dsum).collect();
     for &d in &degrees {
         check_degree("composed degree", d)?;
     }
-    let ocells = outer.to_bezier_cells();
-    let nets: Vec<TensorNet<T>> = ocells
-        .cells
-        .iter()
-        .map(|c| TensorNet::new(ocells.degrees.clone(), c.clone()))
-        .collect::<Result<_>>()?;
-    let dom = outer.domain();
+    let (ocells, nets, dom) = (&outer.cells, &outer.nets, &outer.domain);
     let icells = inner.to_bezier_cells();
     let ishape = icells.shape();
     let mut out_cells = Vec::with_capacity(icells.cells.len());
@@ -833,6 +895,39 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn one_prepared_outer_spline_serves_many_curves() {
+        // Two inner curves composed with one OuterSpline, in both orders, against the
+        // composition from scratch and against F(K(t)) by de Boor.
+        let o = outer();
+        let prepared = OuterSpline::new(&o).unwrap();
+        assert_eq!(prepared.breaks()[0], vec![0.0, 0.3, 0.6, 1.0]);
+        assert_eq!(prepared.nets().len(), 3 * 2);
+        let c1 = inner().to_bezier();
+        let c2 = BSplineCurve::new(
+            2,
+            vec![0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0],
+            [(0.9, 0.05), (0.1, 0.4), (0.7, 0.95), (0.2, 0.7)]
+                .map(|(x, y)| DVec2::new(x, y))
+                .to_vec(),
+        )
+        .unwrap();
+        let opts = SplineComposeOptions::default();
+        for (first, second) in [(&c1, &c2.to_bezier()), (&c2.to_bezier(), &c1)] {
+            let a = prepared.compose_curve(first, &opts).unwrap();
+            let b = prepared.compose_curve(second, &opts).unwrap();
+            assert_eq!(a, compose_spline_curve(&o, first, &opts).unwrap());
+            assert_eq!(b, compose_spline_curve(&o, second, &opts).unwrap());
+        }
+        let r = &prepared.compose_curve(&c2.to_bezier(), &opts).unwrap()[0];
+        for i in 0..=100 {
+            let t = i as f64 / 100.0;
+            let p = c2.eval(t);
+            let d = (r.spline.eval(t) - o.eval(&[p.x, p.y]).unwrap()).length();
+            assert!(d < 1e-12, "t = {t}: {d}");
         }
     }
 

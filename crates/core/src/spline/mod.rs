@@ -26,7 +26,9 @@
 //!     -> Result<Vec<ComposedSpline<T>>>        // one entry per connected part (1 without clip)
 //! ```
 //!
-//! and draw, per part `c`:
+//! (or, composing many inner curves with one outer spline, build
+//! [`compose::OuterSpline::new`]`(&outer)` once — it extracts the outer Bézier cells — and
+//! call its `compose_curve(&inner, &opts)` per curve), and draw, per part `c`:
 //!
 //! * the composed curve: `c.spline` (a clamped [`BSplineCurve`]; `eval(t)` /
 //!   `eval_projected(t)`, or its Bézier pieces `c.spline.to_bezier()` for the control
@@ -64,6 +66,6 @@ pub mod roots;
 pub use bezier_spline::BezierSpline;
 pub use bspline::{BSplineCurve, BSplineTensor, BezierCells, KnotContinuity};
 pub use compose::{
-    Breakpoint, ComposedSpline, ComposedTensor, Crossing, KnotLine, SplineComposeOptions,
-    compose_bspline_curve, compose_spline_curve, compose_tensor_spline,
+    Breakpoint, ComposedSpline, ComposedTensor, Crossing, KnotLine, OuterSpline,
+    SplineComposeOptions, compose_bspline_curve, compose_spline_curve, compose_tensor_spline,
 };
