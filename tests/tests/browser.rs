@@ -398,9 +398,10 @@ fn the_editor_runs_in_headless_chromium() {
     // A long exact dimension (S_12^10 on a Clough–Tocher split whose inner vertex has
     // binary-float coordinates, taken exactly: rational elimination with long integers, a
     // second or more in the page) is computed in slices between frames: the page keeps
-    // drawing, and no frame takes the whole computation. Under software WebGL on a busy
-    // machine a frame can take a second, and the computation then takes minutes, so the
-    // bounds are relative to its duration.
+    // drawing, and no frame takes the whole computation. A slice is a quarter of the time
+    // between frames, 8 to 50 ms: under software WebGL a frame can take a second, and the
+    // computation then runs in 50 ms slices (some 16 frames here on a busy two-core
+    // machine), so the bounds are relative to its duration.
     let long = json!({
         "version": 1,
         "title": "long dimension",
@@ -428,7 +429,7 @@ fn the_editor_runs_in_headless_chromium() {
         "frames while the exact dimension of S_12^10 was computed ({took_ms:.0} ms): {stats}"
     );
     assert!(
-        stats["frames"].as_u64().unwrap_or(0) >= 10,
+        stats["frames"].as_u64().unwrap_or(0) >= 5,
         "the page stopped drawing: {stats}"
     );
     assert!(

@@ -11,16 +11,21 @@
 //! [`CACHE`] spaces), so toggling r back and forth is instant. While a space is computed the
 //! panel shows "computing…" and keeps the previous result greyed.
 //!
-//! The browser has no threads: there each computation is a [`Job`] advanced in slices of
-//! about [`SLICE`] between frames (the exact dimension through
+//! The browser has no threads: there each computation is a [`Job`] advanced in slices
+//! between frames (the exact dimension through
 //! [`blossom::triangle::dimension::AnalysisTask`], the same arithmetic as on a thread), so
-//! the page keeps drawing and answering while a large space is analysed.
+//! the page keeps drawing and answering while a large space is analysed. A slice is a
+//! quarter of the time between frames, from [`SLICE`] to [`MAX_SLICE`] ([`slice_budget`]):
+//! at 60 frames a second that is 8 ms, and where drawing a frame takes long (software
+//! WebGL: up to a second) the computation gets a fair part of it instead of finishing a
+//! hundred times later, while the page still answers within [`MAX_SLICE`].
 
 use crate::document::SceneTriangulation;
 use crate::format::Num;
 use blossom::triangle::dimension::{AnalysisTask, DimensionReport, Projector, SplineSpace};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::Duration;
 
 /// (exact vertex coordinates, triangles, n, r): what the exact dimension depends on.
 pub(super) type ReportKey = (Vec<Vec<Num>>, Vec<[usize; 3]>, usize, usize);
@@ -29,8 +34,18 @@ pub(super) type ReportKey = (Vec<Vec<Num>>, Vec<[usize; 3]>, usize, usize);
 pub const CACHE: usize = 16;
 /// How many spaces are computed at the same time at most (the others wait their turn).
 const PARALLEL: usize = 2;
-/// The time a frame gives to a sliced computation (the browser).
-pub const SLICE: std::time::Duration = std::time::Duration::from_millis(8);
+/// The least time a frame gives to a sliced computation (the browser).
+pub const SLICE: Duration = Duration::from_millis(8);
+/// The most time a frame gives to a sliced computation.
+pub const MAX_SLICE: Duration = Duration::from_millis(50);
+
+/// The time a frame gives to a sliced computation when the frames come `interval` apart
+/// (`None` for the first slice): a quarter of the interval, clamped to
+/// [[`SLICE`], [`MAX_SLICE`]]. The interval includes the slices themselves, so with drawing
+/// time D per frame the slices settle at about D/3 within the bounds.
+pub fn slice_budget(interval: Option<Duration>) -> Duration {
+    interval.map_or(SLICE, |i| (i / 4).clamp(SLICE, MAX_SLICE))
+}
 /// The units of work (rows, column positions) between two looks at the clock.
 const SLICE_UNITS: usize = 1;
 
@@ -172,6 +187,8 @@ pub(super) struct SpaceWorker<T> {
     sliced: bool,
     /// The sliced computations, oldest first (the first one advances).
     jobs: Vec<(ReportKey, Box<dyn Job<T>>)>,
+    /// When the last slice started (`None` while no job runs).
+    last_slice: Option<web_time::Instant>,
 }
 
 impl<T> std::fmt::Debug for SpaceWorker<T> {
@@ -218,6 +235,7 @@ impl<T: Send + 'static> SpaceWorker<T> {
             start: None,
             sliced: cfg!(target_arch = "wasm32"),
             jobs: Vec::new(),
+            last_slice: None,
         }
     }
 
@@ -228,12 +246,16 @@ impl<T: Send + 'static> SpaceWorker<T> {
         self.sliced = true;
     }
 
-    /// Advances the oldest sliced computation for about [`SLICE`].
+    /// Advances the oldest sliced computation for about [`slice_budget`] of the time since
+    /// the last slice.
     fn work_slice(&mut self) {
         let Some((key, job)) = self.jobs.first_mut() else {
+            self.last_slice = None;
             return;
         };
         let t0 = web_time::Instant::now();
+        let budget = slice_budget(self.last_slice.map(|t| t0 - t));
+        self.last_slice = Some(t0);
         loop {
             let step =
                 std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| job.advance(SLICE_UNITS)));
@@ -249,7 +271,7 @@ impl<T: Send + 'static> SpaceWorker<T> {
                 self.insert(key, v);
                 return;
             }
-            if t0.elapsed() >= SLICE {
+            if t0.elapsed() >= budget {
                 return;
             }
         }
@@ -385,6 +407,18 @@ mod tests {
                 assert_eq!(a.dimension(), 7, "Morgan–Scott in its special position");
             }
         }
+    }
+
+    #[test]
+    fn slices_are_a_quarter_of_the_frame_interval_within_bounds() {
+        let ms = Duration::from_millis;
+        assert_eq!(slice_budget(None), SLICE);
+        // 60 frames a second: the least slice.
+        assert_eq!(slice_budget(Some(ms(16))), SLICE);
+        assert_eq!(slice_budget(Some(ms(100))), ms(25));
+        // A frame a second (software WebGL on a busy machine): the most.
+        assert_eq!(slice_budget(Some(ms(1000))), MAX_SLICE);
+        assert_eq!(slice_budget(Some(Duration::ZERO)), SLICE);
     }
 
     #[test]
