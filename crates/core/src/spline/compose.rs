@@ -336,60 +336,123 @@ fn compose_curve_cells<T: MaybeHom, Q: MaybeHom>(
             "a rational inner curve needs the outer spline in homogeneous form".into(),
         ));
     }
-    let n = inner.degree();
     let dsum: usize = outer.degrees.iter().sum();
-    let deg = n * dsum;
+    let deg = inner.degree() * dsum;
     check_degree("composed degree", deg)?;
     if deg == 0 {
         return Err(Error::Invalid(
             "the composed curve would have degree 0 (constant inner curve)".into(),
         ));
     }
-    let (cells, dom, nets) = (&outer.cells, &outer.domain, &outer.nets);
+    let split = split_at_crossings(outer, inner, opts.clip)?;
+    let subs = &split.subs;
+    let mut composed = subs
+        .iter()
+        .map(|sb| {
+            sb.inside
+                .then(|| compose_sub(outer, inner, sb, opts.method))
+                .transpose()
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut parts = Vec::new();
+    for (start, end) in kept_runs(subs) {
+        let joints: Vec<Breakpoint> = (start..end)
+            .map(|q| joint(outer, inner, &split, q, deg))
+            .collect();
+        let breaks = std::iter::once(subs[start].t0)
+            .chain(subs[start..=end].iter().map(|sb| sb.t1))
+            .collect();
+        let pieces = composed[start..=end]
+            .iter_mut()
+            .map(|c| c.take().unwrap_or_default())
+            .collect();
+        let guaranteed = joints.iter().map(|j| j.guaranteed).collect();
+        let cells_of = subs[start..=end].iter().map(|sb| sb.cell.clone()).collect();
+        parts.push(assemble(
+            deg, breaks, pieces, guaranteed, joints, cells_of, opts.tol,
+        )?);
+    }
+    if parts.is_empty() {
+        return Err(Error::OutOfDomain(
+            "the inner curve lies entirely outside the outer domain".into(),
+        ));
+    }
+    Ok(parts)
+}
 
-    // 1. Events (knot-line and boundary crossings) per inner piece.
-    const MERGE: f64 = 1e-12;
-    let mut subs: Vec<Sub> = Vec::new();
-    let mut events_at: Vec<Vec<Event>> = Vec::new(); // per split point between subs
-    let mut end_events: Vec<(Vec<Event>, Vec<Event>)> = Vec::new(); // per piece: at s=0, s=1
-    for (j, pts) in inner.pieces().iter().enumerate() {
-        let mut ev: Vec<Event> = Vec::new();
-        for d in 0..k {
-            let xs: Vec<f64> = pts.iter().map(|p| p.euclid_coord(d)).collect();
-            let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let b = &cells.breaks[d];
-            for (bi, &xi) in b.iter().enumerate() {
-                let slack = 1e-12 * (b[b.len() - 1] - b[0]);
-                if xi < lo - slack || xi > hi + slack {
-                    continue;
-                }
-                let coeffs: Vec<f64> = pts
-                    .iter()
-                    .map(|p| p.hom_coord(d) - xi * p.weight())
-                    .collect();
-                match roots_in(&coeffs, 0.0, 1.0) {
-                    Ok(rs) => {
-                        for r in rs {
-                            ev.push(Event {
-                                s: r.t,
-                                dir: d,
-                                value: xi,
-                                mult: r.multiplicity,
-                                interior: bi > 0 && bi + 1 < b.len(),
-                            });
-                        }
-                    }
-                    // The piece runs along the line u_d = ξ: no split needed.
-                    Err(Error::Degenerate(_)) => {}
-                    Err(e) => return Err(e),
-                }
+/// Parameters closer than this (in a piece's local parameter) are one split point.
+const MERGE: f64 = 1e-12;
+
+/// The inner curve cut wherever it crosses an outer knot line or the domain boundary, so
+/// that every sub-piece lies in one outer cell (Theorem 6).
+struct Split {
+    /// The sub-pieces in order, over all inner pieces.
+    subs: Vec<Sub>,
+    /// `events_at[i]`: the crossings at the joint of `subs[i]` and `subs[i + 1]` inside one
+    /// inner piece (empty where the joint is an inner knot: see `end_events`).
+    events_at: Vec<Vec<Event>>,
+    /// Per inner piece: the crossings at its start (s = 0) and at its end (s = 1).
+    end_events: Vec<(Vec<Event>, Vec<Event>)>,
+}
+
+/// The crossings of one inner piece (Bézier points `pts`, local parameter s ∈ [0, 1]) with
+/// every knot line u_d = ξ of `breaks` (the domain ends included): the roots of the
+/// Bernstein polynomial U_d(s) − ξ W(s), with their multiplicities, sorted by s.
+fn crossings_of_piece<Q: MaybeHom>(pts: &[Q], breaks: &[Vec<f64>]) -> Result<Vec<Event>> {
+    let mut ev: Vec<Event> = Vec::new();
+    for (d, b) in breaks.iter().enumerate() {
+        let (lo, hi) = pts
+            .iter()
+            .map(|p| p.euclid_coord(d))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            });
+        let slack = 1e-12 * (b[b.len() - 1] - b[0]);
+        for (bi, &xi) in b.iter().enumerate() {
+            if xi < lo - slack || xi > hi + slack {
+                continue;
+            }
+            let coeffs: Vec<f64> = pts
+                .iter()
+                .map(|p| p.hom_coord(d) - xi * p.weight())
+                .collect();
+            match roots_in(&coeffs, 0.0, 1.0) {
+                Ok(rs) => ev.extend(rs.into_iter().map(|r| Event {
+                    s: r.t,
+                    dir: d,
+                    value: xi,
+                    mult: r.multiplicity,
+                    interior: bi > 0 && bi + 1 < b.len(),
+                })),
+                // The piece runs along the line u_d = ξ: no split needed.
+                Err(Error::Degenerate(_)) => {}
+                Err(e) => return Err(e),
             }
         }
-        ev.sort_by(|a, b| a.s.total_cmp(&b.s));
+    }
+    ev.sort_by(|a, b| a.s.total_cmp(&b.s));
+    Ok(ev)
+}
+
+/// Step 1: the inner curve cut at its crossings ([`Split`]), each sub-piece located in its
+/// outer cell and marked inside or outside the domain. Outside without `clip` is an error
+/// naming the parameter interval and the coordinate.
+fn split_at_crossings<T: MaybeHom, Q: MaybeHom>(
+    outer: &OuterSpline<T>,
+    inner: &BezierSpline<Q>,
+    clip: bool,
+) -> Result<Split> {
+    let k = outer.degrees.len();
+    let (cells, dom) = (&outer.cells, &outer.domain);
+    let mut split = Split {
+        subs: Vec::new(),
+        events_at: Vec::new(),
+        end_events: Vec::new(),
+    };
+    for (j, pts) in inner.pieces().iter().enumerate() {
         let (mut at0, mut at1) = (Vec::new(), Vec::new());
         let mut splits: Vec<(f64, Vec<Event>)> = Vec::new();
-        for e in ev {
+        for e in crossings_of_piece(pts, &cells.breaks)? {
             if e.s <= MERGE {
                 at0.push(e);
             } else if e.s >= 1.0 - MERGE {
@@ -401,24 +464,27 @@ fn compose_curve_cells<T: MaybeHom, Q: MaybeHom>(
                 }
             }
         }
-        end_events.push((at0, at1));
+        split.end_events.push((at0, at1));
         let (x0, x1) = (inner.breaks()[j], inner.breaks()[j + 1]);
+        let curve = BezierCurve::from_points_unchecked(pts.clone());
         let mut bounds = vec![0.0];
         bounds.extend(splits.iter().map(|(s, _)| *s));
         bounds.push(1.0);
         for w in bounds.windows(2) {
             let m = 0.5 * (w[0] + w[1]);
-            let p = BezierCurve::from_points_unchecked(pts.clone()).eval(m);
+            let p = curve.eval(m);
             let x: Vec<f64> = (0..k).map(|d| p.euclid_coord(d)).collect();
             let mut inside = true;
             for d in 0..k {
                 let (a, b) = dom[d];
                 let slack = 1e-12 * (b - a);
                 if x[d] < a - slack || x[d] > b + slack {
-                    if !opts.clip {
+                    if !clip {
                         let (ta, tb) = (x0 + (x1 - x0) * w[0], x0 + (x1 - x0) * w[1]);
                         return Err(Error::OutOfDomain(format!(
-                            "the inner curve leaves the outer domain for t in ({ta}, {tb}):                              at t = {} its coordinate {d} is {}, outside [{a}, {b}]                              (use the clip option to cut it at the boundary)",
+                            "the inner curve leaves the outer domain for t in ({ta}, {tb}): \
+                             at t = {} its coordinate {d} is {}, outside [{a}, {b}] \
+                             (use the clip option to cut it at the boundary)",
                             x0 + (x1 - x0) * m,
                             x[d]
                         )));
@@ -426,7 +492,7 @@ fn compose_curve_cells<T: MaybeHom, Q: MaybeHom>(
                     inside = false;
                 }
             }
-            subs.push(Sub {
+            split.subs.push(Sub {
                 piece: j,
                 s0: w[0],
                 s1: w[1],
@@ -436,45 +502,48 @@ fn compose_curve_cells<T: MaybeHom, Q: MaybeHom>(
                 cell: cells.locate(&x),
             });
         }
-        for (_, v) in splits {
-            events_at.push(v);
-        }
-        // Placeholder for the joint to the next piece (filled from end_events later).
-        events_at.push(Vec::new());
+        split.events_at.extend(splits.into_iter().map(|(_, v)| v));
+        // The joint to the next piece: its crossings are in `end_events`.
+        split.events_at.push(Vec::new());
     }
-    // events_at[i] is the joint between subs[i] and subs[i+1] (the last entry is unused).
+    Ok(split)
+}
 
-    // 2. Compose every kept sub-piece with its cell's patch.
-    let mut composed: Vec<Option<Vec<T>>> = Vec::with_capacity(subs.len());
-    for sb in &subs {
-        if !sb.inside {
-            composed.push(None);
-            continue;
-        }
-        let seg = BezierCurve::from_points_unchecked(inner.pieces()[sb.piece].clone())
-            .segment(sb.s0, sb.s1);
-        let net = &nets[cells.index(&sb.cell)];
-        let coords: Vec<Vec<f64>> = (0..k)
-            .map(|d| {
-                let b = &cells.breaks[d];
-                let (lo, hi) = (b[sb.cell[d]], b[sb.cell[d] + 1]);
-                seg.points()
-                    .iter()
-                    .map(|p| (p.euclid_coord(d) - lo) / (hi - lo))
-                    .collect()
-            })
-            .collect();
-        let weights = Q::HOMOGENEOUS.then(|| seg.points().iter().map(|p| p.weight()).collect());
-        let map = InnerMap::new(vec![n], coords, weights)?;
-        let res = match opts.method {
-            Method::Product => product_net(net, &map)?,
-            Method::Direct => direct_net(net, &map)?,
-        };
-        composed.push(Some(res.into_points()));
-    }
+/// Step 2: one sub-piece composed with the patch of its cell (Theorem 1/3 after the affine
+/// change to the cell's local coordinates).
+fn compose_sub<T: MaybeHom, Q: MaybeHom>(
+    outer: &OuterSpline<T>,
+    inner: &BezierSpline<Q>,
+    sb: &Sub,
+    method: Method,
+) -> Result<Vec<T>> {
+    let cells = &outer.cells;
+    let seg =
+        BezierCurve::from_points_unchecked(inner.pieces()[sb.piece].clone()).segment(sb.s0, sb.s1);
+    let net = &outer.nets[cells.index(&sb.cell)];
+    let coords: Vec<Vec<f64>> = (0..outer.degrees.len())
+        .map(|d| {
+            let b = &cells.breaks[d];
+            let (lo, hi) = (b[sb.cell[d]], b[sb.cell[d] + 1]);
+            seg.points()
+                .iter()
+                .map(|p| (p.euclid_coord(d) - lo) / (hi - lo))
+                .collect()
+        })
+        .collect();
+    let weights = Q::HOMOGENEOUS.then(|| seg.points().iter().map(|p| p.weight()).collect());
+    let map = InnerMap::new(vec![inner.degree()], coords, weights)?;
+    let res = match method {
+        Method::Product => product_net(net, &map)?,
+        Method::Direct => direct_net(net, &map)?,
+    };
+    Ok(res.into_points())
+}
 
-    // 3. Group consecutive kept subs into parts; guaranteed continuity at each joint.
-    let mut parts = Vec::new();
+/// The runs of consecutive sub-pieces inside the domain, as (first, last) indices: the
+/// connected parts of the result.
+fn kept_runs(subs: &[Sub]) -> Vec<(usize, usize)> {
+    let mut runs = Vec::new();
     let mut i = 0;
     while i < subs.len() {
         if !subs[i].inside {
@@ -485,100 +554,83 @@ fn compose_curve_cells<T: MaybeHom, Q: MaybeHom>(
         while i + 1 < subs.len() && subs[i + 1].inside {
             i += 1;
         }
-        let end = i; // inclusive
+        runs.push((start, i));
         i += 1;
-        let mut breaks = vec![subs[start].t0];
-        let mut pieces = Vec::new();
-        let mut guaranteed = Vec::new();
-        let mut joints = Vec::new();
-        for q in start..=end {
-            breaks.push(subs[q].t1);
-            pieces.push(composed[q].take().unwrap_or_default());
-            if q < end {
-                let (a, b) = (&subs[q], &subs[q + 1]);
-                let (inner_c, evs): (Option<usize>, Vec<Event>) = if a.piece != b.piece {
-                    let mut v = end_events[a.piece].1.clone();
-                    v.extend(end_events[b.piece].0.clone());
-                    (Some(inner.continuity()[a.piece]), v)
-                } else {
-                    (None, events_at[q].clone())
-                };
-                let mut crossings: Vec<Crossing> = Vec::new();
-                for e in evs.iter().filter(|e| e.interior) {
-                    let bi = cells.breaks[e.dir].iter().position(|&x| x == e.value);
-                    let bcont = bi.map_or(0, |bi| cells.continuity[e.dir][bi - 1]);
-                    // Same direction and knot seen from both sides of an inner knot: keep the
-                    // smaller root multiplicity (conservative).
-                    if let Some(c) = crossings
-                        .iter_mut()
-                        .find(|c| c.direction == e.dir && c.knot == e.value)
-                    {
-                        c.root_multiplicity = c.root_multiplicity.min(e.mult);
-                    } else {
-                        crossings.push(Crossing {
-                            direction: e.dir,
-                            knot: e.value,
-                            root_multiplicity: e.mult,
-                            outer_continuity: bcont,
-                        });
-                    }
-                }
-                let e = if a.cell == b.cell {
-                    inner_c.unwrap_or(deg)
-                } else {
-                    let mut e = inner_c.unwrap_or(deg);
-                    let mut crossed = false;
-                    for c in &crossings {
-                        if a.cell[c.direction] != b.cell[c.direction] {
-                            crossed = true;
-                            let kb = c.root_multiplicity * (c.outer_continuity + 1);
-                            e = e.min(kb.saturating_sub(1));
-                        }
-                    }
-                    if !crossed {
-                        // Cells differ without a detected crossing (rounding at a corner):
-                        // be safe.
-                        e = e.min(
-                            cells
-                                .continuity
-                                .iter()
-                                .flatten()
-                                .copied()
-                                .min()
-                                .unwrap_or(0),
-                        );
-                    }
-                    e
-                };
-                guaranteed.push(e.min(deg));
-                let t = subs[q].t1;
-                let pt =
-                    BezierCurve::from_points_unchecked(inner.pieces()[a.piece].clone()).eval(a.s1);
-                joints.push(Breakpoint {
-                    t,
-                    continuity: 0,
-                    guaranteed: e.min(deg),
-                    multiplicity: 0,
-                    inner_continuity: inner_c,
-                    crossings: crossings
-                        .into_iter()
-                        .filter(|c| a.cell[c.direction] != b.cell[c.direction])
-                        .collect(),
-                    param: (0..k).map(|d| pt.euclid_coord(d)).collect(),
-                });
-            }
+    }
+    runs
+}
+
+/// Step 3: the joint of `subs[q]` and `subs[q + 1]` with its guaranteed continuity by the
+/// rules of the module doc (the attained continuity is filled in by [`assemble`]).
+fn joint<T: MaybeHom, Q: MaybeHom>(
+    outer: &OuterSpline<T>,
+    inner: &BezierSpline<Q>,
+    split: &Split,
+    q: usize,
+    deg: usize,
+) -> Breakpoint {
+    let cells = &outer.cells;
+    let (a, b) = (&split.subs[q], &split.subs[q + 1]);
+    let (inner_c, evs): (Option<usize>, Vec<Event>) = if a.piece != b.piece {
+        let mut v = split.end_events[a.piece].1.clone();
+        v.extend(split.end_events[b.piece].0.clone());
+        (Some(inner.continuity()[a.piece]), v)
+    } else {
+        (None, split.events_at[q].clone())
+    };
+    let mut crossings: Vec<Crossing> = Vec::new();
+    for e in evs.iter().filter(|e| e.interior) {
+        let bi = cells.breaks[e.dir].iter().position(|&x| x == e.value);
+        let bcont = bi.map_or(0, |bi| cells.continuity[e.dir][bi - 1]);
+        // Same direction and knot seen from both sides of an inner knot: keep the smaller
+        // root multiplicity (conservative).
+        if let Some(c) = crossings
+            .iter_mut()
+            .find(|c| c.direction == e.dir && c.knot == e.value)
+        {
+            c.root_multiplicity = c.root_multiplicity.min(e.mult);
+        } else {
+            crossings.push(Crossing {
+                direction: e.dir,
+                knot: e.value,
+                root_multiplicity: e.mult,
+                outer_continuity: bcont,
+            });
         }
-        let cells_of: Vec<Vec<usize>> = (start..=end).map(|q| subs[q].cell.clone()).collect();
-        parts.push(assemble(
-            deg, breaks, pieces, guaranteed, joints, cells_of, opts.tol,
-        )?);
     }
-    if parts.is_empty() {
-        return Err(Error::OutOfDomain(
-            "the inner curve lies entirely outside the outer domain".into(),
-        ));
+    // Only the knot lines between the two cells are crossed.
+    crossings.retain(|c| a.cell[c.direction] != b.cell[c.direction]);
+    let mut e = inner_c.unwrap_or(deg);
+    if a.cell != b.cell {
+        for c in &crossings {
+            let kb = c.root_multiplicity * (c.outer_continuity + 1);
+            e = e.min(kb.saturating_sub(1));
+        }
+        if crossings.is_empty() {
+            // Cells differ without a detected crossing (rounding at a corner): be safe.
+            e = e.min(
+                cells
+                    .continuity
+                    .iter()
+                    .flatten()
+                    .copied()
+                    .min()
+                    .unwrap_or(0),
+            );
+        }
     }
-    Ok(parts)
+    let pt = BezierCurve::from_points_unchecked(inner.pieces()[a.piece].clone()).eval(a.s1);
+    Breakpoint {
+        t: a.t1,
+        continuity: 0,
+        guaranteed: e.min(deg),
+        multiplicity: 0,
+        inner_continuity: inner_c,
+        crossings,
+        param: (0..outer.degrees.len())
+            .map(|d| pt.euclid_coord(d))
+            .collect(),
+    }
 }
 
 /// Reassembles composed pieces: B-spline with multiplicities deg − guaranteed, then knot
@@ -725,7 +777,8 @@ fn compose_tensor_cells<T: MaybeHom, Q: MaybeHom>(
             let slack = 1e-12 * (b - a);
             if lo < a - slack || hi > b + slack {
                 return Err(Error::OutOfDomain(format!(
-                    "inner cell {idx:?}: its control net reaches coordinate {d} = {} outside                      the outer domain [{a}, {b}]",
+                    "inner cell {idx:?}: its control net reaches coordinate {d} = {} outside \
+                     the outer domain [{a}, {b}]",
                     if lo < a - slack { lo } else { hi }
                 )));
             }
@@ -735,7 +788,9 @@ fn compose_tensor_cells<T: MaybeHom, Q: MaybeHom>(
                 .find(|&&xi| lo < xi - slack && hi > xi + slack)
             {
                 return Err(Error::Invalid(format!(
-                    "inner cell {idx:?} straddles the outer knot line u_{d} = {xi} (its control                      net spans [{lo}, {hi}]); a tensor-product cell cannot be split along a                      general curve — insert inner knots so that every cell lies in one outer cell"
+                    "inner cell {idx:?} straddles the outer knot line u_{d} = {xi} (its control \
+                     net spans [{lo}, {hi}]); a tensor-product cell cannot be split along a \
+                     general curve — insert inner knots so that every cell lies in one outer cell"
                 )));
             }
             centre.push(0.5 * (lo + hi));
@@ -1132,6 +1187,7 @@ mod tests {
             msg.contains("leaves the outer domain") && msg.contains("coordinate 0"),
             "{msg}"
         );
+        assert!(!msg.contains("  "), "one sentence, single spaces: {msg}");
         let opts = SplineComposeOptions {
             clip: true,
             ..Default::default()
@@ -1316,6 +1372,7 @@ mod tests {
                 .contains("straddles the outer knot line u_0 = 0.3"),
             "{e}"
         );
+        assert!(!e.to_string().contains("  "), "single spaces: {e}");
         let out = bezier_as_bspline(
             &TensorNet::new(vec![1], vec![DVec2::new(0.1, 0.1), DVec2::new(0.2, 1.5)]).unwrap(),
         )
