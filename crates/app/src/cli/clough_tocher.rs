@@ -90,8 +90,48 @@ fn edge_key(k: &str) -> Result<(usize, usize), CliError> {
     Ok((a.min(b), a.max(b)))
 }
 
+/// The checked input: every field parsed, sized and cross-checked before any work.
+struct Request {
+    input: Input,
+    points: Vec<DVec2>,
+    query: Vec<DVec2>,
+    scheme_c2: bool,
+    source: Option<blossom::triangle::scattered::Source>,
+    given_jets: Option<Vec<Jet>>,
+    values: Option<Vec<f64>>,
+    gradients: Option<Vec<DVec2>>,
+    edge_grads: Option<HashMap<(usize, usize), DVec2>>,
+    rule: EdgeRule,
+    local: bool,
+    triangles: Option<Vec<[usize; 3]>>,
+}
+
 /// Runs the subcommand on the JSON input `text`.
 pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
+    let req = parse_request(text)?;
+    let (out, timing) = timed(repeat, || {
+        let tri = match &req.triangles {
+            Some(t) => Triangulation::new(req.points.clone(), t.clone())?,
+            None => Triangulation::delaunay(req.points.clone())?,
+        };
+        let (ct, extra) = interpolant(&req, &tri)?;
+        output(&req, &ct, extra)
+    })?;
+    Ok(with_timing(out, timing))
+}
+
+/// One entry per point, or an error naming the field and both counts.
+fn check_count(what: &str, got: usize, points: usize) -> Result<(), CliError> {
+    if got != points {
+        return Err(input_err(format!(
+            "{what}: expected {points} entries (one per point), got {got}"
+        )));
+    }
+    Ok(())
+}
+
+/// Parses and checks the input (docs/FORMATS.md §6.5).
+fn parse_request(text: &str) -> Result<Request, CliError> {
     let input: Input = crate::format::parse(text)?;
     let points = vec2s("points", &input.points)?;
     let query = vec2s("query", &input.query)?;
@@ -129,13 +169,7 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
     let values = match (&input.values, &source) {
         (Some(v), _) => {
             let v = nums_f64("values", v)?;
-            if v.len() != points.len() {
-                return Err(input_err(format!(
-                    "values: expected {} entries (one per point), got {}",
-                    points.len(),
-                    v.len()
-                )));
-            }
+            check_count("values", v.len(), points.len())?;
             Some(v)
         }
         (None, Some(_)) => None,
@@ -151,14 +185,8 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
         .as_ref()
         .map(|g| vec2s("gradients", g))
         .transpose()?;
-    if let Some(g) = &gradients
-        && g.len() != points.len()
-    {
-        return Err(input_err(format!(
-            "gradients: expected {} entries (one per point), got {}",
-            points.len(),
-            g.len()
-        )));
+    if let Some(g) = &gradients {
+        check_count("gradients", g.len(), points.len())?;
     }
     let edge_grads = match &input.edge_gradients {
         None => None,
@@ -202,183 +230,220 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
             )));
         }
     }
+    Ok(Request {
+        input,
+        points,
+        query,
+        scheme_c2,
+        source,
+        given_jets,
+        values,
+        gradients,
+        edge_grads,
+        rule,
+        local,
+        triangles,
+    })
+}
 
-    let compute = || -> Result<Value, CliError> {
-        let tri = match &triangles {
-            Some(t) => Triangulation::new(points.clone(), t.clone())?,
-            None => Triangulation::delaunay(points.clone())?,
-        };
-        let mut extra = Map::new();
-        let ct = if let Some(src) = &source {
-            let scheme = if scheme_c2 {
-                Scheme::C2
-            } else {
-                Scheme::C1(rule)
-            };
-            CloughTocher::from_source(&tri, src, scheme)?
-        } else {
-            if scheme_c2 {
-                let jets = match (&given_jets, &values) {
-                    (Some(j), _) => j.clone(),
-                    (None, Some(vals)) => {
-                        let (jets, how) = CloughTocher::vertex_jets(
-                            &tri,
-                            vals,
-                            gradients.as_deref(),
-                            Scheme::C2,
-                            GradientMethod::Global,
-                        )?;
-                        let mut est = json!({"method": "local cubic least squares"});
-                        if let VertexEstimate::LocalCubic { reduced } = how
-                            && !reduced.is_empty()
-                        {
-                            est["lower_degree_points"] = json!(reduced);
-                        }
-                        extra.insert("jet_estimate".into(), est);
-                        jets
-                    }
-                    (None, None) => unreachable!("values or jets checked above"),
-                };
-                let second = match &input.edge_second {
-                    None => CloughTocher::edge_second_from_jets(&tri, &jets)?,
-                    Some(m) => {
-                        let mut by_edge = HashMap::new();
-                        for (k, v) in m {
-                            let x = v.to_f64();
-                            if !x.is_finite() {
-                                return Err(input_err(format!(
-                                    "edge_second[\"{k}\"] is not a finite number"
-                                )));
-                            }
-                            by_edge.insert(edge_key(k)?, x);
-                        }
-                        let mut out = Vec::with_capacity(tri.edges().len());
-                        for e in tri.edges() {
-                            out.push(*by_edge.get(&(e.a, e.b)).ok_or_else(|| {
-                                input_err(format!(
-                                    "edge_second lacks the edge \"{}-{}\" of the triangulation",
-                                    e.a, e.b
-                                ))
-                            })?);
-                        }
-                        out
-                    }
-                };
-                CloughTocher::c2(&tri, &jets, &second)?
-            } else {
-                let vals = values.as_ref().expect("checked above");
-                let method = if local {
-                    GradientMethod::Local
-                } else {
-                    GradientMethod::Global
-                };
-                let (jets, how) = CloughTocher::vertex_jets(
-                    &tri,
-                    vals,
-                    gradients.as_deref(),
-                    Scheme::C1(rule),
-                    method,
-                )?;
-                match how {
-                    VertexEstimate::Local => {
-                        extra.insert("gradient_estimate".into(), json!({"method": "local"}));
-                    }
-                    VertexEstimate::Global {
-                        iterations,
-                        residual,
-                    } => {
-                        extra.insert(
-                            "gradient_estimate".into(),
-                            json!({"method": "global", "iterations": iterations,
-                                   "relative_residual": residual}),
-                        );
-                    }
-                    VertexEstimate::Given | VertexEstimate::LocalCubic { .. } => {}
-                }
-                let eg = match (&edge_grads, rule) {
-                    (Some(m), EdgeRule::Data) => {
-                        let mut out = Vec::with_capacity(tri.edges().len());
-                        for e in tri.edges() {
-                            out.push(*m.get(&(e.a, e.b)).ok_or_else(|| {
-                                input_err(format!(
-                                    "edge_gradients lacks the edge \"{}-{}\" of the triangulation",
-                                    e.a, e.b
-                                ))
-                            })?);
-                        }
-                        for k in m.keys() {
-                            if !tri.edges().iter().any(|e| (e.a, e.b) == *k) {
-                                return Err(input_err(format!(
-                                    "edge_gradients: \"{}-{}\" is not an edge of the triangulation",
-                                    k.0, k.1
-                                )));
-                            }
-                        }
-                        Some(out)
-                    }
-                    (None, EdgeRule::Data) => {
-                        return Err(input_err(
-                            "edge \"data\" needs \"edge_gradients\" (or a \"source\")",
-                        ));
-                    }
-                    _ => None,
-                };
-                CloughTocher::c1(&tri, &jets, rule, eg.as_deref())?
-            }
-        };
-        let mut vals_out = Vec::with_capacity(query.len());
-        let mut grads_out = Vec::with_capacity(query.len());
-        for q in &query {
-            match ct.eval(*q) {
-                Some((v, g)) => {
-                    vals_out.push(json!(v));
-                    grads_out.push(json!([g.x, g.y]));
-                }
-                None => {
-                    vals_out.push(Value::Null);
-                    grads_out.push(Value::Null);
-                }
-            }
+/// The interpolant over `tri`, with what was estimated on the way (`jet_estimate`,
+/// `gradient_estimate`) for the output.
+fn interpolant(
+    req: &Request,
+    tri: &Triangulation,
+) -> Result<(CloughTocher, Map<String, Value>), CliError> {
+    let mut extra = Map::new();
+    let ct = match (&req.source, req.scheme_c2) {
+        (Some(src), c2) => {
+            let scheme = if c2 { Scheme::C2 } else { Scheme::C1(req.rule) };
+            CloughTocher::from_source(tri, src, scheme)?
         }
-        let mut out = Map::new();
-        out.insert("values".into(), Value::Array(vals_out));
-        out.insert("gradients".into(), Value::Array(grads_out));
-        out.insert("scheme".into(), json!(if scheme_c2 { "c2" } else { "c1" }));
-        if !scheme_c2 {
-            out.insert("edge".into(), json!(rule.name()));
-        }
-        out.insert("triangles".into(), json!(ct.triangles()));
-        out.insert(
-            "vertex_gradients".into(),
-            json!(
-                ct.jets()
-                    .iter()
-                    .map(|j| [j.gradient().x, j.gradient().y])
-                    .collect::<Vec<_>>()
-            ),
-        );
-        if input.patches == Some(true) {
-            let mut all = Vec::with_capacity(ct.triangles().len());
-            for t in 0..ct.triangles().len() {
-                let ps = ct.patches(t)?;
-                all.push(Value::Array(
-                    ps.iter()
-                        .map(|p| {
-                            let d = p.domain().expect("patches have domains").vertices();
-                            json!({"type": "triangle", "degree": p.degree(),
-                                   "domain": d.map(|v| [v.x, v.y]),
-                                   "points": p.points()})
-                        })
-                        .collect(),
-                ));
-            }
-            out.insert("patches".into(), Value::Array(all));
-        }
-        out.extend(extra);
-        Ok(Value::Object(out))
+        (None, true) => c2_from_data(req, tri, &mut extra)?,
+        (None, false) => c1_from_data(req, tri, &mut extra)?,
     };
-    let (out, timing) = timed(repeat, compute)?;
-    Ok(with_timing(out, timing))
+    Ok((ct, extra))
+}
+
+/// The C² scheme from given or estimated vertex 3-jets and given or derived edge data.
+fn c2_from_data(
+    req: &Request,
+    tri: &Triangulation,
+    extra: &mut Map<String, Value>,
+) -> Result<CloughTocher, CliError> {
+    let jets = match (&req.given_jets, &req.values) {
+        (Some(j), _) => j.clone(),
+        (None, Some(vals)) => {
+            let (jets, how) = CloughTocher::vertex_jets(
+                tri,
+                vals,
+                req.gradients.as_deref(),
+                Scheme::C2,
+                GradientMethod::Global,
+            )?;
+            let mut est = json!({"method": "local cubic least squares"});
+            if let VertexEstimate::LocalCubic { reduced } = how
+                && !reduced.is_empty()
+            {
+                est["lower_degree_points"] = json!(reduced);
+            }
+            extra.insert("jet_estimate".into(), est);
+            jets
+        }
+        (None, None) => unreachable!("values or jets checked when parsing"),
+    };
+    let second = match &req.input.edge_second {
+        None => CloughTocher::edge_second_from_jets(tri, &jets)?,
+        Some(m) => {
+            let mut by_edge = HashMap::new();
+            for (k, v) in m {
+                let x = v.to_f64();
+                if !x.is_finite() {
+                    return Err(input_err(format!(
+                        "edge_second[\"{k}\"] is not a finite number"
+                    )));
+                }
+                by_edge.insert(edge_key(k)?, x);
+            }
+            per_edge(tri, &by_edge, "edge_second")?
+        }
+    };
+    Ok(CloughTocher::c2(tri, &jets, &second)?)
+}
+
+/// The C¹ scheme from the values with given or estimated gradients and the edge rule.
+fn c1_from_data(
+    req: &Request,
+    tri: &Triangulation,
+    extra: &mut Map<String, Value>,
+) -> Result<CloughTocher, CliError> {
+    let vals = req.values.as_ref().expect("checked when parsing");
+    let method = if req.local {
+        GradientMethod::Local
+    } else {
+        GradientMethod::Global
+    };
+    let (jets, how) = CloughTocher::vertex_jets(
+        tri,
+        vals,
+        req.gradients.as_deref(),
+        Scheme::C1(req.rule),
+        method,
+    )?;
+    match how {
+        VertexEstimate::Local => {
+            extra.insert("gradient_estimate".into(), json!({"method": "local"}));
+        }
+        VertexEstimate::Global {
+            iterations,
+            residual,
+        } => {
+            extra.insert(
+                "gradient_estimate".into(),
+                json!({"method": "global", "iterations": iterations,
+                       "relative_residual": residual}),
+            );
+        }
+        VertexEstimate::Given | VertexEstimate::LocalCubic { .. } => {}
+    }
+    let eg = match (&req.edge_grads, req.rule) {
+        (Some(m), EdgeRule::Data) => {
+            let out = per_edge(tri, m, "edge_gradients")?;
+            for k in m.keys() {
+                if !tri.edges().iter().any(|e| (e.a, e.b) == *k) {
+                    return Err(input_err(format!(
+                        "edge_gradients: \"{}-{}\" is not an edge of the triangulation",
+                        k.0, k.1
+                    )));
+                }
+            }
+            Some(out)
+        }
+        (None, EdgeRule::Data) => {
+            return Err(input_err(
+                "edge \"data\" needs \"edge_gradients\" (or a \"source\")",
+            ));
+        }
+        _ => None,
+    };
+    Ok(CloughTocher::c1(tri, &jets, req.rule, eg.as_deref())?)
+}
+
+/// The datum of every edge of `tri`, in its edge order, from data keyed by "a-b" (a < b),
+/// or an error naming the first edge without one.
+fn per_edge<V: Copy>(
+    tri: &Triangulation,
+    by_edge: &HashMap<(usize, usize), V>,
+    what: &str,
+) -> Result<Vec<V>, CliError> {
+    tri.edges()
+        .iter()
+        .map(|e| {
+            by_edge.get(&(e.a, e.b)).copied().ok_or_else(|| {
+                input_err(format!(
+                    "{what} lacks the edge \"{}-{}\" of the triangulation",
+                    e.a, e.b
+                ))
+            })
+        })
+        .collect()
+}
+
+/// The output object: the values and gradients at the query points (`null` outside), the
+/// triangulation, the vertex gradients, the patches when asked for, and `extra`.
+fn output(req: &Request, ct: &CloughTocher, extra: Map<String, Value>) -> Result<Value, CliError> {
+    let mut vals_out = Vec::with_capacity(req.query.len());
+    let mut grads_out = Vec::with_capacity(req.query.len());
+    for q in &req.query {
+        match ct.eval(*q) {
+            Some((v, g)) => {
+                vals_out.push(json!(v));
+                grads_out.push(json!([g.x, g.y]));
+            }
+            None => {
+                vals_out.push(Value::Null);
+                grads_out.push(Value::Null);
+            }
+        }
+    }
+    let mut out = Map::new();
+    out.insert("values".into(), Value::Array(vals_out));
+    out.insert("gradients".into(), Value::Array(grads_out));
+    out.insert(
+        "scheme".into(),
+        json!(if req.scheme_c2 { "c2" } else { "c1" }),
+    );
+    if !req.scheme_c2 {
+        out.insert("edge".into(), json!(req.rule.name()));
+    }
+    out.insert("triangles".into(), json!(ct.triangles()));
+    out.insert(
+        "vertex_gradients".into(),
+        json!(
+            ct.jets()
+                .iter()
+                .map(|j| [j.gradient().x, j.gradient().y])
+                .collect::<Vec<_>>()
+        ),
+    );
+    if req.input.patches == Some(true) {
+        let mut all = Vec::with_capacity(ct.triangles().len());
+        for t in 0..ct.triangles().len() {
+            let ps = ct.patches(t)?;
+            all.push(Value::Array(
+                ps.iter()
+                    .map(|p| {
+                        let d = p.domain().expect("patches have domains").vertices();
+                        json!({"type": "triangle", "degree": p.degree(),
+                               "domain": d.map(|v| [v.x, v.y]),
+                               "points": p.points()})
+                    })
+                    .collect(),
+            ));
+        }
+        out.insert("patches".into(), Value::Array(all));
+    }
+    out.extend(extra);
+    Ok(Value::Object(out))
 }
 
 #[cfg(test)]
@@ -399,6 +464,28 @@ mod tests {
             [0.7, 0.3],
             [0.25, 0.2],
         ]
+    }
+
+    #[test]
+    fn edge_data_missing_an_edge_is_named() {
+        let tri = json!([[0, 1, 2]]);
+        let e = run_json(json!({
+            "points": [[0, 0], [1, 0], [0, 1]], "values": [1, 2, 3], "triangles": tri,
+            "scheme": "c1", "edge": "data", "edge_gradients": {"0-1": [0, 1], "2-0": [1, 0]},
+            "query": [[0.2, 0.2]]
+        }))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("edge_gradients lacks the edge \"1-2\""), "{e}");
+        let jets: Vec<Vec<f64>> = (0..3).map(|i| vec![i as f64; 10]).collect();
+        let e = run_json(json!({
+            "points": [[0, 0], [1, 0], [0, 1]], "jets": jets, "triangles": tri,
+            "scheme": "c2", "edge_second": {"0-1": 0.5, "1-2": 0.25},
+            "query": [[0.2, 0.2]]
+        }))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("edge_second lacks the edge \"0-2\""), "{e}");
     }
 
     #[test]
