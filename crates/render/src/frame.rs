@@ -283,100 +283,16 @@ impl Frame {
         let margin = flags.margin.unwrap_or(MARGIN).max(0.0);
         let mut prims = Vec::new();
         let mut text_prims = Vec::new();
-        let text_prim = |t: &str, size: f32, x: f32, y: f32, align: f32, color: Color| Prim::Text {
-            path: if flags.text_outlines {
-                text::layout(t, size, x, y, align)
-            } else {
-                Vec::new()
-            },
-            color,
-            text: t.to_string(),
-            anchor: DVec2::new(x as f64, y as f64),
-            size,
-            align,
+        let text_prim = |t: &str, size: f32, x: f32, y: f32, align: f32, color: Color| {
+            text_prim(flags.text_outlines, t, size, x, y, align, color)
         };
 
-        // Text bands.
-        let mut top = margin;
-        let mut bottom = h - margin;
-        // The lowest row of ink of the bands above the picture and the highest below it: the
-        // picture is clipped there (`Frame::picture_rows`), not at the drawing area, so that a
-        // handle on the area's edge keeps its whole disc.
-        let (mut ink_above, mut ink_below): (Option<f32>, Option<f32>) = (None, None);
-        if opts.titles {
-            if let Some(title) = list.title.as_deref().filter(|t| !t.is_empty()) {
-                let baseline = top + text::ascent(TITLE_SIZE);
-                text_prims.push(text_prim(
-                    title,
-                    TITLE_SIZE,
-                    margin,
-                    baseline,
-                    0.0,
-                    Color::INK,
-                ));
-                ink_above = Some(top + TITLE_SIZE);
-                top += TITLE_SIZE * 1.35;
-            }
-            if let Some(caption) = list.caption.as_deref().filter(|t| !t.is_empty()) {
-                let lines = text::wrap(caption, CAPTION_SIZE, w - 2.0 * margin);
-                let line_h = CAPTION_SIZE * 1.3;
-                let first = bottom - line_h * lines.len() as f32;
-                for (i, line) in lines.iter().enumerate() {
-                    let baseline = first + line_h * i as f32 + text::ascent(CAPTION_SIZE);
-                    text_prims.push(text_prim(
-                        line,
-                        CAPTION_SIZE,
-                        margin,
-                        baseline,
-                        0.0,
-                        Color::rgb(70, 70, 85),
-                    ));
-                }
-                ink_below = Some(first);
-                bottom = first - margin * 0.5;
-            }
-        }
-        // The legend: entries side by side, wrapped, in a band at the top of the picture.
-        if !list.legend.is_empty() {
-            const SIZE: f32 = 11.0;
-            const R: f32 = 4.0;
-            // A window's fonts run up to a tenth wider than the frame's: space for them.
-            const ROOM: f32 = 1.15;
-            let line_h = SIZE * 1.45;
-            top += flags.header.max(0.0);
-            let left = margin.max(6.0);
-            let (mut x, mut row) = (left, 0usize);
-            for e in &list.legend {
-                let width = 2.0 * R + 5.0 + ROOM * text::measure(&e.text, SIZE);
-                if x > left && x + width > w - left {
-                    x = left;
-                    row += 1;
-                }
-                let mid = top + line_h * (row as f32 + 0.5);
-                text_prims.push(Prim::Disc {
-                    centre: DVec2::new((x + R) as f64, mid as f64),
-                    radius: R,
-                    fill: e.color,
-                    outline: match e.marker {
-                        Marker::Ring => list.background,
-                        _ => Color::rgb(25, 25, 35),
-                    },
-                    marker: e.marker,
-                });
-                let baseline = mid + 0.5 * text::ascent(SIZE) - 0.5;
-                text_prims.push(text_prim(
-                    &e.text,
-                    SIZE,
-                    x + 2.0 * R + 5.0,
-                    baseline,
-                    0.0,
-                    e.color,
-                ));
-                x += width + 14.0;
-            }
-            top += line_h * (row + 1) as f32 + 2.0;
-            ink_above = Some(top - 2.0);
-        }
+        let Bands {
+            top,
+            bottom,
+            ink_above,
+            ink_below,
+        } = text_bands(list, opts, flags, (w, h), margin, &mut text_prims);
         let origin = DVec2::new(margin as f64, top as f64);
         let size = DVec2::new(
             (w - 2.0 * margin).max(1.0) as f64,
@@ -391,58 +307,11 @@ impl Frame {
 
         // Triangles first, depth-sorted (far first) in 3D; the sort is stable, so 2D meshes
         // keep list order.
-        let mut tris: Vec<(f64, Prim)> = Vec::new();
-        // Each mesh vertex is mapped once (not once per triangle that uses it).
-        let mut mapped_vertices: Vec<Option<(DVec2, f64)>> = Vec::new();
-        for item in list.items.iter().filter(|_| flags.meshes) {
-            if let Item::Mesh {
-                positions,
-                normals,
-                triangles,
-                color,
-                shading,
-            } = item
-            {
-                mapped_vertices.clear();
-                mapped_vertices.extend(positions.iter().map(|&p| mapper.map(p)));
-                tris.reserve(triangles.len());
-                for t in triangles {
-                    let idx = t.map(|i| i as usize);
-                    if idx.iter().any(|&i| i >= positions.len()) {
-                        continue;
-                    }
-                    let v = idx.map(|i| positions[i]);
-                    let [Some(m0), Some(m1), Some(m2)] = idx.map(|i| mapped_vertices[i]) else {
-                        continue;
-                    };
-                    let shaded = match projector {
-                        Some(proj) if *shading != Shading::Flat => {
-                            let n = normals
-                                .as_ref()
-                                .and_then(|ns| {
-                                    let s = idx
-                                        .iter()
-                                        .map(|&i| ns.get(i).copied())
-                                        .sum::<Option<DVec3>>()?;
-                                    s.try_normalize()
-                                })
-                                .or_else(|| (v[1] - v[0]).cross(v[2] - v[0]).try_normalize())
-                                .unwrap_or(DVec3::ZERO);
-                            shade(*shading, *color, proj.normal_to_camera(n), Some(proj))
-                        }
-                        _ => *color,
-                    };
-                    let depth = (m0.1 + m1.1 + m2.1) / 3.0;
-                    tris.push((
-                        depth,
-                        Prim::Triangle {
-                            p: [m0.0, m1.0, m2.0],
-                            color: shaded,
-                        },
-                    ));
-                }
-            }
-        }
+        let mut tris = if flags.meshes {
+            mesh_triangles(list, &mapper, projector)
+        } else {
+            Vec::new()
+        };
         // In 3D, curves and points are depth-sorted with the triangles too (segment by
         // segment), pulled towards the camera by a small bias so that lines lying on a surface
         // stay in front of the triangles they lie on; in 2D they are painted after the
@@ -619,6 +488,196 @@ impl Frame {
             clipped,
         }
     }
+}
+
+/// Where the picture goes between the text bands, and the ink of those bands.
+struct Bands {
+    /// The picture's top and bottom rows.
+    top: f32,
+    bottom: f32,
+    /// The lowest row of ink of the bands above the picture and the highest below it: the
+    /// picture is clipped there (`Frame::picture_rows`), not at the drawing area, so that a
+    /// handle on the area's edge keeps its whole disc.
+    ink_above: Option<f32>,
+    ink_below: Option<f32>,
+}
+
+/// The text bands around the picture: the title above, the caption below (with
+/// `opts.titles`), and the legend's entries side by side, wrapped, at the top of the
+/// picture. Their primitives go to `text_prims`.
+fn text_bands(
+    list: &DisplayList,
+    opts: &RenderOptions,
+    flags: &BuildFlags,
+    (w, h): (f32, f32),
+    margin: f32,
+    text_prims: &mut Vec<Prim>,
+) -> Bands {
+    let text_prim = |t: &str, size: f32, x: f32, y: f32, align: f32, color: Color| {
+        text_prim(flags.text_outlines, t, size, x, y, align, color)
+    };
+    let mut top = margin;
+    let mut bottom = h - margin;
+    let (mut ink_above, mut ink_below): (Option<f32>, Option<f32>) = (None, None);
+    if opts.titles {
+        if let Some(title) = list.title.as_deref().filter(|t| !t.is_empty()) {
+            let baseline = top + text::ascent(TITLE_SIZE);
+            text_prims.push(text_prim(
+                title,
+                TITLE_SIZE,
+                margin,
+                baseline,
+                0.0,
+                Color::INK,
+            ));
+            ink_above = Some(top + TITLE_SIZE);
+            top += TITLE_SIZE * 1.35;
+        }
+        if let Some(caption) = list.caption.as_deref().filter(|t| !t.is_empty()) {
+            let lines = text::wrap(caption, CAPTION_SIZE, w - 2.0 * margin);
+            let line_h = CAPTION_SIZE * 1.3;
+            let first = bottom - line_h * lines.len() as f32;
+            for (i, line) in lines.iter().enumerate() {
+                let baseline = first + line_h * i as f32 + text::ascent(CAPTION_SIZE);
+                text_prims.push(text_prim(
+                    line,
+                    CAPTION_SIZE,
+                    margin,
+                    baseline,
+                    0.0,
+                    Color::rgb(70, 70, 85),
+                ));
+            }
+            ink_below = Some(first);
+            bottom = first - margin * 0.5;
+        }
+    }
+    // The legend: entries side by side, wrapped, in a band at the top of the picture.
+    if !list.legend.is_empty() {
+        const SIZE: f32 = 11.0;
+        const R: f32 = 4.0;
+        // A window's fonts run up to a tenth wider than the frame's: space for them.
+        const ROOM: f32 = 1.15;
+        let line_h = SIZE * 1.45;
+        top += flags.header.max(0.0);
+        let left = margin.max(6.0);
+        let (mut x, mut row) = (left, 0usize);
+        for e in &list.legend {
+            let width = 2.0 * R + 5.0 + ROOM * text::measure(&e.text, SIZE);
+            if x > left && x + width > w - left {
+                x = left;
+                row += 1;
+            }
+            let mid = top + line_h * (row as f32 + 0.5);
+            text_prims.push(Prim::Disc {
+                centre: DVec2::new((x + R) as f64, mid as f64),
+                radius: R,
+                fill: e.color,
+                outline: match e.marker {
+                    Marker::Ring => list.background,
+                    _ => Color::rgb(25, 25, 35),
+                },
+                marker: e.marker,
+            });
+            let baseline = mid + 0.5 * text::ascent(SIZE) - 0.5;
+            text_prims.push(text_prim(
+                &e.text,
+                SIZE,
+                x + 2.0 * R + 5.0,
+                baseline,
+                0.0,
+                e.color,
+            ));
+            x += width + 14.0;
+        }
+        top += line_h * (row + 1) as f32 + 2.0;
+        ink_above = Some(top - 2.0);
+    }
+    Bands {
+        top,
+        bottom,
+        ink_above,
+        ink_below,
+    }
+}
+
+/// A text primitive at baseline (x, y), `align` 0 left, 0.5 centre, 1 right; with `outlines`
+/// its glyph outlines are laid out in the shipped font.
+fn text_prim(outlines: bool, t: &str, size: f32, x: f32, y: f32, align: f32, color: Color) -> Prim {
+    Prim::Text {
+        path: if outlines {
+            text::layout(t, size, x, y, align)
+        } else {
+            Vec::new()
+        },
+        color,
+        text: t.to_string(),
+        anchor: DVec2::new(x as f64, y as f64),
+        size,
+        align,
+    }
+}
+
+/// The triangles of every mesh item, mapped to the picture and shaded, each with its depth
+/// (the mean of its vertices' depths; 0 in 2D) for the painter's sort.
+fn mesh_triangles(
+    list: &DisplayList,
+    mapper: &ViewMapper,
+    projector: Option<&CameraProjector>,
+) -> Vec<(f64, Prim)> {
+    let mut tris: Vec<(f64, Prim)> = Vec::new();
+    // Each mesh vertex is mapped once (not once per triangle that uses it).
+    let mut mapped_vertices: Vec<Option<(DVec2, f64)>> = Vec::new();
+    for item in &list.items {
+        if let Item::Mesh {
+            positions,
+            normals,
+            triangles,
+            color,
+            shading,
+        } = item
+        {
+            mapped_vertices.clear();
+            mapped_vertices.extend(positions.iter().map(|&p| mapper.map(p)));
+            tris.reserve(triangles.len());
+            for t in triangles {
+                let idx = t.map(|i| i as usize);
+                if idx.iter().any(|&i| i >= positions.len()) {
+                    continue;
+                }
+                let v = idx.map(|i| positions[i]);
+                let [Some(m0), Some(m1), Some(m2)] = idx.map(|i| mapped_vertices[i]) else {
+                    continue;
+                };
+                let shaded = match projector {
+                    Some(proj) if *shading != Shading::Flat => {
+                        let n = normals
+                            .as_ref()
+                            .and_then(|ns| {
+                                let s = idx
+                                    .iter()
+                                    .map(|&i| ns.get(i).copied())
+                                    .sum::<Option<DVec3>>()?;
+                                s.try_normalize()
+                            })
+                            .or_else(|| (v[1] - v[0]).cross(v[2] - v[0]).try_normalize())
+                            .unwrap_or(DVec3::ZERO);
+                        shade(*shading, *color, proj.normal_to_camera(n), Some(proj))
+                    }
+                    _ => *color,
+                };
+                let depth = (m0.1 + m1.1 + m2.1) / 3.0;
+                tris.push((
+                    depth,
+                    Prim::Triangle {
+                        p: [m0.0, m1.0, m2.0],
+                        color: shaded,
+                    },
+                ));
+            }
+        }
+    }
+    tris
 }
 
 /// A label waiting for its place: the projected anchor point and what to write there.
