@@ -233,37 +233,15 @@ impl<P: Point> BezierSpline<P> {
     /// table, so the same bits) and stop at the first order past `guaranteed` whose defect
     /// exceeds `eps`: O(n·r) work for a C^r join of degree n instead of O(n²).
     pub fn joint_check(&self, k: usize, guaranteed: usize, eps: f64) -> (usize, f64) {
-        let n = self.degree;
         let hl = self.breaks[k] - self.breaks[k - 1];
         let hr = self.breaks[k + 1] - self.breaks[k];
         let (long, short) = (hl.max(hr), hl.min(hr));
-        let (left, right) = (&self.pieces[k - 1], &self.pieces[k]);
-        // dl[j] = Δ^j b^L_{n−q} and dr[j] = Δ^j b^R_{q−j} after order q has been added.
-        let mut dl: Vec<P> = Vec::with_capacity(n + 1);
-        let mut dr: Vec<P> = Vec::with_capacity(n + 1);
         let (mut worst_long, mut worst_short): (f64, f64) = (0.0, 0.0);
         let mut measured = None;
         let mut check = 0.0;
-        for q in 0..=n {
-            let mut l = left[n - q];
-            for j in 0..q {
-                let next = dl[j] - l;
-                dl[j] = l;
-                l = next;
-            }
-            dl.push(l);
-            let mut r = right[q];
-            for j in 0..q {
-                let next = r - dr[j];
-                dr[j] = r;
-                r = next;
-            }
-            dr.push(r);
-            let norm = 2f64.powi(q as i32);
-            let gap =
-                |h: f64| (l * (h / hl).powi(q as i32) - r * (h / hr).powi(q as i32)).norm() / norm;
-            worst_long = worst_long.max(gap(long));
-            worst_short = worst_short.max(gap(short));
+        for (q, l, r) in self.end_differences(k) {
+            worst_long = worst_long.max(defect(q, l, r, long, hl, hr));
+            worst_short = worst_short.max(defect(q, l, r, short, hl, hr));
             if q == guaranteed {
                 check = worst_short;
             }
@@ -274,38 +252,31 @@ impl<P: Point> BezierSpline<P> {
                 break;
             }
         }
-        (guaranteed.max(measured.unwrap_or(n)), check)
+        (guaranteed.max(measured.unwrap_or(self.degree)), check)
     }
 
     fn defects_in_units(&self, k: usize, h: f64) -> Vec<f64> {
         let hl = self.breaks[k] - self.breaks[k - 1];
         let hr = self.breaks[k + 1] - self.breaks[k];
-        let (dl, dr) = self.end_differences(k);
-        defects_from(&dl, &dr, h, hl, hr)
+        let mut worst: f64 = 0.0;
+        self.end_differences(k)
+            .map(|(q, l, r)| {
+                worst = worst.max(defect(q, l, r, h, hl, hr));
+                worst
+            })
+            .collect()
     }
 
-    /// The end differences at x_k, q = 0..=n: Δ^q b^L_{n−q} of the left piece and Δ^q b^R_0
-    /// of the right one. One in-place difference table per piece (O(n²) subtractions, the
-    /// same ones in the same order as [`forward_differences`] of the end points, so the same
-    /// bits).
-    fn end_differences(&self, k: usize) -> (Vec<P>, Vec<P>) {
+    /// The end differences at x_k, one order q = 0, 1, …, n at a time: (q, Δ^q b^L_{n−q} of
+    /// the left piece, Δ^q b^R_0 of the right one).
+    fn end_differences(&self, k: usize) -> EndDifferences<'_, P> {
         let n = self.degree;
-        let mut left = self.pieces[k - 1].clone();
-        let mut right = self.pieces[k].clone();
-        let mut dl = Vec::with_capacity(n + 1);
-        let mut dr = Vec::with_capacity(n + 1);
-        dl.push(left[n]);
-        dr.push(right[0]);
-        for q in 1..=n {
-            // Level q of the table: entries 0..=n−q.
-            for i in 0..=n - q {
-                left[i] = left[i + 1] - left[i];
-                right[i] = right[i + 1] - right[i];
-            }
-            dl.push(left[n - q]);
-            dr.push(right[0]);
+        EndDifferences {
+            left: &self.pieces[k - 1],
+            right: &self.pieces[k],
+            dl: Vec::with_capacity(n + 1),
+            dr: Vec::with_capacity(n + 1),
         }
-        (dl, dr)
     }
 
     /// The size of the control points, max |b| (at least 1), used to make tolerances relative.
@@ -352,21 +323,49 @@ pub fn continuity_within(defects: &[f64], eps: f64) -> usize {
         .saturating_sub(1)
 }
 
-/// The join defects (module doc, [`BezierSpline::join_defects`]) from the end differences of
-/// the two pieces, in the units of a piece of length `h`: entry q is
-/// max_{j ≤ q} |(h/h_L)^j Δ^j b^L_{n−j} − (h/h_R)^j Δ^j b^R_0| / 2^j.
-fn defects_from<P: Point>(dl: &[P], dr: &[P], h: f64, hl: f64, hr: f64) -> Vec<f64> {
-    let mut worst: f64 = 0.0;
-    dl.iter()
-        .zip(dr)
-        .enumerate()
-        .map(|(q, (&l, &r))| {
-            let l = l * (h / hl).powi(q as i32);
-            let r = r * (h / hr).powi(q as i32);
-            worst = worst.max((l - r).norm() / 2f64.powi(q as i32));
-            worst
-        })
-        .collect()
+/// One term of the join defects ([`BezierSpline::join_defects`]) in the units of a piece of
+/// length `h`: |(h/h_L)^q Δ^q b^L_{n−q} − (h/h_R)^q Δ^q b^R_0| / 2^q.
+fn defect<P: Point>(q: usize, l: P, r: P, h: f64, hl: f64, hr: f64) -> f64 {
+    (l * (h / hl).powi(q as i32) - r * (h / hr).powi(q as i32)).norm() / 2f64.powi(q as i32)
+}
+
+/// The end differences of two adjacent pieces, grown one order at a time: after order q,
+/// `dl[j]` = Δ^j b^L_{n−q} and `dr[j]` = Δ^j b^R_{q−j} (j ≤ q). Each new order takes the
+/// next point and q subtractions, Δ^{j+1} b_i = Δ^j b_{i+1} − Δ^j b_i: the subtractions of
+/// [`forward_differences`] on the end points in the same order, so the same bits, and a
+/// caller that stops at order r has paid O(n·r), not O(n²).
+struct EndDifferences<'a, P> {
+    left: &'a [P],
+    right: &'a [P],
+    dl: Vec<P>,
+    dr: Vec<P>,
+}
+
+impl<P: Point> Iterator for EndDifferences<'_, P> {
+    type Item = (usize, P, P);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let q = self.dl.len();
+        let n = self.left.len() - 1;
+        if q > n {
+            return None;
+        }
+        let mut l = self.left[n - q];
+        for d in &mut self.dl {
+            let next = *d - l;
+            *d = l;
+            l = next;
+        }
+        self.dl.push(l);
+        let mut r = self.right[q];
+        for d in &mut self.dr {
+            let next = r - *d;
+            *d = r;
+            r = next;
+        }
+        self.dr.push(r);
+        Some((q, l, r))
+    }
 }
 
 #[cfg(test)]
