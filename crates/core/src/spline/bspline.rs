@@ -94,14 +94,27 @@ pub fn derivative_points<P: Point>(p: usize, knots: &[f64], pts: &[P]) -> Vec<P>
 /// i = k − p + 1 … k with α_i = (u − t_i)/(t_{i+p} − t_i), then P_k … P_n: they are written
 /// from the top down, so every P_{i−1} is still the old one when it is read.
 fn insert_once<P: Point>(p: usize, knots: &mut Vec<f64>, pts: &mut Vec<P>, u: f64) {
+    let (k, alphas) = insertion(p, knots, pts.len(), u);
+    insert_points(p, pts, k, &alphas);
+    knots.insert(k + 1, u);
+}
+
+/// The span k and the α_{k−p+1} … α_k of inserting u once into `knots` (with `npts` points).
+fn insertion(p: usize, knots: &[f64], npts: usize, u: f64) -> (usize, Vec<f64>) {
     // Any nonempty span with t_k ≤ u ≤ t_{k+1} works (at t_{k+1} the α's reach 1).
-    let k = find_span(p, knots, pts.len(), u);
+    let k = find_span(p, knots, npts, u);
+    let alphas = (k - p + 1..=k)
+        .map(|i| (u - knots[i]) / (knots[i + p] - knots[i]))
+        .collect();
+    (k, alphas)
+}
+
+/// The points of one insertion at span k with the α's of [`insertion`], in place.
+fn insert_points<P: Point>(p: usize, pts: &mut Vec<P>, k: usize, alphas: &[f64]) {
     pts.insert(k, pts[k]);
-    for i in (k - p + 1..=k).rev() {
-        let a = (u - knots[i]) / (knots[i + p] - knots[i]);
+    for (i, &a) in (k - p + 1..k + 1).zip(alphas).rev() {
         pts[i] = pts[i] * a + pts[i - 1] * (1.0 - a);
     }
-    knots.insert(k + 1, u);
 }
 
 /// Bézier extraction of a B-spline of degree p over one knot vector, planned once and
@@ -131,10 +144,7 @@ impl Extraction {
         let mut steps = Vec::new();
         for &(u, m) in &distinct {
             for _ in m..p {
-                let k = find_span(p, &kn, n, u);
-                let alphas = (k - p + 1..=k)
-                    .map(|i| (u - kn[i]) / (kn[i + p] - kn[i]))
-                    .collect();
+                let (k, alphas) = insertion(p, &kn, n, u);
                 steps.push((k, alphas));
                 kn.insert(k + 1, u);
                 n += 1;
@@ -169,11 +179,7 @@ impl Extraction {
     fn apply<P: Point>(&self, pts: &mut Vec<P>, out: &mut Vec<P>) {
         let p = self.p;
         for (k, alphas) in &self.steps {
-            let k = *k;
-            pts.insert(k, pts[k]);
-            for (i, &a) in (k - p + 1..k + 1).zip(alphas).rev() {
-                pts[i] = pts[i] * a + pts[i - 1] * (1.0 - a);
-            }
+            insert_points(p, pts, *k, alphas);
         }
         for &k in &self.spans {
             out.extend_from_slice(&pts[k - p..=k]);
