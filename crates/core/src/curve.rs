@@ -209,18 +209,25 @@ pub fn de_casteljau<P: Point>(points: &[P], t: f64) -> P {
         0 => P::zero(),
         1 => points[0],
         2 => P::lerp(points[0], points[1], t),
-        n if n <= STACK_POINTS => {
-            let mut buf = [P::zero(); STACK_POINTS];
-            buf[..n].copy_from_slice(points);
-            de_casteljau_in_place(&mut buf[..n], t)
-        }
-        _ => de_casteljau_in_place(&mut points.to_vec(), t),
+        _ => on_copy(points, |b| de_casteljau_in_place(b, t)),
     }
 }
 
 /// Point lists up to this length are evaluated in a stack buffer (no allocation: root
 /// finding and blossoms call these routines many times on short lists).
 const STACK_POINTS: usize = 24;
+
+/// `f` on a work copy of `points`: on the stack up to [`STACK_POINTS`], else on the heap.
+fn on_copy<P: Point, R>(points: &[P], f: impl FnOnce(&mut [P]) -> R) -> R {
+    let n = points.len();
+    if n <= STACK_POINTS {
+        let mut buf = [P::zero(); STACK_POINTS];
+        buf[..n].copy_from_slice(points);
+        f(&mut buf[..n])
+    } else {
+        f(&mut points.to_vec())
+    }
+}
 
 fn de_casteljau_in_place<P: Point>(b: &mut [P], t: f64) -> P {
     for len in (1..b.len()).rev() {
@@ -237,7 +244,7 @@ pub fn blossom_slice<P: Point>(points: &[P], args: &[f64]) -> P {
     if points.is_empty() {
         return P::zero();
     }
-    let blossom = |b: &mut [P]| {
+    on_copy(points, |b| {
         for (level, len) in (1..b.len()).rev().enumerate() {
             let t = args.get(level).copied().unwrap_or(0.0);
             for i in 0..len {
@@ -245,15 +252,7 @@ pub fn blossom_slice<P: Point>(points: &[P], args: &[f64]) -> P {
             }
         }
         b[0]
-    };
-    let n = points.len();
-    if n <= STACK_POINTS {
-        let mut buf = [P::zero(); STACK_POINTS];
-        buf[..n].copy_from_slice(points);
-        blossom(&mut buf[..n])
-    } else {
-        blossom(&mut points.to_vec())
-    }
+    })
 }
 
 /// Forward differences Δ^r b_i, i = 0, …, n − r.
