@@ -82,9 +82,32 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
     let mut parts = expr.split_whitespace();
     let name = parts.next().ok_or("an empty quantity")?;
     let args: Vec<&str> = parts.collect();
-    let a = &args;
-    Ok(match name {
-        // --- Lasser: Theorem 1 -----------------------------------------------------------
+    for family in FAMILIES {
+        if let Some(q) = family(name, &args, doc)? {
+            return Ok(q);
+        }
+    }
+    Err(format!("there is no quantity \"{name}\""))
+}
+
+/// One family of quantities: `Ok(None)` when `name` is not one of them.
+type Family = fn(&str, &[&str], &Document) -> Result<Option<Quantity>, String>;
+
+/// The families, by the theorem they quote.
+const FAMILIES: [Family; 8] = [
+    of_composition,
+    of_teaching,
+    of_free_form,
+    of_spline,
+    of_spaces,
+    of_joins,
+    of_patches,
+    of_clough_tocher,
+];
+
+/// Lasser 1991, Theorem 1: the composed degree (l+m)·N, its control points and its distance from F(K(t)).
+fn of_composition(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "degree.l" | "degree.m" | "degree.surface" => {
             let s = arg(a, 0, Some(0))?;
             let net = doc
@@ -106,7 +129,13 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
         "degree.composed" => int(composed(doc, arg(a, 0, Some(0))?)?.degree as i64),
         "composed.points" => int(composed(doc, arg(a, 0, Some(0))?)?.points.len() as i64),
         "composed.deviation" => small(composed(doc, arg(a, 0, Some(0))?)?.deviation),
-        // --- Lasser: Corollary 1, Figs. 2a–2f ---------------------------------------------
+        _ => return Ok(None),
+    }))
+}
+
+/// Lasser 1991, Corollary 1 and Figs. 2a–2f: the stages, auxiliary nets and convex combinations of the construction.
+fn of_teaching(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "teaching.stages" => int(teaching(doc)?.stages.len() as i64),
         "teaching.nets" | "teaching.tuples" => {
             let t = teaching(doc)?;
@@ -145,7 +174,13 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
                 text(terms.join(" + "))
             }
         }
-        // --- Lasser: Theorem 2 (FFD) --------------------------------------------------------
+        _ => return Ok(None),
+    }))
+}
+
+/// Lasser 1991, Theorem 2: the exact free-form deformation against the control-point approximation.
+fn of_free_form(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "ffd.degree" => {
             let p = ffd(doc, a)?;
             let d = p.exact.degree();
@@ -153,7 +188,13 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
         }
         "ffd.error" => small(ffd(doc, a)?.approx_error),
         "ffd.deviation" => small(ffd(doc, a)?.exact_error),
-        // --- Lasser §V: spline composition --------------------------------------------------
+        _ => return Ok(None),
+    }))
+}
+
+/// Lasser 1991, §V: the knots and continuities of a composed spline.
+fn of_spline(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "spline.pieces" => {
             let k = composed(doc, arg(a, 0, Some(0))?)?;
             let mut ts: Vec<f64> = k.knots.clone();
@@ -194,7 +235,13 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
                 text(items.join("; "))
             }
         }
-        // --- Farin: Theorem 6, Theorem 11 -----------------------------------------------------
+        _ => return Ok(None),
+    }))
+}
+
+/// Farin 1980, Theorems 6 and 11: ρ(n, r), dim τ_n^r and the exact dimension of S_n^r on a triangulation.
+fn of_spaces(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "rho" => int(dimension::rho(arg(a, 0, None)?, arg(a, 1, None)?)),
         "dim.ct" => int(dimension::dim_clough_tocher(
             arg(a, 0, None)?,
@@ -250,7 +297,13 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
                 }
             }
         }
-        // --- Farin: Theorem 5 -------------------------------------------------------------------
+        _ => return Ok(None),
+    }))
+}
+
+/// Farin 1980, Theorem 5: the C^r order attained across an edge and the jumps of the normal derivatives.
+fn of_joins(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "edge.order" => {
             let (e0, e1): (usize, usize) = (arg(a, 0, None)?, arg(a, 1, None)?);
             let t = arg(a, 2, Some(0))?;
@@ -277,7 +330,13 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
                 .ok_or_else(|| format!("order {order} is above the degree of the patches"))?;
             small(*j)
         }
-        // --- Farin: de Casteljau, elevation -----------------------------------------------------
+        _ => return Ok(None),
+    }))
+}
+
+/// Farin 1980, eq. (33) and Fig. 4: values of a triangle patch by de Casteljau and by the Bernstein sum, and degree elevation.
+fn of_patches(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "triangle.degree" => {
             let p = functional_triangle(doc, arg(a, 0, Some(0))?).map_err(|e| e.0)?;
             int(p.degree() as i64)
@@ -308,7 +367,13 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
             }
             small(m)
         }
-        // --- Farin: Clough–Tocher ------------------------------------------------------------------
+        _ => return Ok(None),
+    }))
+}
+
+/// Farin 1980, Theorems 9 and 10: the Clough–Tocher error against the data's function.
+fn of_clough_tocher(name: &str, a: &[&str], doc: &Document) -> Result<Option<Quantity>, String> {
+    Ok(Some(match name {
         "ct.error" => {
             let t = arg(a, 0, Some(0))?;
             let (model, tri) = triangle_model(doc, t)?;
@@ -320,8 +385,8 @@ pub fn evaluate(expr: &str, doc: &Document) -> Result<Quantity, String> {
                 })?,
             )
         }
-        _ => return Err(format!("there is no quantity \"{name}\"")),
-    })
+        _ => return Ok(None),
+    }))
 }
 
 /// The interior knots of a clamped knot vector of degree `p` with their multiplicities.
