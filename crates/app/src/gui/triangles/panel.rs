@@ -532,6 +532,25 @@ impl EditorApp {
     }
 
     fn ct_panel(&mut self, ui: &mut egui::Ui, t: &SceneTriangulation) {
+        self.ct_switch(ui, t);
+        let Some(ct) = t.clough_tocher.clone() else {
+            return;
+        };
+        let mut next = ct.clone();
+        Self::ct_scheme_row(ui, t, &ct, &mut next);
+        Self::ct_data_row(ui, t, &ct, &mut next);
+        Self::ct_edge_rule_row(ui, &ct, &mut next);
+        self.ct_construction_rows(ui, &mut next);
+        if self.ct_vertex_data(ui, t, next.clone()) {
+            return;
+        }
+        if next != ct {
+            self.tri_set_ct(|c| *c = Some(next));
+        }
+    }
+
+    /// The switch that gives the triangulation a Clough–Tocher interpolant or takes it away.
+    fn ct_switch(&mut self, ui: &mut egui::Ui, t: &SceneTriangulation) {
         let mut on = t.clough_tocher.is_some();
         if ui
             .checkbox(&mut on, "Clough–Tocher interpolant")
@@ -549,19 +568,24 @@ impl EditorApp {
                 })
             });
         }
-        let Some(ct) = t.clough_tocher.clone() else {
-            return;
-        };
-        let mut next_ct = ct.clone();
+    }
+
+    /// The scheme: C¹ cubics (Theorem 9) or C² sextics (Theorem 10) on the split.
+    fn ct_scheme_row(
+        ui: &mut egui::Ui,
+        t: &SceneTriangulation,
+        ct: &CloughTocherSettings,
+        next: &mut CloughTocherSettings,
+    ) {
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut next_ct.scheme, CtScheme::C1, "C¹ (Fig. 9)")
+            ui.selectable_value(&mut next.scheme, CtScheme::C1, "C¹ (Fig. 9)")
                 .on_hover_text(
                     "cubics on the split from values and gradients (V1) and edge data (E1)",
                 );
-            ui.selectable_value(&mut next_ct.scheme, CtScheme::C2, "C² (Fig. 11)")
+            ui.selectable_value(&mut next.scheme, CtScheme::C2, "C² (Fig. 11)")
                 .on_hover_text("sextics on the split from vertex 3-jets (V3) and edge data (E2)");
         });
-        if next_ct.scheme == CtScheme::C2 && ct.source.is_none() && t.values.is_some() {
+        if next.scheme == CtScheme::C2 && ct.source.is_none() && t.values.is_some() {
             // Why C² can be less accurate than C¹ on scattered values (docs/MATH.md,
             // "Accuracy from values alone"): it uses the estimated second and third
             // derivatives that C¹ ignores.
@@ -571,6 +595,15 @@ impl EditorApp {
                     .color(ui.visuals().weak_text_color()),
             );
         }
+    }
+
+    /// The data interpolated: the vertex values, or a test function.
+    fn ct_data_row(
+        ui: &mut egui::Ui,
+        t: &SceneTriangulation,
+        ct: &CloughTocherSettings,
+        next: &mut CloughTocherSettings,
+    ) {
         let current = ct
             .source
             .as_ref()
@@ -588,20 +621,28 @@ impl EditorApp {
                         .selectable_label(ct.source.is_none(), "vertex values")
                         .clicked()
                 {
-                    next_ct.source = None;
-                    if next_ct.edge == Some(CtEdgeRule::Data) {
-                        next_ct.edge = None;
+                    next.source = None;
+                    if next.edge == Some(CtEdgeRule::Data) {
+                        next.edge = None;
                     }
                 }
                 for (i, (name, _)) in TEST_FUNCTIONS.iter().enumerate() {
                     if ui.selectable_label(current == Some(i), *name).clicked() {
-                        next_ct.source = Some(source(i));
+                        next.source = Some(source(i));
                     }
                 }
             });
+    }
+
+    /// The C¹ scheme's rule for the cross-boundary derivative at the edge midpoints (E1).
+    fn ct_edge_rule_row(
+        ui: &mut egui::Ui,
+        ct: &CloughTocherSettings,
+        next: &mut CloughTocherSettings,
+    ) {
         // The edge-rule row stays in place for C² (disabled), so the rows below do not jump.
-        let c1 = next_ct.scheme == CtScheme::C1;
-        let mut rule = next_ct.edge_rule();
+        let c1 = next.scheme == CtScheme::C1;
+        let mut rule = next.edge_rule();
         ui.add_enabled_ui(c1, |ui| {
             ui.horizontal(|ui| {
                 ui.label("edge rule").on_hover_text(if c1 {
@@ -609,7 +650,7 @@ impl EditorApp {
                 } else {
                     "C² takes its edge data from the vertex jets: no edge rule"
                 });
-                if next_ct.source.is_some() {
+                if next.source.is_some() {
                     ui.selectable_value(&mut rule, CtEdgeRule::Data, "data")
                         .on_hover_text("taken from the test function: cubic precision");
                 }
@@ -626,8 +667,12 @@ impl EditorApp {
             });
         });
         if c1 && rule != ct.edge_rule() {
-            next_ct.edge = Some(rule);
+            next.edge = Some(rule);
         }
+    }
+
+    /// The step-by-step construction of the selected triangle: split, unsplit and the step.
+    fn ct_construction_rows(&mut self, ui: &mut egui::Ui, next: &mut CloughTocherSettings) {
         ui.horizontal(|ui| {
             if let Some(s) = self.triangles.selected_triangle
                 && ui
@@ -635,22 +680,22 @@ impl EditorApp {
                     .on_hover_text("show the construction of the selected triangle step by step")
                     .clicked()
             {
-                next_ct.split = Some(s);
-                next_ct.step = Some(1);
+                next.split = Some(s);
+                next.step = Some(1);
             }
-            if next_ct.split.is_some()
+            if next.split.is_some()
                 && ui
                     .small_button("unsplit")
                     .on_hover_text("leave the step-by-step construction")
                     .clicked()
             {
-                next_ct.split = None;
-                next_ct.step = None;
+                next.split = None;
+                next.step = None;
             }
         });
-        if next_ct.split.is_some() {
-            let count = next_ct.step_count();
-            let shown = next_ct.step.unwrap_or(count).min(count);
+        if next.split.is_some() {
+            let count = next.step_count();
+            let shown = next.step.unwrap_or(count).min(count);
             let mut step = shown;
             ui.horizontal(|ui| {
                 if ui.small_button("prev").clicked() && step > 1 {
@@ -666,15 +711,25 @@ impl EditorApp {
             });
             // No step given means all of them: showing the slider at the last step is not an
             // edit (the document stays unmodified until the user moves it).
-            if step != shown || next_ct.step.is_some() {
-                next_ct.step = Some(step);
+            if step != shown || next.step.is_some() {
+                next.step = Some(step);
             }
         }
-        if next_ct.step.is_some_and(|s| s > next_ct.step_count()) {
-            next_ct.step = Some(next_ct.step_count());
+        if next.step.is_some_and(|s| s > next.step_count()) {
+            next.step = Some(next.step_count());
         }
+    }
+
+    /// The selected vertex's value and gradient, edited in place when the interpolant takes
+    /// the vertex values (`false`, nothing shown, otherwise).
+    fn ct_vertex_data(
+        &mut self,
+        ui: &mut egui::Ui,
+        t: &SceneTriangulation,
+        mut next: CloughTocherSettings,
+    ) -> bool {
         // Vertex data as handles: the selected vertex's value and gradient.
-        if next_ct.source.is_none()
+        if next.source.is_none()
             && let Some(v) = self.triangles.selected_vertex
             && v < t.points.len()
         {
@@ -682,7 +737,7 @@ impl EditorApp {
                 .values_f64()
                 .and_then(|x| x.get(v).copied())
                 .unwrap_or(0.0);
-            let g = next_ct
+            let g = next
                 .gradients
                 .as_ref()
                 .and_then(|g| g.get(v))
@@ -714,26 +769,24 @@ impl EditorApp {
                     vals[v] = Num::Float(value);
                 }
                 if given != g.is_some() || (given && Some(gr) != g) {
-                    let grads = next_ct.gradients.get_or_insert_with(|| {
+                    let grads = next.gradients.get_or_insert_with(|| {
                         // Start from the interpolant's own (estimated) gradients.
                         vec![vec![Num::Float(0.0), Num::Float(0.0)]; np]
                     });
                     if given {
                         grads[v] = vec![Num::Float(gr[0]), Num::Float(gr[1])];
                     } else {
-                        next_ct.gradients = None;
+                        next.gradients = None;
                     }
                 }
-                tr.clough_tocher = Some(next_ct.clone());
+                tr.clough_tocher = Some(next.clone());
             }
             if self.doc != before {
                 self.history.begin(&before);
             }
-            return;
+            return true;
         }
-        if next_ct != ct {
-            self.tri_set_ct(|c| *c = Some(next_ct));
-        }
+        false
     }
 
     fn scattered_panel(&mut self, ui: &mut egui::Ui) {
