@@ -10,12 +10,6 @@ fuzz_target!(|data: &[u8]| {
     };
     match blossom_app::cli::clough_tocher::run(text, None) {
         Ok(_) => {}
-        Err(e) => {
-            let m = e.to_string();
-            assert!(
-                !m.trim().is_empty() && !m.contains('\n'),
-                "not one line: {m:?}"
-            );
-        }
+        Err(e) => blossom_fuzz::assert_one_line(&e),
     }
 });

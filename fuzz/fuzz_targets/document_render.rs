@@ -26,7 +26,7 @@ fuzz_target!(|data: &[u8]| {
         }) {
             Ok(l) => l,
             Err(e) => {
-                assert!(!e.to_string().contains('\n'), "not one line: {e}");
+                blossom_fuzz::assert_one_line(&e);
                 continue;
             }
         };

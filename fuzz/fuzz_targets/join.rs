@@ -14,12 +14,6 @@ fuzz_target!(|data: &[u8]| {
             !out["result"].to_string().contains("null"),
             "a non-finite number in the result: {out}"
         ),
-        Err(e) => {
-            let m = e.to_string();
-            assert!(
-                !m.trim().is_empty() && !m.contains('\n'),
-                "not one line: {m:?}"
-            );
-        }
+        Err(e) => blossom_fuzz::assert_one_line(&e),
     }
 });
