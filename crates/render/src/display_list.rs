@@ -544,20 +544,15 @@ impl DisplayList {
     /// The axis-aligned bounding box `(min, max)` of every position in the list, or `None`
     /// for a list without geometry.
     pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
-        let mut it = self
-            .items
-            .iter()
-            .flat_map(|item| -> Box<dyn Iterator<Item = DVec3> + '_> {
-                match item {
-                    Item::Polyline { points, .. } => Box::new(points.iter().copied()),
-                    Item::Point { pos, .. } | Item::Label { pos, .. } => {
-                        Box::new(std::iter::once(*pos))
-                    }
-                    Item::Mesh { positions, .. } => Box::new(positions.iter().copied()),
-                }
-            });
-        let first = it.next()?;
-        Some(it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+        // A plain loop over each item's points (no iterator boxed per item): the editor asks
+        // for the bounds of its 3-D list several times a frame.
+        let mut points = self.items.iter().flat_map(|item| match item {
+            Item::Polyline { points, .. } => points.as_slice(),
+            Item::Point { pos, .. } | Item::Label { pos, .. } => std::slice::from_ref(pos),
+            Item::Mesh { positions, .. } => positions.as_slice(),
+        });
+        let first = *points.next()?;
+        Some(points.fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))))
     }
 
     /// Sets a 2D view on the bounding box of the geometry, enlarged by `margin` × its size on
@@ -573,5 +568,37 @@ impl DisplayList {
             max: hi + size * margin,
         };
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_take_every_kind_of_item() {
+        let mut l = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        assert_eq!(l.bounds(), None, "no geometry, no box");
+        l.label(DVec3::new(2.0, -1.0, 0.5), "P");
+        assert_eq!(
+            l.bounds(),
+            Some((DVec3::new(2.0, -1.0, 0.5), DVec3::new(2.0, -1.0, 0.5)))
+        );
+        l.polyline(
+            &[DVec3::new(0.0, 3.0, 0.0), DVec3::new(1.0, 0.0, -2.0)],
+            1.0,
+            Color::rgb(0, 0, 0),
+        );
+        l.point(DVec3::new(-4.0, 0.0, 0.0), 2.0, Color::rgb(0, 0, 0));
+        l.mesh(
+            vec![DVec3::ZERO, DVec3::new(0.0, 0.0, 7.0), DVec3::X],
+            vec![[0, 1, 2]],
+            Color::rgb(0, 0, 0),
+            Shading::Lambert,
+        );
+        assert_eq!(
+            l.bounds(),
+            Some((DVec3::new(-4.0, -1.0, -2.0), DVec3::new(2.0, 3.0, 7.0)))
+        );
     }
 }
