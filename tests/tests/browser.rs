@@ -254,6 +254,37 @@ impl Browser {
         }
     }
 
+    /// Presses and releases `key` (the DOM's `key` and `code`, with its key code) with Ctrl
+    /// held, as a user types a shortcut.
+    fn ctrl_key(&mut self, key: &str, code: &str, key_code: u32) {
+        for kind in ["keyDown", "keyUp"] {
+            self.call(
+                "Input.dispatchKeyEvent",
+                json!({"type": kind, "key": key, "code": code, "modifiers": 2,
+                       "windowsVirtualKeyCode": key_code, "nativeVirtualKeyCode": key_code}),
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// Chooses `path` in the page's file picker, the `<input type=file>` that File ▸ Open puts
+    /// up, as the user would in the browser's dialog (which is intercepted, see
+    /// `Page.setInterceptFileChooserDialog`).
+    fn choose_file(&mut self, path: &Path) {
+        self.wait_for("document.querySelector('input[type=file]') !== null", 20);
+        let root = self.call("DOM.getDocument", json!({"depth": 0}));
+        let node = self.call(
+            "DOM.querySelector",
+            json!({"nodeId": root["root"]["nodeId"], "selector": "input[type=file]"}),
+        );
+        self.call(
+            "DOM.setFileInputFiles",
+            json!({"files": [path.display().to_string()], "nodeId": node["nodeId"]}),
+        );
+        // The picker goes away once the file is read.
+        self.wait_for("document.querySelector('input[type=file]') === null", 20);
+    }
+
     /// Drags with the left button from `a` to `b` in 40 steps and returns the editor's CPU
     /// frame times meanwhile (`window.blossom.frames()`).
     fn drag_frames(&mut self, a: (f64, f64), b: (f64, f64)) -> Value {
@@ -489,6 +520,47 @@ fn the_editor_runs_in_headless_chromium() {
             20,
         );
     }
+
+    // File ▸ Open (Ctrl+O) through the browser's file picker: a bad file is refused with its
+    // name and the document stays; a good one opens.
+    let files = std::env::temp_dir().join(format!("blossom-upload-{}", std::process::id()));
+    std::fs::create_dir_all(&files).unwrap();
+    let bad = files.join("upload-bad.json");
+    std::fs::write(&bad, r#"{"version": 1, "curves": [{"object": 5}]}"#).unwrap();
+    let good = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../assets/bspline-surface.json")
+        .canonicalize()
+        .unwrap();
+    let title: Value = serde_json::from_str(&std::fs::read_to_string(&good).unwrap()).unwrap();
+    let title = title["title"].as_str().unwrap().to_string();
+    b.open(&format!("{base}/index.html?upload"));
+    b.call(
+        "Page.setInterceptFileChooserDialog",
+        json!({"enabled": true}),
+    );
+    let before = b.document();
+    b.ctrl_key("o", "KeyO", 79);
+    b.choose_file(&bad);
+    b.wait_for("window.blossom.message().includes('upload-bad.json')", 20);
+    let msg = b.eval("window.blossom.message()");
+    assert!(msg.as_str().unwrap().contains("could not open"), "{msg}");
+    assert_eq!(
+        b.document(),
+        before,
+        "a refused file left the document as it was"
+    );
+    b.ctrl_key("o", "KeyO", 79);
+    b.choose_file(&good);
+    b.wait_for(
+        &format!(
+            "JSON.parse(window.blossom.document()).title === {}",
+            serde_json::to_string(&title).unwrap()
+        ),
+        20,
+    );
+    std::thread::sleep(Duration::from_secs(1));
+    b.screenshot().save_png(out.join("upload.png")).unwrap();
+    let _ = std::fs::remove_dir_all(&files);
 
     // Autosave and recovery: an edit of the default scene lands in the page's local storage
     // within the autosave interval (20 s); reloading the page offers it, and Enter (Recover)

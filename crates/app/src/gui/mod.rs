@@ -709,8 +709,7 @@ impl EditorApp {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            let uploaded = self.uploaded.borrow_mut().take();
-            if let Some((name, bytes)) = uploaded {
+            if let Some((name, bytes)) = self.uploaded.take(&ctx) {
                 self.open_bytes(&name, &bytes);
             }
         }

@@ -8,7 +8,33 @@ use std::rc::Rc;
 use wasm_bindgen::JsCast;
 
 /// A file the user chose in the browser: its name and bytes, picked up by the next frame.
-pub type Uploaded = Rc<RefCell<Option<(String, Vec<u8>)>>>;
+/// Files are read asynchronously, after the frame that asked for them; delivering one asks
+/// egui for that next frame, which an idle page would otherwise draw only at the next input
+/// event.
+#[derive(Debug, Clone, Default)]
+pub struct Uploaded {
+    file: Rc<RefCell<Option<(String, Vec<u8>)>>>,
+    repaint: Rc<RefCell<Option<egui::Context>>>,
+}
+
+impl Uploaded {
+    /// Hands over a file that has been read, and wakes the page.
+    fn deliver(&self, name: String, bytes: Vec<u8>) {
+        *self.file.borrow_mut() = Some((name, bytes));
+        if let Some(ctx) = self.repaint.borrow().as_ref() {
+            ctx.request_repaint();
+        }
+    }
+
+    /// The file delivered since the last frame, if any; `ctx` is the context to wake when the
+    /// next one arrives.
+    pub fn take(&self, ctx: &egui::Context) -> Option<(String, Vec<u8>)> {
+        if self.repaint.borrow().is_none() {
+            *self.repaint.borrow_mut() = Some(ctx.clone());
+        }
+        self.file.borrow_mut().take()
+    }
+}
 
 /// Opens the browser's file picker; the chosen file lands in `slot`.
 pub fn pick_file(slot: Uploaded) {
@@ -19,7 +45,7 @@ pub fn pick_file(slot: Uploaded) {
             .await
         {
             let bytes = h.read().await;
-            *slot.borrow_mut() = Some((h.file_name(), bytes));
+            slot.deliver(h.file_name(), bytes);
         }
     });
 }
@@ -34,7 +60,7 @@ pub fn read_dropped(f: std::sync::Arc<dyn egui::DroppedFile + Send + Sync>, slot
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "the dropped file".into());
         let bytes = f.bytes_async().await.unwrap_or_default();
-        *slot.borrow_mut() = Some((name, bytes));
+        slot.deliver(name, bytes);
     });
 }
 
