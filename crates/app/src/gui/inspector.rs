@@ -342,11 +342,11 @@ impl EditorApp {
             }
             if let Some(Ok(k)) = self.derived.curves.get(i) {
                 ui.label(format!(
-                    "composed: degree {} = (l+m)·N, {} points\nmax |C(t) − F(K(t))| = {:.2e}\ncompose time {:.3} ms",
+                    "composed: degree {} = (l+m)·N, {} points\nmax |C(t) − F(K(t))| = {:.2e}\ncompose time {}",
                     k.degree,
                     k.points.len(),
                     k.deviation,
-                    k.compose_ms
+                    super::ms_text(k.compose_ms, 3)
                 ));
             } else if let Some(Err(e)) = self.derived.curves.get(i) {
                 ui.colored_label(ui.visuals().error_fg_color, e);
@@ -502,8 +502,9 @@ impl EditorApp {
                     ui.label(format!("exact deformed degree ({a}, {b})"));
                 }
                 ui.label(format!(
-                    "compose {:.2} ms · approximate FFD error {:.3e}",
-                    d.compose_ms, d.approx_error
+                    "compose {} · approximate FFD error {:.3e}",
+                    super::ms_text(d.compose_ms, 2),
+                    d.approx_error
                 ));
             }
         }

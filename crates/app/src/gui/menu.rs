@@ -276,10 +276,10 @@ impl EditorApp {
                 for d in &self.derived.deformed {
                     if let Some(&(a, b)) = d.degrees.first() {
                         ui.label(format!(
-                            "FFD: {} patch(es) → exact degree ({a}, {b}), compose {:.2} ms, \
+                            "FFD: {} patch(es) → exact degree ({a}, {b}), compose {}, \
                              approximate-FFD error {:.2e}",
                             d.exact.len(),
-                            d.compose_ms,
+                            super::ms_text(d.compose_ms, 2),
                             d.approx_error
                         ));
                         ui.separator();
@@ -295,13 +295,13 @@ impl EditorApp {
                 ui.separator();
                 match r {
                     Ok(k) => ui.label(format!(
-                        "{}: degree {}, composed degree {}, {} points, compose {:.2} ms, \
+                        "{}: degree {}, composed degree {}, {} points, compose {}, \
                          max deviation {:.1e}",
                         doc.curves[i].name,
                         c.degree(),
                         k.degree,
                         k.points.len(),
-                        k.compose_ms,
+                        super::ms_text(k.compose_ms, 2),
                         k.deviation
                     )),
                     Err(e) => ui.colored_label(ui.visuals().error_fg_color, e),

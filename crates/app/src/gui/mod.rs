@@ -227,6 +227,17 @@ pub struct Message {
     pub error: bool,
 }
 
+/// A measured time in milliseconds as the inspector and the status bar show it, with
+/// `decimals` decimals. The browser's clock advances in steps of 0.1 ms (timer coarsening),
+/// so a shorter computation measures 0 there; it reads "< 0.1 ms", not as a time of zero.
+pub(crate) fn ms_text(ms: f64, decimals: usize) -> String {
+    if ms > 0.0 {
+        format!("{ms:.decimals$} ms")
+    } else {
+        "< 0.1 ms".into()
+    }
+}
+
 /// How long an information message stays in the status bar; errors stay until the next
 /// message replaces them (or the user dismisses them).
 pub const INFO_SECONDS: f64 = 6.0;
@@ -832,4 +843,14 @@ pub fn install_symbols_font(ctx: &egui::Context) {
     }
     ctx.set_fonts(fonts);
     ctx.data_mut(|d| d.insert_temp(id, true));
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_time_below_the_clock_resolution_is_not_shown_as_zero() {
+        assert_eq!(super::ms_text(0.0, 3), "< 0.1 ms");
+        assert_eq!(super::ms_text(0.0213, 3), "0.021 ms");
+        assert_eq!(super::ms_text(12.345, 2), "12.35 ms");
+    }
 }
