@@ -184,3 +184,41 @@ fn the_palette_opens_an_example_by_name() {
     );
     assert!(h.state().path.is_none(), "an untitled copy");
 }
+
+/// The Workspace menu holds the commands of the workspace shown, and only those.
+#[test]
+fn each_workspace_menu_holds_its_own_commands() {
+    for w in [Workspace::Composition, Workspace::Ffd, Workspace::Triangles] {
+        let mut h = harness();
+        h.state_mut().doc.view.workspace = w;
+        h.run();
+        h.get_by_label("Workspace").click();
+        h.run();
+        for &c in Command::ALL.iter().filter(|c| c.menu() == "Workspace") {
+            let shown = h.query_all_by_label_contains(c.label()).next().is_some();
+            assert_eq!(shown, c.workspace() == Some(w), "{w:?}: {}", c.label());
+        }
+    }
+}
+
+/// A panel's action is a command too: the palette finds "elevate u", Enter raises the
+/// surface's degree in u by one, and outside its workspace the command is not offered.
+#[test]
+fn the_palette_runs_a_workspace_command() {
+    let mut h = harness();
+    let (l, m) = h.state().doc.surface_net(0).unwrap().degree;
+    h.key_press_modifiers(Modifiers::COMMAND, Key::K);
+    h.run();
+    h.get_by_label("Command:").type_text("elevate u");
+    h.run();
+    assert_eq!(h.state().palette_matches(), vec![Command::ElevateU]);
+    h.key_press(Key::Enter);
+    h.run();
+    assert_eq!(h.state().doc.surface_net(0).unwrap().degree, (l + 1, m));
+    assert!(h.state().history.can_undo(), "one undo step");
+    h.state_mut().run_command(Command::Triangles);
+    h.run();
+    assert!(!h.state().command_enabled(Command::ElevateU));
+    h.state_mut().run_command(Command::ElevateU);
+    assert_eq!(h.state().doc.surface_net(0).unwrap().degree, (l + 1, m));
+}

@@ -52,6 +52,18 @@ pub enum Command {
     LightTheme,
     /// View › Reset 3-D view.
     ResetView,
+    /// Workspace › Elevate in u (composition: the first surface, exact degree elevation).
+    ElevateU,
+    /// Workspace › Elevate in v.
+    ElevateV,
+    /// Workspace › New domain curve (the next click in the domain starts it).
+    NewCurve,
+    /// Workspace › Control-point approximation (FFD: show it instead of the exact FFD).
+    ApproxFfd,
+    /// Workspace › Delaunay triangulation (triangles: of the active triangulation's vertices).
+    Delaunay,
+    /// Workspace › Split the selected triangle (the Clough–Tocher construction step by step).
+    SplitTriangle,
     /// Help › Learn.
     Learn,
     /// Help › Command palette.
@@ -94,6 +106,12 @@ impl Command {
         Command::DarkTheme,
         Command::LightTheme,
         Command::ResetView,
+        Command::ElevateU,
+        Command::ElevateV,
+        Command::NewCurve,
+        Command::ApproxFfd,
+        Command::Delaunay,
+        Command::SplitTriangle,
         Command::Learn,
         Command::Palette,
         Command::Shortcuts,
@@ -109,7 +127,19 @@ impl Command {
             Undo | Redo | Delete | ClearSelection => "Edit",
             ToggleNets | ToggleComposedNets | ToggleLabels | ToggleGrid | Composition | Ffd
             | Triangles | DarkTheme | LightTheme | ResetView => "View",
+            ElevateU | ElevateV | NewCurve | ApproxFfd | Delaunay | SplitTriangle => "Workspace",
             Learn | Palette | Shortcuts | AboutScene | About => "Help",
+        }
+    }
+
+    /// The workspace whose menu holds it (`None`: every workspace has it).
+    pub fn workspace(self) -> Option<Workspace> {
+        use Command::*;
+        match self {
+            ElevateU | ElevateV | NewCurve => Some(Workspace::Composition),
+            ApproxFfd => Some(Workspace::Ffd),
+            Delaunay | SplitTriangle => Some(Workspace::Triangles),
+            _ => None,
         }
     }
 
@@ -138,6 +168,12 @@ impl Command {
             DarkTheme => "Dark theme",
             LightTheme => "Light theme",
             ResetView => "Reset 3-D view",
+            ElevateU => "Elevate the surface in u",
+            ElevateV => "Elevate the surface in v",
+            NewCurve => "New domain curve",
+            ApproxFfd => "Control-point approximation",
+            Delaunay => "Delaunay triangulation",
+            SplitTriangle => "Split the selected triangle",
             Learn => "Learn",
             Palette => "Command palette…",
             Shortcuts => "Shortcuts",
@@ -176,6 +212,19 @@ impl Command {
             DarkTheme => "dark colours",
             LightTheme => "light colours (what exports use)",
             ResetView => "the initial 3-D view, framing the whole scene",
+            ElevateU | ElevateV => {
+                "exact degree elevation of the surface: its degree grows by one, the surface and \
+                 the composed curves do not change"
+            }
+            NewCurve => "the next click in the domain starts a new curve",
+            ApproxFfd => {
+                "show the approximate FFD, which moves only the control points of the embedded \
+                 surfaces, instead of the exact one"
+            }
+            Delaunay => "replace the triangles by the Delaunay triangulation of the vertices",
+            SplitTriangle => {
+                "show the Clough–Tocher construction of the selected triangle step by step"
+            }
             Learn => "guided lessons through both papers",
             Palette => "find any command by typing a few letters of its name",
             Shortcuts => "the keys and gestures of this workspace and of every workspace",
@@ -276,6 +325,11 @@ impl EditorApp {
             Command::Redo => self.history.can_redo(),
             Command::Delete => self.selection.is_some(),
             Command::AboutScene => self.scene_has_about(),
+            _ if c.workspace().is_some_and(|w| w != self.doc.view.workspace) => false,
+            Command::ElevateU | Command::ElevateV => self.doc.surface_net(0).is_some(),
+            Command::ApproxFfd => !self.doc.volumes.is_empty(),
+            Command::Delaunay => self.tri().is_some_and(|t| t.points.len() >= 3),
+            Command::SplitTriangle => self.triangles.selected_triangle.is_some(),
             _ => true,
         }
     }
@@ -293,6 +347,7 @@ impl EditorApp {
             Command::Triangles => v.workspace == Workspace::Triangles,
             Command::DarkTheme => v.theme == Theme::Dark,
             Command::LightTheme => v.theme == Theme::Light,
+            Command::ApproxFfd => self.show_approx_ffd,
             _ => return None,
         })
     }
@@ -313,6 +368,7 @@ impl EditorApp {
             Command::Triangles => v.workspace = Workspace::Triangles,
             Command::DarkTheme => v.theme = Theme::Dark,
             Command::LightTheme => v.theme = Theme::Light,
+            Command::ApproxFfd => self.show_approx_ffd = !self.show_approx_ffd,
             _ => self.run_action(c),
         }
     }
@@ -344,6 +400,20 @@ impl EditorApp {
             Command::ResetView => {
                 let home = OrbitCamera::default();
                 self.frame_view(home.yaw, home.pitch);
+            }
+            Command::ElevateU => self.elevate_surface(0),
+            Command::ElevateV => self.elevate_surface(1),
+            Command::NewCurve => {
+                self.new_curve_pending = true;
+                self.info("click in the domain to start the new curve");
+            }
+            Command::Delaunay => {
+                self.tri_delaunay();
+            }
+            Command::SplitTriangle => {
+                if let Some(t) = self.triangles.selected_triangle {
+                    self.tri_split(t);
+                }
             }
             Command::Learn => self.learn.open = true,
             Command::Palette => self.palette = Some(PaletteState::default()),
@@ -420,9 +490,13 @@ impl EditorApp {
         resp.on_hover_text(c.tooltip());
     }
 
-    /// The menu entries of every command in `menu`, in order.
+    /// The menu entries of every command in `menu` that the current workspace has, in order.
     pub(super) fn command_items(&mut self, ui: &mut egui::Ui, menu: &str) {
-        for &c in Command::ALL.iter().filter(|c| c.menu() == menu) {
+        let workspace = self.doc.view.workspace;
+        for &c in Command::ALL
+            .iter()
+            .filter(|c| c.menu() == menu && c.workspace().is_none_or(|w| w == workspace))
+        {
             self.command_item(ui, c);
         }
     }

@@ -114,13 +114,12 @@ impl EditorApp {
             }
         ));
         ui.horizontal(|ui| {
-            for (dir, name) in [(0, "Elevate u"), (1, "Elevate v")] {
-                if ui
-                    .button(name)
-                    .on_hover_text("exact degree elevation: the surface does not change")
-                    .clicked()
-                {
-                    self.elevate_surface(dir);
+            for (c, name) in [
+                (Command::ElevateU, "Elevate u"),
+                (Command::ElevateV, "Elevate v"),
+            ] {
+                if ui.button(name).on_hover_text(c.tooltip()).clicked() {
+                    self.run_command(c);
                 }
             }
         });
@@ -183,7 +182,7 @@ impl EditorApp {
         }
     }
 
-    fn elevate_surface(&mut self, dir: usize) {
+    pub(super) fn elevate_surface(&mut self, dir: usize) {
         let Some(net) = self.doc.surface_net(0) else {
             return;
         };
@@ -220,10 +219,10 @@ impl EditorApp {
             ui.strong("Domain curves");
             if ui
                 .button("New curve")
-                .on_hover_text("the next click in the domain starts a new curve")
+                .on_hover_text(Command::NewCurve.tooltip())
                 .clicked()
             {
-                self.new_curve_pending = true;
+                self.run_command(Command::NewCurve);
             }
         });
         let mut delete = None;
@@ -483,7 +482,7 @@ impl EditorApp {
             return;
         }
         ui.checkbox(&mut self.show_approx_ffd, "Show the approximate FFD")
-            .on_hover_text("moves only the control points of the embedded surfaces");
+            .on_hover_text(Command::ApproxFfd.tooltip());
         for (i, v) in self.doc.volumes.iter().enumerate() {
             if let Some(d) = self.derived.deformed.get(i) {
                 let lat = match &v.lattice {

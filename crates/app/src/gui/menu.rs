@@ -198,6 +198,7 @@ impl EditorApp {
                     }
                 }
             });
+            ui.menu_button("Workspace", |ui| self.command_items(ui, "Workspace"));
             ui.menu_button("Help", |ui| self.command_items(ui, "Help"));
             // The Learn panel as a tab at the end of the menu bar, always one click away.
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {

@@ -8,6 +8,7 @@ use crate::document::{
 };
 use crate::format::{Num, ObjectJson, TensorJson};
 use crate::gui::EditorApp;
+use crate::gui::command::Command;
 use blossom::glam::DVec2;
 use blossom::triangle::dimension::DimensionReport;
 use blossom::triangle::scattered::Source;
@@ -371,12 +372,10 @@ impl EditorApp {
                 .on_hover_text("triangulate the vertices again (Delaunay) after every edit");
             if ui
                 .button("Delaunay")
-                .on_hover_text(
-                    "replace the triangles by the Delaunay triangulation of the vertices",
-                )
+                .on_hover_text(Command::Delaunay.tooltip())
                 .clicked()
             {
-                self.tri_delaunay();
+                self.run_command(Command::Delaunay);
             }
             if let Some(v) = self.triangles.selected_vertex
                 && ui.button(format!("Delete P{v}")).clicked()
