@@ -439,6 +439,32 @@ impl SceneTriangulation {
     /// Checks every field; `what` is this triangulation's path (`triangulations[i]`), and every
     /// message names the offending field.
     pub fn validate(&self, what: &str) -> Result<(), DocumentError> {
+        self.check_vertices(what)?;
+        self.check_degree(what)?;
+        // A mesh carrying patches or an interpolant must be a valid triangulation.
+        let mut ntri = self.triangles.len();
+        if self.needs_mesh() {
+            let mesh = self
+                .mesh()
+                .map_err(|e| err(format!("{what}.triangles: {e}")))?;
+            ntri = mesh.triangles().len();
+        }
+        self.check_ordinates(what, ntri)?;
+        self.check_clough_tocher(what, ntri)?;
+        self.check_curves(what)?;
+        let np = self.points.len();
+        if let Some([a, b]) = self.display.join
+            && (a >= np || b >= np)
+        {
+            return Err(err(format!(
+                "{what}.display.join = [{a}, {b}], but there are {np} points"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The points (2-D, finite), the triangles' vertex indices and the values (one per point).
+    fn check_vertices(&self, what: &str) -> Result<(), DocumentError> {
         rows_f64(&format!("{what}.points"), &self.points, Some(2))?;
         let np = self.points.len();
         for (k, tri) in self.triangles.iter().enumerate() {
@@ -457,6 +483,11 @@ impl SceneTriangulation {
             }
             nums_f64(&format!("{what}.values"), v)?;
         }
+        Ok(())
+    }
+
+    /// The degree (1 to the limit) with the smoothness r ≤ n; ordinates and r > 0 need one.
+    fn check_degree(&self, what: &str) -> Result<(), DocumentError> {
         match self.degree {
             None => {
                 if self.smoothness > 0 {
@@ -485,14 +516,11 @@ impl SceneTriangulation {
                 }
             }
         }
-        // A mesh carrying patches or an interpolant must be a valid triangulation.
-        let mut ntri = self.triangles.len();
-        if self.needs_mesh() {
-            let mesh = self
-                .mesh()
-                .map_err(|e| err(format!("{what}.triangles: {e}")))?;
-            ntri = mesh.triangles().len();
-        }
+        Ok(())
+    }
+
+    /// One row of (n+1)(n+2)/2 finite ordinates per triangle (`ntri` of them).
+    fn check_ordinates(&self, what: &str, ntri: usize) -> Result<(), DocumentError> {
         if let (Some(n), Some(o)) = (self.degree, &self.ordinates) {
             if o.len() != ntri {
                 return Err(err(format!(
@@ -512,6 +540,13 @@ impl SceneTriangulation {
                 nums_f64(&format!("{what}.ordinates[{t}]"), row)?;
             }
         }
+        Ok(())
+    }
+
+    /// The Clough–Tocher settings: data to interpolate, the edge rule, given gradients, and
+    /// the split triangle and step of the construction shown.
+    fn check_clough_tocher(&self, what: &str, ntri: usize) -> Result<(), DocumentError> {
+        let np = self.points.len();
         if let Some(ct) = &self.clough_tocher {
             let cw = format!("{what}.clough_tocher");
             let source = ct.test_function().map_err(|e| err(format!("{cw}.{e}")))?;
@@ -557,6 +592,12 @@ impl SceneTriangulation {
                 )));
             }
         }
+        Ok(())
+    }
+
+    /// The curves composed onto the patches: one-parameter polynomial Bézier curves in the
+    /// plane.
+    fn check_curves(&self, what: &str) -> Result<(), DocumentError> {
         for (c, curve) in self.curves.iter().enumerate() {
             let cw = format!("{what}.curves[{c}].object");
             match &curve.object {
@@ -588,13 +629,6 @@ impl SceneTriangulation {
                     )));
                 }
             }
-        }
-        if let Some([a, b]) = self.display.join
-            && (a >= np || b >= np)
-        {
-            return Err(err(format!(
-                "{what}.display.join = [{a}, {b}], but there are {np} points"
-            )));
         }
         Ok(())
     }
