@@ -346,49 +346,13 @@ impl Frame {
                     color,
                     closed,
                     dashed,
-                } => {
-                    let line = |pts: Vec<DVec2>, closed: bool| Prim::Polyline {
-                        points: pts,
-                        width: *width,
-                        color: *color,
-                        closed,
-                        dashed: *dashed,
-                    };
-                    let mapped: Vec<Option<(DVec2, f64)>> =
-                        points.iter().map(|&p| mapper.map(p)).collect();
-                    if three_d {
-                        let n = mapped.len();
-                        let pairs = if *closed && n > 2 {
-                            n
-                        } else {
-                            n.saturating_sub(1)
-                        };
-                        for i in 0..pairs {
-                            if let (Some((a, da)), Some((b, db))) = (mapped[i], mapped[(i + 1) % n])
-                            {
-                                emit(0.5 * (da + db), line(vec![a, b], false));
-                            }
-                        }
-                    } else {
-                        // Cut the polyline where a vertex is not visible.
-                        let all_visible = mapped.iter().all(Option::is_some);
-                        let mut run: Vec<DVec2> = Vec::new();
-                        for m in &mapped {
-                            match m {
-                                Some((q, _)) => run.push(*q),
-                                None => {
-                                    if run.len() >= 2 {
-                                        emit(0.0, line(std::mem::take(&mut run), false));
-                                    }
-                                    run.clear();
-                                }
-                            }
-                        }
-                        if run.len() >= 2 {
-                            emit(0.0, line(run, *closed && all_visible));
-                        }
-                    }
-                }
+                } => polyline_prims(
+                    points,
+                    (*width, *color, *dashed),
+                    *closed,
+                    &mapper,
+                    &mut emit,
+                ),
                 Item::Point {
                     pos,
                     radius,
@@ -431,43 +395,8 @@ impl Frame {
                 Item::Mesh { .. } => {}
             }
         }
-        let mut labels = Vec::new();
-        for (l, placed) in pending.iter().zip(arrange_labels(
-            &pending,
-            (opts.width as f32, opts.height as f32),
-        )) {
-            let Some(placed) = placed else {
-                continue;
-            };
-            if let Some((from, to)) = placed.leader {
-                labels.push(Prim::Polyline {
-                    points: vec![from, to],
-                    width: LEADER_WIDTH,
-                    color: LEADER_COLOR,
-                    closed: false,
-                    dashed: false,
-                });
-            }
-            labels.push(text_prim(
-                l.text,
-                l.size,
-                placed.x,
-                placed.y,
-                placed.align,
-                l.color,
-            ));
-        }
-        // Sort the (depth, index) keys, not the primitives (stable: equal depths keep their
-        // order, as a stable sort of the primitives would).
-        let mut order: Vec<(f64, u32)> = tris
-            .iter()
-            .enumerate()
-            .map(|(i, t)| (t.0, i as u32))
-            .collect();
-        order.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut slots: Vec<Option<Prim>> = tris.into_iter().map(|(_, p)| Some(p)).collect();
-        prims.reserve(order.len());
-        prims.extend(order.iter().filter_map(|&(_, i)| slots[i as usize].take()));
+        let labels = placed_labels(&pending, (opts.width as f32, opts.height as f32), text_prim);
+        prims.extend(far_to_near(tris));
         prims.extend(overlay);
         prims.extend(on_top);
         prims.extend(labels);
@@ -599,6 +528,105 @@ fn text_bands(
         ink_above,
         ink_below,
     }
+}
+
+/// The primitives of one polyline: in 3D segment by segment, each at its mean depth (so that
+/// curves sort with the triangles); in 2D as runs of visible vertices, cut where a vertex does
+/// not map.
+fn polyline_prims(
+    points: &[DVec3],
+    (width, color, dashed): (f32, Color, bool),
+    closed: bool,
+    mapper: &ViewMapper,
+    emit: &mut impl FnMut(f64, Prim),
+) {
+    let line = |pts: Vec<DVec2>, closed: bool| Prim::Polyline {
+        points: pts,
+        width,
+        color,
+        closed,
+        dashed,
+    };
+    let mapped: Vec<Option<(DVec2, f64)>> = points.iter().map(|&p| mapper.map(p)).collect();
+    if mapper.is_3d() {
+        let n = mapped.len();
+        let pairs = if closed && n > 2 {
+            n
+        } else {
+            n.saturating_sub(1)
+        };
+        for i in 0..pairs {
+            if let (Some((a, da)), Some((b, db))) = (mapped[i], mapped[(i + 1) % n]) {
+                emit(0.5 * (da + db), line(vec![a, b], false));
+            }
+        }
+        return;
+    }
+    let all_visible = mapped.iter().all(Option::is_some);
+    let mut run: Vec<DVec2> = Vec::new();
+    for m in &mapped {
+        match m {
+            Some((q, _)) => run.push(*q),
+            None => {
+                if run.len() >= 2 {
+                    emit(0.0, line(std::mem::take(&mut run), false));
+                }
+                run.clear();
+            }
+        }
+    }
+    if run.len() >= 2 {
+        emit(0.0, line(run, closed && all_visible));
+    }
+}
+
+/// The labels placed apart from each other in a picture of `area` pixels
+/// ([`arrange_labels`]), each with its leader line where it was moved away from its anchor;
+/// a label with no room is left out.
+fn placed_labels(
+    pending: &[PendingLabel],
+    area: (f32, f32),
+    text_prim: impl Fn(&str, f32, f32, f32, f32, Color) -> Prim,
+) -> Vec<Prim> {
+    let mut labels = Vec::new();
+    for (l, placed) in pending.iter().zip(arrange_labels(pending, area)) {
+        let Some(placed) = placed else {
+            continue;
+        };
+        if let Some((from, to)) = placed.leader {
+            labels.push(Prim::Polyline {
+                points: vec![from, to],
+                width: LEADER_WIDTH,
+                color: LEADER_COLOR,
+                closed: false,
+                dashed: false,
+            });
+        }
+        labels.push(text_prim(
+            l.text,
+            l.size,
+            placed.x,
+            placed.y,
+            placed.align,
+            l.color,
+        ));
+    }
+    labels
+}
+
+/// The primitives far first (painter's algorithm). The (depth, index) keys are sorted, not
+/// the primitives; the sort is stable, so equal depths keep their order.
+fn far_to_near(tris: Vec<(f64, Prim)>) -> impl Iterator<Item = Prim> {
+    let mut order: Vec<(f64, u32)> = tris
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (t.0, i as u32))
+        .collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut slots: Vec<Option<Prim>> = tris.into_iter().map(|(_, p)| Some(p)).collect();
+    order
+        .into_iter()
+        .filter_map(move |(_, i)| slots[i as usize].take())
 }
 
 /// A text primitive at baseline (x, y), `align` 0 left, 0.5 centre, 1 right; with `outlines`
