@@ -332,9 +332,42 @@ fn the_editor_runs_in_headless_chromium() {
     let exe = chromium().expect("BLOSSOM_WEB_SITE is set but no chromium is installed");
     let port = serve(site);
     let base = format!("http://127.0.0.1:{port}");
-    let mut b = Browser::launch(&exe);
+    let mut s = Site {
+        b: Browser::launch(&exe),
+        base,
+        out: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/web-test"),
+        w: 0,
+        h: 0,
+    };
+    std::fs::create_dir_all(&s.out).unwrap();
+    let doc = default_scene_draws(&mut s);
+    drag_and_click_edit_the_curve(&mut s, &doc);
+    teapot_orbits(&mut s);
+    address_opens_a_scene_in_its_workspace(&mut s);
+    long_dimension_keeps_the_page_drawing(&mut s);
+    lesson_from_the_address(&mut s);
+    bad_file_is_refused(&mut s);
+    save_and_exports_download(&mut s);
+    file_picker_refuses_and_opens(&mut s);
+    autosave_is_recovered(&mut s);
+    let panics: Vec<&String> = s.b.errors.iter().filter(|e| !e.is_empty()).collect();
+    assert!(panics.is_empty(), "console errors: {panics:?}");
+}
 
-    // The default scene loads and draws.
+/// The page under test: the browser, the site's address, where screenshots go, and the
+/// size of the page's picture in pixels (from the first screenshot).
+struct Site {
+    b: Browser,
+    base: String,
+    out: PathBuf,
+    w: u32,
+    h: u32,
+}
+
+/// The default scene loads and draws: the document holds its curve, the canvas is not blank,
+/// and the 3-D view shows the shaded surface. Returns the document.
+fn default_scene_draws(s: &mut Site) -> Value {
+    let (b, base, out) = (&mut s.b, &s.base, &s.out);
     b.open(&format!("{base}/index.html"));
     let first = b.eval("window.blossom.firstFrameMs()");
     eprintln!("browser: first frame after {first} ms");
@@ -347,8 +380,6 @@ fn the_editor_runs_in_headless_chromium() {
     );
     std::thread::sleep(Duration::from_secs(2));
     let shot = b.screenshot();
-    let out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/web-test");
-    std::fs::create_dir_all(&out).unwrap();
     shot.save_png(out.join("default.png")).unwrap();
     let (w, h) = (shot.width(), shot.height());
     let mut colours = std::collections::HashSet::new();
@@ -374,8 +405,15 @@ fn the_editor_runs_in_headless_chromium() {
         blue > 2000,
         "no shaded surface in the 3-D view ({blue} blue pixels)"
     );
+    (s.w, s.h) = (w, h);
+    doc
+}
 
-    // Dragging k0 in the domain view: the frame times while the composition follows.
+/// Dragging k0 in the domain view moves it (with the frame times meanwhile), and a click adds a
+/// control point.
+fn drag_and_click_edit_the_curve(s: &mut Site, doc: &Value) {
+    let (w, h) = (s.w, s.h);
+    let b = &mut s.b;
     let k0 = (0.3195 * w as f64, 0.683 * h as f64);
     let stats = b.drag_frames(k0, (k0.0 + 120.0, k0.1 - 150.0));
     eprintln!("browser: dragging a domain point on the default scene: {stats}");
@@ -391,8 +429,12 @@ fn the_editor_runs_in_headless_chromium() {
         "JSON.parse(window.blossom.document()).curves[0].object.points.length === 5",
         20,
     );
+}
 
-    // Orbiting the FFD teapot (32 exact patches of degree 27): the frame times.
+/// Orbiting the FFD teapot (32 exact patches of degree 27), with the frame times.
+fn teapot_orbits(s: &mut Site) {
+    let (w, h) = (s.w, s.h);
+    let (b, base) = (&mut s.b, &s.base);
     b.open(&format!(
         "{base}/index.html?teapot#scene=ffd-teapot&workspace=ffd"
     ));
@@ -410,8 +452,11 @@ fn the_editor_runs_in_headless_chromium() {
         yaw,
         "the drag orbited the view"
     );
+}
 
-    // A scene and a workspace from the address.
+/// A scene and a workspace from the address.
+fn address_opens_a_scene_in_its_workspace(s: &mut Site) {
+    let (b, base, out) = (&mut s.b, &s.base, &s.out);
     b.open(&format!(
         "{base}/index.html?reload#scene=theorem11-morgan-scott&workspace=triangles"
     ));
@@ -425,14 +470,17 @@ fn the_editor_runs_in_headless_chromium() {
     b.screenshot()
         .save_png(out.join("morgan-scott.png"))
         .unwrap();
+}
 
-    // A long exact dimension (S_12^10 on a Clough–Tocher split whose inner vertex has
-    // binary-float coordinates, taken exactly: rational elimination with long integers, a
-    // second or more in the page) is computed in slices between frames: the page keeps
-    // drawing, and no frame takes the whole computation. A slice is a quarter of the time
-    // between frames, 8 to 50 ms: under software WebGL a frame can take a second, and the
-    // computation then runs in 50 ms slices (some 16 frames here on a busy two-core
-    // machine), so the bounds are relative to its duration.
+/// A long exact dimension (S_12^10 on a Clough–Tocher split whose inner vertex has
+/// binary-float coordinates, taken exactly: rational elimination with long integers, a
+/// second or more in the page) is computed in slices between frames: the page keeps
+/// drawing, and no frame takes the whole computation. A slice is a quarter of the time
+/// between frames, 8 to 50 ms: under software WebGL a frame can take a second, and the
+/// computation then runs in 50 ms slices (some 16 frames here on a busy two-core
+/// machine), so the bounds are relative to its duration.
+fn long_dimension_keeps_the_page_drawing(s: &mut Site) {
+    let (b, out) = (&mut s.b, &s.out);
     let long = json!({
         "version": 1,
         "title": "long dimension",
@@ -470,8 +518,11 @@ fn the_editor_runs_in_headless_chromium() {
     b.screenshot()
         .save_png(out.join("long-dimension.png"))
         .unwrap();
+}
 
-    // A lesson from the address, with its scene built into the page.
+/// A lesson from the address, with its scene built into the page.
+fn lesson_from_the_address(s: &mut Site) {
+    let (b, base, out) = (&mut s.b, &s.base, &s.out);
     b.open(&format!(
         "{base}/index.html?lesson#lesson=02-lasser-example1"
     ));
@@ -481,17 +532,23 @@ fn the_editor_runs_in_headless_chromium() {
     );
     std::thread::sleep(Duration::from_secs(2));
     b.screenshot().save_png(out.join("lesson.png")).unwrap();
+}
 
-    // A bad file: the error is shown and the document stays.
+/// A bad file handed to the page: the error is shown and the document stays.
+fn bad_file_is_refused(s: &mut Site) {
+    let b = &mut s.b;
     let before = b.document();
     b.eval("window.blossom.open('broken.json', '{\"version\": 1, \"surfaces\": 3}')");
     b.wait_for("window.blossom.message().includes('broken.json')", 20);
     let msg = b.eval("window.blossom.message()");
     assert!(msg.as_str().unwrap().contains("could not open"), "{msg}");
     assert_eq!(b.document(), before);
+}
 
-    // Save and every export download a file: the page records each download's name and
-    // size (the blob handed to the anchor the editor clicks).
+/// Save and every export download a file: the page records each download's name and
+/// size (the blob handed to the anchor the editor clicks).
+fn save_and_exports_download(s: &mut Site) {
+    let b = &mut s.b;
     b.eval(
         "window.__downloads = []; const made = URL.createObjectURL; \
          URL.createObjectURL = (blob) => { window.__size = blob.size; return made(blob); }; \
@@ -520,9 +577,12 @@ fn the_editor_runs_in_headless_chromium() {
             20,
         );
     }
+}
 
-    // File ▸ Open (Ctrl+O) through the browser's file picker: a bad file is refused with its
-    // name and the document stays; a good one opens.
+/// File ▸ Open (Ctrl+O) through the browser's file picker: a bad file is refused with its
+/// name and the document stays; a good one opens.
+fn file_picker_refuses_and_opens(s: &mut Site) {
+    let (b, base, out) = (&mut s.b, &s.base, &s.out);
     let files = std::env::temp_dir().join(format!("blossom-upload-{}", std::process::id()));
     std::fs::create_dir_all(&files).unwrap();
     let bad = files.join("upload-bad.json");
@@ -561,10 +621,14 @@ fn the_editor_runs_in_headless_chromium() {
     std::thread::sleep(Duration::from_secs(1));
     b.screenshot().save_png(out.join("upload.png")).unwrap();
     let _ = std::fs::remove_dir_all(&files);
+}
 
-    // Autosave and recovery: an edit of the default scene lands in the page's local storage
-    // within the autosave interval (20 s); reloading the page offers it, and Enter (Recover)
-    // brings the edit back.
+/// Autosave and recovery: an edit of the default scene lands in the page's local storage
+/// within the autosave interval (20 s); reloading the page offers it, and Enter (Recover)
+/// brings the edit back.
+fn autosave_is_recovered(s: &mut Site) {
+    let (w, h) = (s.w, s.h);
+    let (b, base) = (&mut s.b, &s.base);
     b.open(&format!("{base}/index.html"));
     b.eval("localStorage.clear()");
     b.click(0.365 * w as f64, 0.42 * h as f64);
@@ -587,7 +651,4 @@ fn the_editor_runs_in_headless_chromium() {
         "JSON.parse(window.blossom.document()).curves[0].object.points.length === 5",
         20,
     );
-
-    let panics: Vec<&String> = b.errors.iter().filter(|e| !e.is_empty()).collect();
-    assert!(panics.is_empty(), "console errors: {panics:?}");
 }
