@@ -3,7 +3,11 @@
 //! without a panic or console error, that the canvas shows the editor, that a click in the
 //! domain view adds a control point (read back through `window.blossom.document()`), that
 //! `#scene=theorem11-morgan-scott&workspace=triangles` opens that scene in the triangles
-//! workspace, that `#lesson=02-…` starts a lesson from the files built into the page, and that a bad file handed to the page shows its error and changes nothing.
+//! workspace, that `#lesson=02-…` starts a lesson from the files built into the page, that a
+//! bad file handed to the page or chosen in File ▸ Open's file picker shows its error and
+//! changes nothing while a good one opens, that Save and every export download a file, that
+//! a long exact dimension keeps the page drawing, and that autosave is offered back after a
+//! reload. Each step is a function below, in the order they run.
 //!
 //! It runs when `BLOSSOM_WEB_SITE` names the built site (`.ci/run` builds it and sets it) and
 //! Chromium is installed; otherwise it says so and passes. Chromium draws WebGL2 through
