@@ -313,6 +313,8 @@ pub struct EditorApp {
     pub cad_max_degree: Option<usize>,
     /// Close the window at the end of this frame.
     close_requested: bool,
+    /// The document at the start of the pass being drawn ([`EditorApp::redrawn_at_once`]).
+    pass_start: Option<Document>,
     /// Help ▸ Learn: the lessons panel and the lesson in progress.
     pub learn: LearnState,
     /// Files built into the program (the browser build's example scenes and lessons), by
@@ -374,6 +376,7 @@ impl EditorApp {
             pending_import: None,
             cad_max_degree: None,
             close_requested: false,
+            pass_start: None,
             learn: LearnState::default(),
             bundled: Vec::new(),
             #[cfg(target_arch = "wasm32")]
@@ -419,6 +422,22 @@ impl EditorApp {
     pub fn update_derived(&mut self) {
         self.derived.update(&self.doc);
         self.derived.update_teaching(&self.doc, self.active_curve);
+    }
+
+    /// Whether this pass is drawn again at once. An edit made in it (a click or drag in a view,
+    /// a field, a shortcut) changed the document after the panels had drawn their numbers, so
+    /// the pass is discarded and run again, and inspector, status bar and views never show
+    /// different states in one painted frame (a camera move changes no number). A view asks
+    /// after its interaction and leaves out its painting then, which the pass run again does.
+    fn redrawn_at_once(&self, ctx: &egui::Context) -> bool {
+        if self
+            .pass_start
+            .as_ref()
+            .is_some_and(|d| self.doc.differs_beyond_camera(d))
+        {
+            ctx.request_discard("the document changed during the pass");
+        }
+        ctx.will_discard()
     }
 
     /// Keeps `list` as what view `name` painted (with [`EditorApp::record_painted`]).
@@ -685,7 +704,7 @@ impl EditorApp {
         // Derived results (composed curves, tessellations) of the document as it is at the
         // start of the pass: the inspector and status bar, drawn first, show these numbers.
         self.update_derived();
-        let at_start = self.doc.clone();
+        self.pass_start = Some(self.doc.clone());
         self.handle_shortcuts(&ctx);
         egui::Panel::top("menu_bar").show(ui, |ui| self.menu_bar(ui));
         egui::Panel::bottom("status_bar").show(ui, |ui| self.status_bar(ui));
@@ -741,13 +760,8 @@ impl EditorApp {
         {
             self.history.commit(&self.doc);
         }
-        // An edit made in this pass (a click or drag in a view, a field, a shortcut) changed
-        // the document after the panels had drawn their numbers: discard the pass and run it
-        // again at once, so that inspector, status bar and views never show different states
-        // in one painted frame. (A camera move changes no number.)
-        if self.doc.differs_beyond_camera(&at_start) {
-            ctx.request_discard("the document changed during the pass");
-        }
+        // An edit in this pass changed the document: the pass runs again at once.
+        self.redrawn_at_once(&ctx);
         let dirty = self.dirty();
         if let Some(a) = &mut self.autosave {
             if let Err(e) = a.tick(&self.doc, dirty) {

@@ -206,7 +206,12 @@ impl EditorApp {
             self.update_derived();
         }
 
-        // --- drawing
+        // --- drawing. Without the GPU every triangle is shaded and depth-sorted on the CPU:
+        // not in a pass that is drawn again at once. (With it, the pass reuses the vertex
+        // stream, and leaving the view out costs its text layouts instead.)
+        if self.gpu.is_none() && self.redrawn_at_once(ui.ctx()) {
+            return;
+        }
         let visuals = ui.visuals().clone();
         let mut list = self.view3d_list(&visuals);
         list.title = None;
