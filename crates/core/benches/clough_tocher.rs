@@ -9,7 +9,9 @@ use blossom::glam::DVec2;
 use blossom::triangle::clough_tocher::CloughTocher;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
 use blossom::triangle::mesh::Triangulation;
-use blossom::triangle::scattered::{Jet, Source, local_jets, min_energy_gradients};
+use blossom::triangle::scattered::{
+    Jet, Source, joint_cubic_jets, local_jets, min_energy_gradients,
+};
 use criterion::Criterion;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -59,13 +61,12 @@ fn setup() -> Setup {
     let c1 = CloughTocher::c1(&tri, &jets, EdgeRule::CentroidLinear, None).unwrap();
     times.push(("C¹ construction (centroid-linear) + locator", t0.elapsed()));
     let t0 = Instant::now();
-    let mut adj = vec![Vec::new(); pts.len()];
-    for e in tri.edges() {
-        adj[e.a].push(e.b);
-        adj[e.b].push(e.a);
-    }
-    let jets3 = local_jets(&pts, &values, &adj, 3).unwrap();
+    let adj = tri.adjacency();
+    let _local = local_jets(&pts, &values, &adj, 3).unwrap();
     times.push(("local cubic 3-jet estimates", t0.elapsed()));
+    let t0 = Instant::now();
+    let jets3 = joint_cubic_jets(&pts, &values, &adj).unwrap();
+    times.push(("joint cubic 3-jet estimates (the C² default)", t0.elapsed()));
     let t0 = Instant::now();
     let second = CloughTocher::edge_second_from_jets(&tri, &jets3).unwrap();
     let c2 = CloughTocher::c2(&tri, &jets3, &second).unwrap();

@@ -20,8 +20,10 @@
 //! (values, vertex derivatives, edge data) is taken exactly from Σ c·xⁱyʲ or Franke's
 //! function. Otherwise `"values"` are required; C¹ vertex gradients are `"gradients"` or, when
 //! absent, estimated by the global minimum-energy method (`"gradient_method": "local"`: the
-//! local least-squares plane); C² vertex 3-jets are estimated by local cubic least-squares
-//! fits (quadratic or linear at points whose neighbours do not determine a cubic, listed in
+//! local least-squares plane); C² vertex 3-jets are estimated jointly, by local cubic fits
+//! coupled along the edges ([`blossom::triangle::scattered::joint_cubic_jets`];
+//! `"gradient_method": "local"`, or a point set too small for it: local cubic least-squares
+//! fits, quadratic or linear at points whose neighbours do not determine a cubic, listed in
 //! `"jet_estimate": {"lower_degree_points": [...]}`; given gradients replace the fitted ones)
 //! and the edge data from them, unless given:
 //! `"jets"` (C² vertex data up to third order, one row of 10 partials per point; the values
@@ -273,14 +275,17 @@ fn c2_from_data(
     let jets = match (&req.given_jets, &req.values) {
         (Some(j), _) => j.clone(),
         (None, Some(vals)) => {
-            let (jets, how) = CloughTocher::vertex_jets(
-                tri,
-                vals,
-                req.gradients.as_deref(),
-                Scheme::C2,
-                GradientMethod::Global,
-            )?;
-            let mut est = json!({"method": "local cubic least squares"});
+            let method = if req.local {
+                GradientMethod::Local
+            } else {
+                GradientMethod::Global
+            };
+            let (jets, how) =
+                CloughTocher::vertex_jets(tri, vals, req.gradients.as_deref(), Scheme::C2, method)?;
+            let mut est = match how {
+                VertexEstimate::JointCubic => json!({"method": "joint cubic least squares"}),
+                _ => json!({"method": "local cubic least squares"}),
+            };
             if let VertexEstimate::LocalCubic { reduced } = how
                 && !reduced.is_empty()
             {
@@ -343,7 +348,7 @@ fn c1_from_data(
                        "relative_residual": residual}),
             );
         }
-        VertexEstimate::Given | VertexEstimate::LocalCubic { .. } => {}
+        VertexEstimate::Given | VertexEstimate::JointCubic | VertexEstimate::LocalCubic { .. } => {}
     }
     let eg = match (&req.edge_grads, req.rule) {
         (Some(m), EdgeRule::Data) => {
@@ -522,6 +527,46 @@ mod tests {
         assert_eq!(patches.len(), out["triangles"].as_array().unwrap().len());
         assert_eq!(patches[0][0]["degree"], 6);
         assert_eq!(patches[0][0]["points"].as_array().unwrap().len(), 28);
+    }
+
+    /// C² from values: the joint cubic estimate by default, the local fits on request; both
+    /// reproduce a cubic, and a point set too small for the joint system falls back to the
+    /// local fits and names the points fitted with a lower degree.
+    #[test]
+    fn c2_jet_estimate_is_joint_by_default_and_local_on_request() {
+        let pts: Vec<[f64; 2]> = (0..49)
+            .map(|k| {
+                let (i, j) = ((k % 7) as f64, (k / 7) as f64);
+                [i / 6.0 + 0.01 * j.sin(), j / 6.0 + 0.01 * (i * 1.7).cos()]
+            })
+            .collect();
+        let f = |p: &[f64; 2]| p[0].powi(3) - 2.0 * p[0] * p[1] * p[1] + 0.5 * p[1];
+        let vals: Vec<f64> = pts.iter().map(f).collect();
+        for (method, expected) in [
+            (None, "joint cubic least squares"),
+            (Some("global"), "joint cubic least squares"),
+            (Some("local"), "local cubic least squares"),
+        ] {
+            let mut input = json!({"points": pts, "values": vals, "scheme": "c2",
+                                   "query": [[0.45, 0.55]]});
+            if let Some(m) = method {
+                input["gradient_method"] = json!(m);
+            }
+            let out = run_json(input).unwrap();
+            assert_eq!(out["jet_estimate"]["method"], expected, "{method:?}");
+            let v = out["values"][0].as_f64().unwrap();
+            assert!((v - f(&[0.45, 0.55])).abs() < 1e-8, "{method:?}: {v}");
+        }
+        let out = run_json(
+            json!({"points": square_points(), "values": [0, 1, 2, 3, 4, 5, 6],
+                                  "scheme": "c2", "query": [[0.5, 0.5]]}),
+        )
+        .unwrap();
+        assert_eq!(out["jet_estimate"]["method"], "local cubic least squares");
+        assert!(
+            out["jet_estimate"]["lower_degree_points"].is_array(),
+            "{out}"
+        );
     }
 
     #[test]

@@ -173,7 +173,7 @@ impl TriangleModel {
 /// The Clough–Tocher interpolant of a triangulation's settings: every datum from the test
 /// function when there is one (`CloughTocher::from_source`), else the vertex values with the
 /// given gradients or, for C¹, gradients by the global minimum-energy method, for C² 3-jets by
-/// local cubic least squares (`CloughTocher::from_values`, the one home of these estimates,
+/// the joint cubic estimate (`CloughTocher::from_values`, the one home of these estimates,
 /// shared with `blossom clough-tocher`).
 pub fn clough_tocher(
     t: &SceneTriangulation,

@@ -400,6 +400,17 @@ impl Triangulation {
         Domain::new(self.points[a], self.points[b], self.points[c])
     }
 
+    /// The neighbours of every vertex along the edges, in edge order (each edge a-b puts b
+    /// in a's list and a in b's).
+    pub fn adjacency(&self) -> Vec<Vec<usize>> {
+        let mut adj = vec![Vec::new(); self.points.len()];
+        for e in &self.edges {
+            adj[e.a].push(e.b);
+            adj[e.b].push(e.a);
+        }
+        adj
+    }
+
     /// Whether vertex v lies on a boundary edge.
     pub fn boundary_flags(&self) -> Vec<bool> {
         let mut f = vec![false; self.points.len()];

@@ -21,9 +21,10 @@ pub const MAX_EDITOR_DEGREE: usize = 15;
 
 /// What the Clough–Tocher panel says when C² interpolates values alone.
 pub const C2_FROM_VALUES: &str = "C² from values alone needs dense data: it also uses the second \
-    and third derivatives estimated at each vertex (a local cubic fit, one-sided at the hull), \
-    which C¹ ignores. Near the hull, and everywhere when the points are few, C¹ can be the more \
-    accurate; inside a dense point set, C² is.";
+    and third derivatives estimated at each vertex (cubic fits that agree along the edges; \
+    at the hull the data lie on one side only), which C¹ ignores. Near the hull, and \
+    everywhere when the points are few, C¹ can be the more accurate; with exact data, or \
+    inside a dense point set, C² is.";
 
 /// Test functions offered for Clough–Tocher and scattered data: (name, `source` JSON).
 pub const TEST_FUNCTIONS: [(&str, &str); 5] = [

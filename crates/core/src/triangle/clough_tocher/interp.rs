@@ -12,7 +12,7 @@ use super::c2::{C2Data, C2Edge, C2Split};
 use super::{centroid, check_triangle};
 use crate::triangle::mesh::Triangulation;
 use crate::triangle::scattered::{
-    Jet, Source, local_gradients, local_jets_up_to, min_energy_gradients,
+    Jet, Source, joint_cubic_jets, local_gradients, local_jets_up_to, min_energy_gradients,
 };
 use crate::triangle::{Domain, TrianglePatch, ordinate_count};
 use crate::{Error, Result};
@@ -201,13 +201,16 @@ fn other_triangle(tri: &Triangulation, e: usize, t: usize) -> Option<usize> {
     }
 }
 
-/// How [`CloughTocher::vertex_jets`] estimates C¹ vertex gradients that are not given.
+/// How [`CloughTocher::vertex_jets`] estimates the vertex derivatives that are not given.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum GradientMethod {
-    /// The global minimum-energy gradients ([`min_energy_gradients`]; Nielson 1983).
+    /// Over the whole triangulation at once: for C¹ the minimum-energy gradients
+    /// ([`min_energy_gradients`]; Nielson 1983), for C² the joint cubic jets
+    /// ([`joint_cubic_jets`]).
     #[default]
     Global,
-    /// The local least-squares plane through each vertex ([`local_gradients`]).
+    /// Point by point: for C¹ the least-squares plane through each vertex
+    /// ([`local_gradients`]), for C² the local cubic fits ([`local_jets_up_to`]).
     Local,
 }
 
@@ -226,8 +229,13 @@ pub enum VertexEstimate {
     },
     /// C¹, local least-squares planes.
     Local,
-    /// C², local cubic least-squares fits ([`local_jets_up_to`] of order 3); given gradients
-    /// replace the fitted first derivatives.
+    /// C², the joint cubic estimate ([`joint_cubic_jets`]: local cubic fits coupled along the
+    /// edges), with [`GradientMethod::Global`]; given gradients replace the fitted first
+    /// derivatives.
+    JointCubic,
+    /// C², local cubic least-squares fits ([`local_jets_up_to`] of order 3), with
+    /// [`GradientMethod::Local`] or where the joint system is not determined; given
+    /// gradients replace the fitted first derivatives.
     LocalCubic {
         /// The points whose neighbours do not determine a cubic fit (too few of them, or
         /// too many on one line), where a quadratic or linear fit was used instead, its
@@ -236,27 +244,19 @@ pub enum VertexEstimate {
     },
 }
 
-/// The neighbours of every point along the edges of `tri` (in edge order).
-fn adjacency(tri: &Triangulation) -> Vec<Vec<usize>> {
-    let mut adj = vec![Vec::new(); tri.points().len()];
-    for e in tri.edges() {
-        adj[e.a].push(e.b);
-        adj[e.b].push(e.a);
-    }
-    adj
-}
-
 impl CloughTocher {
     /// The vertex jets of a Clough–Tocher interpolant of scattered `values` (one per point of
     /// `tri`), the one home of this estimation for `blossom clough-tocher` and the editor:
     ///
     /// * C¹ (`scheme` [`Scheme::C1`]): order-1 jets (value, gradient); the gradients are
     ///   `gradients` when given, else estimated by `method`;
-    /// * C²: order-3 jets from local cubic least-squares fits ([`local_jets_up_to`]), exact for
-    ///   cubic data where the fit is unique; where the neighbours of a point do not determine a
-    ///   cubic (small or collinear point sets), a quadratic or linear fit with zero higher
-    ///   partials (listed in [`VertexEstimate::LocalCubic`]); given `gradients` replace the
-    ///   fitted first derivatives.
+    /// * C²: order-3 jets, exact for cubic data where the estimate is unique. With
+    ///   [`GradientMethod::Global`] the joint estimate ([`joint_cubic_jets`]), robust near the
+    ///   hull; with [`GradientMethod::Local`], or where the joint system is not determined,
+    ///   local cubic least-squares fits ([`local_jets_up_to`]), and where the neighbours of a
+    ///   point do not determine a cubic (small or collinear point sets) a quadratic or linear
+    ///   fit with zero higher partials (listed in [`VertexEstimate::LocalCubic`]). Given
+    ///   `gradients` replace the fitted first derivatives.
     pub fn vertex_jets(
         tri: &Triangulation,
         values: &[f64],
@@ -287,7 +287,7 @@ impl CloughTocher {
                 let (grads, how) = match (gradients, method) {
                     (Some(g), _) => (g.to_vec(), VertexEstimate::Given),
                     (None, GradientMethod::Local) => (
-                        local_gradients(pts, values, &adjacency(tri))?,
+                        local_gradients(pts, values, &tri.adjacency())?,
                         VertexEstimate::Local,
                     ),
                     (None, GradientMethod::Global) => {
@@ -309,8 +309,19 @@ impl CloughTocher {
                 Ok((jets, how))
             }
             Scheme::C2 => {
-                let (mut jets, orders) = local_jets_up_to(pts, values, &adjacency(tri), 3)?;
-                let reduced = (0..orders.len()).filter(|&v| orders[v] < 3).collect();
+                let adj = tri.adjacency();
+                let joint = match method {
+                    GradientMethod::Global => joint_cubic_jets(pts, values, &adj).ok(),
+                    GradientMethod::Local => None,
+                };
+                let (mut jets, how) = match joint {
+                    Some(j) => (j, VertexEstimate::JointCubic),
+                    None => {
+                        let (jets, orders) = local_jets_up_to(pts, values, &adj, 3)?;
+                        let reduced = (0..orders.len()).filter(|&v| orders[v] < 3).collect();
+                        (jets, VertexEstimate::LocalCubic { reduced })
+                    }
+                };
                 if let Some(g) = gradients {
                     for (j, gr) in jets.iter_mut().zip(g) {
                         let mut d = j.partials().to_vec();
@@ -319,7 +330,7 @@ impl CloughTocher {
                         *j = Jet::new(3, d)?;
                     }
                 }
-                Ok((jets, VertexEstimate::LocalCubic { reduced }))
+                Ok((jets, how))
             }
         }
     }
