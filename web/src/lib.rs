@@ -1,6 +1,7 @@
 //! The Blossom editor in the browser: the same [`blossom_app::gui::EditorApp`] as the desktop
-//! window, started by eframe's web runner on the page's canvas and drawn by wgpu (WebGPU where
-//! the browser has it, else WebGL2).
+//! window, started by eframe's web runner on the page's canvas and drawn by wgpu through its GL
+//! back end, on WebGL2 (every current browser has it; WebGPU is not requested, see the note at
+//! the web options below).
 //!
 //! The page's address chooses the scene: `#scene=NAME` fetches `assets/NAME.json` from the
 //! site and opens it as an untitled copy, and `&workspace=composition|ffd|triangles` picks the
