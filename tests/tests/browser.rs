@@ -7,11 +7,15 @@
 //! bad file handed to the page or chosen in File ▸ Open's file picker shows its error and
 //! changes nothing while a good one opens, that Save and every export download a file, that
 //! a long exact dimension keeps the page drawing, and that autosave is offered back after a
-//! reload. Each step is a function below, in the order they run.
+//! reload. All of that runs on WebGL2, the fallback, as this browser has no WebGPU adapter.
+//! Then a second browser that has one (SwiftShader's, see [`WEBGPU_FLAGS`]): the editor draws
+//! on WebGPU, the same picture, and the drag, the click and the teapot's orbit run again
+//! there; `&renderer=webgl2` asks for WebGL2 alone. Each step
+//! is a function below, in the order they run.
 //!
 //! It runs when `BLOSSOM_WEB_SITE` names the built site (`.ci/run` builds it and sets it) and
 //! Chromium is installed; otherwise it says so and passes. Chromium draws WebGL2 through
-//! SwiftShader here.
+//! SwiftShader here, and WebGPU through Dawn on SwiftShader.
 
 use serde_json::{Value, json};
 use std::io::{BufRead, BufReader, Write};
@@ -103,8 +107,10 @@ fn chromium() -> Option<PathBuf> {
 }
 
 impl Browser {
-    fn launch(exe: &Path) -> Browser {
-        let profile = std::env::temp_dir().join(format!("blossom-chromium-{}", std::process::id()));
+    /// Starts Chromium with `extra` flags; `name` keeps its profile apart from another one's.
+    fn launch(exe: &Path, name: &str, extra: &[&str]) -> Browser {
+        let profile =
+            std::env::temp_dir().join(format!("blossom-chromium-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&profile);
         std::fs::create_dir_all(&profile).unwrap();
         let child = Command::new(exe)
@@ -118,6 +124,7 @@ impl Browser {
                 "--window-size=1280,800",
                 "--remote-debugging-port=0",
             ])
+            .args(extra)
             .arg(format!("--user-data-dir={}", profile.display()))
             .arg("about:blank")
             .stdout(Stdio::null())
@@ -337,11 +344,12 @@ fn the_editor_runs_in_headless_chromium() {
     let port = serve(site);
     let base = format!("http://127.0.0.1:{port}");
     let mut s = Site {
-        b: Browser::launch(&exe),
+        b: Browser::launch(&exe, "webgl2", &[]),
         base,
         out: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/web-test"),
         w: 0,
         h: 0,
+        webgl2_frame: None,
     };
     std::fs::create_dir_all(&s.out).unwrap();
     let doc = default_scene_draws(&mut s);
@@ -356,6 +364,51 @@ fn the_editor_runs_in_headless_chromium() {
     autosave_is_recovered(&mut s);
     let panics: Vec<&String> = s.b.errors.iter().filter(|e| !e.is_empty()).collect();
     assert!(panics.is_empty(), "console errors: {panics:?}");
+    // A second browser that gives pages a WebGPU adapter: Dawn on SwiftShader's Vulkan.
+    s.b = Browser::launch(&exe, "webgpu", WEBGPU_FLAGS);
+    let doc = webgpu_draws_the_editor(&mut s);
+    drag_and_click_edit_the_curve(&mut s, &doc);
+    teapot_orbits(&mut s);
+    webgl2_on_request(&mut s);
+    let panics: Vec<&String> = s.b.errors.iter().filter(|e| !e.is_empty()).collect();
+    assert!(panics.is_empty(), "console errors on WebGPU: {panics:?}");
+}
+
+/// Chromium's flags for a WebGPU adapter without a GPU: WebGPU (still behind a flag on
+/// Linux), drawn by Dawn on SwiftShader's Vulkan, whose canvases headless Chromium can show.
+const WEBGPU_FLAGS: &[&str] = &[
+    "--enable-unsafe-webgpu",
+    "--enable-features=Vulkan",
+    "--use-vulkan=swiftshader",
+    "--use-webgpu-adapter=swiftshader",
+];
+
+/// Checks that a picture of the page shows the default scene: not blank, and the shaded
+/// surface's blue in the 3-D view (the right half).
+fn assert_default_scene(shot: &blossom_render::RgbaImage, what: &str) {
+    let (w, h) = (shot.width(), shot.height());
+    let mut colours = std::collections::HashSet::new();
+    for y in (0..h).step_by(4) {
+        for x in (0..w).step_by(4) {
+            colours.insert(shot.pixel(x, y));
+        }
+    }
+    assert!(
+        colours.len() > 200,
+        "{what}: the canvas looks blank: {} colours",
+        colours.len()
+    );
+    let blue = (h / 4..3 * h / 4)
+        .flat_map(|y| (w / 2..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let [r, g, bl, _] = shot.pixel(x, y);
+            bl > 150 && bl > r + 40 && bl > g
+        })
+        .count();
+    assert!(
+        blue > 2000,
+        "{what}: no shaded surface in the 3-D view ({blue} blue pixels)"
+    );
 }
 
 /// The page under test: the browser, the site's address, where screenshots go, and the
@@ -366,6 +419,8 @@ struct Site {
     out: PathBuf,
     w: u32,
     h: u32,
+    /// The default scene's frame as WebGL2 drew it, read back ([`captured_frame`]).
+    webgl2_frame: Option<blossom_render::RgbaImage>,
 }
 
 /// The default scene loads and draws: the document holds its curve, the canvas is not blank,
@@ -386,29 +441,12 @@ fn default_scene_draws(s: &mut Site) -> Value {
     let shot = b.screenshot();
     shot.save_png(out.join("default.png")).unwrap();
     let (w, h) = (shot.width(), shot.height());
-    let mut colours = std::collections::HashSet::new();
-    for y in (0..h).step_by(4) {
-        for x in (0..w).step_by(4) {
-            colours.insert(shot.pixel(x, y));
-        }
-    }
-    assert!(
-        colours.len() > 200,
-        "the canvas looks blank: {} colours",
-        colours.len()
-    );
-    // The surface's blue in the 3-D view (right half).
-    let blue = (h / 4..3 * h / 4)
-        .flat_map(|y| (w / 2..w).map(move |x| (x, y)))
-        .filter(|&(x, y)| {
-            let [r, g, bl, _] = shot.pixel(x, y);
-            bl > 150 && bl > r + 40 && bl > g
-        })
-        .count();
-    assert!(
-        blue > 2000,
-        "no shaded surface in the 3-D view ({blue} blue pixels)"
-    );
+    assert_default_scene(&shot, "WebGL2");
+    // No WebGPU adapter in this browser: the page fell back to WebGL2.
+    assert_eq!(b.eval("window.blossom.renderer()"), json!("WebGL2"));
+    let frame = captured_frame(b);
+    frame.save_png(out.join("webgl2-frame.png")).unwrap();
+    s.webgl2_frame = Some(frame);
     (s.w, s.h) = (w, h);
     doc
 }
@@ -420,7 +458,9 @@ fn drag_and_click_edit_the_curve(s: &mut Site, doc: &Value) {
     let b = &mut s.b;
     let k0 = (0.3195 * w as f64, 0.683 * h as f64);
     let stats = b.drag_frames(k0, (k0.0 + 120.0, k0.1 - 150.0));
-    eprintln!("browser: dragging a domain point on the default scene: {stats}");
+    let on = b.eval("window.blossom.renderer()");
+    let on = on.as_str().unwrap_or("?");
+    eprintln!("browser: {on}: dragging a domain point on the default scene: {stats}");
     let moved = b.document();
     assert_ne!(
         moved["curves"][0]["object"]["points"][0], doc["curves"][0]["object"]["points"][0],
@@ -450,7 +490,9 @@ fn teapot_orbits(s: &mut Site) {
     let c = (0.62 * w as f64, 0.5 * h as f64);
     let yaw = b.document()["view"]["camera"]["yaw"].clone();
     let stats = b.drag_frames(c, (c.0 + 200.0, c.1 + 60.0));
-    eprintln!("browser: orbiting the FFD teapot: {stats}");
+    let on = b.eval("window.blossom.renderer()");
+    let on = on.as_str().unwrap_or("?");
+    eprintln!("browser: {on}: orbiting the FFD teapot: {stats}");
     assert_ne!(
         b.document()["view"]["camera"]["yaw"],
         yaw,
@@ -655,4 +697,74 @@ fn autosave_is_recovered(s: &mut Site) {
         "JSON.parse(window.blossom.document()).curves[0].object.points.length === 5",
         20,
     );
+}
+
+/// `&renderer=webgl2` in the browser that has a WebGPU adapter: the page draws on WebGL2 alone.
+fn webgl2_on_request(s: &mut Site) {
+    let (b, base) = (&mut s.b, &s.base);
+    b.open(&format!("{base}/index.html?webgl2#renderer=webgl2"));
+    assert_eq!(b.eval("window.blossom.renderer()"), json!("WebGL2"));
+    std::thread::sleep(Duration::from_secs(1));
+    assert_default_scene(&captured_frame(b), "WebGL2 on request");
+}
+
+/// The frame the page drew, read back from the GPU by egui (`window.blossom.capture()`):
+/// a page screenshot does not see a WebGPU canvas in headless Chromium.
+fn captured_frame(b: &mut Browser) -> blossom_render::RgbaImage {
+    b.eval("window.blossom.capture()");
+    b.wait_for("window.blossom.captured().length > 0", 30);
+    let b64 = b.eval(
+        "(() => { const a = window.blossom.captured(); let s = ''; \
+         for (let i = 0; i < a.length; i += 0x8000) \
+           s += String.fromCharCode.apply(null, a.subarray(i, i + 0x8000)); \
+         return btoa(s); })()",
+    );
+    use base64::Engine;
+    let png = base64::engine::general_purpose::STANDARD
+        .decode(b64.as_str().expect("the captured frame"))
+        .unwrap();
+    blossom_render::RgbaImage::decode_png(&png).unwrap()
+}
+
+/// Where the browser has a WebGPU adapter the page draws on WebGPU: its frame (read back from
+/// the GPU) shows the default scene and agrees with WebGL2's in the 3-D view. Returns the
+/// document.
+fn webgpu_draws_the_editor(s: &mut Site) -> Value {
+    let (b, base, out) = (&mut s.b, &s.base, &s.out);
+    b.open(&format!("{base}/index.html"));
+    assert_eq!(b.eval("window.blossom.renderer()"), json!("WebGPU"));
+    eprintln!(
+        "browser: WebGPU: first frame after {} ms",
+        b.eval("window.blossom.firstFrameMs()")
+    );
+    std::thread::sleep(Duration::from_secs(2));
+    let shot = captured_frame(b);
+    shot.save_png(out.join("webgpu.png")).unwrap();
+    assert_default_scene(&shot, "WebGPU");
+    if let Some(gl) = &s.webgl2_frame {
+        // The 3-D view (the right half, inside the view's margins; the inspector's timings
+        // differ): the same pixels, but for a few on antialiased edges.
+        assert_eq!((gl.width(), gl.height()), (shot.width(), shot.height()));
+        let (w2, h2) = (shot.width(), shot.height());
+        let region: Vec<(u32, u32)> = (h2 / 8..7 * h2 / 8)
+            .flat_map(|y| (w2 * 2 / 3..w2 * 19 / 20).map(move |x| (x, y)))
+            .collect();
+        let differ = region
+            .iter()
+            .filter(|&&(x, y)| {
+                let (a, c) = (gl.pixel(x, y), shot.pixel(x, y));
+                (0..3).any(|k| a[k].abs_diff(c[k]) > 24)
+            })
+            .count();
+        assert!(
+            differ * 100 < region.len(),
+            "WebGPU and WebGL2 draw different 3-D views: {differ} of {} pixels differ",
+            region.len()
+        );
+        eprintln!(
+            "browser: WebGPU against WebGL2, 3-D view: {differ} of {} pixels differ",
+            region.len()
+        );
+    }
+    b.document()
 }

@@ -1,7 +1,7 @@
 //! The Blossom editor in the browser: the same [`blossom_app::gui::EditorApp`] as the desktop
-//! window, started by eframe's web runner on the page's canvas and drawn by wgpu through its GL
-//! back end, on WebGL2 (every current browser has it; WebGPU is not requested, see the note at
-//! the web options below).
+//! window, started by eframe's web runner on the page's canvas and drawn by wgpu: on WebGPU
+//! where the browser gives the page an adapter, else on WebGL2 through wgpu's GL back end
+//! (every current browser has it; `&renderer=webgl2` in the address asks for it alone).
 //!
 //! The page's address chooses the scene: `#scene=NAME` fetches `assets/NAME.json` from the
 //! site and opens it as an untitled copy, and `&workspace=composition|ffd|triangles` picks the
@@ -9,8 +9,10 @@
 //! panel. `window.blossom.document()` returns the open document as JSON text and
 //! `window.blossom.open(name, text)` opens a file as a drop would and
 //! `window.blossom.download(name)` saves or exports as File ▸ Save As / Export would, and
-//! `window.blossom.busy()` says whether the exact dimension is being computed (for tests and
-//! for scripts on the page). Autosave goes to the browser's local storage, with the same recovery
+//! `window.blossom.busy()` says whether the exact dimension is being computed,
+//! `window.blossom.renderer()` which graphics interface draws the page, and
+//! `window.blossom.capture()` with `captured()` read the drawn frame back as PNG bytes (for
+//! tests and for scripts on the page). Autosave goes to the browser's local storage, with the same recovery
 //! offer on the next visit.
 
 use blossom_app::document::{Document, Workspace};
@@ -40,6 +42,16 @@ thread_local! {
     static DOWNLOAD: RefCell<Option<String>> = const { RefCell::new(None) };
     /// Whether the exact dimension was being computed at the last frame.
     static BUSY: RefCell<bool> = const { RefCell::new(false) };
+    /// The graphics interface the page draws with ("WebGPU" or "WebGL2"), once it started.
+    static RENDERER: RefCell<String> = const { RefCell::new(String::new()) };
+    /// A capture of the drawn frame asked for by `window.blossom.capture()`, sent with the
+    /// next frame.
+    static CAPTURE_ASKED: RefCell<bool> = const { RefCell::new(false) };
+    /// The last captured frame as PNG bytes (what `window.blossom.captured()` returns).
+    static CAPTURED: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+    /// A capture was sent and has not arrived: the page keeps drawing until it does (the
+    /// read-back completes in a later frame).
+    static CAPTURE_PENDING: RefCell<bool> = const { RefCell::new(false) };
     /// The editor's context, to wake an idle page when a hook hands it work.
     static CONTEXT: RefCell<Option<eframe::egui::Context>> = const { RefCell::new(None) };
 }
@@ -127,18 +139,64 @@ pub fn blossom_open(name: String, text: String) {
     wake();
 }
 
+/// The graphics interface the page draws with: "WebGPU" or "WebGL2" (empty until the editor
+/// started).
+#[wasm_bindgen]
+pub fn blossom_renderer() -> String {
+    RENDERER.with(|r| r.borrow().clone())
+}
+
+/// Asks for a capture of the next drawn frame, read back from the GPU by egui: the pixels the
+/// editor drew, on WebGPU as on WebGL2 (for tests that compare the two).
+/// [`blossom_captured`] returns it once it is taken.
+#[wasm_bindgen]
+pub fn blossom_capture() {
+    CAPTURED.with(|c| c.borrow_mut().clear());
+    CAPTURE_ASKED.with(|a| *a.borrow_mut() = true);
+    wake();
+}
+
+/// The frame captured after [`blossom_capture`] as PNG bytes; empty until it is taken.
+#[wasm_bindgen]
+pub fn blossom_captured() -> Vec<u8> {
+    CAPTURED.with(|c| c.borrow().clone())
+}
+
 /// The open document as JSON.
 #[wasm_bindgen]
 pub fn blossom_document() -> String {
     DOCUMENT.with(|d| d.borrow().clone())
 }
 
-/// What the page's address asks for: `#scene=NAME&workspace=W`.
+/// What the page's address asks for: `#scene=NAME&workspace=W&lesson=L&renderer=R`.
 #[derive(Debug, Default, PartialEq)]
 struct Address {
     scene: Option<String>,
     workspace: Option<Workspace>,
     lesson: Option<String>,
+    renderer: Renderer,
+}
+
+/// Which graphics interface the page asks the browser for (`&renderer=…`).
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+enum Renderer {
+    /// WebGPU where the browser gives the page an adapter, else WebGL2 (`webgpu`, the
+    /// default).
+    #[default]
+    WebGpu,
+    /// WebGL2 only (`webgl2`): every current browser has it.
+    WebGl2,
+}
+
+impl Renderer {
+    /// The wgpu back ends to try: WebGPU first where it is asked for (wgpu leaves it out
+    /// when the browser has no adapter for the page), then WebGL2 through the GL back end.
+    fn backends(self) -> eframe::wgpu::Backends {
+        match self {
+            Renderer::WebGpu => eframe::wgpu::Backends::BROWSER_WEBGPU | eframe::wgpu::Backends::GL,
+            Renderer::WebGl2 => eframe::wgpu::Backends::GL,
+        }
+    }
 }
 
 fn parse_hash(hash: &str) -> Result<Address, String> {
@@ -179,6 +237,13 @@ fn parse_hash(hash: &str) -> Result<Address, String> {
                         ));
                     }
                 });
+            }
+            "renderer" => {
+                a.renderer = match v {
+                    "webgl2" => Renderer::WebGl2,
+                    "webgpu" => Renderer::WebGpu,
+                    _ => return Err(format!("#renderer=\"{v}\": use webgl2 or webgpu")),
+                };
             }
             _ => return Err(format!("the page address has an unknown part \"{k}\"")),
         }
@@ -232,6 +297,21 @@ impl eframe::App for WebApp {
             }
         }
         self.app.ui(ui, frame);
+        if CAPTURE_ASKED.with(|a| std::mem::take(&mut *a.borrow_mut())) {
+            CAPTURE_PENDING.with(|p| *p.borrow_mut() = true);
+            ui.ctx().request_screenshot(|image| {
+                let [w, h] = image.size;
+                let bytes = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+                let png = blossom_render::RgbaImage::from_raw(w as u32, h as u32, bytes)
+                    .and_then(|i| i.encode_png().ok())
+                    .unwrap_or_default();
+                CAPTURED.with(|c| *c.borrow_mut() = png);
+                CAPTURE_PENDING.with(|p| *p.borrow_mut() = false);
+            });
+        }
+        if CAPTURE_PENDING.with(|p| *p.borrow()) {
+            ui.ctx().request_repaint();
+        }
         // Keep repainting while a scene is being fetched.
         if self.fetching {
             ui.ctx().request_repaint();
@@ -289,6 +369,8 @@ pub fn start() {
     std::panic::set_hook(Box::new(|info| {
         web_sys::console::error_1(&format!("Blossom panicked: {info}").into());
     }));
+    // Warnings and errors of eframe, egui and wgpu go to the browser's console.
+    let _ = eframe::WebLogger::init(log::LevelFilter::Warn);
     wasm_bindgen_futures::spawn_local(async {
         let window = web_sys::window().expect("a browser window");
         let document = window.document().expect("a document");
@@ -314,10 +396,11 @@ pub fn start() {
             depth_buffer: blossom_app::gui::gpu::DEPTH_BITS,
             ..Default::default()
         };
-        // WebGL2 through wgpu's GL back end: every current browser has it (headless Chromium
-        // draws it with SwiftShader), where WebGPU is still missing or, headless, blank.
+        // WebGPU where the browser has it, else WebGL2 (every current browser has that);
+        // `&renderer=webgl2` asks for WebGL2 alone.
+        let renderer = address.as_ref().map(|a| a.renderer).unwrap_or_default();
         if let eframe::egui_wgpu::WgpuSetup::CreateNew(c) = &mut options.wgpu_options.wgpu_setup {
-            c.instance_descriptor.backends = eframe::wgpu::Backends::GL;
+            c.instance_descriptor.backends = renderer.backends();
         }
         let started = eframe::WebRunner::new()
             .start(
@@ -332,6 +415,13 @@ pub fn start() {
                             .map(|(p, t)| (std::path::PathBuf::from(p), t.to_string()))
                             .collect(),
                     );
+                    if let Some(rs) = cc.wgpu_render_state.as_ref() {
+                        let name = match rs.adapter.get_info().backend {
+                            eframe::wgpu::Backend::BrowserWebGpu => "WebGPU",
+                            _ => "WebGL2",
+                        };
+                        RENDERER.with(|r| *r.borrow_mut() = name.to_string());
+                    }
                     // The canvas is drawn without multisampling.
                     app.gpu =
                         blossom_app::gui::gpu::init_with_samples(cc.wgpu_render_state.as_ref(), 1);
@@ -392,5 +482,11 @@ mod tests {
             Some("02")
         );
         assert!(parse_hash("#lesson=").is_err());
+        assert_eq!(parse_hash("").unwrap().renderer, Renderer::WebGpu);
+        assert_eq!(
+            parse_hash("#scene=x&renderer=webgl2").unwrap().renderer,
+            Renderer::WebGl2
+        );
+        assert!(parse_hash("#renderer=vulkan").unwrap_err().contains("webgpu"));
     }
 }
