@@ -620,6 +620,18 @@ impl<P> BezierCells<P> {
             .zip(self.shape())
             .fold(0, |acc, (&i, n)| acc * n + i)
     }
+    /// The per-direction indices of the cell with flat index `flat` (the inverse of
+    /// [`Self::index`]).
+    pub fn unindex(&self, flat: usize) -> Vec<usize> {
+        let shape = self.shape();
+        let mut rem = flat;
+        let mut idx = vec![0usize; shape.len()];
+        for d in (0..shape.len()).rev() {
+            idx[d] = rem % shape[d];
+            rem /= shape[d];
+        }
+        idx
+    }
     /// The cell (per-direction indices) containing the parameter point `x` (clamped to the
     /// domain; right-continuous).
     pub fn locate(&self, x: &[f64]) -> Vec<usize> {

@@ -730,13 +730,18 @@ pub fn compose_tensor_spline<T: MaybeHom, Q: MaybeHom>(
     OuterSpline::new(outer)?.compose_tensor(inner, opts)
 }
 
+/// [`compose_tensor_spline`] on prepared outer cells, in its steps: the shapes and the
+/// composed degree; every inner Bézier cell located in one outer cell and composed with that
+/// cell's net ([`locate_inner_cell`], [`compose_located_cell`]); the continuity guaranteed
+/// across each inner knot line ([`guaranteed_continuity`]); the cells reassembled into a
+/// B-spline and its knots removed where the composition is smoother
+/// ([`minimise_knot_lines`]).
 fn compose_tensor_cells<T: MaybeHom, Q: MaybeHom>(
     outer: &OuterSpline<T>,
     inner: &BSplineTensor<Q>,
     opts: &SplineComposeOptions,
 ) -> Result<ComposedTensor<T>> {
     let k = outer.degrees.len();
-    let j = inner.params();
     if Q::euclid_dim() < k {
         return Err(Error::Shape(format!(
             "the inner points have {} coordinates, the outer spline has {k} parameters",
@@ -753,118 +758,160 @@ fn compose_tensor_cells<T: MaybeHom, Q: MaybeHom>(
     for &d in &degrees {
         check_degree("composed degree", d)?;
     }
-    let (ocells, nets, dom) = (&outer.cells, &outer.nets, &outer.domain);
     let icells = inner.to_bezier_cells();
-    let ishape = icells.shape();
     let mut out_cells = Vec::with_capacity(icells.cells.len());
     let mut located = Vec::with_capacity(icells.cells.len());
     for (ci, cell) in icells.cells.iter().enumerate() {
-        let idx = {
-            let mut rem = ci;
-            let mut v = vec![0usize; j];
-            for d in (0..j).rev() {
-                v[d] = rem % ishape[d];
-                rem /= ishape[d];
-            }
-            v
-        };
-        let mut centre = Vec::with_capacity(k);
-        for d in 0..k {
-            let xs: Vec<f64> = cell.iter().map(|p| p.euclid_coord(d)).collect();
-            let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let (a, b) = dom[d];
-            let slack = 1e-12 * (b - a);
-            if lo < a - slack || hi > b + slack {
-                return Err(Error::OutOfDomain(format!(
-                    "inner cell {idx:?}: its control net reaches coordinate {d} = {} outside \
-                     the outer domain [{a}, {b}]",
-                    if lo < a - slack { lo } else { hi }
-                )));
-            }
-            let br = &ocells.breaks[d];
-            if let Some(&xi) = br[1..br.len() - 1]
-                .iter()
-                .find(|&&xi| lo < xi - slack && hi > xi + slack)
-            {
-                return Err(Error::Invalid(format!(
-                    "inner cell {idx:?} straddles the outer knot line u_{d} = {xi} (its control \
-                     net spans [{lo}, {hi}]); a tensor-product cell cannot be split along a \
-                     general curve — insert inner knots so that every cell lies in one outer cell"
-                )));
-            }
-            centre.push(0.5 * (lo + hi));
-        }
-        let oc = ocells.locate(&centre);
-        let net = &nets[ocells.index(&oc)];
-        let coords: Vec<Vec<f64>> = (0..k)
-            .map(|d| {
-                let b = &ocells.breaks[d];
-                let (lo, hi) = (b[oc[d]], b[oc[d] + 1]);
-                cell.iter()
-                    .map(|p| (p.euclid_coord(d) - lo) / (hi - lo))
-                    .collect()
-            })
-            .collect();
-        let weights = Q::HOMOGENEOUS.then(|| cell.iter().map(|p| p.weight()).collect());
-        let map = InnerMap::new(icells.degrees.clone(), coords, weights)?;
-        let res = match opts.method {
-            Method::Product => product_net(net, &map)?,
-            Method::Direct => direct_net(net, &map)?,
-        };
-        out_cells.push(res.into_points());
+        let oc = locate_inner_cell(outer, cell, &icells.unindex(ci))?;
+        out_cells.push(compose_located_cell(
+            outer,
+            &oc,
+            cell,
+            &icells.degrees,
+            opts,
+        )?);
         located.push(oc);
     }
-    // Guaranteed continuity across each inner knot line: a, or min(a, b) where two
-    // neighbouring cells lie in different outer cells.
-    let mut guaranteed: Vec<Vec<usize>> = icells.continuity.clone();
-    for (ci, oc) in located.iter().enumerate() {
-        let mut rem = ci;
-        let mut idx = vec![0usize; j];
-        for d in (0..j).rev() {
-            idx[d] = rem % ishape[d];
-            rem /= ishape[d];
-        }
-        for d in 0..j {
-            if idx[d] + 1 < ishape[d] {
-                let mut nb = idx.clone();
-                nb[d] += 1;
-                let oc2 = &located[icells.index(&nb)];
-                for od in 0..k {
-                    if oc[od] != oc2[od] {
-                        let lo = oc[od].min(oc2[od]);
-                        let hi = oc[od].max(oc2[od]);
-                        let b = ocells.continuity[od][lo..hi]
-                            .iter()
-                            .copied()
-                            .min()
-                            .unwrap_or(0);
-                        guaranteed[d][idx[d]] = guaranteed[d][idx[d]].min(b);
-                    }
-                }
-            }
-        }
-    }
+    let guaranteed = guaranteed_continuity(&icells, &located, &outer.cells);
     let composed = BezierCells {
         degrees: degrees.clone(),
         breaks: icells.breaks.clone(),
         continuity: guaranteed.clone(),
         cells: out_cells,
     };
-    let mut spline = BSplineTensor::from_bezier_cells(&composed)?;
-    let scale = spline.points().iter().map(|p| p.norm()).fold(1.0, f64::max);
-    let mut knot_lines = Vec::with_capacity(j);
-    for d in 0..j {
-        let mut lines = Vec::new();
-        for (q, &x) in icells.breaks[d][1..icells.breaks[d].len() - 1]
+    let spline = BSplineTensor::from_bezier_cells(&composed)?;
+    let (spline, knot_lines) =
+        minimise_knot_lines(spline, &icells.breaks, &degrees, &guaranteed, opts.tol)?;
+    Ok(ComposedTensor {
+        spline,
+        knot_lines,
+        cells: located,
+    })
+}
+
+/// The outer cell (per-direction indices) holding the control net of the inner cell `idx`.
+/// Refused when the net leaves the outer domain, or straddles an outer knot line (a TP cell
+/// cannot be split along a general curve), with the inner cell and the line named.
+fn locate_inner_cell<T, Q: MaybeHom>(
+    outer: &OuterSpline<T>,
+    cell: &[Q],
+    idx: &[usize],
+) -> Result<Vec<usize>> {
+    let ocells = &outer.cells;
+    let mut centre = Vec::with_capacity(outer.degrees.len());
+    for (d, &(a, b)) in outer.domain.iter().enumerate() {
+        let xs = cell.iter().map(|p| p.euclid_coord(d));
+        let lo = xs.clone().fold(f64::INFINITY, f64::min);
+        let hi = xs.fold(f64::NEG_INFINITY, f64::max);
+        let slack = 1e-12 * (b - a);
+        if lo < a - slack || hi > b + slack {
+            return Err(Error::OutOfDomain(format!(
+                "inner cell {idx:?}: its control net reaches coordinate {d} = {} outside \
+                 the outer domain [{a}, {b}]",
+                if lo < a - slack { lo } else { hi }
+            )));
+        }
+        let br = &ocells.breaks[d];
+        if let Some(&xi) = br[1..br.len() - 1]
             .iter()
-            .enumerate()
+            .find(|&&xi| lo < xi - slack && hi > xi + slack)
         {
+            return Err(Error::Invalid(format!(
+                "inner cell {idx:?} straddles the outer knot line u_{d} = {xi} (its control \
+                 net spans [{lo}, {hi}]); a tensor-product cell cannot be split along a \
+                 general curve — insert inner knots so that every cell lies in one outer cell"
+            )));
+        }
+        centre.push(0.5 * (lo + hi));
+    }
+    Ok(ocells.locate(&centre))
+}
+
+/// Composes the inner Bézier cell `cell` (degrees `ideg`) with the net of the outer cell `oc`
+/// containing it (Theorem 5 per cell), its outer coordinates mapped to that cell's [0, 1]^K.
+fn compose_located_cell<T: MaybeHom, Q: MaybeHom>(
+    outer: &OuterSpline<T>,
+    oc: &[usize],
+    cell: &[Q],
+    ideg: &[usize],
+    opts: &SplineComposeOptions,
+) -> Result<Vec<T>> {
+    let ocells = &outer.cells;
+    let net = &outer.nets[ocells.index(oc)];
+    let coords: Vec<Vec<f64>> = (0..outer.degrees.len())
+        .map(|d| {
+            let b = &ocells.breaks[d];
+            let (lo, hi) = (b[oc[d]], b[oc[d] + 1]);
+            cell.iter()
+                .map(|p| (p.euclid_coord(d) - lo) / (hi - lo))
+                .collect()
+        })
+        .collect();
+    let weights = Q::HOMOGENEOUS.then(|| cell.iter().map(|p| p.weight()).collect());
+    let map = InnerMap::new(ideg.to_vec(), coords, weights)?;
+    let res = match opts.method {
+        Method::Product => product_net(net, &map)?,
+        Method::Direct => direct_net(net, &map)?,
+    };
+    Ok(res.into_points())
+}
+
+/// The continuity guaranteed across each inner knot line: the inner spline's own, or the
+/// least continuity of the outer knot lines in between where two neighbouring inner cells
+/// lie in different outer cells.
+fn guaranteed_continuity<Q, T>(
+    icells: &BezierCells<Q>,
+    located: &[Vec<usize>],
+    ocells: &BezierCells<T>,
+) -> Vec<Vec<usize>> {
+    let ishape = icells.shape();
+    let mut guaranteed = icells.continuity.clone();
+    for (ci, oc) in located.iter().enumerate() {
+        let idx = icells.unindex(ci);
+        for d in 0..ishape.len() {
+            if idx[d] + 1 >= ishape[d] {
+                continue;
+            }
+            let mut nb = idx.clone();
+            nb[d] += 1;
+            let oc2 = &located[icells.index(&nb)];
+            for od in 0..oc.len() {
+                if oc[od] != oc2[od] {
+                    let lo = oc[od].min(oc2[od]);
+                    let hi = oc[od].max(oc2[od]);
+                    let b = ocells.continuity[od][lo..hi]
+                        .iter()
+                        .copied()
+                        .min()
+                        .unwrap_or(0);
+                    guaranteed[d][idx[d]] = guaranteed[d][idx[d]].min(b);
+                }
+            }
+        }
+    }
+    guaranteed
+}
+
+/// Removes the knots of the reassembled composition (degrees `degrees`, interior knot lines
+/// at `breaks`) as far as it is smoother than guaranteed, within `tol` relative to its
+/// largest point, and lists the knot lines that remain with their continuity.
+fn minimise_knot_lines<T: MaybeHom>(
+    mut spline: BSplineTensor<T>,
+    breaks: &[Vec<f64>],
+    degrees: &[usize],
+    guaranteed: &[Vec<usize>],
+    tol: f64,
+) -> Result<(BSplineTensor<T>, Vec<Vec<KnotLine>>)> {
+    let scale = spline.points().iter().map(|p| p.norm()).fold(1.0, f64::max);
+    let mut knot_lines = Vec::with_capacity(breaks.len());
+    for (d, br) in breaks.iter().enumerate() {
+        let mut lines = Vec::new();
+        for (q, &x) in br[1..br.len() - 1].iter().enumerate() {
             let g = guaranteed[d][q];
             let mult = degrees[d] - g;
             let mut removed = 0;
             if mult > 0 {
-                let (s2, r) = spline.remove_knot(d, x, mult, opts.tol * scale)?;
+                let (s2, r) = spline.remove_knot(d, x, mult, tol * scale)?;
                 spline = s2;
                 removed = r;
             }
@@ -879,11 +926,7 @@ fn compose_tensor_cells<T: MaybeHom, Q: MaybeHom>(
         }
         knot_lines.push(lines);
     }
-    Ok(ComposedTensor {
-        spline,
-        knot_lines,
-        cells: located,
-    })
+    Ok((spline, knot_lines))
 }
 
 #[cfg(test)]
