@@ -345,33 +345,59 @@ impl EditorApp {
         }
     }
 
-    /// The 3-D picture that File ▸ Export writes: the 3-D view's display list
-    /// ([`EditorApp::view3d_list`]) with the document's camera, in the light theme, with the
-    /// title and caption, and its size in pixels (twice the view's size on screen, so the
-    /// framing matches the window; 1280×800 before the view was first drawn).
+    /// The 3-D picture that File ▸ Export writes: the 3-D view's display list of the
+    /// workspace on screen ([`super::workspace::WorkspaceUi::export_3d`]) with the document's
+    /// camera, in the light theme, with the title and caption, and its size in pixels (twice
+    /// the view's size on screen, so the framing matches the window; 1280×800 before the view
+    /// was first drawn).
     pub fn export_list(&mut self) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
-        if self.doc.view.workspace == crate::document::Workspace::Triangles {
-            let list = self.tri_view3d_list(&egui::Visuals::light());
-            return (list, export_size(self.triangles.view_rect, (1280, 800)));
-        }
+        super::workspace::of(self.doc.view.workspace).export_3d(self)
+    }
+
+    /// The domain picture that File ▸ Export writes ([`ExportView::Domain`]): the plane view of
+    /// the workspace on screen ([`super::workspace::WorkspaceUi::export_plane`]) in the light
+    /// theme, with the title and caption, at twice the view's size on screen (800×800 before
+    /// it was first drawn).
+    pub fn domain_export_list(
+        &mut self,
+    ) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
+        super::workspace::of(self.doc.view.workspace).export_plane(self)
+    }
+
+    /// The composition's 3-D view as File ▸ Export writes it ([`EditorApp::view3d_list`]).
+    pub(super) fn composition_export_3d(
+        &mut self,
+    ) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
         self.update_derived();
         let list = self.view3d_list(&egui::Visuals::light());
         (list, export_size(self.view_rect, (1280, 800)))
     }
 
-    /// The domain picture that File ▸ Export writes ([`ExportView::Domain`]): the domain
-    /// view's display list ([`EditorApp::domain_list`]) in the light theme, with the title and
-    /// caption, at twice the view's size on screen (800×800 before it was first drawn).
-    pub fn domain_export_list(
+    /// The composition's domain view as File ▸ Export writes it ([`EditorApp::domain_list`]).
+    pub(super) fn composition_export_plane(
         &mut self,
     ) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
-        if self.doc.view.workspace == crate::document::Workspace::Triangles {
-            let list = self.tri_plane_export_list(&egui::Visuals::light());
-            return (list, export_size(self.triangles.plane_rect, (800, 800)));
-        }
         self.update_derived();
         let list = self.domain_list(&egui::Visuals::light());
         (list, export_size(self.domain_rect, (800, 800)))
+    }
+
+    /// The triangles workspace's 3-D view as File ▸ Export writes it
+    /// ([`EditorApp::tri_view3d_list`]).
+    pub(super) fn triangles_export_3d(
+        &mut self,
+    ) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
+        let list = self.tri_view3d_list(&egui::Visuals::light());
+        (list, export_size(self.triangles.view_rect, (1280, 800)))
+    }
+
+    /// The triangles workspace's plane view as File ▸ Export writes it
+    /// ([`EditorApp::tri_plane_export_list`]).
+    pub(super) fn triangles_export_plane(
+        &mut self,
+    ) -> (blossom_render::DisplayList, blossom_render::RenderOptions) {
+        let list = self.tri_plane_export_list(&egui::Visuals::light());
+        (list, export_size(self.triangles.plane_rect, (800, 800)))
     }
 
     /// What File ▸ Export writes for [`EditorApp::export_view`], as PNG or SVG bytes, and the
@@ -379,10 +405,10 @@ impl EditorApp {
     /// the plane view is its domain view; the FFD workspace has only its 3-D view). "Both" is
     /// [`EditorApp::both_export`].
     pub fn export_bytes(&mut self, svg: bool) -> Result<(Vec<u8>, u32, u32), String> {
-        let view = if self.doc.view.workspace == crate::document::Workspace::Ffd {
-            ExportView::View3d
-        } else {
+        let view = if super::workspace::of(self.doc.view.workspace).has_plane_view() {
             self.export_view
+        } else {
+            ExportView::View3d
         };
         let (list, opts) = match view {
             ExportView::View3d => self.export_list(),

@@ -68,19 +68,7 @@ impl EditorApp {
             .on_hover_text(Command::Triangles.tooltip());
         });
         ui.separator();
-        if self.doc.view.workspace == Workspace::Ffd {
-            self.ffd_inspector(ui);
-        } else if self.doc.view.workspace == Workspace::Triangles {
-            self.triangles_inspector(ui);
-        } else {
-            self.surface_inspector(ui);
-            ui.separator();
-            self.curves_inspector(ui);
-            ui.separator();
-            self.point_inspector(ui);
-            ui.separator();
-            self.teaching_inspector(ui);
-        }
+        super::workspace::of(self.doc.view.workspace).inspector(self, ui);
         // Inspector edits: one undo step per completed interaction (the pending snapshot is
         // committed when the pointer is released and no field has keyboard focus).
         if self.doc != before && !self.history.in_progress() && self.history.last() != Some(&before)
@@ -96,7 +84,7 @@ impl EditorApp {
         }
     }
 
-    fn surface_inspector(&mut self, ui: &mut egui::Ui) {
+    pub(super) fn surface_inspector(&mut self, ui: &mut egui::Ui) {
         ui.strong("Surface");
         let Some(net) = self.doc.surface_net(0) else {
             self.spline_surface_inspector(ui);
@@ -214,7 +202,7 @@ impl EditorApp {
         }
     }
 
-    fn curves_inspector(&mut self, ui: &mut egui::Ui) {
+    pub(super) fn curves_inspector(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             ui.strong("Domain curves");
             if ui
@@ -353,7 +341,7 @@ impl EditorApp {
         }
     }
 
-    fn point_inspector(&mut self, ui: &mut egui::Ui) {
+    pub(super) fn point_inspector(&mut self, ui: &mut egui::Ui) {
         ui.strong("Selected point");
         match self.selection {
             Some(Selection::CurvePoint { curve, point }) => {
@@ -475,7 +463,7 @@ impl EditorApp {
         }
     }
 
-    fn ffd_inspector(&mut self, ui: &mut egui::Ui) {
+    pub(super) fn ffd_inspector(&mut self, ui: &mut egui::Ui) {
         ui.strong("Free-form deformation");
         if self.doc.volumes.is_empty() {
             ui.label("this scene has no lattice: open File > Examples");
@@ -509,7 +497,7 @@ impl EditorApp {
         }
     }
 
-    fn teaching_inspector(&mut self, ui: &mut egui::Ui) {
+    pub(super) fn teaching_inspector(&mut self, ui: &mut egui::Ui) {
         let mut on = self.doc.view.teaching.is_some();
         ui.checkbox(&mut on, "Teaching view (Lasser Figs. 2c–2f)")
             .on_hover_text(

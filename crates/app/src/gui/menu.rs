@@ -3,7 +3,7 @@
 
 use super::command::Command;
 use super::{EditorApp, ExportView, FileDialogKind, files};
-use crate::document::{Document, Workspace};
+use crate::document::Document;
 use eframe::egui;
 
 /// The gestures of every workspace (the keys of the commands, [`Command::shortcuts`], are
@@ -53,17 +53,6 @@ pub const TRIANGLES_SHORTCUTS: &[(&str, &str)] = &[
     ),
     ("right-drag / wheel (plane)", "pan / zoom"),
 ];
-
-/// The shortcuts of `workspace`: its own, then those of every workspace.
-pub fn shortcuts_of(
-    workspace: Workspace,
-) -> (&'static str, &'static [(&'static str, &'static str)]) {
-    match workspace {
-        Workspace::Composition => ("Composition", COMPOSITION_SHORTCUTS),
-        Workspace::Ffd => ("Free-form deformation", FFD_SHORTCUTS),
-        Workspace::Triangles => ("Triangles", TRIANGLES_SHORTCUTS),
-    }
-}
 
 impl EditorApp {
     /// File › New: a new scene (asking first about unsaved changes).
@@ -210,7 +199,7 @@ impl EditorApp {
 
     /// The status bar's facts about the triangles workspace's active triangulation: its size,
     /// the space S_n^r and its dimension (or "computing…"), the Clough–Tocher error.
-    fn triangles_status(&mut self) -> Vec<String> {
+    pub(super) fn triangles_status(&mut self) -> Vec<String> {
         let Some(t) = self.tri().cloned() else {
             return vec!["no triangulation yet (New triangulation in the panel)".into()];
         };
@@ -241,73 +230,75 @@ impl EditorApp {
         out
     }
 
-    pub(super) fn status_bar(&mut self, ui: &mut egui::Ui) {
-        let triangles =
-            (self.doc.view.workspace == Workspace::Triangles).then(|| self.triangles_status());
-        ui.horizontal(|ui| {
-            let doc = &self.doc;
-            if let Some(facts) = &triangles {
-                for f in facts {
-                    ui.label(f);
-                    ui.separator();
+    /// The status bar's facts about the first surface: its degree and size (a B-spline
+    /// surface: its summary), each followed by a separator.
+    pub(super) fn surface_status(&self, ui: &mut egui::Ui) {
+        let doc = &self.doc;
+        if let Some(s) = doc.surface_net(0) {
+            ui.label(format!(
+                "surface: degree ({}, {}), {} points{}",
+                s.degree.0,
+                s.degree.1,
+                s.points.len(),
+                if s.weights.is_some() {
+                    ", rational"
+                } else {
+                    ""
                 }
-            }
-            // Composition facts belong to the other workspaces.
-            if triangles.is_none()
-                && let Some(s) = doc.surface_net(0)
-            {
+            ));
+            ui.separator();
+        }
+        if let Some(s) = doc.spline_surface(0) {
+            ui.label(s.summary());
+            ui.separator();
+        }
+    }
+
+    /// The status bar's facts about the deformed patches: their exact degree, the time to
+    /// compose them and the approximate FFD's error, each followed by a separator.
+    pub(super) fn ffd_status(&self, ui: &mut egui::Ui) {
+        for d in &self.derived.deformed {
+            if let Some(&(a, b)) = d.degrees.first() {
                 ui.label(format!(
-                    "surface: degree ({}, {}), {} points{}",
-                    s.degree.0,
-                    s.degree.1,
-                    s.points.len(),
-                    if s.weights.is_some() {
-                        ", rational"
-                    } else {
-                        ""
-                    }
+                    "FFD: {} patch(es) → exact degree ({a}, {b}), compose {}, \
+                     approximate-FFD error {:.2e}",
+                    d.exact.len(),
+                    super::ms_text(d.compose_ms, 2),
+                    d.approx_error
                 ));
                 ui.separator();
             }
-            if let Some(s) = doc.spline_surface(0).filter(|_| triangles.is_none()) {
-                ui.label(s.summary());
-                ui.separator();
-            }
-            if doc.view.workspace == Workspace::Ffd {
-                for d in &self.derived.deformed {
-                    if let Some(&(a, b)) = d.degrees.first() {
-                        ui.label(format!(
-                            "FFD: {} patch(es) → exact degree ({a}, {b}), compose {}, \
-                             approximate-FFD error {:.2e}",
-                            d.exact.len(),
-                            super::ms_text(d.compose_ms, 2),
-                            d.approx_error
-                        ));
-                        ui.separator();
-                    }
-                }
-            }
-            if triangles.is_none() {
-                ui.label(format!("{} curve(s)", doc.curves.len()));
-            }
-            if let Some(i) = self.active_curve.filter(|_| triangles.is_none())
-                && let (Some(c), Some(r)) = (doc.curve_net(i), self.derived.curves.get(i))
-            {
-                ui.separator();
-                match r {
-                    Ok(k) => ui.label(format!(
-                        "{}: degree {}, composed degree {}, {} points, compose {}, \
-                         max deviation {:.1e}",
-                        doc.curves[i].name,
-                        c.degree(),
-                        k.degree,
-                        k.points.len(),
-                        super::ms_text(k.compose_ms, 2),
-                        k.deviation
-                    )),
-                    Err(e) => ui.colored_label(ui.visuals().error_fg_color, e),
-                };
-            }
+        }
+    }
+
+    /// The status bar's facts about the domain curves: how many, and the active curve's
+    /// degree, composed degree, compose time and deviation (or its error).
+    pub(super) fn curve_status(&self, ui: &mut egui::Ui) {
+        let doc = &self.doc;
+        ui.label(format!("{} curve(s)", doc.curves.len()));
+        if let Some(i) = self.active_curve
+            && let (Some(c), Some(r)) = (doc.curve_net(i), self.derived.curves.get(i))
+        {
+            ui.separator();
+            match r {
+                Ok(k) => ui.label(format!(
+                    "{}: degree {}, composed degree {}, {} points, compose {}, \
+                     max deviation {:.1e}",
+                    doc.curves[i].name,
+                    c.degree(),
+                    k.degree,
+                    k.points.len(),
+                    super::ms_text(k.compose_ms, 2),
+                    k.deviation
+                )),
+                Err(e) => ui.colored_label(ui.visuals().error_fg_color, e),
+            };
+        }
+    }
+
+    pub(super) fn status_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            super::workspace::of(self.doc.view.workspace).status(self, ui);
             // Information expires; an error stays until replaced or dismissed. A message is
             // shown whole: cut to the bar's width with the full text on hover, and in full in
             // the message window (click), where it can be selected and copied.
@@ -369,7 +360,8 @@ impl EditorApp {
             .open(&mut self.show_shortcuts)
             .collapsible(false)
             .show(ctx, |ui| {
-                let (name, own) = shortcuts_of(self.doc.view.workspace);
+                let ws = super::workspace::of(self.doc.view.workspace);
+                let (name, own) = (ws.name(), ws.gestures());
                 ui.heading(format!("{name} workspace"));
                 egui::Grid::new("shortcuts_ws")
                     .striped(true)

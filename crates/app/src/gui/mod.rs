@@ -23,6 +23,7 @@ mod unsaved;
 mod view3d;
 #[cfg(target_arch = "wasm32")]
 mod web;
+pub mod workspace;
 
 pub use crate::picture::derived::{ComposedCurve, Derived};
 pub use dl_view::{
@@ -33,10 +34,11 @@ pub use files::{Autosave, ExportView, FileDialog, FileDialogKind, default_folder
 pub use learn::{LearnState, Progress};
 pub use triangles::{
     CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState,
+    TrianglesWorkspace,
 };
 pub use unsaved::Replacement;
 
-use crate::document::{Document, Theme, Workspace};
+use crate::document::{Document, Theme};
 use crate::history::History;
 use eframe::egui;
 use std::path::PathBuf;
@@ -720,10 +722,8 @@ impl EditorApp {
                 .resizable(true)
                 .show(ui, |ui| self.learn_panel(ui));
         }
-        egui::CentralPanel::default().show(ui, |ui| match self.doc.view.workspace {
-            Workspace::Composition => self.composition_workspace(ui),
-            Workspace::Triangles => self.triangles_workspace(ui),
-            Workspace::Ffd => self.ffd_workspace(ui),
+        egui::CentralPanel::default().show(ui, |ui| {
+            workspace::of(self.doc.view.workspace).views(self, ui)
         });
         self.windows(&ctx);
         // A scene or CAD file dropped onto the window opens (asking about unsaved changes); in
@@ -772,29 +772,6 @@ impl EditorApp {
             }
             ctx.request_repaint_after(Duration::from_secs(5));
         }
-    }
-
-    fn composition_workspace(&mut self, ui: &mut egui::Ui) {
-        let rect = ui.available_rect_before_wrap();
-        let gap = 6.0;
-        let half = (rect.width() - gap) / 2.0;
-        let left = egui::Rect::from_min_size(rect.min, egui::vec2(half, rect.height()));
-        let right = egui::Rect::from_min_max(egui::pos2(left.right() + gap, rect.top()), rect.max);
-        self.update_derived();
-        if self.stand_in_view(ui, rect, "3d") {
-            ui.allocate_rect(rect, egui::Sense::hover());
-            return;
-        }
-        self.domain_view(ui, left);
-        self.view_3d(ui, right);
-        ui.allocate_rect(rect, egui::Sense::hover());
-    }
-
-    fn ffd_workspace(&mut self, ui: &mut egui::Ui) {
-        let rect = ui.available_rect_before_wrap();
-        self.update_derived();
-        self.view_3d(ui, rect);
-        ui.allocate_rect(rect, egui::Sense::hover());
     }
 }
 

@@ -119,6 +119,45 @@ pub struct TrianglesState {
 
 use worker::ReportKey;
 
+/// The triangles workspace ([`super::workspace::WorkspaceUi`]): the plane of the active
+/// triangulation beside the 3-D view of its patches, the inspector's triangles panel, and the
+/// triangulation's facts in the status bar. Its state is [`TrianglesState`].
+#[derive(Debug, Clone, Copy)]
+pub struct TrianglesWorkspace;
+
+impl super::workspace::WorkspaceUi for TrianglesWorkspace {
+    fn name(&self) -> &'static str {
+        "Triangles"
+    }
+
+    fn gestures(&self) -> &'static [(&'static str, &'static str)] {
+        super::menu::TRIANGLES_SHORTCUTS
+    }
+
+    fn inspector(&self, app: &mut EditorApp, ui: &mut egui::Ui) {
+        app.triangles_inspector(ui);
+    }
+
+    fn views(&self, app: &mut EditorApp, ui: &mut egui::Ui) {
+        app.triangles_workspace(ui);
+    }
+
+    fn status(&self, app: &mut EditorApp, ui: &mut egui::Ui) {
+        for f in app.triangles_status() {
+            ui.label(f);
+            ui.separator();
+        }
+    }
+
+    fn export_3d(&self, app: &mut EditorApp) -> (DisplayList, blossom_render::RenderOptions) {
+        app.triangles_export_3d()
+    }
+
+    fn export_plane(&self, app: &mut EditorApp) -> (DisplayList, blossom_render::RenderOptions) {
+        app.triangles_export_plane()
+    }
+}
+
 impl Default for TrianglesState {
     fn default() -> Self {
         TrianglesState {
@@ -681,7 +720,7 @@ impl EditorApp {
     }
 
     /// Draws the triangles workspace into the central panel.
-    pub(super) fn triangles_workspace(&mut self, ui: &mut egui::Ui) {
+    fn triangles_workspace(&mut self, ui: &mut egui::Ui) {
         let rect = ui.available_rect_before_wrap();
         if self.doc.triangulations.is_empty() {
             let picture =
