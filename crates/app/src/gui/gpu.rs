@@ -26,7 +26,7 @@
 
 use blossom::glam::{DVec2, DVec3};
 use blossom_render::camera::CameraProjector;
-use blossom_render::display_list::{DisplayList, Item, Shading};
+use blossom_render::display_list::{Color, DisplayList, Item, Shading};
 use blossom_render::frame::DEPTH_BIAS;
 use eframe::egui;
 use eframe::egui_wgpu::{self, wgpu};
@@ -304,7 +304,9 @@ pub fn vertices(list: &DisplayList, proj: &CameraProjector, size: DVec2, srgb: b
     out
 }
 
-/// [`vertices`] into `out` (cleared first; its capacity is reused).
+/// [`vertices`] into `out` (cleared first; its capacity is reused): the depth range of
+/// everything drawn ([`depth_range`]), then each mesh and solid polyline in list order
+/// ([`Stream::mesh`], [`Stream::polyline`]).
 pub fn vertices_into(
     list: &DisplayList,
     proj: &CameraProjector,
@@ -313,7 +315,41 @@ pub fn vertices_into(
     out: &mut Vec<f32>,
 ) {
     out.clear();
-    // Depth range of everything drawn.
+    let Some((near, far)) = depth_range(list, proj) else {
+        return;
+    };
+    let light = proj.light();
+    let stream = Stream {
+        proj,
+        size,
+        near,
+        far,
+        bias: list
+            .bounds()
+            .map_or(0.0, |(lo, hi)| DEPTH_BIAS * (hi - lo).length()),
+        light4: [light.x as f32, light.y as f32, light.z as f32, 0.0],
+        ambient: proj.ambient() as f32,
+        srgb_flag: if srgb { 1.0 } else { 0.0 },
+    };
+    let mut per_vertex = Vec::new();
+    for item in &list.items {
+        match item {
+            Item::Mesh { .. } => stream.mesh(out, &mut per_vertex, item),
+            Item::Polyline {
+                points,
+                width,
+                color,
+                closed,
+                dashed: false,
+            } => stream.polyline(out, points, *width, *color, *closed),
+            _ => {}
+        }
+    }
+}
+
+/// The depth range [near, far] of the clip space: around the camera depths of every mesh
+/// vertex and polyline point of `list` (`None` when nothing lies in front of the camera).
+fn depth_range(list: &DisplayList, proj: &CameraProjector) -> Option<(f64, f64)> {
     let mut dmin = f64::INFINITY;
     let mut dmax: f64 = 0.0;
     let mut see = |p: &DVec3| {
@@ -331,138 +367,169 @@ pub fn vertices_into(
         }
     }
     if !dmin.is_finite() || dmax <= 0.0 {
-        return;
+        return None;
     }
-    let near = (dmin * 0.5).max(dmax * 1e-4);
-    let far = dmax * 1.5 + 1e-9;
-    let bias = list
-        .bounds()
-        .map_or(0.0, |(lo, hi)| DEPTH_BIAS * (hi - lo).length());
-    let light = proj.light();
-    let light4 = [light.x as f32, light.y as f32, light.z as f32, 0.0];
-    let ambient = proj.ambient() as f32;
-    let srgb_flag = if srgb { 1.0 } else { 0.0 };
-    let push = |out: &mut Vec<f32>,
-                clip: [f32; 4],
-                normal: [f32; 4],
-                color: [f32; 4],
-                params: [f32; 4]| {
+    Some(((dmin * 0.5).max(dmax * 1e-4), dmax * 1.5 + 1e-9))
+}
+
+/// What every vertex of one stream shares: the projection, the viewport, the depth range,
+/// the polylines' depth bias, the light and the target's colour space.
+struct Stream<'a> {
+    proj: &'a CameraProjector,
+    size: DVec2,
+    near: f64,
+    far: f64,
+    bias: f64,
+    light4: [f32; 4],
+    ambient: f32,
+    srgb_flag: f32,
+}
+
+impl Stream<'_> {
+    /// Appends one vertex: clip position, camera normal, colour, shading parameters, light.
+    fn push(
+        &self,
+        out: &mut Vec<f32>,
+        clip: [f32; 4],
+        normal: [f32; 4],
+        color: [f32; 4],
+        params: [f32; 4],
+    ) {
         out.extend_from_slice(&clip);
         out.extend_from_slice(&normal);
         out.extend_from_slice(&color);
         out.extend_from_slice(&params);
-        out.extend_from_slice(&light4);
-    };
-    let normal4 = |n: DVec3| {
-        let c = proj.normal_to_camera(n);
+        out.extend_from_slice(&self.light4);
+    }
+
+    /// A direction in camera coordinates, as a vertex normal.
+    fn normal4(&self, n: DVec3) -> [f32; 4] {
+        let c = self.proj.normal_to_camera(n);
         [c.x as f32, c.y as f32, c.z as f32, 0.0]
-    };
-    // Per mesh vertex: clip coordinates and camera normal (None: not finite).
-    let mut per_vertex: Vec<Option<([f32; 4], [f32; 4])>> = Vec::new();
-    for item in &list.items {
-        match item {
-            Item::Mesh {
-                positions,
-                normals,
-                triangles,
-                color,
-                shading,
-            } => {
-                let (mode, param) = match shading {
-                    Shading::Flat => (0.0, 0.0),
-                    Shading::Lambert => (1.0, 0.0),
-                    Shading::Zebra { stripes } => (2.0, *stripes.max(&1) as f32),
-                    Shading::Isophote { bands } => (3.0, *bands.max(&1) as f32),
-                };
-                let params = [mode, param, ambient, srgb_flag];
-                let col = [
-                    color.r as f32 / 255.0,
-                    color.g as f32 / 255.0,
-                    color.b as f32 / 255.0,
-                    color.a as f32 / 255.0,
-                ];
-                let normals = normals.as_ref().filter(|n| n.len() == positions.len());
-                per_vertex.clear();
-                per_vertex.extend(positions.iter().enumerate().map(|(i, p)| {
-                    p.is_finite().then(|| {
-                        let clip = clip_of(proj, proj.to_camera(*p), size, near, far);
-                        (clip, normals.map_or([0.0; 4], |ns| normal4(ns[i])))
-                    })
-                }));
-                out.reserve(triangles.len() * 3 * VERTEX_FLOATS);
-                for t in triangles {
-                    let v = t.map(|i| per_vertex.get(i as usize).copied().flatten());
-                    let [Some(a), Some(b), Some(c)] = v else {
-                        continue;
-                    };
-                    if normals.is_some() {
-                        for (clip, n) in [a, b, c] {
-                            push(out, clip, n, col, params);
-                        }
-                    } else {
-                        let p = t.map(|i| positions[i as usize]);
-                        let face = normal4((p[1] - p[0]).cross(p[2] - p[0]));
-                        for (clip, _) in [a, b, c] {
-                            push(out, clip, face, col, params);
-                        }
-                    }
+    }
+
+    /// The triangles of a mesh item with its shading: three vertices each, with the mesh's
+    /// normals where it has one per position, else the face normal; triangles with a
+    /// vertex that is not finite are left out. `per_vertex`: scratch space.
+    fn mesh(
+        &self,
+        out: &mut Vec<f32>,
+        per_vertex: &mut Vec<Option<([f32; 4], [f32; 4])>>,
+        item: &Item,
+    ) {
+        let Item::Mesh {
+            positions,
+            normals,
+            triangles,
+            color,
+            shading,
+        } = item
+        else {
+            return;
+        };
+        let (mode, param) = match shading {
+            Shading::Flat => (0.0, 0.0),
+            Shading::Lambert => (1.0, 0.0),
+            Shading::Zebra { stripes } => (2.0, *stripes.max(&1) as f32),
+            Shading::Isophote { bands } => (3.0, *bands.max(&1) as f32),
+        };
+        let params = [mode, param, self.ambient, self.srgb_flag];
+        let col = [
+            color.r as f32 / 255.0,
+            color.g as f32 / 255.0,
+            color.b as f32 / 255.0,
+            color.a as f32 / 255.0,
+        ];
+        let normals = normals.as_ref().filter(|n| n.len() == positions.len());
+        per_vertex.clear();
+        per_vertex.extend(positions.iter().enumerate().map(|(i, p)| {
+            p.is_finite().then(|| {
+                let clip = clip_of(
+                    self.proj,
+                    self.proj.to_camera(*p),
+                    self.size,
+                    self.near,
+                    self.far,
+                );
+                (clip, normals.map_or([0.0; 4], |ns| self.normal4(ns[i])))
+            })
+        }));
+        out.reserve(triangles.len() * 3 * VERTEX_FLOATS);
+        for t in triangles {
+            let v = t.map(|i| per_vertex.get(i as usize).copied().flatten());
+            let [Some(a), Some(b), Some(c)] = v else {
+                continue;
+            };
+            if normals.is_some() {
+                for (clip, n) in [a, b, c] {
+                    self.push(out, clip, n, col, params);
+                }
+            } else {
+                let p = t.map(|i| positions[i as usize]);
+                let face = self.normal4((p[1] - p[0]).cross(p[2] - p[0]));
+                for (clip, _) in [a, b, c] {
+                    self.push(out, clip, face, col, params);
                 }
             }
-            Item::Polyline {
-                points,
-                width,
-                color,
-                closed,
-                dashed: false,
-            } => {
-                let a = color.a as f32 / 255.0 * width.clamp(0.0, 1.0).max(0.35);
-                let col = [
-                    color.r as f32 / 255.0,
-                    color.g as f32 / 255.0,
-                    color.b as f32 / 255.0,
-                    a,
-                ];
-                let params = [0.0, 0.0, ambient, srgb_flag];
-                let z4 = [0.0, 0.0, 1.0, 0.0];
-                let half = (width.max(1.0) * 0.5) as f64;
-                let n = points.len();
-                let pairs = if *closed && n > 2 {
-                    n
-                } else {
-                    n.saturating_sub(1)
-                };
-                for i in 0..pairs {
-                    let (Some((pa, da)), Some((pb, db))) =
-                        (proj.project(points[i]), proj.project(points[(i + 1) % n]))
-                    else {
-                        continue;
-                    };
-                    let dir = (pb - pa).try_normalize().unwrap_or(DVec2::X);
-                    // Extend by half a width at both ends (square caps close the joins).
-                    let (pa, pb) = (pa - dir * half, pb + dir * half);
-                    let perp = DVec2::new(-dir.y, dir.x) * half;
-                    let ndc = |p: DVec2, d: f64| {
-                        let q = p - proj.centre();
-                        let d = (d - bias).max(near);
-                        [
-                            (q.x / (0.5 * size.x)) as f32,
-                            (-q.y / (0.5 * size.y)) as f32,
-                            (far * (d - near) / ((far - near) * d)) as f32,
-                            1.0,
-                        ]
-                    };
-                    let corners = [
-                        ndc(pa + perp, da),
-                        ndc(pa - perp, da),
-                        ndc(pb + perp, db),
-                        ndc(pb - perp, db),
-                    ];
-                    for k in [0, 1, 2, 2, 1, 3] {
-                        push(out, corners[k], z4, col, params);
-                    }
-                }
+        }
+    }
+
+    /// A solid polyline as screen-space quads (two triangles per segment), each extended by
+    /// half a width at both ends (square caps close the joins) and drawn `bias` nearer than
+    /// its depth; thin lines keep their coverage as alpha.
+    fn polyline(
+        &self,
+        out: &mut Vec<f32>,
+        points: &[DVec3],
+        width: f32,
+        color: Color,
+        closed: bool,
+    ) {
+        let (proj, size, near, far) = (self.proj, self.size, self.near, self.far);
+        let a = color.a as f32 / 255.0 * width.clamp(0.0, 1.0).max(0.35);
+        let col = [
+            color.r as f32 / 255.0,
+            color.g as f32 / 255.0,
+            color.b as f32 / 255.0,
+            a,
+        ];
+        let params = [0.0, 0.0, self.ambient, self.srgb_flag];
+        let z4 = [0.0, 0.0, 1.0, 0.0];
+        let half = (width.max(1.0) * 0.5) as f64;
+        let n = points.len();
+        let pairs = if closed && n > 2 {
+            n
+        } else {
+            n.saturating_sub(1)
+        };
+        let ndc = |p: DVec2, d: f64| {
+            let q = p - proj.centre();
+            let d = (d - self.bias).max(near);
+            [
+                (q.x / (0.5 * size.x)) as f32,
+                (-q.y / (0.5 * size.y)) as f32,
+                (far * (d - near) / ((far - near) * d)) as f32,
+                1.0,
+            ]
+        };
+        for i in 0..pairs {
+            let (Some((pa, da)), Some((pb, db))) =
+                (proj.project(points[i]), proj.project(points[(i + 1) % n]))
+            else {
+                continue;
+            };
+            let dir = (pb - pa).try_normalize().unwrap_or(DVec2::X);
+            let (pa, pb) = (pa - dir * half, pb + dir * half);
+            let perp = DVec2::new(-dir.y, dir.x) * half;
+            let corners = [
+                ndc(pa + perp, da),
+                ndc(pa - perp, da),
+                ndc(pb + perp, db),
+                ndc(pb - perp, db),
+            ];
+            for k in [0, 1, 2, 2, 1, 3] {
+                self.push(out, corners[k], z4, col, params);
             }
-            _ => {}
         }
     }
 }
