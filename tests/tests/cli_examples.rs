@@ -6,11 +6,11 @@
 
 use blossom::glam::DVec3;
 use blossom::tensor::TensorNet;
-use blossom_app::cli::{Command, Common, run_command};
+use blossom_app::cli::{CliCommand, Common, run_command};
 use serde_json::Value;
 use std::path::PathBuf;
 
-fn run(kind: fn(Common) -> Command, name: &str) -> Value {
+fn run(kind: fn(Common) -> CliCommand, name: &str) -> Value {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../assets/cli")
         .join(name);
@@ -28,7 +28,7 @@ fn f(v: &Value) -> f64 {
 
 #[test]
 fn lasser_example1_line_in_biquadratic_surface() {
-    let out = run(Command::Compose, "compose-example1.json");
+    let out = run(CliCommand::Compose, "compose-example1.json");
     let pts = out["result"]["points"].as_array().unwrap();
     assert_eq!(out["result"]["degree"][0], 4);
     assert_eq!(pts.len(), 5);
@@ -59,7 +59,7 @@ fn lasser_example1_line_in_biquadratic_surface() {
 
 #[test]
 fn farin_example3_opposite_vertex() {
-    let out = run(Command::Join, "join-example3.json");
+    let out = run(CliCommand::Join, "join-example3.json");
     let u0: Vec<f64> = out["u0"].as_array().unwrap().iter().map(f).collect();
     assert_eq!(u0, vec![-1.0, 3.0, -1.0]);
     // C¹ fixes the rows k = 0, 1 (4 + 3 ordinates); (n − r)(n − r + 1)/2 = 3 are free.
@@ -75,13 +75,13 @@ fn farin_example3_opposite_vertex() {
 
 #[test]
 fn clough_tocher_split_dimension_is_12() {
-    let out = run(Command::Dimension, "dimension-ct.json");
+    let out = run(CliCommand::Dimension, "dimension-ct.json");
     assert_eq!(out["dimension"], 12);
 }
 
 #[test]
 fn clough_tocher_c1_reproduces_the_cubic_source() {
-    let out = run(Command::CloughTocher, "clough-tocher-cubic.json");
+    let out = run(CliCommand::CloughTocher, "clough-tocher-cubic.json");
     let cubic = |x: f64, y: f64| x * x * x - 2.0 * x * y * y + 0.5 * y + 1.0;
     let vals = out["values"].as_array().unwrap();
     for (k, (x, y)) in [(0.3, 0.3), (0.9, 0.9)].into_iter().enumerate() {
@@ -92,7 +92,7 @@ fn clough_tocher_c1_reproduces_the_cubic_source() {
 
 #[test]
 fn bspline_composition_knot_multiplicity() {
-    let out = run(Command::Compose, "compose-bspline.json");
+    let out = run(CliCommand::Compose, "compose-bspline.json");
     // Quadratic curve (N = 2) in a biquadratic B-spline surface: degree N(l+m) = 8.
     let degree = out["result"]["degree"][0].as_u64().unwrap();
     assert_eq!(degree, 8);

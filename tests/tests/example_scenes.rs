@@ -671,7 +671,7 @@ fn rho_exact(n: usize, r: usize) -> usize {
 
 /// The anchors of the scene's markers drawn for the marks of a figure, from the figure's own
 /// classification, as (position, mark) pairs.
-fn marks_of(marks: &[figures::Marked]) -> Vec<(DVec2, figures::Mark)> {
+fn marks_of(marks: &[figures::Marked]) -> Vec<(DVec2, figures::OrdinateMark)> {
     marks.iter().map(|m| (m.pos, m.mark)).collect()
 }
 
@@ -709,7 +709,7 @@ fn farin_fig8_adds_rho_3_1_degrees_of_freedom() {
 
     let doc = scene(name);
     let fig = figures::added_triangles(&doc.triangulations[0], &built).unwrap();
-    use figures::Mark::*;
+    use figures::OrdinateMark::*;
     let counts = [Given, Fixed, Plane, Free, Determined].map(|m| fig.count(m));
     assert_eq!(counts, [16, 5, 1, 2, 1], "given, •, plane, free, O");
     assert_eq!((fig.dim_built, fig.dim_all), (d_before, d_all));
@@ -842,7 +842,7 @@ fn farin_fig10_interpolation_problem_is_overdetermined() {
 
     let doc = scene(name);
     let fig = figures::ct_incompatibility(&doc.triangulations[0], 0).unwrap();
-    use figures::Mark::*;
+    use figures::OrdinateMark::*;
     assert_eq!((fig.count(Fixed), fig.count(Prescribed)), (30, 6));
     let row_at = |p: DVec2| {
         let (t, e) = s.ordinate_at(p);
@@ -887,7 +887,7 @@ fn farin_fig10_interpolation_problem_is_overdetermined() {
         assert_eq!((rank_with(&one), rank_with(&pair)), (22, 22), "corner {k}");
     }
     // The drawn butterfly at P1 holds both □ of that corner and the edge ordinate between.
-    let bf: Vec<figures::Mark> = fig.butterfly.iter().map(|&i| fig.marks[i].mark).collect();
+    let bf: Vec<figures::OrdinateMark> = fig.butterfly.iter().map(|&i| fig.marks[i].mark).collect();
     assert_eq!(bf, vec![Fixed, Prescribed, Determined, Prescribed, Fixed]);
 }
 

@@ -242,7 +242,7 @@ pub fn write(model: &CadModel, file_name: &str) -> Result<String, CadError> {
 
 /// What [`read`] found.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct ReadResult {
+pub struct IgesRead {
     /// The B-spline surfaces (entity 128) and curves (126).
     pub model: CadModel,
     /// Entities that were not read, as `type N (directory entry D)`.
@@ -389,9 +389,9 @@ fn curve(f: &mut Fields, name: String) -> Result<CadCurve, CadError> {
 }
 
 /// Reads the entities 128 and 126 of an IGES file (in directory order); other entities are
-/// listed in [`ReadResult::unsupported`] (subordinate entities, e.g. a curve that belongs to
+/// listed in [`IgesRead::unsupported`] (subordinate entities, e.g. a curve that belongs to
 /// a trimmed surface, are read like any other).
-pub fn read(text: &str) -> Result<ReadResult, CadError> {
+pub fn read(text: &str) -> Result<IgesRead, CadError> {
     let mut global = String::new();
     let mut dir: Vec<(usize, String)> = Vec::new();
     let mut par: Vec<(usize, String)> = Vec::new();
@@ -446,7 +446,7 @@ pub fn read(text: &str) -> Result<ReadResult, CadError> {
             "the directory has an odd number of lines",
         ));
     }
-    let mut out = ReadResult::default();
+    let mut out = IgesRead::default();
     for (k, pair) in dir.chunks_exact(2).enumerate() {
         let de = 2 * k + 1;
         let loc = format!("directory entry {de} (line {})", pair[0].0);

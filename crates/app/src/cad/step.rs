@@ -494,7 +494,7 @@ fn instances(text: &str) -> Result<BTreeMap<u64, Instance>, CadError> {
 
 /// What [`read`] found.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct ReadResult {
+pub struct StepRead {
     /// The B-spline surfaces and curves.
     pub model: CadModel,
     /// Curve and surface entities that were not read, as `TYPE #id (line n)`.
@@ -743,10 +743,10 @@ const GEOMETRY: &[&str] = &[
 
 /// Reads the B-spline surfaces (`B_SPLINE_SURFACE_WITH_KNOTS`, rational too) and curves
 /// (`B_SPLINE_CURVE_WITH_KNOTS`, rational too) of a STEP file, in the order of their entity
-/// ids; other curve and surface entities are listed in [`ReadResult::unsupported`].
-pub fn read(text: &str) -> Result<ReadResult, CadError> {
+/// ids; other curve and surface entities are listed in [`StepRead::unsupported`].
+pub fn read(text: &str) -> Result<StepRead, CadError> {
     let inst = instances(text)?;
-    let mut out = ReadResult::default();
+    let mut out = StepRead::default();
     for (&id, i) in &inst {
         let c = Ctx {
             inst: &inst,

@@ -24,7 +24,7 @@ use std::time::Instant;
 pub struct Cli {
     /// The subcommand; none opens the editor.
     #[command(subcommand)]
-    pub command: Option<Command>,
+    pub command: Option<CliCommand>,
     /// Open this scene in the editor instead of the built-in example.
     #[arg(long, global = false)]
     pub open: Option<PathBuf>,
@@ -51,7 +51,7 @@ pub struct Common {
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {
+pub enum CliCommand {
     /// Compose an inner map into an outer tensor/B-spline/triangle map (Lasser 1991).
     Compose(Common),
     /// Build the C^r neighbour of a triangular patch across its edge P1P2 (Farin Theorem 5).
@@ -140,26 +140,26 @@ pub fn with_timing(mut out: Value, timing: Option<Value>) -> Value {
 }
 
 /// Runs one subcommand on its input text; returns the output JSON.
-pub fn run_command(cmd: &Command, text: &str) -> Result<Value, CliError> {
+pub fn run_command(cmd: &CliCommand, text: &str) -> Result<Value, CliError> {
     match cmd {
-        Command::Compose(c) => compose::run(text, c.repeat),
-        Command::Join(c) => join::run(text, c.repeat),
-        Command::CloughTocher(c) => clough_tocher::run(text, c.repeat),
-        Command::Dimension(c) => dimension::run(text, c.repeat),
-        Command::Render(a) => render::run(text, a),
-        Command::Export(a) => export::run(text, a),
+        CliCommand::Compose(c) => compose::run(text, c.repeat),
+        CliCommand::Join(c) => join::run(text, c.repeat),
+        CliCommand::CloughTocher(c) => clough_tocher::run(text, c.repeat),
+        CliCommand::Dimension(c) => dimension::run(text, c.repeat),
+        CliCommand::Render(a) => render::run(text, a),
+        CliCommand::Export(a) => export::run(text, a),
     }
 }
 
 /// Reads the subcommand's file, runs it and returns the output JSON.
-pub fn execute(cmd: &Command) -> Result<Value, CliError> {
+pub fn execute(cmd: &CliCommand) -> Result<Value, CliError> {
     let common = match cmd {
-        Command::Compose(c)
-        | Command::Join(c)
-        | Command::CloughTocher(c)
-        | Command::Dimension(c) => c,
-        Command::Render(a) => return render::run(&read_input(&a.scene)?, a),
-        Command::Export(a) => return export::run(&read_input(&a.scene)?, a),
+        CliCommand::Compose(c)
+        | CliCommand::Join(c)
+        | CliCommand::CloughTocher(c)
+        | CliCommand::Dimension(c) => c,
+        CliCommand::Render(a) => return render::run(&read_input(&a.scene)?, a),
+        CliCommand::Export(a) => return export::run(&read_input(&a.scene)?, a),
     };
     let text = read_input(&common.file)?;
     run_command(cmd, &text)

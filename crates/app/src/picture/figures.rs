@@ -522,7 +522,7 @@ pub fn triangle_de_casteljau_figure(
 
 /// What fixes an ordinate in the ordinate figures (each drawn with its own marker).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Mark {
+pub enum OrdinateMark {
     /// An ordinate of an already built patch (small grey dot).
     Given,
     /// Farin's "•": fixed by C^r across an edge with a built patch (Fig. 8), or by the data
@@ -548,7 +548,7 @@ pub struct Marked {
     /// The abscissa (domain point).
     pub pos: DVec2,
     /// What fixes it.
-    pub mark: Mark,
+    pub mark: OrdinateMark,
     /// The global ordinate.
     pub global: usize,
 }
@@ -612,13 +612,13 @@ pub struct AddedTriangles {
 
 /// The marks of Fig. 8 (Farin's Example 5 read on the configuration of `t`):
 ///
-/// * [`Mark::Given`]: ordinates of the built triangles;
-/// * [`Mark::Fixed`] ("•"): ordinates of a new triangle at distance 1, …, r from an edge it
+/// * [`OrdinateMark::Given`]: ordinates of the built triangles;
+/// * [`OrdinateMark::Fixed`] ("•"): ordinates of a new triangle at distance 1, …, r from an edge it
 ///   shares with a built triangle — fixed by Theorem 5 across that edge;
-/// * [`Mark::Plane`]: the other ordinates that the built patches determine (exact rank: the
+/// * [`OrdinateMark::Plane`]: the other ordinates that the built patches determine (exact rank: the
 ///   unit functional lies in the span of the C^r conditions and the built ordinates) — in
 ///   Example 5 the one fixed "because the quadrilateral must be plane";
-/// * [`Mark::Free`] ("↗") and [`Mark::Determined`] ("O"): the rest, taken in the order of
+/// * [`OrdinateMark::Free`] ("↗") and [`OrdinateMark::Determined`] ("O"): the rest, taken in the order of
 ///   their distance from the built triangles ("proceeding from left to right"): free when
 ///   independent of the built ordinates and the ones chosen before, else determined. The
 ///   number of free ordinates is dim S(all) − dim S(built), ρ(n, r) in Farin's setting.
@@ -638,12 +638,12 @@ pub fn added_triangles(
     }
     let count = space.ordinate_count();
     let abs = space.abscissae();
-    let mut mark = vec![Mark::Other; count];
+    let mut mark = vec![OrdinateMark::Other; count];
     let mut ech = conditions_echelon(&space);
     for &b in built {
         for &id in space.triangle_ordinates(b) {
-            if mark[id] != Mark::Given {
-                mark[id] = Mark::Given;
+            if mark[id] != OrdinateMark::Given {
+                mark[id] = OrdinateMark::Given;
                 ech.insert_rational(&unit(id));
             }
         }
@@ -661,17 +661,21 @@ pub fn added_triangles(
             let opposite = 3 - shared[0] - shared[1];
             for (local, ijk) in multi_indices(n).into_iter().enumerate() {
                 let id = space.triangle_ordinates(ti)[local];
-                if mark[id] == Mark::Other && ijk[opposite] <= r {
-                    mark[id] = Mark::Fixed;
+                if mark[id] == OrdinateMark::Other && ijk[opposite] <= r {
+                    mark[id] = OrdinateMark::Fixed;
                 }
             }
         }
     }
     let centre = {
-        let ids: Vec<usize> = (0..count).filter(|&i| mark[i] == Mark::Given).collect();
+        let ids: Vec<usize> = (0..count)
+            .filter(|&i| mark[i] == OrdinateMark::Given)
+            .collect();
         ids.iter().map(|&i| abs[i]).sum::<DVec2>() / ids.len().max(1) as f64
     };
-    let mut rest: Vec<usize> = (0..count).filter(|&i| mark[i] == Mark::Other).collect();
+    let mut rest: Vec<usize> = (0..count)
+        .filter(|&i| mark[i] == OrdinateMark::Other)
+        .collect();
     rest.sort_by(|&a, &b| {
         (abs[a] - centre)
             .length()
@@ -680,15 +684,15 @@ pub fn added_triangles(
     });
     for &id in &rest {
         if !ech.clone().insert_rational(&unit(id)) {
-            mark[id] = Mark::Plane;
+            mark[id] = OrdinateMark::Plane;
         }
     }
     for &id in &rest {
-        if mark[id] == Mark::Other {
+        if mark[id] == OrdinateMark::Other {
             mark[id] = if ech.insert_rational(&unit(id)) {
-                Mark::Free
+                OrdinateMark::Free
             } else {
-                Mark::Determined
+                OrdinateMark::Determined
             };
         }
     }
@@ -723,26 +727,26 @@ pub fn added_triangles(
 }
 
 /// A marker of `mark` at `p`; `s` is the picture's world size (for the squares).
-fn draw_mark(l: &mut DisplayList, p: DVec2, mark: Mark, s: f64) {
+fn draw_mark(l: &mut DisplayList, p: DVec2, mark: OrdinateMark, s: f64) {
     let ink = Color::INK;
     match mark {
-        Mark::Given => {
+        OrdinateMark::Given => {
             l.point(p, 2.3, Color::GREY);
         }
-        Mark::Fixed => {
+        OrdinateMark::Fixed => {
             l.point(p, 4.0, ink);
         }
-        Mark::Plane => {
+        OrdinateMark::Plane => {
             l.point(p, 5.5, Color::WHITE);
             l.point(p, 2.2, ink);
         }
-        Mark::Free => {
+        OrdinateMark::Free => {
             l.point(p, 4.5, Color::BLUE);
         }
-        Mark::Determined => {
+        OrdinateMark::Determined => {
             l.point(p, 4.5, Color::WHITE);
         }
-        Mark::Prescribed => {
+        OrdinateMark::Prescribed => {
             let h = 0.014 * s;
             let sq = [
                 p + DVec2::new(-h, -h),
@@ -765,7 +769,7 @@ fn draw_mark(l: &mut DisplayList, p: DVec2, mark: Mark, s: f64) {
                 dashed: false,
             });
         }
-        Mark::Other => {
+        OrdinateMark::Other => {
             l.point(p, 2.0, Color::rgb(200, 200, 210));
         }
     }
@@ -798,7 +802,7 @@ fn draw_mesh(l: &mut DisplayList, m: &mesh::Triangulation, n: usize, filled: &[u
 }
 
 /// A legend column left of the picture's geometry: (mark, text) rows, then plain text rows.
-fn legend(l: &mut DisplayList, lo: DVec2, hi: DVec2, rows: &[(Option<Mark>, String)]) {
+fn legend(l: &mut DisplayList, lo: DVec2, hi: DVec2, rows: &[(Option<OrdinateMark>, String)]) {
     let (w, h) = (hi.x - lo.x, hi.y - lo.y);
     let s = w.max(h);
     let x = lo.x - 0.62 * w.max(1.2 * h);
@@ -836,7 +840,7 @@ fn space_name(n: usize, r: usize) -> String {
 
 impl AddedTriangles {
     /// The number of ordinates with this mark.
-    pub fn count(&self, mark: Mark) -> usize {
+    pub fn count(&self, mark: OrdinateMark) -> usize {
         self.marks.iter().filter(|m| m.mark == mark).count()
     }
 
@@ -861,14 +865,20 @@ impl AddedTriangles {
         }
         let rc = script(&self.r.to_string(), false);
         let rows = vec![
-            (Some(Mark::Given), "built patches".to_string()),
-            (Some(Mark::Fixed), format!("• C{rc} across the built edges")),
-            (Some(Mark::Plane), "fixed: a plane quadrilateral".into()),
+            (Some(OrdinateMark::Given), "built patches".to_string()),
             (
-                Some(Mark::Free),
-                format!("free (Farin's arrows): {}", self.count(Mark::Free)),
+                Some(OrdinateMark::Fixed),
+                format!("• C{rc} across the built edges"),
             ),
-            (Some(Mark::Determined), "O determined".into()),
+            (
+                Some(OrdinateMark::Plane),
+                "fixed: a plane quadrilateral".into(),
+            ),
+            (
+                Some(OrdinateMark::Free),
+                format!("free (Farin's arrows): {}", self.count(OrdinateMark::Free)),
+            ),
+            (Some(OrdinateMark::Determined), "O determined".into()),
             (
                 None,
                 format!(
@@ -909,10 +919,10 @@ pub struct CtIncompatibility {
 /// problem statement (V_r), (E_r)): in each subtriangle (P, P', C) with boundary edge PP' and
 /// the split point C, an ordinate b with exponents (e_P, e_P', e_C)
 ///
-/// * is [`Mark::Fixed`] ("•") when e_P ≥ n − r or e_P' ≥ n − r — fixed by the r-jets (V_r)
+/// * is [`OrdinateMark::Fixed`] ("•") when e_P ≥ n − r or e_P' ≥ n − r — fixed by the r-jets (V_r)
 ///   at the vertices — or e_C ≤ r − 1 — the rows next to the boundary, whose remaining
 ///   ordinates the cross-boundary derivatives of order 1, …, r − 1 (E_{r−1}) fix;
-/// * is [`Mark::Prescribed`] ("□") when e_C = r and it is not fixed: (E_r) prescribes the
+/// * is [`OrdinateMark::Prescribed`] ("□") when e_C = r and it is not fixed: (E_r) prescribes the
 ///   r-th cross-boundary derivative and with it these ordinates as well.
 ///
 /// The fat butterfly at the boundary vertex P is the layer e_P = n − r − 1 within distance r
@@ -943,7 +953,7 @@ pub fn ct_incompatibility(
     }
     let count = space.ordinate_count();
     let abs = space.abscissae();
-    let mut mark = vec![Mark::Other; count];
+    let mut mark = vec![OrdinateMark::Other; count];
     let mut layer: Vec<(usize, usize, usize)> = Vec::new(); // (triangle, distance, id)
     for (ti, tri) in m.triangles().iter().enumerate() {
         let mc = (0..3).find(|&k| tri[k] == c).unwrap_or(2);
@@ -952,13 +962,13 @@ pub fn ct_incompatibility(
             let id = space.triangle_ordinates(ti)[local];
             let v_r = e[ma] >= n - r || e[mb] >= n - r;
             let new = if v_r || e[mc] < r {
-                Mark::Fixed
+                OrdinateMark::Fixed
             } else if e[mc] == r {
-                Mark::Prescribed
+                OrdinateMark::Prescribed
             } else {
-                Mark::Other
+                OrdinateMark::Other
             };
-            if mark[id] != Mark::Fixed {
+            if mark[id] != OrdinateMark::Fixed {
                 mark[id] = new;
             }
             // The butterfly layer at `vertex`.
@@ -991,8 +1001,8 @@ pub fn ct_incompatibility(
         }
     }
     for &id in &butterfly {
-        if mark[id] == Mark::Other {
-            mark[id] = Mark::Determined;
+        if mark[id] == OrdinateMark::Other {
+            mark[id] = OrdinateMark::Determined;
         }
     }
     Ok(CtIncompatibility {
@@ -1005,7 +1015,7 @@ pub fn ct_incompatibility(
 }
 
 /// Each global ordinate (its abscissa and mark), in global order.
-fn marked(abs: &[DVec2], mark: &[Mark]) -> Vec<Marked> {
+fn marked(abs: &[DVec2], mark: &[OrdinateMark]) -> Vec<Marked> {
     abs.iter()
         .zip(mark)
         .enumerate()
@@ -1015,7 +1025,7 @@ fn marked(abs: &[DVec2], mark: &[Mark]) -> Vec<Marked> {
 
 impl CtIncompatibility {
     /// The number of ordinates with this mark.
-    pub fn count(&self, mark: Mark) -> usize {
+    pub fn count(&self, mark: OrdinateMark) -> usize {
         self.marks.iter().filter(|m| m.mark == mark).count()
     }
 
@@ -1032,12 +1042,21 @@ impl CtIncompatibility {
         }
         let (n, r) = (self.n, self.r);
         let rows = vec![
-            (Some(Mark::Fixed), format!("• by (V{r}) and (E{})", r - 1)),
             (
-                Some(Mark::Prescribed),
-                format!("prescribed by (E{r}): {}", self.count(Mark::Prescribed)),
+                Some(OrdinateMark::Fixed),
+                format!("• by (V{r}) and (E{})", r - 1),
             ),
-            (Some(Mark::Determined), "O on the butterfly's edge".into()),
+            (
+                Some(OrdinateMark::Prescribed),
+                format!(
+                    "prescribed by (E{r}): {}",
+                    self.count(OrdinateMark::Prescribed)
+                ),
+            ),
+            (
+                Some(OrdinateMark::Determined),
+                "O on the butterfly's edge".into(),
+            ),
             (None, "fat butterfly (41), (42): one".into()),
             (None, "square fixes the other".into()),
             (
@@ -1070,9 +1089,9 @@ pub fn dimension_figure(t: &SceneTriangulation) -> Result<DisplayList, SceneErro
     let free = &rep.analysis.determining_set;
     for (i, p) in abs.iter().enumerate() {
         let mark = if free.contains(&i) {
-            Mark::Free
+            OrdinateMark::Free
         } else {
-            Mark::Other
+            OrdinateMark::Other
         };
         draw_mark(&mut l, *p, mark, s);
     }
@@ -1088,7 +1107,7 @@ pub fn dimension_figure(t: &SceneTriangulation) -> Result<DisplayList, SceneErro
     let sp = space_name(n, r);
     let mut rows = vec![
         (
-            Some(Mark::Free),
+            Some(OrdinateMark::Free),
             format!("exact dim {sp} = {}", rep.dimension()),
         ),
         (None, format!("Theorem 11 (48): {}", opt(rep.farin))),
