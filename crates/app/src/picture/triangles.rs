@@ -20,17 +20,14 @@
 //!   coloured by step ([`STEP_COLORS`]) and, for Fig. 9, drawn with Farin's symbols •, ■, ○,
 //!   × ([`Marker`]; Fig. 11's six steps by colour alone);
 //! * each curve in the plane and, piece by piece between the triangle edges it crosses, its
-//!   exact image on the patches (`compose_triangle`, degree n·N; Lasser 1991, Remark 1). The
-//!   crossings are the roots in [0, 1] of the signed distances of the curve from the edge
-//!   lines, Bézier polynomials of degree N isolated by `spline::roots::roots_in`.
+//!   exact image on the patches (`blossom::spline::on_mesh::compose_on_mesh`: degree n·N,
+//!   Lasser 1991, Remark 1, split at the edge crossings).
 
 use super::scene::SceneError;
 use crate::document::{CtScheme, SceneTriangulation, SurfaceShading};
-use blossom::compose::{InnerMap, Method, TriangleMap, compose_triangle};
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
-use blossom::spline::roots::roots_in;
-use blossom::tensor::TensorMap;
+use blossom::spline::on_mesh::compose_on_mesh;
 use blossom::triangle::clough_tocher::{CloughTocher, Scheme};
 use blossom::triangle::continuity::{ContinuityReport, check_continuity};
 use blossom::triangle::dimension::SplineSpace;
@@ -631,98 +628,6 @@ fn plane_curve(list: &mut DisplayList, k: &BezierCurve<DVec2>, base: f64, color:
         .map(|s| k.eval(s as f64 / m as f64).extend(base))
         .collect();
     list.polyline(&pts, CURVE_WIDTH * 0.6, color.with_alpha(200));
-}
-
-/// The parameters in (0, 1) where the curve with control points `k` crosses an edge of the
-/// mesh: roots of the signed distance from each edge's line (a Bézier polynomial of degree N)
-/// whose point lies on the edge segment.
-pub fn edge_crossings(mesh: &mesh::Triangulation, k: &[DVec2]) -> Vec<f64> {
-    let curve = match BezierCurve::new(k.to_vec()) {
-        Ok(c) => c,
-        Err(_) => return Vec::new(),
-    };
-    let pts = mesh.points();
-    let mut ts = Vec::new();
-    for e in mesh.edges() {
-        let (a, b) = (pts[e.a], pts[e.b]);
-        let len = (b - a).length();
-        if len == 0.0 {
-            continue;
-        }
-        let coeffs: Vec<f64> = k.iter().map(|q| (b - a).perp_dot(*q - a) / len).collect();
-        let Ok(roots) = roots_in(&coeffs, 0.0, 1.0) else {
-            continue;
-        };
-        for root in roots {
-            let q = curve.eval(root.t);
-            let s = (q - a).dot(b - a) / (len * len);
-            if (-1e-9..=1.0 + 1e-9).contains(&s) && root.t > 1e-12 && root.t < 1.0 - 1e-12 {
-                ts.push(root.t);
-            }
-        }
-    }
-    ts.sort_by(f64::total_cmp);
-    ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
-    ts
-}
-
-/// One piece of a curve over the mesh: the parameter interval, the triangle it runs in (if
-/// any) and its exact image on that triangle's patch.
-#[derive(Debug, Clone)]
-pub struct CurvePiece {
-    /// The curve parameters [s, t].
-    pub interval: (f64, f64),
-    /// The triangle containing the piece (`None`: outside the triangulation).
-    pub triangle: Option<usize>,
-    /// The composed Bézier curve (x, y, z) of degree n·N on the patch.
-    pub composed: Option<TensorMap<DVec3>>,
-}
-
-/// Splits the curve at the mesh edges and composes each piece with its triangle's patch.
-pub fn compose_on_mesh(
-    mesh: &mesh::Triangulation,
-    patches: &[TrianglePatch<f64>],
-    k: &[DVec2],
-) -> blossom::Result<Vec<CurvePiece>> {
-    let curve = BezierCurve::new(k.to_vec())?;
-    let mut cuts = vec![0.0];
-    cuts.extend(edge_crossings(mesh, k));
-    cuts.push(1.0);
-    let mut out = Vec::new();
-    for w in cuts.windows(2) {
-        let (s, t) = (w[0], w[1]);
-        let mid = curve.eval(0.5 * (s + t));
-        let tri = mesh.locate(mid).map(|x| x.0);
-        let composed = match tri {
-            Some(tr) => {
-                let p = &patches[tr];
-                let d = *p
-                    .domain()
-                    .ok_or_else(|| blossom::Error::Invalid("a patch without its domain".into()))?;
-                let abs = p.abscissae().unwrap_or_default();
-                let pts: Vec<DVec3> = abs
-                    .iter()
-                    .zip(p.points())
-                    .map(|(a, &z)| a.extend(z))
-                    .collect();
-                let outer = TriangleMap::new(p.degree(), pts, None, Some(d))?;
-                let piece = curve.segment(s, t);
-                let inner = TensorMap::new(vec![piece.degree()], piece.into_points(), None)?;
-                Some(compose_triangle(
-                    &outer,
-                    &InnerMap::from_map(&inner),
-                    Method::Product,
-                )?)
-            }
-            None => None,
-        };
-        out.push(CurvePiece {
-            interval: (s, t),
-            triangle: tri,
-            composed,
-        });
-    }
-    Ok(out)
 }
 
 fn draw_curve(

@@ -11,6 +11,8 @@
 //! * [`compose`]: F∘K for spline K and/or spline F — piece by piece (Theorem 5), split at
 //!   knot-line crossings (Theorem 6), reassembled into the *minimal* B-spline with the
 //!   continuity at each breakpoint.
+//! * [`on_mesh`]: a Bézier curve over a triangulation's patches, split at the mesh edges and
+//!   composed piece by piece (Remark 1 per triangle).
 //!
 //! # Editor-facing API (what the composition workspace needs)
 //!
@@ -61,6 +63,7 @@
 pub mod bezier_spline;
 pub mod bspline;
 pub mod compose;
+pub mod on_mesh;
 pub mod roots;
 
 pub use bezier_spline::BezierSpline;
