@@ -12,8 +12,8 @@
 //! `window.blossom.busy()` says whether the exact dimension is being computed,
 //! `window.blossom.renderer()` which graphics interface draws the page, and
 //! `window.blossom.capture()` with `captured()` read the drawn frame back as PNG bytes (for
-//! tests and for scripts on the page). Autosave goes to the browser's local storage, with the same recovery
-//! offer on the next visit.
+//! tests and for scripts on the page). Autosave goes to the browser's local storage, with the
+//! same recovery offer on the next visit.
 
 use blossom_app::document::{Document, Workspace};
 use blossom_app::gui::{Autosave, EditorApp};
