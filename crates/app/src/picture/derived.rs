@@ -10,8 +10,9 @@
 pub use crate::document::compose::{
     ComposedCurve, compose_curve, compose_on_spline_surface, curve_inner, surface_map,
 };
+use crate::document::ffd::tensor_map3;
 use crate::document::{CurveNet, Document, SplineSurfaceNet, SurfaceNet};
-use crate::format::{ObjectJson, nums_f64, rows_f64};
+use crate::format::ObjectJson;
 use blossom::bernstein::bernstein_all;
 use blossom::compose::{Deformer, InnerMap, Teaching};
 use blossom::glam::DVec3;
@@ -236,22 +237,6 @@ fn grid_normals_into(points: &[DVec3], n: usize, normals: &mut Vec<DVec3>) {
     }
 }
 
-fn tensor_of(obj: &ObjectJson) -> Result<TensorMap<DVec3>, String> {
-    let ObjectJson::Tensor(t) = obj else {
-        return Err("only tensor nets can be used here".into());
-    };
-    let rows = rows_f64("points", &t.points, None).map_err(|e| e.0)?;
-    let pts = rows
-        .iter()
-        .map(|r| DVec3::new(r[0], r[1], r.get(2).copied().unwrap_or(0.0)))
-        .collect();
-    let w = match &t.weights {
-        Some(w) => Some(nums_f64("weights", w).map_err(|e| e.0)?),
-        None => None,
-    };
-    TensorMap::new(t.degree.clone(), pts, w).map_err(|e| e.to_string())
-}
-
 /// What [`deform`] keeps across calls for one volume (a drag of its lattice): the
 /// [`Deformer`] (each patch's composition as a linear map of the lattice points, rank-1
 /// updates when one point moved), the embedded patches parsed once, the composed nets and the
@@ -329,7 +314,11 @@ impl FfdCache {
         if self.embedded.as_deref() == Some(embedded) {
             return;
         }
-        self.maps = embedded.iter().map(tensor_of).collect();
+        self.maps = embedded
+            .iter()
+            .enumerate()
+            .map(|(k, e)| tensor_map3(&format!("embedded[{k}]"), e))
+            .collect();
         self.inners = match &self.maps {
             Ok(maps) => maps.iter().map(InnerMap::from_map).collect(),
             Err(_) => Vec::new(),
@@ -352,7 +341,7 @@ pub fn deform(
     cache: &mut FfdCache,
 ) -> Deformed {
     let mut out = Deformed::default();
-    let lat = match tensor_of(lattice) {
+    let lat = match tensor_map3("lattice", lattice) {
         Ok(l) => l,
         Err(e) => {
             out.error = Some(e);
@@ -660,9 +649,9 @@ mod tests {
             }
             // Independently of the composition: a deformed grid point is lattice(patch(u, v)).
             let d = &fast.deformed[0];
-            let lattice = tensor_of(&doc.volumes[0].lattice).unwrap();
+            let lattice = tensor_map3("lattice", &doc.volumes[0].lattice).unwrap();
             for (e, mesh) in doc.volumes[0].embedded.iter().zip(&d.exact) {
-                let patch = tensor_of(e).unwrap();
+                let patch = tensor_map3("embedded", e).unwrap();
                 let g = mesh.grid;
                 let r: usize = lattice.degree().iter().sum();
                 assert_eq!(d.degrees[0], (r * patch.degree()[0], r * patch.degree()[1]));
@@ -677,7 +666,7 @@ mod tests {
             // The approximation interpolates the moved corner control points: the lattice at
             // the embedded net's corners (de Casteljau, independently of the cached basis).
             for (e, mesh) in doc.volumes[0].embedded.iter().zip(&d.approx) {
-                let patch = tensor_of(e).unwrap();
+                let patch = tensor_map3("embedded", e).unwrap();
                 let (g, pts) = (mesh.grid, patch.points());
                 let last = pts.len() - 1;
                 for (f, at) in [(0, 0), (last, (g + 1) * (g + 1) - 1)] {
