@@ -363,7 +363,6 @@ mod tests {
         let local = local_jets(pts, &vals, &adj, 3).unwrap();
         let (dj, cj) = energy(pts, &vals, &adj, &joint);
         let (dl, cl) = energy(pts, &vals, &adj, &local);
-        println!("data {dj:.3e} / {dl:.3e}, coupling {cj:.3e} / {cl:.3e} (joint / local)");
         assert!(
             dj + cj <= (dl + cl) * (1.0 + 1e-9),
             "{} > {}",
