@@ -49,6 +49,7 @@ use std::path::{Path, PathBuf};
 
 pub mod compose;
 pub mod ffd;
+pub mod objects;
 pub mod triangulation;
 pub use triangulation::{
     CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SceneTriangulation, TriangleDisplay,
@@ -455,6 +456,17 @@ impl SplineSurfaceNet {
         )
     }
 
+    /// The surface as a `blossom` map on its knot domain (rational when weighted); what the
+    /// pictures evaluate by de Boor.
+    pub fn spline_map(&self) -> blossom::Result<objects::SplineMap<DVec3>> {
+        objects::spline_map(
+            &[self.degree.0, self.degree.1],
+            &[self.knots.0.clone(), self.knots.1.clone()],
+            &self.points,
+            self.weights.as_deref(),
+        )
+    }
+
     /// One line for the status bar and the inspector: "B-spline surface: degree (p, q),
     /// nu×nv points, cu×cv cells" (cells between knot lines), with ", rational" when weighted.
     pub fn summary(&self) -> String {
@@ -513,6 +525,18 @@ impl CurveNet {
             self.points.clone(),
             self.weights.clone(),
         )
+    }
+
+    /// A B-spline domain curve as a `blossom` map on its knot range; `None` for a Bézier
+    /// curve.
+    pub fn spline_map(&self) -> Option<blossom::Result<objects::SplineMap<DVec2>>> {
+        let (p, knots) = self.spline.as_ref()?;
+        Some(objects::spline_map(
+            &[*p],
+            std::slice::from_ref(knots),
+            &self.points,
+            self.weights.as_deref(),
+        ))
     }
 
     /// The Bézier domain curve as the inner map of a composition (K = 2 outer parameters).
@@ -649,15 +673,23 @@ impl Document {
     }
 
     /// Checks every object: shapes, counts, dimensions, finite numbers, curve → surface
-    /// references. The message names the offending field (e.g. `curves[0].object.points[3]`).
+    /// references, and that each surface and volume is read into its `blossom` map by
+    /// [`objects`] (so a degenerate domain triangle is refused here, not when it is drawn).
+    /// The message names the offending field (e.g. `curves[0].object.points[3]`).
     pub fn validate(&self) -> Result<(), DocumentError> {
         for (i, s) in self.surfaces.iter().enumerate() {
             let what = format!("surfaces[{i}].object");
             match &s.object {
                 ObjectJson::Tensor(t) => {
                     check_tensor(&what, t, 2, &[2, 3])?;
+                    objects::tensor_map3(&what, t)?;
                 }
-                ObjectJson::Bspline(b) => check_bspline(&what, b, 2, &[2, 3])?,
+                ObjectJson::Bspline(b) => {
+                    check_bspline(&what, b, 2, &[2, 3])?;
+                    if let Some(Err(e)) = self.spline_surface(i).map(|n| n.spline_map()) {
+                        return Err(err(format!("{what}: {e}")));
+                    }
+                }
                 ObjectJson::Triangle(t) => {
                     let n = t.degree;
                     // Checked: a huge degree must be an error, not an overflow.
@@ -679,6 +711,7 @@ impl Document {
                     let dim = rows.first().map_or(1, Vec::len);
                     rows_f64(&format!("{what}.points"), &rows, Some(dim))?;
                     check_weights(&what, t.weights.as_deref(), count)?;
+                    objects::triangle_map3(&what, t)?;
                 }
             }
         }
@@ -701,11 +734,21 @@ impl Document {
                     )));
                 }
             }
+            if let Some(cn) = self.curve_net(i) {
+                let read = match cn.spline_map() {
+                    Some(spline) => spline.map(drop),
+                    None => cn.bezier_map().map(drop),
+                };
+                read.map_err(|e| err(format!("{what}.object: {e}")))?;
+            }
         }
         for (i, v) in self.volumes.iter().enumerate() {
             let what = format!("volumes[{i}]");
             match &v.lattice {
-                ObjectJson::Tensor(t) => check_tensor(&format!("{what}.lattice"), t, 3, &[3])?,
+                ObjectJson::Tensor(t) => {
+                    check_tensor(&format!("{what}.lattice"), t, 3, &[3])?;
+                    objects::tensor_map3(&format!("{what}.lattice"), t)?;
+                }
                 _ => {
                     return Err(err(format!(
                         "{what}.lattice must be a three-parameter tensor"
@@ -715,7 +758,9 @@ impl Document {
             for (k, e) in v.embedded.iter().enumerate() {
                 match e {
                     ObjectJson::Tensor(t) => {
-                        check_tensor(&format!("{what}.embedded[{k}]"), t, 2, &[3])?
+                        let ew = format!("{what}.embedded[{k}]");
+                        check_tensor(&ew, t, 2, &[3])?;
+                        objects::tensor_map3(&ew, t)?;
                     }
                     _ => {
                         return Err(err(format!(
@@ -737,20 +782,11 @@ impl Document {
         let ObjectJson::Tensor(t) = &self.surfaces.get(i)?.object else {
             return None;
         };
-        let rows = rows_f64("points", &t.points, None).ok()?;
-        let dim = rows.first().map_or(3, Vec::len);
-        let points = rows
-            .iter()
-            .map(|r| DVec3::new(r[0], r[1], r.get(2).copied().unwrap_or(0.0)))
-            .collect();
-        let weights = match &t.weights {
-            Some(w) => Some(nums_f64("weights", w).ok()?),
-            None => None,
-        };
+        let (points, dim) = objects::points3("points", &t.points).ok()?;
         Some(SurfaceNet {
-            degree: (t.degree[0], t.degree[1]),
+            degree: (*t.degree.first()?, *t.degree.get(1)?),
             points,
-            weights,
+            weights: objects::weights("", &t.weights).ok()?,
             dim,
         })
     }
@@ -763,16 +799,7 @@ impl Document {
         if b.degree.len() != 2 || b.knots.len() != 2 {
             return None;
         }
-        let rows = rows_f64("points", &b.points, None).ok()?;
-        let dim = rows.first().map_or(3, Vec::len);
-        let points = rows
-            .iter()
-            .map(|r| DVec3::new(r[0], r[1], r.get(2).copied().unwrap_or(0.0)))
-            .collect();
-        let weights = match &b.weights {
-            Some(w) => Some(nums_f64("weights", w).ok()?),
-            None => None,
-        };
+        let (points, dim) = objects::points3("points", &b.points).ok()?;
         Some(SplineSurfaceNet {
             degree: (b.degree[0], b.degree[1]),
             knots: (
@@ -780,7 +807,7 @@ impl Document {
                 nums_f64("knots", &b.knots[1]).ok()?,
             ),
             points,
-            weights,
+            weights: objects::weights("", &b.weights).ok()?,
             dim,
         })
     }
@@ -803,6 +830,13 @@ impl Document {
             weights: weights.as_deref(),
             cols: cols.max(1),
         })
+    }
+
+    /// The control points of the `tensor` or `bspline` surface `i` in `f64` (row-major as
+    /// in [`Document::surface_control`]) and their number of coordinates in the file. `None`
+    /// for a triangle, a missing surface or a point that is not finite.
+    pub fn surface_points(&self, i: usize) -> Option<(Vec<DVec3>, usize)> {
+        objects::points3("points", self.surface_control(i)?.points).ok()
     }
 
     /// The points and weights of surface `i`, to edit.
@@ -880,14 +914,9 @@ impl Document {
             }
             ObjectJson::Triangle(_) => return None,
         };
-        let rows = rows_f64("points", points, Some(2)).ok()?;
-        let weights = match weights {
-            Some(w) => Some(nums_f64("weights", w).ok()?),
-            None => None,
-        };
         Some(CurveNet {
-            points: rows.iter().map(|r| DVec2::new(r[0], r[1])).collect(),
-            weights,
+            points: objects::points2("points", points).ok()?,
+            weights: objects::weights("", weights).ok()?,
             spline,
         })
     }
@@ -1129,6 +1158,17 @@ mod tests {
         assert!(e.contains("coordinates"), "{e}");
         let e = Document::from_json("[1]").unwrap_err().to_string();
         assert!(e.contains("JSON object"), "{e}");
+        // Validation reads every object into its map: a domain triangle of zero area is
+        // refused on opening, named, rather than when it is drawn.
+        let flat_domain = r#"{"version":1,"surfaces":[{"object":{"type":"triangle","degree":1,
+            "domain":[[0,0],[1,1],[2,2]],"points":[0,0,1]}}]}"#;
+        let e = Document::from_json(flat_domain).unwrap_err().to_string();
+        assert!(e.starts_with("surfaces[0].object.domain: "), "{e}");
+        let rational_spline_curve = r#"{"version":1,"curves":[{"surface":0,"object":{"type":"bspline",
+            "degree":[1],"knots":[[0,0,1,1]],"points":[[0,0],[1,1]],"weights":[1,1]}}],
+            "surfaces":[{"object":{"type":"tensor","degree":[1,1],
+            "points":[[0,0,0],[1,0,0],[0,1,0],[1,1,1]]}}]}"#;
+        Document::from_json(rational_spline_curve).unwrap();
     }
 
     #[test]

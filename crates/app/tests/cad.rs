@@ -8,7 +8,7 @@ use blossom::tensor::TensorMap;
 use blossom_app::cad::{self, CadCurve, CadError, CadModel, CadSurface, ExportOptions, Format};
 use blossom_app::cli::export::{ExportArgs, run};
 use blossom_app::document::Document;
-use blossom_app::document::ffd::tensor_map3;
+use blossom_app::document::objects::tensor_object3;
 use std::path::{Path, PathBuf};
 
 fn asset(name: &str) -> Document {
@@ -164,7 +164,7 @@ fn vase_patches_read_back_from_step_and_iges_equal_lattice_of_embedded() {
     let model = CadModel::from_document(&doc).unwrap();
     assert_eq!(model.surfaces.len(), 8);
     let v = &doc.volumes[0];
-    let lattice = tensor_map3("lattice", &v.lattice).unwrap();
+    let lattice = tensor_object3("lattice", &v.lattice).unwrap();
     let scale = model.diagonal();
     let mut rng = Lcg(7);
     for back in [read_step(&model), read_iges(&model)] {
@@ -172,7 +172,7 @@ fn vase_patches_read_back_from_step_and_iges_equal_lattice_of_embedded() {
         for (s, e) in back.surfaces.iter().zip(&v.embedded) {
             assert_eq!(s.degree, [18, 18], "Lasser Theorem 2: (2+2+2)·3");
             assert_eq!(s.counts(), (19, 19));
-            let g: TensorMap<DVec3> = tensor_map3("embedded", e).unwrap();
+            let g: TensorMap<DVec3> = tensor_object3("embedded", e).unwrap();
             for _ in 0..20 {
                 let (u, w) = (rng.next(), rng.next());
                 let q = g.eval(&[u, w]).unwrap();
@@ -196,7 +196,7 @@ fn rational_lattice_patches_are_rational_b_splines() {
     }
     let model = CadModel::from_document(&doc).unwrap();
     let v = &doc.volumes[0];
-    let lattice = tensor_map3("lattice", &v.lattice).unwrap();
+    let lattice = tensor_object3("lattice", &v.lattice).unwrap();
     let text = cad::step::write(&model, "r.step").unwrap();
     assert!(text.contains("RATIONAL_B_SPLINE_SURFACE("));
     let mut rng = Lcg(11);
@@ -204,7 +204,7 @@ fn rational_lattice_patches_are_rational_b_splines() {
         same_bits(&model, &back, false);
         for (s, e) in back.surfaces.iter().zip(&v.embedded) {
             assert!(s.weights.is_some());
-            let g = tensor_map3("embedded", e).unwrap();
+            let g = tensor_object3("embedded", e).unwrap();
             for _ in 0..10 {
                 let (u, w) = (rng.next(), rng.next());
                 let q = g.eval(&[u, w]).unwrap();
@@ -567,8 +567,8 @@ fn readers_name_what_they_cannot_read() {
 /// de Boor) and F(G(u, v)) of the volume's lattice F and embedded patch G (de Casteljau).
 fn ffd_distance(doc: &Document, k: usize, s: &CadSurface, n: usize) -> f64 {
     let v = &doc.volumes[0];
-    let lattice = tensor_map3("lattice", &v.lattice).unwrap();
-    let g = tensor_map3("embedded", &v.embedded[k]).unwrap();
+    let lattice = tensor_object3("lattice", &v.lattice).unwrap();
+    let g = tensor_object3("embedded", &v.embedded[k]).unwrap();
     let mut d: f64 = 0.0;
     for i in 0..=n {
         for j in 0..=n {

@@ -5,44 +5,23 @@
 //! the editor do. Here without the editor's caches, for the exporters.
 
 use super::Volume;
-use crate::format::{ObjectJson, nums_f64, rows_f64};
+use super::objects::tensor_object3;
 use blossom::compose::{InnerMap, compose};
 use blossom::glam::DVec3;
 use blossom::tensor::TensorMap;
-
-/// A `tensor` object as a map into R³ (points with fewer than 3 coordinates get zeros, as
-/// everywhere in the document); `what` names the object in the message.
-pub fn tensor_map3(what: &str, obj: &ObjectJson) -> Result<TensorMap<DVec3>, String> {
-    let ObjectJson::Tensor(t) = obj else {
-        return Err(format!("{what} must be a tensor object"));
-    };
-    let rows = rows_f64(&format!("{what}.points"), &t.points, None).map_err(|e| e.0)?;
-    let pts = rows
-        .iter()
-        .map(|r| {
-            let c = |k: usize| r.get(k).copied().unwrap_or(0.0);
-            DVec3::new(c(0), c(1), c(2))
-        })
-        .collect();
-    let w = match &t.weights {
-        Some(w) => Some(nums_f64(&format!("{what}.weights"), w).map_err(|e| e.0)?),
-        None => None,
-    };
-    TensorMap::new(t.degree.clone(), pts, w).map_err(|e| format!("{what}: {e}"))
-}
 
 /// The exact deformed patches lattice ∘ embedded\[k\] of `volume` (Lasser Theorem 2, rational
 /// by Theorem 4 when the lattice or a patch is weighted), in the order of `embedded`. `what`
 /// names the volume (`volumes[0]`) in the messages.
 pub fn deformed_patches(what: &str, volume: &Volume) -> Result<Vec<TensorMap<DVec3>>, String> {
-    let lattice = tensor_map3(&format!("{what}.lattice"), &volume.lattice)?;
+    let lattice = tensor_object3(&format!("{what}.lattice"), &volume.lattice).map_err(|e| e.0)?;
     volume
         .embedded
         .iter()
         .enumerate()
         .map(|(k, e)| {
             let ew = format!("{what}.embedded[{k}]");
-            let inner = tensor_map3(&ew, e)?;
+            let inner = tensor_object3(&ew, e).map_err(|e| e.0)?;
             compose(&lattice, &InnerMap::from_map(&inner)).map_err(|e| format!("{ew}: {e}"))
         })
         .collect()
@@ -60,10 +39,10 @@ mod tests {
         let v = &doc.volumes[0];
         let patches = deformed_patches("volumes[0]", v).unwrap();
         assert_eq!(patches.len(), 8);
-        let lattice = tensor_map3("lattice", &v.lattice).unwrap();
+        let lattice = tensor_object3("lattice", &v.lattice).unwrap();
         for (p, e) in patches.iter().zip(&v.embedded) {
             assert_eq!(p.degree(), [18, 18]);
-            let g = tensor_map3("embedded", e).unwrap();
+            let g = tensor_object3("embedded", e).unwrap();
             // F(G(u, v)) by de Casteljau on both nets, independently of the composition.
             for (u, w) in [(0.0, 0.0), (0.3, 0.7), (1.0, 0.25), (0.9, 1.0)] {
                 let q = g.eval(&[u, w]).unwrap();

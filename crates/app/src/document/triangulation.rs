@@ -172,6 +172,12 @@ impl CloughTocherSettings {
         })
     }
 
+    /// The given vertex gradients in `f64` (`None` when they are estimated, or when an entry
+    /// is not a finite pair: validated documents have none).
+    pub fn gradients_f64(&self) -> Option<Vec<DVec2>> {
+        super::objects::points2("gradients", self.gradients.as_ref()?).ok()
+    }
+
     /// The test function, if any.
     pub fn test_function(&self) -> Result<Option<Source>, DocumentError> {
         self.source
@@ -638,8 +644,7 @@ impl SceneTriangulation {
         let ObjectJson::Tensor(t) = &self.curves.get(c)?.object else {
             return None;
         };
-        let rows = rows_f64("points", &t.points, Some(2)).ok()?;
-        Some(rows.iter().map(|r| DVec2::new(r[0], r[1])).collect())
+        super::objects::points2("points", &t.points).ok()
     }
 }
 

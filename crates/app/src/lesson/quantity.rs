@@ -454,7 +454,8 @@ struct Ffd {
 }
 
 fn ffd(doc: &Document, a: &[&str]) -> Result<Ffd, String> {
-    use crate::document::ffd::{deformed_patches, tensor_map3};
+    use crate::document::ffd::deformed_patches;
+    use crate::document::objects::tensor_object3;
     let vi: usize = arg(a, 0, Some(0))?;
     let si: usize = arg(a, 1, Some(0))?;
     let v = doc
@@ -465,8 +466,8 @@ fn ffd(doc: &Document, a: &[&str]) -> Result<Ffd, String> {
         .into_iter()
         .nth(si)
         .ok_or_else(|| format!("volume {vi} has no embedded surface {si}"))?;
-    let lattice = tensor_map3("lattice", &v.lattice)?;
-    let emb = tensor_map3("embedded", &v.embedded[si])?;
+    let lattice = tensor_object3("lattice", &v.lattice).map_err(|e| e.0)?;
+    let emb = tensor_object3("embedded", &v.embedded[si]).map_err(|e| e.0)?;
     let moved: Vec<DVec3> = emb
         .points()
         .iter()

@@ -10,7 +10,7 @@
 pub use crate::document::compose::{
     ComposedCurve, compose_curve, compose_on_spline_surface, curve_inner, surface_map,
 };
-use crate::document::ffd::tensor_map3;
+use crate::document::objects::tensor_object3;
 use crate::document::{CurveNet, Document, SplineSurfaceNet, SurfaceNet};
 use crate::format::ObjectJson;
 use blossom::bernstein::bernstein_all;
@@ -317,7 +317,7 @@ impl FfdCache {
         self.maps = embedded
             .iter()
             .enumerate()
-            .map(|(k, e)| tensor_map3(&format!("embedded[{k}]"), e))
+            .map(|(k, e)| tensor_object3(&format!("embedded[{k}]"), e).map_err(|e| e.0))
             .collect();
         self.inners = match &self.maps {
             Ok(maps) => maps.iter().map(InnerMap::from_map).collect(),
@@ -341,10 +341,10 @@ pub fn deform(
     cache: &mut FfdCache,
 ) -> Deformed {
     let mut out = Deformed::default();
-    let lat = match tensor_map3("lattice", lattice) {
+    let lat = match tensor_object3("lattice", lattice) {
         Ok(l) => l,
         Err(e) => {
-            out.error = Some(e);
+            out.error = Some(e.0);
             return out;
         }
     };
@@ -649,9 +649,9 @@ mod tests {
             }
             // Independently of the composition: a deformed grid point is lattice(patch(u, v)).
             let d = &fast.deformed[0];
-            let lattice = tensor_map3("lattice", &doc.volumes[0].lattice).unwrap();
+            let lattice = tensor_object3("lattice", &doc.volumes[0].lattice).unwrap();
             for (e, mesh) in doc.volumes[0].embedded.iter().zip(&d.exact) {
-                let patch = tensor_map3("embedded", e).unwrap();
+                let patch = tensor_object3("embedded", e).unwrap();
                 let g = mesh.grid;
                 let r: usize = lattice.degree().iter().sum();
                 assert_eq!(d.degrees[0], (r * patch.degree()[0], r * patch.degree()[1]));
@@ -666,7 +666,7 @@ mod tests {
             // The approximation interpolates the moved corner control points: the lattice at
             // the embedded net's corners (de Casteljau, independently of the cached basis).
             for (e, mesh) in doc.volumes[0].embedded.iter().zip(&d.approx) {
-                let patch = tensor_map3("embedded", e).unwrap();
+                let patch = tensor_object3("embedded", e).unwrap();
                 let (g, pts) = (mesh.grid, patch.points());
                 let last = pts.len() - 1;
                 for (f, at) in [(0, 0), (last, (g + 1) * (g + 1) - 1)] {

@@ -155,14 +155,13 @@ pub fn planar_view(doc: &Document, derived: &Derived) -> Option<View> {
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     for (i, m) in derived.meshes.iter().enumerate() {
-        let ctl = doc.surface_control(i)?;
-        if ctl.points.first().is_none_or(|r| r.len() != 2) {
+        let (ctl, dim) = doc.surface_points(i)?;
+        if dim != 2 {
             return None;
         }
         let pts = ctl
-            .points
             .iter()
-            .map(|r| DVec2::new(r[0].to_f64(), r[1].to_f64()))
+            .map(|p| p.truncate())
             .chain(m.points.iter().map(|p| p.truncate()));
         for p in pts {
             lo = lo.min(p);

@@ -29,14 +29,15 @@
 
 use super::scene::SceneError;
 use super::triangles::{NET_WIDTH, net_lines};
+use crate::document::objects::functional_patch;
 use crate::document::{Document, SceneTriangulation};
-use crate::format::{Num, ObjectJson, nums_f64, rows_f64};
+use crate::format::{Num, ObjectJson, nums_f64};
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
 use blossom::triangle::dimension::SplineSpace;
 use blossom::triangle::exact::Echelon;
 use blossom::triangle::mesh;
-use blossom::triangle::{Bary, Domain, TrianglePatch, multi_indices};
+use blossom::triangle::{Bary, TrianglePatch, multi_indices};
 use blossom_render::camera::Camera;
 use blossom_render::display_list::{Color, DisplayList, Item, LabelPlacement, Shading};
 use num_rational::BigRational;
@@ -343,38 +344,7 @@ pub fn functional_triangle(doc: &Document, k: usize) -> Result<TrianglePatch<f64
     let ObjectJson::Triangle(t) = &s.object else {
         return Err(SceneError(format!("{what} is not a triangle")));
     };
-    let coords: Vec<Num> = t
-        .points
-        .iter()
-        .map(|o| {
-            let c = o.coords();
-            if c.len() == 1 {
-                Ok(c[0].clone())
-            } else {
-                Err(SceneError(format!(
-                    "{what}.object.points: the figure needs scalar ordinates (a functional patch)"
-                )))
-            }
-        })
-        .collect::<Result<_, _>>()?;
-    let ords = nums_f64(&format!("{what}.object.points"), &coords).map_err(|e| SceneError(e.0))?;
-    let d = match &t.domain {
-        Some(d) => {
-            rows_f64(&format!("{what}.object.domain"), d, Some(2)).map_err(|e| SceneError(e.0))?
-        }
-        None => vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]],
-    };
-    if d.len() != 3 {
-        return Err(SceneError(format!("{what}.object.domain needs 3 vertices")));
-    }
-    let dom = Domain::new(
-        DVec2::new(d[0][0], d[0][1]),
-        DVec2::new(d[1][0], d[1][1]),
-        DVec2::new(d[2][0], d[2][1]),
-    )
-    .map_err(|e| SceneError(format!("{what}.object.domain: {e}")))?;
-    TrianglePatch::with_domain(t.degree, ords, dom)
-        .map_err(|e| SceneError(format!("{what}.object: {e}")))
+    Ok(functional_patch(&format!("{what}.object"), t)?)
 }
 
 /// The world points of every level of the triangular scheme eq. (33) at u: `levels[r][q]` is

@@ -25,14 +25,14 @@
 
 use super::teaching::TeachingPicture;
 use crate::document::compose::{ComposedCurve, compose_curve, compose_on_spline_surface};
+use crate::document::objects::{tensor_object3, triangle_map3};
 use crate::document::{CurveNet, Document};
-use crate::format::{BsplineJson, ObjectJson, TensorJson, TriangleJson, nums_f64, rows_f64};
+use crate::format::{FormatError, ObjectJson};
+use blossom::Hom;
 use blossom::compose::{InnerMap, Method, TriangleMap, compose, compose_triangle};
 use blossom::glam::{DVec2, DVec3};
-use blossom::spline::BSplineTensor;
 use blossom::tensor::TensorMap;
 use blossom::triangle::Domain;
-use blossom::{Hom, Point};
 use blossom_render::camera::Camera;
 use blossom_render::display_list::{Color, DisplayList, LabelPlacement, View, segments_for_degree};
 
@@ -40,6 +40,12 @@ use blossom_render::display_list::{Color, DisplayList, LabelPlacement, View, seg
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{0}")]
 pub struct SceneError(pub String);
+
+impl From<FormatError> for SceneError {
+    fn from(e: FormatError) -> Self {
+        SceneError(e.0)
+    }
+}
 
 fn err(what: &str, e: impl std::fmt::Display) -> SceneError {
     SceneError(format!("{what}: {e}"))
@@ -233,34 +239,6 @@ fn rgb(c: Option<[u8; 3]>, fallback: Color) -> Color {
     c.map_or(fallback, |[r, g, b]| Color::rgb(r, g, b))
 }
 
-fn pad3(r: &[f64]) -> DVec3 {
-    DVec3::new(
-        r.first().copied().unwrap_or(0.0),
-        r.get(1).copied().unwrap_or(0.0),
-        r.get(2).copied().unwrap_or(0.0),
-    )
-}
-
-fn weights(
-    what: &str,
-    w: &Option<Vec<crate::format::Num>>,
-) -> Result<Option<Vec<f64>>, SceneError> {
-    w.as_ref()
-        .map(|w| nums_f64(&format!("{what}.weights"), w))
-        .transpose()
-        .map_err(|e| SceneError(e.0))
-}
-
-/// A `tensor` object as a map into R³ (2D points get z = 0) and its number of coordinates.
-fn tensor3(what: &str, t: &TensorJson) -> Result<(TensorMap<DVec3>, usize), SceneError> {
-    let rows = rows_f64(&format!("{what}.points"), &t.points, None).map_err(|e| SceneError(e.0))?;
-    let dim = rows.first().map_or(3, Vec::len);
-    let pts = rows.iter().map(|r| pad3(r)).collect();
-    let map = TensorMap::new(t.degree.clone(), pts, weights(what, &t.weights)?)
-        .map_err(|e| err(what, e))?;
-    Ok((map, dim))
-}
-
 /// A Bézier domain curve as a `blossom` map (the conversion lives with the document).
 fn curve_map(c: &CurveNet) -> blossom::Result<TensorMap<DVec2>> {
     c.bezier_map()
@@ -268,118 +246,6 @@ fn curve_map(c: &CurveNet) -> blossom::Result<TensorMap<DVec2>> {
 
 fn curve_inner(c: &CurveNet) -> blossom::Result<InnerMap> {
     c.inner_map()
-}
-
-/// A B-spline, rational ones in homogeneous form.
-enum Spline<P> {
-    Poly(BSplineTensor<P>),
-    Rational(BSplineTensor<Hom<P>>),
-}
-
-impl<P: Point> Spline<P> {
-    fn eval(&self, x: &[f64]) -> Option<P> {
-        match self {
-            Spline::Poly(s) => s.eval(x).ok(),
-            Spline::Rational(s) => s.eval(x).ok().filter(|h| h.w != 0.0).map(|h| h.project()),
-        }
-    }
-    fn domain(&self) -> Vec<(f64, f64)> {
-        match self {
-            Spline::Poly(s) => s.domain(),
-            Spline::Rational(s) => s.domain(),
-        }
-    }
-}
-
-fn bspline<P: Point>(
-    what: &str,
-    b: &BsplineJson,
-    conv: impl Fn(&[f64]) -> P,
-) -> Result<(Spline<P>, Vec<P>, usize), SceneError> {
-    let rows = rows_f64(&format!("{what}.points"), &b.points, None).map_err(|e| SceneError(e.0))?;
-    let dim = rows.first().map_or(3, Vec::len);
-    let pts: Vec<P> = rows.iter().map(|r| conv(r)).collect();
-    let knots = b
-        .knots
-        .iter()
-        .enumerate()
-        .map(|(i, k)| nums_f64(&format!("{what}.knots[{i}]"), k))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| SceneError(e.0))?;
-    let s = match weights(what, &b.weights)? {
-        None => Spline::Poly(
-            BSplineTensor::new(b.degree.clone(), knots, pts.clone()).map_err(|e| err(what, e))?,
-        ),
-        Some(w) => {
-            if w.len() != pts.len() {
-                return Err(SceneError(format!(
-                    "{what}.weights has {} entries for {} points",
-                    w.len(),
-                    pts.len()
-                )));
-            }
-            let h = pts.iter().zip(&w).map(|(&p, &w)| Hom::new(p, w)).collect();
-            Spline::Rational(
-                BSplineTensor::new(b.degree.clone(), knots, h).map_err(|e| err(what, e))?,
-            )
-        }
-    };
-    Ok((s, pts, dim))
-}
-
-/// A `triangle` object as a map into R³: scalar ordinates become the graph (x, y, value)
-/// over the domain (Farin's functional patch, control points at the abscissae), 2D ordinates
-/// get z = 0. Returns the map, its domain and whether it is planar.
-fn triangle3(
-    what: &str,
-    t: &TriangleJson,
-) -> Result<(TriangleMap<DVec3>, Domain, bool), SceneError> {
-    let coords: Vec<Vec<crate::format::Num>> = t.points.iter().map(|o| o.coords()).collect();
-    let rows = rows_f64(&format!("{what}.points"), &coords, None).map_err(|e| SceneError(e.0))?;
-    let domain = match &t.domain {
-        Some(d) => {
-            let v = rows_f64(&format!("{what}.domain"), d, Some(2)).map_err(|e| SceneError(e.0))?;
-            if v.len() != 3 {
-                return Err(SceneError(format!(
-                    "{what}.domain has {} vertices, a triangle has 3",
-                    v.len()
-                )));
-            }
-            Domain::new(
-                DVec2::new(v[0][0], v[0][1]),
-                DVec2::new(v[1][0], v[1][1]),
-                DVec2::new(v[2][0], v[2][1]),
-            )
-            .map_err(|e| err(&format!("{what}.domain"), e))?
-        }
-        None => Domain::new(DVec2::ZERO, DVec2::X, DVec2::Y).map_err(|e| err(what, e))?,
-    };
-    let dim = rows.first().map_or(3, Vec::len);
-    let n = t.degree;
-    let pts: Vec<DVec3> = if dim == 1 {
-        // Abscissa of b_{ijk} is (i P1 + j P2 + k P3)/n (docs/FORMATS.md §3.2 order).
-        let [p1, p2, p3] = domain.vertices();
-        let mut out = Vec::with_capacity(rows.len());
-        let mut r = rows.iter();
-        for k in 0..=n {
-            for j in 0..=n - k {
-                let i = n - j - k;
-                let a = if n == 0 {
-                    (p1 + p2 + p3) / 3.0
-                } else {
-                    (p1 * i as f64 + p2 * j as f64 + p3 * k as f64) / n as f64
-                };
-                let z = r.next().map_or(0.0, |v| v[0]);
-                out.push(a.extend(z));
-            }
-        }
-        out
-    } else {
-        rows.iter().map(|r| pad3(r)).collect()
-    };
-    let map = TriangleMap::new(n, pts, weights(what, &t.weights)?, Some(domain))
-        .map_err(|e| err(what, e))?;
-    Ok((map, domain, dim == 2))
 }
 
 /// The parameter domain of a surface, for drawing domain curves.
@@ -505,8 +371,11 @@ pub fn display_list_from_document(
             .collect();
         let geom = match &s.object {
             ObjectJson::Tensor(_) => tensor_surface(&mut world, &st, si, &curves)?,
-            ObjectJson::Bspline(b) => bspline_surface(&mut world, &st, si, b, &curves)?,
-            ObjectJson::Triangle(t) => triangle_surface(&mut world, &st, si, t, &curves)?,
+            ObjectJson::Bspline(_) => bspline_surface(&mut world, &st, si, &curves)?,
+            ObjectJson::Triangle(t) => {
+                let read = triangle_map3(&format!("surfaces[{si}].object"), t)?;
+                triangle_surface(&mut world, &st, si, read, &curves)?
+            }
         };
         any_3d |= !geom.planar;
         domain_picture(&mut dom, &st, si, &geom, &curves)?;
@@ -608,28 +477,28 @@ fn bspline_surface(
     world: &mut DisplayList,
     st: &Style,
     si: usize,
-    b: &BsplineJson,
     curves: &CurvesOn,
 ) -> Result<SurfaceGeom, SceneError> {
     let doc = st.doc;
     let what = format!("surfaces[{si}]");
     let color = rgb(doc.surfaces[si].color, Color::SURFACE);
     let (nets, composed_nets) = (st.nets, st.composed_nets);
-    let (spline, pts, dim) = bspline(&format!("{what}.object"), b, pad3)?;
+    let sn = doc.spline_surface(si).ok_or_else(|| {
+        SceneError(format!(
+            "{what}.object is not a valid B-spline surface (a surface has 2 parameters)"
+        ))
+    })?;
+    let spline = sn
+        .spline_map()
+        .map_err(|e| err(&format!("{what}.object"), e))?;
     let d = spline.domain();
-    if d.len() != 2 {
-        return Err(SceneError(format!(
-            "{what}.object: a surface has 2 parameters, this B-spline has {}",
-            d.len()
-        )));
-    }
     let (u0, u1, v0, v1) = (d[0].0, d[0].1, d[1].0, d[1].1);
     let f = |u: f64, v: f64| {
         spline
             .eval(&[u0 + (u1 - u0) * u, v0 + (v1 - v0) * v])
             .unwrap_or(DVec3::ZERO)
     };
-    let planar = dim == 2;
+    let planar = sn.dim == 2;
     if planar {
         world.isolines(f, ISOLINES, 96, 0.8, color.scaled(0.7));
     } else {
@@ -637,28 +506,19 @@ fn bspline_surface(
         world.isolines(f, ISOLINES, 96, 0.6, color.scaled(0.55));
     }
     if nets {
-        let counts: Vec<usize> = b
-            .knots
-            .iter()
-            .zip(&b.degree)
-            .map(|(k, p)| k.len().saturating_sub(p + 1))
-            .collect();
-        if counts.len() == 2 {
-            world.control_net(&pts, counts[0], counts[1]);
-        }
+        let (nu, nv) = sn.counts();
+        world.control_net(&sn.points, nu, nv);
     }
     // Spline composition (Lasser §V, Theorem 6): every domain curve (Bézier or
     // B-spline) composed exactly into the B-spline surface, split at its knot
     // lines.
-    if let Some(sn) = doc.spline_surface(si) {
-        for (ci, c) in curves {
-            let cw = format!("curves[{ci}].object");
-            let Some(cn) = doc.curve_net(*ci) else {
-                continue;
-            };
-            let k = compose_on_spline_surface(&sn, &cn).map_err(|e| err(&cw, e))?;
-            draw_spline_composition(world, &k, curve_color(*ci, c), composed_nets);
-        }
+    for (ci, c) in curves {
+        let cw = format!("curves[{ci}].object");
+        let Some(cn) = doc.curve_net(*ci) else {
+            continue;
+        };
+        let k = compose_on_spline_surface(&sn, &cn).map_err(|e| err(&cw, e))?;
+        draw_spline_composition(world, &k, curve_color(*ci, c), composed_nets);
     }
     Ok(SurfaceGeom {
         domain: ParamDomain::Rect(DVec2::new(u0, v0), DVec2::new(u1, v1)),
@@ -672,14 +532,12 @@ fn triangle_surface(
     world: &mut DisplayList,
     st: &Style,
     si: usize,
-    t: &TriangleJson,
+    (map, domain, planar): (TriangleMap<DVec3>, Domain, bool),
     curves: &CurvesOn,
 ) -> Result<SurfaceGeom, SceneError> {
     let doc = st.doc;
-    let what = format!("surfaces[{si}]");
     let color = rgb(doc.surfaces[si].color, Color::SURFACE);
     let (nets, composed_nets, labels) = (st.nets, st.composed_nets, st.labels);
-    let (map, domain, planar) = triangle3(&format!("{what}.object"), t)?;
     let f = |u: f64, v: f64, w: f64| map.eval(DVec3::new(u, v, w)).unwrap_or(DVec3::ZERO);
     if planar {
         // The images of the domain's edges and of a few lines parallel to them.
@@ -705,7 +563,7 @@ fn triangle_surface(
             TriangleMap::Polynomial(p) => p.points().to_vec(),
             TriangleMap::Rational(p) => p.points().iter().map(|h| h.project()).collect(),
         };
-        triangle_net(world, &pts, t.degree);
+        triangle_net(world, &pts, map.degree());
     }
     for (ci, c) in curves {
         let cw = format!("curves[{ci}].object");
@@ -824,14 +682,21 @@ fn domain_picture(
                     }
                 }
             }
-            ObjectJson::Bspline(cb) => {
-                let (spline, pts, _) = bspline(&cw, cb, |r| DVec2::new(r[0], r[1]))?;
+            ObjectJson::Bspline(_) => {
+                let cn = doc
+                    .curve_net(*ci)
+                    .ok_or_else(|| SceneError(format!("{cw} is not a valid curve")))?;
+                let spline = cn
+                    .spline_map()
+                    .ok_or_else(|| SceneError(format!("{cw} is not a B-spline")))?
+                    .map_err(|e| err(&cw, e))?;
+                let pts = &cn.points;
                 let (t0, t1) = spline.domain().first().copied().unwrap_or((0.0, 1.0));
                 let line: Vec<DVec2> = (0..=256)
                     .filter_map(|s| spline.eval(&[t0 + (t1 - t0) * s as f64 / 256.0]))
                     .collect();
                 if nets {
-                    dom.dashed(&pts, 1.0, Color::GREY);
+                    dom.dashed(pts, 1.0, Color::GREY);
                 }
                 dom.polyline(&line, 2.5, color);
             }
@@ -850,10 +715,7 @@ fn volumes(world: &mut DisplayList, st: &Style) -> Result<bool, SceneError> {
     // Free-form deformations: the exact composed surfaces lattice ∘ embedded (Theorem 2/4).
     for (vi, v) in doc.volumes.iter().enumerate() {
         let what = format!("volumes[{vi}]");
-        let ObjectJson::Tensor(lt) = &v.lattice else {
-            return Err(SceneError(format!("{what}.lattice must be a tensor")));
-        };
-        let (lattice, _) = tensor3(&format!("{what}.lattice"), lt)?;
+        let lattice = tensor_object3(&format!("{what}.lattice"), &v.lattice)?;
         let color = rgb(v.color, Color::SURFACE);
         // A model of many patches (the teapot's 32) is tessellated more coarsely per patch,
         // so that the whole model keeps about the triangle count of 8 patches at full
@@ -861,10 +723,7 @@ fn volumes(world: &mut DisplayList, st: &Style) -> Result<bool, SceneError> {
         let (grid, lines) = tessellation_for(v.embedded.len());
         for (k, e) in v.embedded.iter().enumerate() {
             let ew = format!("{what}.embedded[{k}]");
-            let ObjectJson::Tensor(et) = e else {
-                return Err(SceneError(format!("{ew} must be a tensor")));
-            };
-            let (inner, _) = tensor3(&ew, et)?;
+            let inner = tensor_object3(&ew, e)?;
             let deformed =
                 compose(&lattice, &InnerMap::from_map(&inner)).map_err(|e| err(&ew, e))?;
             let eval = RowEval::new(&deformed);
@@ -1222,7 +1081,7 @@ mod tests {
         let crate::format::ObjectJson::Triangle(t) = &doc.surfaces[0].object else {
             unreachable!()
         };
-        let (map, domain, _) = triangle3("t", t).unwrap();
+        let (map, domain, _) = triangle_map3("t", t).unwrap();
         let TriangleMap::Polynomial(patch) = &map else {
             unreachable!()
         };

@@ -194,11 +194,7 @@ pub fn clough_tocher(
         let values = t
             .values_f64()
             .ok_or_else(|| SceneError(format!("{what} needs the vertex values or a source")))?;
-        let given: Option<Vec<DVec2>> = ct.gradients.as_ref().map(|g| {
-            g.iter()
-                .map(|r| DVec2::new(r[0].to_f64(), r[1].to_f64()))
-                .collect()
-        });
+        let given = ct.gradients_f64();
         CloughTocher::from_values(mesh, &values, given.as_deref(), scheme, Default::default())
             .map_err(|e| serr(what, e))?
             .0

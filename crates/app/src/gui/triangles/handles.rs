@@ -63,11 +63,8 @@ pub fn vertex_data(
         return None;
     }
     let values = t.values_f64()?;
-    let grads: Vec<DVec2> = match &ct.gradients {
-        Some(g) => g
-            .iter()
-            .map(|r| DVec2::new(r[0].to_f64(), r[1].to_f64()))
-            .collect(),
+    let grads: Vec<DVec2> = match ct.gradients_f64() {
+        Some(g) => g,
         None => model?
             .ct
             .as_ref()?

@@ -738,10 +738,8 @@ impl EditorApp {
                 .and_then(|x| x.get(v).copied())
                 .unwrap_or(0.0);
             let g = next
-                .gradients
-                .as_ref()
-                .and_then(|g| g.get(v))
-                .map(|r| [r[0].to_f64(), r[1].to_f64()]);
+                .gradients_f64()
+                .and_then(|g| g.get(v).map(|g| [g.x, g.y]));
             let mut gr = g.unwrap_or([0.0, 0.0]);
             let mut given = g.is_some();
             ui.horizontal(|ui| {
