@@ -13,14 +13,12 @@
 //! points and weights. Errors are one line naming the field or the problem.
 
 use super::{CliError, timed, with_timing};
-use crate::format::{
-    FormatError, Num, ObjectJson, TensorJson, TriangleJson, from_value_at, nums_f64, rows_f64,
-};
+use crate::document::objects;
+use crate::format::{FormatError, Num, ObjectJson, from_value_at};
 use blossom::Point;
-use blossom::compose::{InnerMap, Method, TriangleMap, compose_triangle, compose_with};
+use blossom::compose::{InnerMap, Method, compose_triangle, compose_with};
 use blossom::glam::{DVec2, DVec3, DVec4};
 use blossom::tensor::TensorMap;
-use blossom::triangle::Domain;
 use serde_json::{Value, json};
 
 fn input_err(msg: impl Into<String>) -> CliError {
@@ -60,7 +58,10 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
         check_exact_barycentric(&t.points)?;
     }
     let inner = match inner {
-        ObjectJson::Tensor(t) => inner_map(&t)?,
+        ObjectJson::Tensor(t) => {
+            point_dim("inner.points", t.points.iter().map(Vec::len))?;
+            objects::inner_map("inner", &t)?
+        }
         _ => {
             return Err(input_err(
                 "inner: the inner map must be a \"tensor\" or \"bspline\" object",
@@ -131,68 +132,6 @@ fn point_dim(what: &str, mut lens: impl Iterator<Item = usize>) -> Result<usize,
     Ok(first)
 }
 
-fn inner_map(t: &TensorJson) -> Result<InnerMap, CliError> {
-    let k = point_dim("inner.points", t.points.iter().map(Vec::len))?;
-    let rows = rows_f64("inner.points", &t.points, Some(k))?;
-    let weights = t
-        .weights
-        .as_ref()
-        .map(|w| nums_f64("inner.weights", w))
-        .transpose()?;
-    let coords: Vec<Vec<f64>> = (0..k)
-        .map(|d| rows.iter().map(|r| r[d]).collect())
-        .collect();
-    InnerMap::new(t.degree.clone(), coords, weights).map_err(|e| input_err(format!("inner: {e}")))
-}
-
-fn points_of<P: Point>(what: &str, rows: &[Vec<Num>]) -> Result<Vec<P>, CliError> {
-    Ok(rows_f64(what, rows, Some(P::DIM))?
-        .iter()
-        .map(|r| P::from_coords(r))
-        .collect())
-}
-
-fn outer_tensor<P: Point>(t: &TensorJson) -> Result<TensorMap<P>, CliError> {
-    let pts = points_of::<P>("outer.points", &t.points)?;
-    let weights = t
-        .weights
-        .as_ref()
-        .map(|w| nums_f64("outer.weights", w))
-        .transpose()?;
-    TensorMap::new(t.degree.clone(), pts, weights).map_err(|e| input_err(format!("outer: {e}")))
-}
-
-fn outer_triangle<P: Point>(t: &TriangleJson) -> Result<TriangleMap<P>, CliError> {
-    let rows: Vec<Vec<Num>> = t.points.iter().map(|o| o.coords()).collect();
-    let pts = points_of::<P>("outer.points", &rows)?;
-    let weights = t
-        .weights
-        .as_ref()
-        .map(|w| nums_f64("outer.weights", w))
-        .transpose()?;
-    let domain = match &t.domain {
-        None => None,
-        Some(d) => {
-            if d.len() != 3 {
-                return Err(input_err(format!(
-                    "outer.domain must list 3 vertices, got {}",
-                    d.len()
-                )));
-            }
-            let v = rows_f64("outer.domain", d, Some(2))?;
-            Some(
-                Domain::new(
-                    DVec2::new(v[0][0], v[0][1]),
-                    DVec2::new(v[1][0], v[1][1]),
-                    DVec2::new(v[2][0], v[2][1]),
-                )
-                .map_err(|e| input_err(format!("outer.domain: {e}")))?,
-            )
-        }
-    };
-    TriangleMap::new(t.degree, pts, weights, domain).map_err(|e| input_err(format!("outer: {e}")))
-}
-
 fn compose_dim<P: Point>(
     outer: &ObjectJson,
     inner: &InnerMap,
@@ -201,7 +140,7 @@ fn compose_dim<P: Point>(
 ) -> Result<Value, CliError> {
     let (result, timing) = match outer {
         ObjectJson::Tensor(t) => {
-            let o = outer_tensor::<P>(t)?;
+            let o = objects::tensor_map::<P>("outer", t)?;
             if inner.dim() != o.params() {
                 return Err(input_err(format!(
                     "inner.points have {} coordinates but the outer tensor has {} parameters (degree has {} entries)",
@@ -213,7 +152,7 @@ fn compose_dim<P: Point>(
             timed(repeat, || compose_with(&o, inner, method))?
         }
         ObjectJson::Triangle(t) => {
-            let o = outer_triangle::<P>(t)?;
+            let o = objects::triangle_map::<P>("outer", t)?;
             timed(repeat, || compose_triangle(&o, inner, method))?
         }
         ObjectJson::Bspline(_) => return Err(input_err("outer: unexpected bspline object")),

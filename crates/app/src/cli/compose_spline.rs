@@ -25,9 +25,8 @@
 //! (then `"result"` is the first part). See `blossom::spline::compose` for the mathematics.
 
 use super::{CliError, timed, with_timing};
-use crate::format::{
-    BsplineJson, FormatError, ObjectJson, TensorJson, from_value_at, nums_f64, rows_f64,
-};
+use crate::document::objects;
+use crate::format::{BsplineJson, FormatError, ObjectJson, TensorJson, from_value_at, rows_f64};
 use blossom::glam::DVec4;
 use blossom::spline::compose::{
     ComposedSpline, ComposedTensor, MaybeHom, SplineComposeOptions, bezier_as_bspline,
@@ -65,14 +64,7 @@ fn parse_object(what: &str, v: &Value) -> Result<Parsed, CliError> {
             knots,
             points,
             weights,
-        }) => {
-            let k = knots
-                .iter()
-                .enumerate()
-                .map(|(d, kv)| nums_f64(&format!("{what}.knots[{d}]"), kv))
-                .collect::<Result<Vec<_>, _>>()?;
-            (degree, Some(k), points, weights)
-        }
+        }) => (degree, Some(objects::knots(what, &knots)?), points, weights),
         ObjectJson::Triangle(_) => {
             return Err(err(format!(
                 "{what}: a triangle cannot be combined with a bspline object (only tensor and \
@@ -88,9 +80,7 @@ fn parse_object(what: &str, v: &Value) -> Result<Parsed, CliError> {
     }
     let rows = rows_f64(&format!("{what}.points"), &points, Some(dim))?;
     let points = rows.iter().map(|r| DVec4::from_coords(r)).collect();
-    let weights = weights
-        .map(|w| nums_f64(&format!("{what}.weights"), &w))
-        .transpose()?;
+    let weights = objects::weights(what, &weights)?;
     Ok(Parsed {
         degree,
         knots,

@@ -10,6 +10,7 @@
 //! form of the input's first ordinate.
 
 use super::{CliError, timed, with_timing};
+use crate::document::objects;
 use crate::format::{FormatError, Num, OrdinateJson, TriangleJson, nums_f64, parse, rows_f64};
 use blossom::glam::{DVec2, DVec3, DVec4};
 use blossom::point::{Hom, Point};
@@ -29,23 +30,8 @@ struct Input {
 pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
     let input: Input = parse(text)?;
     let tri = &input.patch;
-    let dom = tri
-        .domain
-        .as_ref()
+    let domain = objects::given_domain("patch", tri)?
         .ok_or_else(|| FormatError("patch: a join needs the field \"domain\"".into()))?;
-    if dom.len() != 3 {
-        return Err(FormatError(format!(
-            "patch.domain: expected 3 vertices, got {}",
-            dom.len()
-        ))
-        .into());
-    }
-    let d = rows_f64("patch.domain", dom, Some(2))?;
-    let domain = Domain::new(
-        DVec2::new(d[0][0], d[0][1]),
-        DVec2::new(d[1][0], d[1][1]),
-        DVec2::new(d[2][0], d[2][1]),
-    )?;
     let o = nums_f64("opposite", &input.opposite)?;
     if o.len() != 2 {
         return Err(FormatError(format!(
@@ -59,10 +45,7 @@ pub fn run(text: &str, repeat: Option<u32>) -> Result<Value, CliError> {
     let dim = rows.first().map_or(1, Vec::len);
     let coords = rows_f64("patch.points", &rows, Some(dim))?;
     let scalar_style = matches!(tri.points.first(), Some(OrdinateJson::Scalar(_)));
-    let weights = match &tri.weights {
-        Some(w) => Some(nums_f64("patch.weights", w)?),
-        None => None,
-    };
+    let weights = objects::weights("patch", &tri.weights)?;
     if let Some(w) = &weights
         && w.len() != coords.len()
     {

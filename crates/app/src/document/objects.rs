@@ -20,7 +20,7 @@
 
 use crate::format::{FormatError, Num, ObjectJson, TensorJson, TriangleJson};
 use crate::format::{nums_f64, rows_f64};
-use blossom::compose::TriangleMap;
+use blossom::compose::{InnerMap, TriangleMap};
 use blossom::glam::{DVec2, DVec3};
 use blossom::spline::BSplineTensor;
 use blossom::tensor::TensorMap;
@@ -58,6 +58,41 @@ pub fn weights(what: &str, w: &Option<Vec<Num>>) -> Result<Option<Vec<f64>>, For
     w.as_ref()
         .map(|w| nums_f64(&format!("{what}.weights"), w))
         .transpose()
+}
+
+/// The points `rows` as `P`, each of exactly `P::DIM` coordinates (the command line's
+/// outer maps in R¹ to R⁴).
+pub fn points_of<P: Point>(what: &str, rows: &[Vec<Num>]) -> Result<Vec<P>, FormatError> {
+    Ok(rows_f64(what, rows, Some(P::DIM))?
+        .iter()
+        .map(|r| P::from_coords(r))
+        .collect())
+}
+
+/// The full knot vectors of a `bspline` object, one per direction (`what.knots[d]`).
+pub fn knots(what: &str, k: &[Vec<Num>]) -> Result<Vec<Vec<f64>>, FormatError> {
+    k.iter()
+        .enumerate()
+        .map(|(d, kv)| nums_f64(&format!("{what}.knots[{d}]"), kv))
+        .collect()
+}
+
+/// A `tensor` object as a map into the space of `P` (points of exactly `P::DIM`
+/// coordinates).
+pub fn tensor_map<P: Point>(what: &str, t: &TensorJson) -> Result<TensorMap<P>, FormatError> {
+    let pts = points_of::<P>(&format!("{what}.points"), &t.points)?;
+    TensorMap::new(t.degree.clone(), pts, weights(what, &t.weights)?).map_err(|e| error(what, e))
+}
+
+/// A one-parameter or K-parameter `tensor` object as the inner map of a composition: its
+/// points have as many coordinates as the outer map has parameters (Lasser's K(t)).
+pub fn inner_map(what: &str, t: &TensorJson) -> Result<InnerMap, FormatError> {
+    let k = t.points.first().map_or(0, Vec::len);
+    let rows = rows_f64(&format!("{what}.points"), &t.points, Some(k))?;
+    let coords: Vec<Vec<f64>> = (0..k)
+        .map(|d| rows.iter().map(|r| r[d]).collect())
+        .collect();
+    InnerMap::new(t.degree.clone(), coords, weights(what, &t.weights)?).map_err(|e| error(what, e))
 }
 
 /// A `tensor` object as a map into R³ and its number of coordinates.
@@ -130,23 +165,38 @@ pub fn spline_map<P: Point>(
     }
 }
 
-/// The domain triangle (P1, P2, P3) of a `triangle` object; the unit triangle
-/// (0,0), (1,0), (0,1) when the object gives none.
-pub fn triangle_domain(what: &str, t: &TriangleJson) -> Result<Domain, FormatError> {
+/// The domain triangle (P1, P2, P3) that a `triangle` object gives, if it gives one.
+pub fn given_domain(what: &str, t: &TriangleJson) -> Result<Option<Domain>, FormatError> {
+    let Some(d) = &t.domain else {
+        return Ok(None);
+    };
     let dw = format!("{what}.domain");
-    match &t.domain {
-        Some(d) => {
-            let v = points2(&dw, d)?;
-            let [p1, p2, p3] = v[..] else {
-                return Err(FormatError(format!(
-                    "{dw} has {} vertices, a triangle has 3",
-                    v.len()
-                )));
-            };
-            Domain::new(p1, p2, p3).map_err(|e| error(&dw, e))
-        }
+    let v = points2(&dw, d)?;
+    let [p1, p2, p3] = v[..] else {
+        return Err(FormatError(format!(
+            "{dw} has {} vertices, a triangle has 3",
+            v.len()
+        )));
+    };
+    Domain::new(p1, p2, p3).map(Some).map_err(|e| error(&dw, e))
+}
+
+/// The domain triangle of a `triangle` object; the unit triangle (0,0), (1,0), (0,1) when
+/// the object gives none.
+pub fn triangle_domain(what: &str, t: &TriangleJson) -> Result<Domain, FormatError> {
+    match given_domain(what, t)? {
+        Some(d) => Ok(d),
         None => Domain::new(DVec2::ZERO, DVec2::X, DVec2::Y).map_err(|e| error(what, e)),
     }
+}
+
+/// A `triangle` object as a map into the space of `P` (ordinates of exactly `P::DIM`
+/// coordinates; a scalar is a 1-vector), over its given domain or the unit triangle.
+pub fn triangle_map<P: Point>(what: &str, t: &TriangleJson) -> Result<TriangleMap<P>, FormatError> {
+    let rows: Vec<Vec<Num>> = t.points.iter().map(|o| o.coords()).collect();
+    let pts = points_of::<P>(&format!("{what}.points"), &rows)?;
+    let domain = given_domain(what, t)?;
+    TriangleMap::new(t.degree, pts, weights(what, &t.weights)?, domain).map_err(|e| error(what, e))
 }
 
 /// A `triangle` object as a map into R³, its domain and whether it is planar. Scalar
