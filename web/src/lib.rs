@@ -323,7 +323,7 @@ impl eframe::App for WebApp {
             .map(|m| m.text.clone())
             .unwrap_or_default();
         MESSAGE.with(|m| *m.borrow_mut() = text);
-        BUSY.with(|b| *b.borrow_mut() = self.app.tri_report_busy());
+        BUSY.with(|b| *b.borrow_mut() = self.app.triangles.report_busy());
         if let Some(cpu) = frame.info().cpu_usage {
             FRAMES.with(|f| {
                 let mut f = f.borrow_mut();

@@ -86,7 +86,7 @@ fn the_editor_paints_what_blossom_render_draws_for_every_scene_and_workspace() {
             h.run();
             // The exact dimension (the free ordinates) comes from a worker thread.
             for _ in 0..600 {
-                if !h.state().tri_report_busy() {
+                if !h.state().triangles.report_busy() {
                     break;
                 }
                 std::thread::sleep(std::time::Duration::from_millis(10));

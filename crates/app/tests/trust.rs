@@ -469,7 +469,7 @@ fn triangles_status_bar_and_interface_zoom() {
     h.run();
     for _ in 0..40 {
         h.step();
-        if !h.state().tri_report_busy() {
+        if !h.state().triangles.report_busy() {
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(25));

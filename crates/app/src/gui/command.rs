@@ -408,11 +408,11 @@ impl EditorApp {
                 self.info("click in the domain to start the new curve");
             }
             Command::Delaunay => {
-                self.tri_delaunay();
+                self.edit_triangulation("Delaunay", |a| a.delaunay());
             }
             Command::SplitTriangle => {
                 if let Some(t) = self.triangles.selected_triangle {
-                    self.tri_split(t);
+                    self.edit_triangulation("split", |a| a.split(t));
                 }
             }
             Command::Learn => self.learn.open = true,

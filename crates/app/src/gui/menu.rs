@@ -211,7 +211,7 @@ impl EditorApp {
         )];
         if let Some(n) = t.degree {
             let r = t.smoothness;
-            let dim = match self.tri_report() {
+            let dim = match self.active_triangulation().report() {
                 Some(v) if v.current => match v.entry.as_ref().map(|e| &e.report) {
                     Some(Ok(rep)) => format!("dimension {}", rep.dimension()),
                     Some(Err(e)) => format!("dimension: {e}"),

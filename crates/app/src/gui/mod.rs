@@ -33,8 +33,8 @@ pub use domain::DomainMap;
 pub use files::{Autosave, ExportView, FileDialog, FileDialogKind, default_folder, examples};
 pub use learn::{LearnState, Progress};
 pub use triangles::{
-    CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS, Tool, TrianglesState,
-    TrianglesWorkspace,
+    ActiveTriangulation, CtHandle, Example, HandleKind, ReportEntry, ReportView, TEST_FUNCTIONS,
+    Tool, TrianglesState, TrianglesWorkspace,
 };
 pub use unsaved::Replacement;
 
@@ -619,6 +619,23 @@ impl EditorApp {
     /// Records a completed single-step edit (`before` = the document before it).
     pub fn record(&mut self, before: Document) {
         self.history.record(before, &self.doc);
+    }
+
+    /// Ends an edit made since `before`: when the document is still valid, it is kept and
+    /// recorded as one undo step; otherwise `before` is restored and "`what`: error" shown.
+    /// Returns whether the edit was kept.
+    pub fn commit_edit(&mut self, before: Document, what: &str) -> bool {
+        match self.doc.validate() {
+            Ok(()) => {
+                self.record(before);
+                true
+            }
+            Err(e) => {
+                self.doc = before;
+                self.error(format!("{what}: {e}"));
+                false
+            }
+        }
     }
 
     /// Undo (Ctrl+Z).

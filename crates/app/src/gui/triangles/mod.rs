@@ -23,6 +23,7 @@
 //! handle and two tangent arrows per vertex, see [`handles`]). The exact dimension is
 //! computed on a worker thread ([`worker`]).
 
+mod edit;
 mod handles;
 mod panel;
 mod worker;
@@ -32,10 +33,11 @@ use super::dl_view::{self, DlView, Navigation, PlaneNav};
 use crate::document::{Document, SceneTriangulation};
 use crate::picture::triangles::{Drawn, TriangleModel};
 use blossom::glam::{DVec2, DVec3};
-use blossom::triangle::dimension::{DragColumn, Projector, SplineSpace};
+use blossom::triangle::dimension::DragColumn;
 use blossom_render::display_list::{Color, DisplayList, View};
 use eframe::egui::{self, Rect};
 
+pub use edit::ActiveTriangulation;
 pub use handles::{CtHandle, HandleKind};
 pub use panel::{Example, TEST_FUNCTIONS};
 pub use worker::{ReportEntry, ReportView};
@@ -218,6 +220,13 @@ fn height_at(model: &TriangleModel, t: &SceneTriangulation, p: DVec2) -> Option<
     Some(u.x * v[tri[0]] + u.y * v[tri[1]] + u.z * v[tri[2]])
 }
 
+impl TrianglesState {
+    /// Whether an exact dimension is being computed on a worker thread.
+    pub fn report_busy(&self) -> bool {
+        self.report.busy()
+    }
+}
+
 impl EditorApp {
     /// The active triangulation (if any).
     pub fn tri(&self) -> Option<&SceneTriangulation> {
@@ -226,497 +235,6 @@ impl EditorApp {
 
     fn tri_mut(&mut self) -> Option<&mut SceneTriangulation> {
         self.doc.triangulations.get_mut(self.triangles.active)
-    }
-
-    /// The model of the active triangulation (rebuilt when it changed).
-    pub fn tri_model(&mut self) -> Option<&TriangleModel> {
-        let t = self.tri()?.clone();
-        if !t.needs_mesh() {
-            self.triangles.model = None;
-            return None;
-        }
-        if self.triangles.model.as_ref().is_none_or(|c| c.key != t) {
-            let model = TriangleModel::new(&t).map_err(|e| e.0);
-            self.triangles.model = Some(ModelCache { key: t, model });
-        }
-        self.triangles.model.as_ref()?.model.as_ref().ok()
-    }
-
-    /// The exact dimension report of the active space S_n^r: cached on (mesh, n, r), else
-    /// requested from a worker thread (then the last result is returned, not current, until
-    /// the new one arrives; see [`worker`]; not requested while a vertex is dragged). `None`
-    /// without patches.
-    pub fn tri_report(&mut self) -> Option<ReportView> {
-        let t = self.tri()?.clone();
-        let key = report_key(&t)?;
-        // While a vertex is dragged the mesh changes every frame: ask when it is let go.
-        let request = !matches!(self.triangles.drag, Some(Drag::Vertex(_)));
-        Some(self.triangles.report.get(key, &t, request))
-    }
-
-    /// Whether an exact dimension is being computed on a worker thread.
-    pub fn tri_report_busy(&self) -> bool {
-        self.triangles.report.busy()
-    }
-
-    /// The least-change projector onto the active C^r space: built ahead on a worker thread
-    /// while the space is shown ([`Self::tri_prefetch_projector`]), cached on (mesh, n, r);
-    /// built here when it is needed before that (an edit that projects at once).
-    fn tri_projector(&mut self) -> Result<(SplineSpace, Projector), String> {
-        let t = self.tri().ok_or("no triangulation")?.clone();
-        let key = report_key(&t).ok_or("no spline space")?;
-        let mesh = t.mesh().map_err(|e| e.to_string())?;
-        let space = SplineSpace::new(mesh, key.2, key.3).map_err(|e| e.to_string())?;
-        let p = match self.triangles.projectors.cached(&key) {
-            Some(p) => p,
-            None => {
-                let built = space.projector().map_err(|e| e.to_string());
-                self.triangles.projectors.insert(key, built)
-            }
-        };
-        let p = p.as_ref().clone()?;
-        Ok((space, p))
-    }
-
-    /// Asks the worker for the active space's projector, so that the first drag finds it
-    /// built (not while a vertex is dragged: the mesh changes every frame).
-    fn tri_prefetch_projector(&mut self) {
-        let Some(t) = self.tri().cloned() else {
-            return;
-        };
-        if t.degree.is_none() || matches!(self.triangles.drag, Some(Drag::Vertex(_))) {
-            return;
-        }
-        if let Some(key) = report_key(&t) {
-            self.triangles.projectors.get(key, &t, true);
-        }
-    }
-
-    /// Projects the active triangulation's patches onto its C^r space (least change).
-    pub fn tri_project(&mut self) -> Result<(), String> {
-        let Some(t) = self.tri().cloned() else {
-            return Ok(());
-        };
-        if t.degree.is_none() {
-            return Ok(());
-        }
-        let mesh = t.mesh().map_err(|e| e.to_string())?;
-        let patches = t
-            .patches(&mesh)
-            .map_err(|e| e.to_string())?
-            .unwrap_or_default();
-        let (space, proj) = self.tri_projector()?;
-        let x = space.gather(&patches).map_err(|e| e.to_string())?;
-        let x = proj.project(&x).map_err(|e| e.to_string())?;
-        let ps = space.patches(&x).map_err(|e| e.to_string())?;
-        let ords: Vec<Vec<f64>> = ps.iter().map(|p| p.points().to_vec()).collect();
-        if let Some(t) = self.tri_mut() {
-            t.set_ordinates(&ords);
-        }
-        Ok(())
-    }
-
-    /// Validates the document after an edit: keeps it and records one undo step, or restores
-    /// `before` and shows the error. Returns whether the edit was kept.
-    fn tri_commit(&mut self, before: Document, what: &str) -> bool {
-        match self.doc.validate() {
-            Ok(()) => {
-                self.record(before);
-                true
-            }
-            Err(e) => {
-                self.doc = before;
-                self.error(format!("{what}: {e}"));
-                false
-            }
-        }
-    }
-
-    /// After a change of the mesh (`before`: the document before it): the heights at the
-    /// vertices (of the surface before the change, `heights`) become the values; the patches
-    /// are refitted to the old surface at the new triangles' domain points
-    /// ([`SceneTriangulation::refit_from`]; outside the old mesh: the linear interpolant of the
-    /// heights) and projected onto C^r. Clough–Tocher vertex gradients stay when there is
-    /// still one per vertex.
-    fn tri_remesh(&mut self, heights: Vec<f64>, before: &Document) -> Result<(), String> {
-        let Some(t) = self.tri_mut() else {
-            return Ok(());
-        };
-        if t.degree.is_some() {
-            t.values = Some(heights.into_iter().map(crate::format::Num::Float).collect());
-            t.ordinates = None;
-        } else if t.values.is_some() {
-            t.values = Some(heights.into_iter().map(crate::format::Num::Float).collect());
-        }
-        let np = t.points.len();
-        if let Some(ct) = t.clough_tocher.as_mut() {
-            ct.split = None;
-            if ct.gradients.as_ref().is_some_and(|g| g.len() != np) {
-                ct.gradients = None;
-            }
-        }
-        t.display.join = None;
-        if self.triangles.auto_delaunay
-            && let Some(t) = self.tri_mut()
-        {
-            t.triangles.clear();
-            if t.needs_mesh() {
-                t.triangles = t.effective_triangles().map_err(|e| e.to_string())?;
-            }
-        }
-        self.doc.validate().map_err(|e| e.to_string())?;
-        self.tri_refit(before)?;
-        self.tri_project()
-    }
-
-    /// Refits the active triangulation's patches from its state in `before` (not projected).
-    fn tri_refit(&mut self, before: &Document) -> Result<(), String> {
-        let active = self.triangles.active;
-        if let Some(old) = before.triangulations.get(active)
-            && let Some(t) = self.doc.triangulations.get_mut(active)
-        {
-            t.refit_from(old).map_err(|e| e.to_string())?;
-        }
-        Ok(())
-    }
-
-    /// Moves vertex i to p: the patches are refitted to the surface before the move and
-    /// projected onto C^r; one undo step. Refused (document kept) when the mesh becomes
-    /// invalid, e.g. a triangle folds over.
-    pub fn tri_move_vertex(&mut self, i: usize, p: DVec2) -> bool {
-        let before = self.doc.clone();
-        let Some(t) = self.tri_mut() else {
-            return false;
-        };
-        let Some(pt) = t.points.get_mut(i) else {
-            return false;
-        };
-        *pt = vec![
-            crate::format::Num::Float(p.x),
-            crate::format::Num::Float(p.y),
-        ];
-        if let Err(e) = self.tri_finish_vertex_move(&before) {
-            self.doc = before;
-            self.error(format!("cannot move the vertex there: {e}"));
-            return false;
-        }
-        self.tri_commit(before, "cannot move the vertex there")
-    }
-
-    /// After vertices moved (from `before`): check the mesh, refit, project.
-    fn tri_finish_vertex_move(&mut self, before: &Document) -> Result<(), String> {
-        self.doc.validate().map_err(|e| e.to_string())?;
-        self.tri_refit(before)?;
-        self.tri_project()
-    }
-
-    fn tri_heights(&mut self) -> Vec<f64> {
-        let Some(t) = self.tri().cloned() else {
-            return Vec::new();
-        };
-        let verts = t.vertices();
-        let old = t.values_f64();
-        let model = self.tri_model().cloned();
-        verts
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                model
-                    .as_ref()
-                    .and_then(|m| height_at(m, &t, *p))
-                    .or_else(|| old.as_ref().and_then(|v| v.get(i).copied()))
-                    .unwrap_or(0.0)
-            })
-            .collect()
-    }
-
-    /// Adds a vertex at p (the surface's height there becomes its value).
-    pub fn tri_add_vertex(&mut self, p: DVec2) -> bool {
-        let before = self.doc.clone();
-        let mut heights = self.tri_heights();
-        let model = self.tri_model().cloned();
-        let h = model
-            .as_ref()
-            .and_then(|m| self.tri().and_then(|t| height_at(m, t, p)))
-            .unwrap_or(0.0);
-        // Edited Clough–Tocher gradients stay; the new vertex gets the interpolant's.
-        let g = model
-            .as_ref()
-            .and_then(|m| m.ct.as_ref())
-            .and_then(|c| c.interp.eval(p))
-            .map_or(DVec2::ZERO, |x| x.1);
-        heights.push(h);
-        let Some(t) = self.tri_mut() else {
-            return false;
-        };
-        t.points.push(vec![
-            crate::format::Num::Float(p.x),
-            crate::format::Num::Float(p.y),
-        ]);
-        if let Some(v) = t.values.as_mut() {
-            v.push(crate::format::Num::Float(h));
-        }
-        if let Some(gr) = t.clough_tocher.as_mut().and_then(|c| c.gradients.as_mut()) {
-            gr.push(vec![
-                crate::format::Num::Float(g.x),
-                crate::format::Num::Float(g.y),
-            ]);
-        }
-        if let Err(e) = self.tri_remesh(heights, &before) {
-            self.doc = before;
-            self.error(format!("cannot add the vertex: {e}"));
-            return false;
-        }
-        let n = self.tri().map_or(0, |t| t.points.len());
-        self.triangles.selected_vertex = n.checked_sub(1);
-        self.tri_commit(before, "cannot add the vertex")
-    }
-
-    /// Deletes vertex i and the triangles using it.
-    pub fn tri_delete_vertex(&mut self, i: usize) -> bool {
-        let before = self.doc.clone();
-        let mut heights = self.tri_heights();
-        let Some(t) = self.tri_mut() else {
-            return false;
-        };
-        if i >= t.points.len() {
-            return false;
-        }
-        t.points.remove(i);
-        if i < heights.len() {
-            heights.remove(i);
-        }
-        if let Some(v) = t.values.as_mut() {
-            v.remove(i);
-        }
-        t.triangles.retain(|tr| !tr.contains(&i));
-        for tr in &mut t.triangles {
-            for v in tr.iter_mut() {
-                if *v > i {
-                    *v -= 1;
-                }
-            }
-        }
-        if let Some(c) = t.clough_tocher.as_mut()
-            && let Some(g) = c.gradients.as_mut()
-            && i < g.len()
-        {
-            g.remove(i);
-        }
-        if let Err(e) = self.tri_remesh(heights, &before) {
-            self.doc = before;
-            self.error(format!("cannot delete the vertex: {e}"));
-            return false;
-        }
-        self.triangles.selected_vertex = None;
-        self.triangles.selected_triangle = None;
-        self.tri_commit(before, "cannot delete the vertex")
-    }
-
-    /// Replaces the triangles by the Delaunay triangulation of the vertices.
-    pub fn tri_delaunay(&mut self) -> bool {
-        let before = self.doc.clone();
-        let heights = self.tri_heights();
-        let Some(t) = self.tri_mut() else {
-            return false;
-        };
-        match blossom::triangle::mesh::delaunay_triangles(&t.vertices()) {
-            Ok(tris) => t.triangles = tris,
-            Err(e) => {
-                self.error(format!("Delaunay: {e}"));
-                return false;
-            }
-        }
-        self.tri_remesh_kept(before, heights, "Delaunay")
-    }
-
-    /// Adds the triangle (a, b, c) drawn by hand (the mesh must stay valid).
-    pub fn tri_add_triangle(&mut self, tri: [usize; 3]) -> bool {
-        let before = self.doc.clone();
-        let heights = self.tri_heights();
-        let Some(t) = self.tri_mut() else {
-            return false;
-        };
-        t.triangles.push(tri);
-        if let Err(e) = t.mesh() {
-            self.doc = before;
-            self.error(format!("cannot add the triangle {tri:?}: {e}"));
-            return false;
-        }
-        self.tri_remesh_kept(before, heights, &format!("cannot add the triangle {tri:?}"))
-    }
-
-    /// Refits the patches to the triangles just set (without re-running Delaunay), then
-    /// records one undo step; on failure restores `before` and reports `what: error`.
-    fn tri_remesh_kept(&mut self, before: Document, heights: Vec<f64>, what: &str) -> bool {
-        let auto = self.triangles.auto_delaunay;
-        self.triangles.auto_delaunay = false;
-        let r = self.tri_remesh(heights, &before);
-        self.triangles.auto_delaunay = auto;
-        if let Err(e) = r {
-            self.doc = before;
-            self.error(format!("{what}: {e}"));
-            return false;
-        }
-        self.tri_commit(before, what)
-    }
-
-    /// Sets the degree n: raising is exact (degree elevation, eq. (25)); lowering keeps the
-    /// heights at the vertices. The patches are then projected onto C^r.
-    pub fn tri_set_degree(&mut self, n: usize) -> bool {
-        let before = self.doc.clone();
-        let heights = self.tri_heights();
-        let model = self.tri_model().cloned();
-        let Some(t) = self.tri_mut() else {
-            return false;
-        };
-        let old = t.degree;
-        if old == Some(n) {
-            return false;
-        }
-        t.degree = Some(n);
-        t.smoothness = t.smoothness.min(n);
-        match (old, model.and_then(|m| m.patches)) {
-            (Some(o), Some(ps)) if n > o => {
-                let up: Result<Vec<Vec<f64>>, _> = ps
-                    .iter()
-                    .map(|p| p.elevate(n - o).map(|q| q.points().to_vec()))
-                    .collect();
-                match up {
-                    Ok(o) => t.set_ordinates(&o),
-                    Err(e) => {
-                        self.doc = before;
-                        self.error(format!("degree {n}: {e}"));
-                        return false;
-                    }
-                }
-            }
-            _ => {
-                t.values = Some(heights.into_iter().map(crate::format::Num::Float).collect());
-                t.ordinates = None;
-            }
-        }
-        if let Err(e) = self.doc.validate() {
-            self.doc = before;
-            self.error(format!("degree {n}: {e}"));
-            return false;
-        }
-        if let Err(e) = self.tri_project() {
-            self.doc = before;
-            self.error(format!("degree {n}: {e}"));
-            return false;
-        }
-        self.tri_commit(before, "degree")
-    }
-
-    /// Sets the smoothness r and projects the patches onto the new C^r space (least change).
-    pub fn tri_set_smoothness(&mut self, r: usize) -> bool {
-        let before = self.doc.clone();
-        let Some(t) = self.tri_mut() else {
-            return false;
-        };
-        if t.smoothness == r {
-            return false;
-        }
-        t.smoothness = r;
-        if let Err(e) = self.doc.validate() {
-            self.doc = before;
-            self.error(format!("smoothness: {e}"));
-            return false;
-        }
-        if let Err(e) = self.tri_project() {
-            self.doc = before;
-            self.error(format!("smoothness: {e}"));
-            return false;
-        }
-        self.tri_commit(before, "smoothness")
-    }
-
-    /// Moves global ordinate `id` by `dz` and projects the others back onto C^r with the
-    /// smallest change that keeps the dragged value (one frame of a drag). The first frame of
-    /// a drag projects in full and keeps the ordinate's projector column; the later frames
-    /// add a multiple of that column ([`DragColumn::step`]: the same least change, O(N)).
-    pub fn tri_move_ordinate(&mut self, id: usize, dz: f64) -> Result<(), String> {
-        let t = self.tri().cloned().ok_or("no triangulation")?;
-        let key = report_key(&t).ok_or("no spline space")?;
-        let mesh = t.mesh().map_err(|e| e.to_string())?;
-        let patches = t
-            .patches(&mesh)
-            .map_err(|e| e.to_string())?
-            .ok_or("no patches")?;
-        let (space, proj) = self.tri_projector()?;
-        let mut x = space.gather(&patches).map_err(|e| e.to_string())?;
-        let target = x.get(id).ok_or("no such ordinate")? + dz;
-        if !target.is_finite() {
-            return Err("the ordinate is not finite".into());
-        }
-        match &self.triangles.drag_column {
-            Some((k, col)) if *k == key && col.ordinate() == id => {
-                col.step(&mut x, target).map_err(|e| e.to_string())?;
-            }
-            _ => {
-                x[id] = target;
-                let (y, col) = proj.drag_start(&x, id).map_err(|e| e.to_string())?;
-                x = y;
-                self.triangles.drag_column = Some((key, col));
-            }
-        }
-        let ps = space.patches(&x).map_err(|e| e.to_string())?;
-        let ords: Vec<Vec<f64>> = ps.iter().map(|p| p.points().to_vec()).collect();
-        if let Some(t) = self.tri_mut() {
-            t.set_ordinates(&ords);
-        }
-        Ok(())
-    }
-
-    /// One frame of a handle drag in the 3-D view (`proj`: the view's projector): the handle
-    /// of `kind` of vertex i goes to the height of its vertical line under the screen position
-    /// `target` (see [`handles`]); a gradient tip sets fx = (z − f)/L (resp. fy), the value
-    /// handle sets f. Estimated gradients are written for every vertex first.
-    pub fn tri_drag_handle(
-        &mut self,
-        proj: &dl_view::ScreenProjector,
-        kind: HandleKind,
-        i: usize,
-        target: egui::Pos2,
-    ) -> Result<(), String> {
-        let t = self.tri().cloned().ok_or("no triangulation")?;
-        let model = self.tri_model().cloned();
-        let (values, mut grads, l) =
-            handles::vertex_data(&t, model.as_ref()).ok_or("no vertex data to edit")?;
-        let (f, g) = (
-            *values.get(i).ok_or("no such vertex")?,
-            *grads.get(i).ok_or("no such vertex")?,
-        );
-        let p = t.vertices()[i];
-        let (foot, z0) = match kind {
-            HandleKind::Value => (p, f),
-            HandleKind::GradX => (p + DVec2::new(l, 0.0), f + l * g.x),
-            HandleKind::GradY => (p + DVec2::new(0.0, l), f + l * g.y),
-        };
-        let z = handles::height_under(proj, foot, z0, 0.05 * l, target)
-            .ok_or("the handle's line is not visible")?;
-        let num = crate::format::Num::Float;
-        let tm = self.tri_mut().ok_or("no triangulation")?;
-        match kind {
-            HandleKind::Value => {
-                if let Some(v) = tm.values.as_mut().and_then(|v| v.get_mut(i)) {
-                    *v = num(z);
-                }
-            }
-            HandleKind::GradX | HandleKind::GradY => {
-                let s = (z - f) / l;
-                if kind == HandleKind::GradX {
-                    grads[i].x = s;
-                } else {
-                    grads[i].y = s;
-                }
-                if let Some(ct) = tm.clough_tocher.as_mut() {
-                    ct.gradients = Some(grads.iter().map(|g| vec![num(g.x), num(g.y)]).collect());
-                }
-            }
-        }
-        Ok(())
     }
 
     /// Draws the triangles workspace into the central panel.
@@ -748,7 +266,7 @@ impl EditorApp {
         let right = Rect::from_min_max(egui::pos2(left.right() + gap, rect.top()), rect.max);
         self.plane_view(ui, left);
         self.tri_view3d(ui, right);
-        if self.tri_report_busy() {
+        if self.triangles.report_busy() {
             // Look for the worker's answer (the panel may be hidden); in the browser the
             // next frame advances the computation by one slice.
             let wait = if cfg!(target_arch = "wasm32") { 0 } else { 50 };
@@ -765,12 +283,13 @@ impl EditorApp {
     /// picked) in `self.triangles.drawn`.
     pub fn tri_view3d_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
         let t = self.tri().cloned();
-        let model = self.tri_model().cloned();
+        let model = self.active_triangulation().model().cloned();
         let free = if t
             .as_ref()
             .is_some_and(|t| t.display.free && t.degree.is_some())
         {
-            self.tri_report()
+            self.active_triangulation()
+                .report()
                 .filter(|v| v.current)
                 .and_then(|v| v.entry)
                 .and_then(|e| e.free.clone())
@@ -885,10 +404,14 @@ impl EditorApp {
                     }
                     // The surface follows: refitted to the one before the drag (projected
                     // onto C^r when the drag ends); skipped while the mesh is invalid.
-                    if let Some(b) = self.triangles.drag_before.clone()
+                    if let Some(old) = self
+                        .triangles
+                        .drag_before
+                        .as_ref()
+                        .and_then(|b| b.triangulations.get(self.triangles.active).cloned())
                         && self.doc.validate().is_ok()
                     {
-                        let _ = self.tri_refit(&b);
+                        let _ = self.active_triangulation().refit(&old);
                     }
                 }
                 Some(Drag::CurvePoint(c, j)) => {
@@ -912,7 +435,11 @@ impl EditorApp {
             let before = self.triangles.drag_before.take();
             if let (Drag::Vertex(_), Some(b)) = (d, before) {
                 // A moved vertex changes the domains: check the mesh, refit, re-project.
-                if let Err(e) = self.tri_finish_vertex_move(&b) {
+                let old = b.triangulations.get(self.triangles.active).cloned();
+                let moved = old.map_or(Ok(()), |old| {
+                    self.active_triangulation().finish_vertex_move(&old)
+                });
+                if let Err(e) = moved {
                     self.doc = b;
                     self.error(format!("cannot move the vertex there: {e}"));
                 }
@@ -961,7 +488,7 @@ impl EditorApp {
             Tool::Vertices => match hit {
                 Some(v) => self.triangles.selected_vertex = Some(v),
                 None => {
-                    self.tri_add_vertex(w);
+                    self.edit_triangulation("cannot add the vertex", |a| a.add_vertex(w));
                 }
             },
             Tool::DrawTriangles => {
@@ -971,7 +498,10 @@ impl EditorApp {
                     self.triangles.pending.push(v);
                     if self.triangles.pending.len() == 3 {
                         let p = std::mem::take(&mut self.triangles.pending);
-                        self.tri_add_triangle([p[0], p[1], p[2]]);
+                        let tri = [p[0], p[1], p[2]];
+                        self.edit_triangulation(&format!("cannot add the triangle {tri:?}"), |a| {
+                            a.add_triangle(tri)
+                        });
                     }
                 }
             }
@@ -1004,7 +534,7 @@ impl EditorApp {
                             Some(edge)
                         };
                     }
-                    self.tri_commit(before, "join");
+                    self.commit_edit(before, "join");
                 } else {
                     self.triangles.selected_triangle = mesh.locate(w).map(|x| x.0);
                 }
@@ -1013,7 +543,7 @@ impl EditorApp {
     }
 
     fn tri_view3d(&mut self, ui: &mut egui::Ui, rect: Rect) {
-        self.tri_prefetch_projector();
+        self.active_triangulation().prefetch_projector();
         self.triangles.view_rect = Some(rect);
         let visuals = ui.visuals().clone();
         let mut it = DlView::new("triangles_3d")
@@ -1067,7 +597,7 @@ impl EditorApp {
                     {
                         let dz = before.unproject_delta(d, depth, false).z;
                         if dz != 0.0
-                            && let Err(e) = self.tri_move_ordinate(id, dz)
+                            && let Err(e) = self.active_triangulation().move_ordinate(id, dz)
                         {
                             self.error(format!("cannot move the ordinate: {e}"));
                         }
@@ -1076,7 +606,10 @@ impl EditorApp {
                 Some(Drag::Handle(kind, i)) => {
                     if let Some(p) = resp.interact_pointer_pos() {
                         let target = p - self.triangles.grab;
-                        if let Err(e) = self.tri_drag_handle(&before, kind, i, target) {
+                        if let Err(e) = self
+                            .active_triangulation()
+                            .drag_handle(&before, kind, i, target)
+                        {
                             self.error(format!("cannot move the handle: {e}"));
                         }
                     }
@@ -1107,7 +640,7 @@ impl EditorApp {
         self.record_painted("triangles-3d", &list);
         self.triangles.handles = match self.tri().cloned() {
             Some(t) => {
-                let model = self.tri_model().cloned();
+                let model = self.active_triangulation().model().cloned();
                 handles::handles(&t, model.as_ref(), self.triangles.selected_vertex)
             }
             None => Vec::new(),

@@ -69,7 +69,7 @@ impl Example {
     ];
 }
 
-fn source(i: usize) -> serde_json::Value {
+pub(super) fn source(i: usize) -> serde_json::Value {
     serde_json::from_str(TEST_FUNCTIONS[i % TEST_FUNCTIONS.len()].1).unwrap_or_default()
 }
 
@@ -168,9 +168,9 @@ impl EditorApp {
         self.triangles.selected_vertex = None;
         self.fit_camera();
         if e == Example::Cubic {
-            let _ = self.tri_project();
+            let _ = self.active_triangulation().project();
         }
-        if self.tri_commit(before, "example") {
+        if self.commit_edit(before, "example") {
             self.info(format!(
                 "added the example \"{}\"",
                 self.tri().map(|t| t.name.clone()).unwrap_or_default()
@@ -212,7 +212,7 @@ impl EditorApp {
         self.doc.triangulations.push(t);
         self.triangles.active = self.doc.triangulations.len() - 1;
         self.fit_camera();
-        self.tri_commit(before, "scattered data")
+        self.commit_edit(before, "scattered data")
     }
 
     /// Loads points `x y [z]` (one per line, or a JSON list of `[x, y, z?]`) as a new
@@ -273,38 +273,7 @@ impl EditorApp {
         self.doc.triangulations.push(t);
         self.triangles.active = self.doc.triangulations.len() - 1;
         self.fit_camera();
-        self.tri_commit(before, &format!("{}", path.display()))
-    }
-
-    /// Splits triangle `t` (Clough–Tocher; switched on with Franke's function if it was off)
-    /// and shows the first construction step.
-    pub fn tri_split(&mut self, t: usize) -> bool {
-        let before = self.doc.clone();
-        let Some(tr) = self.tri_mut() else {
-            return false;
-        };
-        let ct = tr
-            .clough_tocher
-            .get_or_insert_with(|| CloughTocherSettings {
-                source: Some(source(0)),
-                ..Default::default()
-            });
-        ct.split = Some(t);
-        ct.step = Some(1);
-        self.tri_commit(before, "split")
-    }
-
-    /// Changes the Clough–Tocher settings of the active triangulation (one undo step).
-    pub fn tri_set_ct(&mut self, f: impl FnOnce(&mut Option<CloughTocherSettings>)) -> bool {
-        let before = self.doc.clone();
-        let Some(tr) = self.tri_mut() else {
-            return false;
-        };
-        f(&mut tr.clough_tocher);
-        if self.doc == before {
-            return false;
-        }
-        self.tri_commit(before, "Clough–Tocher")
+        self.commit_edit(before, &format!("{}", path.display()))
     }
 
     /// The inspector of the triangles workspace.
@@ -352,7 +321,7 @@ impl EditorApp {
             let before = self.doc.clone();
             self.doc.triangulations.remove(active);
             self.triangles.active = 0;
-            self.tri_commit(before, "delete");
+            self.commit_edit(before, "delete");
             return;
         }
         ui.separator();
@@ -381,7 +350,7 @@ impl EditorApp {
             if let Some(v) = self.triangles.selected_vertex
                 && ui.button(format!("Delete P{v}")).clicked()
             {
-                self.tri_delete_vertex(v);
+                self.edit_triangulation("cannot delete the vertex", |a| a.delete_vertex(v));
             }
         });
         let Some(t) = self.tri().cloned() else { return };
@@ -403,7 +372,7 @@ impl EditorApp {
             .changed()
         {
             if patches {
-                self.tri_set_degree(3);
+                self.edit_triangulation("degree 3", |a| a.set_degree(3));
             } else {
                 let before = self.doc.clone();
                 if let Some(tr) = self.tri_mut() {
@@ -411,7 +380,7 @@ impl EditorApp {
                     tr.smoothness = 0;
                     tr.ordinates = None;
                 }
-                self.tri_commit(before, "patches");
+                self.commit_edit(before, "patches");
             }
         }
         if let Some(n) = t.degree {
@@ -420,7 +389,7 @@ impl EditorApp {
             ui.add(egui::Slider::new(&mut nn, 1..=MAX_EDITOR_DEGREE.max(n)).text("degree n"))
                 .on_hover_text("the degree of every patch; raising it is exact (degree elevation)");
             if nn != n {
-                self.tri_set_degree(nn);
+                self.edit_triangulation(&format!("degree {nn}"), |a| a.set_degree(nn));
             }
             ui.add(egui::Slider::new(&mut r, 0..=nn).text("smoothness r"))
                 .on_hover_text(
@@ -428,7 +397,7 @@ impl EditorApp {
                      changing it projects the patches onto the space Sₙʳ",
                 );
             if r != t.smoothness && nn == n {
-                self.tri_set_smoothness(r);
+                self.edit_triangulation("smoothness", |a| a.set_smoothness(r));
             }
             self.dimension_panel(ui);
         }
@@ -475,9 +444,9 @@ impl EditorApp {
             }
         }
         if self.doc != before {
-            self.tri_commit(before, "display");
+            self.commit_edit(before, "display");
         }
-        if let Some(m) = self.tri_model() {
+        if let Some(m) = self.active_triangulation().model() {
             let badges = m.badges();
             if !badges.is_empty() {
                 ui.collapsing(
@@ -512,7 +481,7 @@ impl EditorApp {
     }
 
     fn dimension_panel(&mut self, ui: &mut egui::Ui) {
-        let Some(view) = self.tri_report() else {
+        let Some(view) = self.active_triangulation().report() else {
             return;
         };
         if !view.current {
@@ -545,7 +514,9 @@ impl EditorApp {
             return;
         }
         if next != ct {
-            self.tri_set_ct(|c| *c = Some(next));
+            self.edit_triangulation("Clough–Tocher", |a| {
+                a.set_clough_tocher(|c| *c = Some(next))
+            });
         }
     }
 
@@ -561,10 +532,12 @@ impl EditorApp {
             .changed()
         {
             let has_values = t.values.is_some();
-            self.tri_set_ct(|c| {
-                *c = on.then(|| CloughTocherSettings {
-                    source: (!has_values).then(|| source(0)),
-                    ..Default::default()
+            self.edit_triangulation("Clough–Tocher", |a| {
+                a.set_clough_tocher(|c| {
+                    *c = on.then(|| CloughTocherSettings {
+                        source: (!has_values).then(|| source(0)),
+                        ..Default::default()
+                    })
                 })
             });
         }
@@ -861,7 +834,7 @@ impl EditorApp {
                         color: None,
                     });
                 }
-                self.tri_commit(before, "curve");
+                self.commit_edit(before, "curve");
             }
             let has = self.tri().is_some_and(|t| !t.curves.is_empty());
             if has && ui.button("Remove curve").clicked() {
@@ -869,7 +842,7 @@ impl EditorApp {
                 if let Some(t) = self.tri_mut() {
                     t.curves.pop();
                 }
-                self.tri_commit(before, "curve");
+                self.commit_edit(before, "curve");
             }
         });
     }
