@@ -551,7 +551,11 @@ mod tests {
         let pts = mesh.points();
         let mut worst: f64 = 0.0;
         for (tri, patch) in mesh.triangles().iter().zip(&patches) {
-            for u in [(1.0, 0.0, 0.0), (0.2, 0.3, 0.5), (1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0)] {
+            for u in [
+                (1.0, 0.0, 0.0),
+                (0.2, 0.3, 0.5),
+                (1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0),
+            ] {
                 let x = pts[tri[0]] * u.0 + pts[tri[1]] * u.1 + pts[tri[2]] * u.2;
                 let z = patch.eval(blossom::triangle::Bary::new(u.0, u.1, u.2));
                 worst = worst.max((z - plane(x)).abs());

@@ -304,13 +304,23 @@ impl EditorApp {
             })
             .collect();
         let mut active = self.triangles.active.min(names.len() - 1);
-        egui::ComboBox::from_label("triangulation")
-            .selected_text(names[active].clone())
-            .show_ui(ui, |ui| {
-                for (i, n) in names.iter().enumerate() {
-                    ui.selectable_value(&mut active, i, n);
-                }
-            });
+        // A long name is cut with "…" on one line (it would otherwise wrap the box to many
+        // lines and squeeze its label into a column of letters); the list shows it whole.
+        ui.horizontal(|ui| {
+            let name = ui.label("Triangulation");
+            egui::ComboBox::from_id_salt("triangulation")
+                .selected_text(names[active].clone())
+                .width(ui.available_width() - 24.0)
+                .truncate()
+                .show_ui(ui, |ui| {
+                    for (i, n) in names.iter().enumerate() {
+                        ui.selectable_value(&mut active, i, n);
+                    }
+                })
+                .response
+                .labelled_by(name.id)
+                .on_hover_text(&names[active]);
+        });
         if active != self.triangles.active {
             self.triangles.active = active;
             self.triangles.selected_vertex = None;
