@@ -287,9 +287,30 @@ impl EditorApp {
                 }
             }
         });
-        if self.doc.triangulations.is_empty() {
+        if self.doc.triangulations.is_empty() || !self.triangulation_selector(ui) {
             return;
         }
+        ui.separator();
+        self.plane_tools(ui);
+        let Some(t) = self.tri().cloned() else { return };
+        ui.label(format!(
+            "{} vertices, {} triangles",
+            t.points.len(),
+            t.effective_triangles().map_or(0, |x| x.len())
+        ));
+        ui.separator();
+        self.patches_rows(ui, &t);
+        ui.separator();
+        self.display_rows(ui);
+        self.continuity_list(ui, t.smoothness);
+        ui.separator();
+        self.ct_panel(ui, &t);
+        ui.separator();
+        self.scattered_panel(ui);
+    }
+
+    /// The active triangulation's selector and its delete button; false when it was deleted.
+    fn triangulation_selector(&mut self, ui: &mut egui::Ui) -> bool {
         let names: Vec<String> = self
             .doc
             .triangulations
@@ -332,9 +353,13 @@ impl EditorApp {
             self.doc.triangulations.remove(active);
             self.triangles.active = 0;
             self.commit_edit(before, "delete");
-            return;
+            return false;
         }
-        ui.separator();
+        true
+    }
+
+    /// The plane view's tool, Delaunay and the deletion of the selected vertex.
+    fn plane_tools(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             let st: &mut TrianglesState = &mut self.triangles;
             ui.selectable_value(&mut st.tool, Tool::Vertices, "Vertices")
@@ -363,15 +388,11 @@ impl EditorApp {
                 self.edit_triangulation("cannot delete the vertex", |a| a.delete_vertex(v));
             }
         });
-        let Some(t) = self.tri().cloned() else { return };
-        ui.label(format!(
-            "{} vertices, {} triangles",
-            t.points.len(),
-            t.effective_triangles().map_or(0, |x| x.len())
-        ));
-        ui.separator();
+    }
 
-        // Degree and smoothness.
+    /// Bézier patches on or off, the degree n and the smoothness r (Farin's Theorem 5), and
+    /// the dimension of S_n^r.
+    fn patches_rows(&mut self, ui: &mut egui::Ui, t: &SceneTriangulation) {
         let mut patches = t.degree.is_some();
         if ui
             .checkbox(&mut patches, "Bézier patches")
@@ -411,9 +432,10 @@ impl EditorApp {
             }
             self.dimension_panel(ui);
         }
-        ui.separator();
+    }
 
-        // Display.
+    /// What the 3-D view shows of the patches, and the edge whose Theorem 5 rows are marked.
+    fn display_rows(&mut self, ui: &mut egui::Ui) {
         let before = self.doc.clone();
         if let Some(tr) = self.tri_mut() {
             let d = &mut tr.display;
@@ -456,6 +478,10 @@ impl EditorApp {
         if self.doc != before {
             self.commit_edit(before, "display");
         }
+    }
+
+    /// The continuity each interior edge reaches, red below the smoothness `r` asked for.
+    fn continuity_list(&mut self, ui: &mut egui::Ui, r: usize) {
         if let Some(m) = self.active_triangulation().model() {
             let badges = m.badges();
             if !badges.is_empty() {
@@ -473,7 +499,7 @@ impl EditorApp {
                                     b.edge[0], b.edge[1]
                                 )),
                             };
-                            let low = b.report.order.is_none_or(|k| k < t.smoothness);
+                            let low = b.report.order.is_none_or(|k| k < r);
                             if low {
                                 ui.colored_label(egui::Color32::from_rgb(220, 60, 60), txt);
                             } else {
@@ -484,10 +510,6 @@ impl EditorApp {
                 );
             }
         }
-        ui.separator();
-        self.ct_panel(ui, &t);
-        ui.separator();
-        self.scattered_panel(ui);
     }
 
     fn dimension_panel(&mut self, ui: &mut egui::Ui) {
