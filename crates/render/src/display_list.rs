@@ -406,7 +406,7 @@ impl DisplayList {
         })
     }
 
-    /// Appends the mesh of a parametric patch f: [0,1]² → R³ sampled on an (nu+1)×(nv+1)
+    /// Appends the mesh of a parametric patch f: \[0,1\]² → R³ sampled on an (nu+1)×(nv+1)
     /// grid of parameters (two triangles per grid cell), Lambert-shaded in 3D.
     pub fn parametric_surface(
         &mut self,
@@ -466,7 +466,7 @@ impl DisplayList {
     }
 
     /// Appends `lines + 1` isoparametric lines in each direction of a parametric patch
-    /// f: [0,1]² → R³ (u = const and v = const), each sampled at `samples + 1` parameters.
+    /// f: \[0,1\]² → R³ (u = const and v = const), each sampled at `samples + 1` parameters.
     pub fn isolines(
         &mut self,
         f: impl Fn(f64, f64) -> DVec3,

@@ -316,7 +316,7 @@ pub struct DlResponse {
     pub camera_changed: bool,
 }
 
-/// A [`DlView`] between [`DlView::interact`] and [`DlView::paint`].
+/// A [`DlView`] between [`DlView::interact`] and [`DlInteraction::paint`].
 #[derive(Debug, Clone)]
 pub struct DlInteraction {
     /// The response of the rectangle.

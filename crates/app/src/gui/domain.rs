@@ -37,7 +37,7 @@ pub struct DomainState {
 /// Maps the unit square to a square screen rectangle (v upwards).
 #[derive(Debug, Clone, Copy)]
 pub struct DomainMap {
-    /// The screen square of [0,1]².
+    /// The screen square of \[0,1\]².
     pub square: Rect,
 }
 

@@ -160,7 +160,7 @@ fn natural_key(s: &str) -> Vec<(u8, u64, String)> {
 }
 
 /// The example scenes: every Blossom document (a JSON file with `"version"`) under `assets/`
-/// of the source tree (or `./assets`), grouped by paper ([`example_group`]; Lasser's first)
+/// of the source tree (or `./assets`), grouped by paper (`example_group`; Lasser's first)
 /// and sorted naturally by file name within a group, with canonical paths.
 pub fn examples() -> Vec<(String, PathBuf)> {
     let source = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets"));

@@ -305,8 +305,8 @@ pub fn vertices(list: &DisplayList, proj: &CameraProjector, size: DVec2, srgb: b
 }
 
 /// [`vertices`] into `out` (cleared first; its capacity is reused): the depth range of
-/// everything drawn ([`depth_range`]), then each mesh and solid polyline in list order
-/// ([`Stream::mesh`], [`Stream::polyline`]).
+/// everything drawn (`depth_range`), then each mesh and solid polyline in list order
+/// (`mesh`, `polyline`).
 pub fn vertices_into(
     list: &DisplayList,
     proj: &CameraProjector,

@@ -329,7 +329,7 @@ pub struct EditorApp {
     pub palette: Option<command::PaletteState>,
     /// Keep [`EditorApp::painted`] (tests that compare the window with `blossom render`).
     pub record_painted: bool,
-    /// With [`EditorApp::record_painted`]: the picture each view painted in the last frame,
+    /// With `record_painted`: the picture each view painted in the last frame,
     /// by view ("3d", "domain", "triangles-3d", "triangles-plane"), without the interaction
     /// overlay and without title and caption.
     pub painted: std::collections::BTreeMap<&'static str, blossom_render::DisplayList>,

@@ -3,7 +3,7 @@
 //! every composed point B_R as its convex combination), of a de Casteljau evaluation with
 //! the parameter moving (Farin's Figs. 1 and 5, or the composed curve's in the teaching
 //! view), and of a lesson's steps — each frame a display list of [`super::scene`], so an
-//! animation shows what the still pictures show. [`write`] encodes them with the back ends
+//! animation shows what the still pictures show. [`write()`] encodes them with the back ends
 //! of [`blossom_render::animation`]. `blossom render --animate` and File ▸ Export animation
 //! both come here.
 
@@ -149,7 +149,7 @@ fn sub(r: usize) -> String {
     crate::lesson::script(&r.to_string(), true).unwrap_or_else(|| r.to_string())
 }
 
-/// What [`write`] wrote.
+/// What [`write()`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Written {
     /// `"apng"`, `"gif"` or `"svg"`.

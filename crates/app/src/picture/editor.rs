@@ -12,7 +12,7 @@
 //!   their points, the teaching overlay (Figs. 2b–2f); the FFD workspace's deformed surfaces
 //!   (Theorems 2/4, or the control-point-only approximation) and lattices. A surface that maps
 //!   into R² (Lasser's "2D solid") is drawn in a fitted plane ([`planar_view`]).
-//! * [`domain`]: the parameter square [0,1]² with its grid or knot lines, the domain curves
+//! * [`domain`]: the parameter square \[0,1\]² with its grid or knot lines, the domain curves
 //!   K(t) with their control polygons and breakpoints, the teaching view's parameter lines
 //!   (Fig. 2a).
 //! * [`triangles3d`] and [`triangles_plane`]: the triangles workspace (Farin 1980): the
@@ -179,7 +179,7 @@ pub fn planar_view(doc: &Document, derived: &Derived) -> Option<View> {
 }
 
 /// The control points of a tensor or B-spline net with its "degree" per direction (points
-/// per direction − 1, which is what [`net_edges`] needs).
+/// per direction − 1, which is what `net_edges` needs).
 pub fn tensor_points(obj: &ObjectJson) -> Option<(Vec<usize>, Vec<DVec3>)> {
     let (dims, rows) = match obj {
         ObjectJson::Tensor(t) => (t.degree.clone(), &t.points),
@@ -456,7 +456,7 @@ fn domain_label(l: &mut DisplayList, pos: DVec2, s: String, color: Color, offset
     });
 }
 
-/// The display list of the domain view: the parameter square [0,1]² with its grid (or a
+/// The display list of the domain view: the parameter square \[0,1\]² with its grid (or a
 /// B-spline surface's knot lines, Lasser §V), the teaching view's parameter lines (Fig. 2a),
 /// every domain curve in its colour with its control polygon and points (the active curve's
 /// wider and larger) and the breakpoints of its composition with their continuity C^e.

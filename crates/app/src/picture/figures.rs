@@ -14,7 +14,7 @@
 //! * [`Figure::TriangleDeCasteljau`] — Fig. 5, the triangular scheme eq. (33),
 //!   `b_i^r(u) = u·b^{r−1}_{i+e1} + v·b^{r−1}_{i+e2} + w·b^{r−1}_{i+e3}`, on a functional
 //!   triangle of the document (`surfaces[surface]`): the net, the intermediate nets of degree
-//!   n − 1, …, 1 with labels, and the point [B_nφ](u) = b_0^n(u) above the domain point
+//!   n − 1, …, 1 with labels, and the point \[B_nφ\](u) = b_0^n(u) above the domain point
 //!   u·P1 + v·P2 + w·P3. The abscissa of b^r_{ijk}(u) is (i·P1 + j·P2 + k·P3 + r·X(u))/n.
 //! * [`Figure::AddedTriangles`] — Fig. 8 / Example 5 ([`added_triangles`]): triangles added at
 //!   once to built C^r patches; each new ordinate is marked by what fixes it (exact rank with

@@ -342,9 +342,9 @@ fn curve_color(ci: usize, c: &crate::document::DomainCurve) -> Color {
 }
 
 /// Builds the display list of a document (see the module documentation): each surface with
-/// its composed curves ([`tensor_surface`], [`bspline_surface`], [`triangle_surface`]) and its
-/// parameter domain ([`domain_picture`]), the free-form deformations ([`volumes`]), the
-/// triangulations, then the arrangement of the view ([`arrange`]).
+/// its composed curves (`tensor_surface`, `bspline_surface`, `triangle_surface`) and its
+/// parameter domain (`domain_picture`), the free-form deformations (`volumes`), the
+/// triangulations, then the arrangement of the view (`arrange`).
 pub fn display_list_from_document(
     doc: &Document,
     opts: &SceneOptions,

@@ -264,9 +264,9 @@ fn graph(p: &TrianglePatch<f64>, u: Bary) -> DVec3 {
 }
 
 /// Draws one triangulation (see the module documentation) with the model built from it: the
-/// triangulation in the plane below, the patches with their ordinates ([`patch_ordinates`]),
-/// the C^r badges of the edges ([`edge_badges`]), the curves on the patches, and the
-/// Clough–Tocher interpolant with its construction ([`clough_tocher_surfaces`]).
+/// triangulation in the plane below, the patches with their ordinates (`patch_ordinates`),
+/// the C^r badges of the edges (`edge_badges`), the curves on the patches, and the
+/// Clough–Tocher interpolant with its construction (`clough_tocher_surfaces`).
 pub fn draw(
     list: &mut DisplayList,
     t: &SceneTriangulation,

@@ -333,7 +333,7 @@ pub fn product_net<T: Point>(outer: &TensorNet<T>, inner: &InnerMap) -> Result<T
     Ok(TensorNet::from_parts(deg, out))
 }
 /// The polynomial case with the inner map as a net of points (`Q::DIM` = K): e.g. a planar
-/// curve (`TensorNet<DVec2>` of degree [N]) into a surface (`TensorNet<DVec3>` of degree
+/// curve (`TensorNet<DVec2>` of degree \[N\]) into a surface (`TensorNet<DVec3>` of degree
 /// [l, m]) gives the curve of degree [(l+m)N] (Theorem 1, Corollary 1).
 pub fn compose_polynomial<P: Point, Q: Point>(
     outer: &TensorNet<P>,

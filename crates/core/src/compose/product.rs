@@ -98,9 +98,9 @@ pub(crate) fn multiples(n: &[usize], k: usize) -> Vec<Vec<usize>> {
 /// [`super::product_net`] uses it for J ≥ 3; for curves and surfaces it is the reference the
 /// allocation-free path of [`super::composer`] is tested against.
 ///
-/// The steps of the module doc, one function each: [`basis_products`] (1),
-/// [`scale_last_direction`] (2), [`contract_direction`] for every other direction (3), and
-/// [`points_from_scaled`], which divides the binomials out.
+/// The steps of the module doc, one function each: `basis_products` (1),
+/// `scale_last_direction` (2), `contract_direction` for every other direction (3), and
+/// `points_from_scaled`, which divides the binomials out.
 pub fn product_net_general<T: Point>(
     outer: &TensorNet<T>,
     inner: &InnerMap,

@@ -93,7 +93,7 @@ impl ActiveTriangulation<'_> {
 
     /// The exact dimension report of the active space S_n^r: cached on (mesh, n, r), else
     /// requested from a worker thread (then the last result is returned, not current, until
-    /// the new one arrives; see [`super::worker`]; not requested while a vertex is dragged).
+    /// the new one arrives; see `worker`; not requested while a vertex is dragged).
     /// `None` without patches.
     pub fn report(&mut self) -> Option<ReportView> {
         let t = self.get()?.clone();
@@ -461,7 +461,7 @@ impl ActiveTriangulation<'_> {
 
     /// One frame of a handle drag in the 3-D view (`proj`: the view's projector): the handle
     /// of `kind` of vertex i goes to the height of its vertical line under the screen position
-    /// `target` (see [`handles`]); a gradient tip sets fx = (z − f)/L (resp. fy), the value
+    /// `target` (see `handles`); a gradient tip sets fx = (z − f)/L (resp. fy), the value
     /// handle sets f. Estimated gradients are written for every vertex first.
     pub fn drag_handle(
         &mut self,

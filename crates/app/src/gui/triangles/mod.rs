@@ -21,7 +21,8 @@
 //! the degree is exact (degree elevation), lowering it keeps the heights at the vertices.
 //! A Clough–Tocher interpolant of vertex values shows its data as 3-D handles (a value
 //! handle and two tangent arrows per vertex, see [`handles`]). The exact dimension is
-//! computed on a worker thread ([`worker`]).
+//! computed on a worker thread ([`worker`]). The edits themselves live in [`edit`], on the
+//! borrowed document and workspace state ([`ActiveTriangulation`]), apart from the window.
 
 mod edit;
 mod handles;
@@ -92,7 +93,7 @@ pub struct TrianglesState {
     pub view_rect: Option<Rect>,
     /// What the 3-D view drew in the last frame (ordinate positions for picking).
     pub drawn: Drawn,
-    /// The Clough–Tocher data handles drawn in the last frame (see [`handles`]).
+    /// The Clough–Tocher data handles drawn in the last frame (see `handles`).
     pub handles: Vec<CtHandle>,
     /// Number of scattered points to generate.
     pub scatter_count: usize,

@@ -39,7 +39,7 @@
 //!
 //! * Each vertex has a 3-jet c (value, gradient, Hessian, four third derivatives).
 //! * The middle ordinate of each boundary sextic is a mean of the two vertices' predictions,
-//!   b_{3,3,0} = (κ_b·b_{3,3,0}[c_a] + κ_a·b_{3,3,0}[c_b])/(κ_a + κ_b), weighted by the
+//!   b_{3,3,0} = (κ_b·b_{3,3,0}\[c_a\] + κ_a·b_{3,3,0}\[c_b\])/(κ_a + κ_b), weighted by the
 //!   conditioning κ of the correction form X below at each end (|X(ê)| for X scaled to
 //!   largest coefficient 1); an end where X nearly vanishes on the edge (a sliver
 //!   neighbour) keeps its own prediction. Let δ be the change this makes at vertex a.

@@ -8,7 +8,7 @@
 //! for P_s, j for P_{s+1}, k for C). An ordinate on the interior edge P_{s+1}C is shared:
 //! `b_{0,j,k}` of T_s is `b_{j,0,k}` of T_{s+1}; the centroid `b_{0,0,n}` belongs to all three.
 //!
-//! * [`c1`]: the C¹ scheme (Fig. 9, steps •, ■, o, x), three edge rules ([`EdgeRule`]).
+//! * [`c1`]: the C¹ scheme (Fig. 9, steps •, ■, o, x), three edge rules ([`c1::EdgeRule`]).
 //! * [`c2`]: a reconstruction of the C² scheme (Fig. 11), see its module documentation.
 //! * [`interp`]: both over a triangulation, with a bucket-grid point locator.
 //!

@@ -145,7 +145,7 @@ impl Projector {
 
     /// From linearly independent sparse rows over `n` unknowns, by a sparse QR factorisation
     /// of the transposed normalised rows. An error when a column is out of range, or when a
-    /// projected test vector misses the rows by more than [`INDEPENDENT_RESIDUAL`] (the rows
+    /// projected test vector misses the rows by more than `INDEPENDENT_RESIDUAL` (the rows
     /// are dependent, or nearly so, in floating point).
     pub fn from_independent_rows(rows: &[Vec<(usize, f64)>], n: usize) -> Result<Projector> {
         if let Some(c) = rows.iter().flatten().map(|x| x.0).find(|&c| c >= n) {
