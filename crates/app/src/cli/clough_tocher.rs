@@ -35,6 +35,7 @@
 //! `null`.
 
 use super::{CliError, timed, with_timing};
+use crate::document::objects::points2;
 use crate::format::{FormatError, Num, TriangleIndices, nums_f64, parse_source, rows_f64};
 use blossom::glam::DVec2;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
@@ -74,13 +75,6 @@ struct Input {
     jets: Option<Vec<Vec<Num>>>,
     #[serde(default)]
     edge_second: Option<HashMap<String, Num>>,
-}
-
-fn vec2s(what: &str, rows: &[Vec<Num>]) -> Result<Vec<DVec2>, CliError> {
-    Ok(rows_f64(what, rows, Some(2))?
-        .into_iter()
-        .map(|r| DVec2::new(r[0], r[1]))
-        .collect())
 }
 
 /// Parses an edge key "a-b" into (min, max).
@@ -135,8 +129,8 @@ fn check_count(what: &str, got: usize, points: usize) -> Result<(), CliError> {
 /// Parses and checks the input (docs/FORMATS.md §6.5).
 fn parse_request(text: &str) -> Result<Request, CliError> {
     let input: Input = crate::format::parse(text)?;
-    let points = vec2s("points", &input.points)?;
-    let query = vec2s("query", &input.query)?;
+    let points = points2("points", &input.points)?;
+    let query = points2("query", &input.query)?;
     let scheme_c2 = match input.scheme.as_str() {
         "c1" => false,
         "c2" => true,
@@ -185,7 +179,7 @@ fn parse_request(text: &str) -> Result<Request, CliError> {
     let gradients = input
         .gradients
         .as_ref()
-        .map(|g| vec2s("gradients", g))
+        .map(|g| points2("gradients", g))
         .transpose()?;
     if let Some(g) = &gradients {
         check_count("gradients", g.len(), points.len())?;
