@@ -58,6 +58,26 @@
 //!   the other, and these differ by a multiple of ℓ_L³: C² across PC, C² (not C³) at P.
 //!   b_{3,0,3} then follows from the C¹ condition and the C² condition holds by itself
 //!   (checked numerically).
+//! * **The guard** ([`C2Joins::Guarded`], the default). Across an interior edge the change δ
+//!   is carried into the ring ordinates b_{3,2,1}, b_{3,1,2} on both sides, and their change
+//!   per unit of δ, the *amplification* a = |(Δb_{3,2,1}, Δb_{3,1,2}, Δb'_{3,2,1},
+//!   Δb'_{3,1,2})|/δ (`ring_amplification`), is fixed by the geometry alone. Each end's
+//!   ring then moves by a·δ, and with Δ the two ends' disagreement, by
+//!   h = max(a_a κ_a, a_b κ_b)/(κ_a + κ_b) · Δ. In a star of nearly collinear lines (a vertex
+//!   a few thousandths from a hull edge between slivers) h is in the thousands, and an
+//!   *estimated* 3-jet's small disagreement becomes a large error. Keeping the join only C¹
+//!   frees X: it must then agree with the neighbour's form modulo m_e² only (the rows 0 and
+//!   1 along the edge, not row 2), X = z₁ m_{e'}³ + z₂ ℓ_L³ on this side and
+//!   z₃ m_{e''}³ + z₄ ℓ_{L'}³ on the other, with X(ê)·|e|³ = 1 on both and the same
+//!   derivative across e. That leaves one free parameter, and `c1_ring_forms` takes the
+//!   value that minimises the amplification. The C² form is one member of this family, so
+//!   the C¹ join never amplifies more. The weights are then κ = 1/a at both ends, which
+//!   equalises the two rings' changes at h = a_a a_b/(a_a + a_b)·Δ. An edge is joined C¹
+//!   when that is less than the C² join's h by more than [`GUARD_FACTOR`]. The decision
+//!   uses the geometry alone, and both triangles make it the same way. Where the data are
+//!   consistent (Δ = 0, as for a global sextic) nothing moves, so sextic precision and C²
+//!   continuity there are kept. [`C2Joins::Strict`] keeps C² across every edge, the paper's
+//!   claim, at any amplification.
 //! * (E2): one datum per edge, the second derivative across the edge at its midpoint, D_N²f(M)
 //!   with N the unit normal; it fixes b_{2,2,2}, the only row-0–2 ordinate farther than 3
 //!   from both vertices. (Farin's (E2) prescribes five numbers per edge, first cross
@@ -75,8 +95,9 @@
 //! minimiser is unique (checked). Third derivatives are continuous at the centroid by
 //! Corollary 8 (checked numerically, as is C² across all edges).
 //!
-//! With scattered data the vertex 3-jets are estimated by local cubic least-squares fits
-//! ([`crate::triangle::scattered::local_jets`]) and the edge datum D_N²f(M) as the mean of
+//! With scattered data the vertex 3-jets are estimated jointly
+//! ([`crate::triangle::scattered::joint_cubic_jets`], or by the local cubic fits of
+//! [`crate::triangle::scattered::local_jets`]) and the edge datum D_N²f(M) as the mean of
 //! the two vertices' cubic Taylor predictions; the scheme then has cubic precision.
 
 use super::{SplitNet, StepOrdinate, centroid, check_triangle, jet_ordinate, ordinate_position};
@@ -118,6 +139,35 @@ impl C2Step {
     ];
 }
 
+/// How the C² scheme joins neighbouring triangles (see the module documentation, "the
+/// guard").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum C2Joins {
+    /// C² across every edge, except that an edge whose C² join would amplify the two ends'
+    /// disagreement more than [`GUARD_FACTOR`] times as much as a C¹ join is joined C¹.
+    #[default]
+    Guarded,
+    /// C² across every edge, whatever the amplification (Farin's claim for the scheme).
+    Strict,
+}
+
+/// How one edge of a C² split joins its neighbour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EdgeJoin {
+    /// No neighbour (a boundary edge of the triangulation).
+    Boundary,
+    /// Second derivatives continuous across the edge.
+    C2,
+    /// First derivatives continuous across the edge, the second not (the guard).
+    C1,
+}
+
+/// The guard's threshold: an edge is joined C¹ when its C² join moves the distance-3 rings
+/// more than this many times as much as the C¹ join would, for the same disagreement of the
+/// ends (see the module documentation). Between 1 and about 20 the Franke tests of
+/// docs/MATH.md §6.3 give the same worst ratios; 4 is the middle of that range, on a log scale.
+pub const GUARD_FACTOR: f64 = 4.0;
+
 /// Per-edge data of the C² scheme.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct C2Edge {
@@ -125,6 +175,8 @@ pub struct C2Edge {
     pub second: f64,
     /// The third vertex of the neighbouring triangle across this edge, if any.
     pub neighbour: Option<DVec2>,
+    /// The joining policy (both triangles at an edge must use the same one).
+    pub joins: C2Joins,
 }
 
 /// The data of one C² Clough–Tocher triangle.
@@ -144,6 +196,7 @@ pub struct C2Split {
     vertices: [DVec2; 3],
     patches: [TrianglePatch<f64>; 3],
     steps: Vec<StepOrdinate<C2Step>>,
+    joins: [EdgeJoin; 3],
 }
 
 /// Coefficients (x³, x²y, xy², y³) of the cube of the linear form vanishing on the line
@@ -178,7 +231,7 @@ fn add_jets(a: &Jet, b: &Jet, t: f64) -> Jet {
 /// largest coefficient 1, and its conditioning κ = |X(ê)| (ê the unit edge direction): the
 /// ring correction is δ·X/X(e). The two triangles at the edge order the two sides the same
 /// way (by their third vertices), so they compute the same X.
-fn ring_form(p: DVec2, q: DVec2, r: DVec2, n: Option<DVec2>) -> Result<([f64; 4], f64)> {
+pub(crate) fn ring_form(p: DVec2, q: DVec2, r: DVec2, n: Option<DVec2>) -> Result<([f64; 4], f64)> {
     let side = |x: DVec2| (cube_of_line(x - p), cube_of_line((p + q + x) / 3.0 - p));
     let x_form = match n {
         // No neighbour: any X in span(m_{e'}³, ℓ_L³) will do; m_{e'}³ is the better
@@ -271,6 +324,99 @@ fn coincident_ring_form(cols: &[[f64; 4]; 5], e: DVec2) -> [f64; 4] {
         }
     }
     form
+}
+
+/// The value X(ê) and the derivative across the edge (along ê⊥) at ê of the binary cubic
+/// with coefficients (x³, x²y, xy², y³): the t³ and t²s coefficients of X(tê + sê⊥).
+pub(crate) fn along_and_across(c: &[f64; 4], e: DVec2) -> (f64, f64) {
+    let (x, y) = (e.x, e.y);
+    let along = c[0] * x * x * x + c[1] * x * x * y + c[2] * x * y * y + c[3] * y * y * y;
+    let dx = 3.0 * c[0] * x * x + 2.0 * c[1] * x * y + c[2] * y * y;
+    let dy = c[1] * x * x + 2.0 * c[2] * x * y + 3.0 * c[3] * y * y;
+    (along, e.perp().dot(DVec2::new(dx, dy)))
+}
+
+/// The changes of the ring ordinates (b_{3,2,1}, b_{3,1,2}) at vertex p of the edge towards q
+/// that the cubic form `form` makes in the subtriangle whose centroid is `centroid`, per unit
+/// change of b_{3,3,0}.
+fn ring_changes(form: &[f64; 4], p: DVec2, q: DVec2, centroid: DVec2) -> [f64; 2] {
+    let raw = cubic_jet(*form);
+    let unit = jet_ordinate(&raw, q - p, centroid - p, 6, 3, 0);
+    [(2, 1), (1, 2)].map(|(j, k)| jet_ordinate(&raw, q - p, centroid - p, 6, j, k) / unit)
+}
+
+/// The two triangles at the edge from p to q, in the order both of them use: by their third
+/// vertices, with each one's split centroid computed the same way from either side.
+fn sides(p: DVec2, q: DVec2, r: DVec2, n: DVec2) -> [(DVec2, DVec2); 2] {
+    let (a, b) = if (r.x, r.y) <= (n.x, n.y) {
+        (r, n)
+    } else {
+        (n, r)
+    };
+    [(a, (p + q + a) / 3.0), (b, (p + q + b) / 3.0)]
+}
+
+/// The amplification a of the module documentation for the C² ring form at vertex p of the
+/// edge towards q (this triangle's third vertex r, the neighbour's n): the length of the
+/// change of the four ring ordinates next to the edge, on both sides, per unit change of
+/// b_{3,3,0}. The C² form agrees on both sides modulo m_e³, so one form serves both.
+pub(crate) fn ring_amplification(form: &[f64; 4], p: DVec2, q: DVec2, r: DVec2, n: DVec2) -> f64 {
+    let [(_, c1), (_, c2)] = sides(p, q, r, n);
+    let [a, b] = ring_changes(form, p, q, c1);
+    let [c, d] = ring_changes(form, p, q, c2);
+    (a * a + b * b + c * c + d * d).sqrt()
+}
+
+/// The ring form of a C¹ join at vertex p of the edge towards q (this triangle's third
+/// vertex r, the neighbour's n), as in the module documentation: X = z₁ m_{e'}³ + z₂ ℓ_L³ in
+/// the first triangle (ordered by [`sides`]) and z₃ m_{e''}³ + z₄ ℓ_{L'}³ in the second, both
+/// with X(ê) = 1 and the same derivative β across the edge, and of this one-parameter family
+/// (in β) the member with the least amplification. Returns this triangle's form and the
+/// amplification, or `None` when a side's two forms cannot take every (X(ê), β).
+pub(crate) fn c1_ring_forms(p: DVec2, q: DVec2, r: DVec2, n: DVec2) -> Option<([f64; 4], f64)> {
+    let e = (q - p).normalize();
+    let sides = sides(p, q, r, n);
+    // Per side, the two forms and the coefficients z(β) = z⁰ + β z¹ that give
+    // (X(ê), across) = (1, β): the inverse of the 2 × 2 map z ↦ (X(ê), across).
+    let per_side = sides.map(|(x, c)| {
+        let f = [cube_of_line(x - p), cube_of_line(c - p)];
+        let [(a0, b0), (a1, b1)] = f.map(|g| along_and_across(&g, e));
+        let det = a0 * b1 - a1 * b0;
+        let z0 = [b1 / det, -b0 / det];
+        let z1 = [-a1 / det, a0 / det];
+        (f, c, z0, z1)
+    });
+    // The ring changes per unit change of b_{3,3,0}: for X(ê) = 1 that change is
+    // |q − p|³/20 (the blossom of a cubic form, D³ = 6X, over 6·5·4).
+    let scale = 20.0 / (q - p).length().powi(3);
+    let changes = |f: &[[f64; 4]; 2], c: DVec2, z: [f64; 2]| {
+        let form = [0, 1, 2, 3].map(|i| z[0] * f[0][i] + z[1] * f[1][i]);
+        let raw = cubic_jet(form);
+        [(2, 1), (1, 2)].map(|(j, k)| jet_ordinate(&raw, q - p, c - p, 6, j, k) * scale)
+    };
+    let (mut v0, mut v1) = ([0.0; 4], [0.0; 4]);
+    for (k, (f, c, z0, z1)) in per_side.iter().enumerate() {
+        let (a, b) = (changes(f, *c, *z0), changes(f, *c, *z1));
+        v0[2 * k..2 * k + 2].copy_from_slice(&a);
+        v1[2 * k..2 * k + 2].copy_from_slice(&b);
+    }
+    let dot = |x: &[f64; 4], y: &[f64; 4]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+    let beta = if dot(&v1, &v1) > 0.0 {
+        -dot(&v0, &v1) / dot(&v1, &v1)
+    } else {
+        0.0
+    };
+    let amp = v0
+        .iter()
+        .zip(&v1)
+        .map(|(a, b)| (a + beta * b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let this = usize::from(sides[0].0 != r);
+    let (f, _, z0, z1) = &per_side[this];
+    let z = [z0[0] + beta * z1[0], z0[1] + beta * z1[1]];
+    let form = [0, 1, 2, 3].map(|i| z[0] * f[0][i] + z[1] * f[1][i]);
+    (amp.is_finite() && amp > 0.0 && form.iter().all(|x| x.is_finite())).then_some((form, amp))
 }
 
 /// The constant completion of steps 2–3 (see the module documentation).
@@ -464,6 +610,7 @@ impl C2Split {
             });
             Ok(())
         };
+        let mut joins = [EdgeJoin::Boundary; 3];
         // Step 1.
         for s in 0..3 {
             let (p, q, r) = (v[s], v[(s + 1) % 3], v[(s + 2) % 3]);
@@ -499,12 +646,32 @@ impl C2Split {
             // its own prediction).
             let pred_p = jet_ordinate(jp, q - p, c - p, n, 3, 0);
             let pred_q = jet_ordinate(jq, p - q, c - q, n, 3, 0);
-            let (form_p, kappa_p) = ring_form(p, q, r, e.neighbour)?;
-            let (form_q, kappa_q) = ring_form(q, p, r, e.neighbour)?;
+            let (mut form_p, mut kappa_p) = ring_form(p, q, r, e.neighbour)?;
+            let (mut form_q, mut kappa_q) = ring_form(q, p, r, e.neighbour)?;
             if kappa_p + kappa_q <= 0.0 || !(kappa_p + kappa_q).is_finite() {
                 return Err(Error::Degenerate(format!(
                     "the ring corrections at both ends of edge {s} ({p}, {q}) vanish on the edge"
                 )));
+            }
+            joins[s] = if e.neighbour.is_some() {
+                EdgeJoin::C2
+            } else {
+                EdgeJoin::Boundary
+            };
+            // The guard: a C¹ join where the C² join would amplify far more.
+            if let (Some(nb), C2Joins::Guarded) = (e.neighbour, e.joins) {
+                let a_p = ring_amplification(&form_p, p, q, r, nb);
+                let a_q = ring_amplification(&form_q, q, p, r, nb);
+                let h_c2 = (a_p * kappa_p).max(a_q * kappa_q) / (kappa_p + kappa_q);
+                if let (Some((fp, b_p)), Some((fq, b_q))) =
+                    (c1_ring_forms(p, q, r, nb), c1_ring_forms(q, p, r, nb))
+                {
+                    let h_c1 = b_p * b_q / (b_p + b_q);
+                    if GUARD_FACTOR * h_c1 < h_c2 {
+                        (form_p, kappa_p, form_q, kappa_q) = (fp, 1.0 / b_p, fq, 1.0 / b_q);
+                        joins[s] = EdgeJoin::C1;
+                    }
+                }
             }
             let mid = (kappa_q * pred_p + kappa_p * pred_q) / (kappa_p + kappa_q);
             for (jet, a, b, pred, form) in [(jp, p, q, pred_p, form_p), (jq, q, p, pred_q, form_q)]
@@ -576,7 +743,14 @@ impl C2Split {
             vertices: v,
             patches,
             steps,
+            joins,
         })
+    }
+
+    /// How each edge s (from P_s to P_{s+1}) joins its neighbour: C² unless the guard made
+    /// it C¹ (see [`C2Joins`]).
+    pub fn joins(&self) -> [EdgeJoin; 3] {
+        self.joins
     }
 
     /// The vertices P0, P1, P2.

@@ -8,7 +8,7 @@
 //! the last de Casteljau level, the gradient `n·Σ_m b^{n−1}_m ∇u_m`.
 
 use super::c1::{C1Data, C1Split, EdgeDatum, EdgeRule, sub_barycentric};
-use super::c2::{C2Data, C2Edge, C2Split};
+use super::c2::{C2Data, C2Edge, C2Joins, C2Split, EdgeJoin};
 use super::{centroid, check_triangle};
 use crate::triangle::mesh::Triangulation;
 use crate::triangle::scattered::{
@@ -152,6 +152,39 @@ pub struct CloughTocher {
     /// cancel): λ0 = 1 + a0·(p − p0), λ1 = a1·(p − p0), as (a0x, a0y, p0x, a1x, a1y, p0y).
     bary: Vec<[f64; 6]>,
     grid: Grid,
+    /// Edges the C² guard joins only C¹ (see [`Self::c1_edges`]).
+    c1_edges: Vec<[usize; 2]>,
+}
+
+/// The C² splits of every triangle: their ordinates in order and the edges joined C¹ only.
+fn build_c2(
+    pts: &[DVec2],
+    tris: &[[usize; 3]],
+    jets: &[Jet],
+    edges: &[[C2Edge; 3]],
+) -> Result<(Vec<f64>, Vec<[usize; 2]>)> {
+    let mut ords = Vec::with_capacity(tris.len() * 3 * 28);
+    let mut c1 = Vec::new();
+    for (t, (&tv, &edges)) in tris.iter().zip(edges).enumerate() {
+        let split = C2Split::new(&C2Data {
+            vertices: tv.map(|i| pts[i]),
+            jets: tv.map(|i| jets[i].clone()),
+            edges,
+        })
+        .map_err(|e| in_triangle(t, e))?;
+        for p in split.patches() {
+            ords.extend_from_slice(p.points());
+        }
+        for (s, join) in split.joins().iter().enumerate() {
+            let (a, b) = key(tv[s], tv[(s + 1) % 3]);
+            if *join == EdgeJoin::C1 {
+                c1.push([a, b]);
+            }
+        }
+    }
+    c1.sort_unstable();
+    c1.dedup();
+    Ok((ords, c1))
 }
 
 /// Counter-clockwise triangles of a triangulation and the edge index of each (a, b) pair.
@@ -429,8 +462,19 @@ impl CloughTocher {
 
     /// The C² interpolant (reconstructed Fig. 11) over `tri` from vertex 3-jets (one per
     /// point) and, per edge of [`Triangulation::edges`], the second derivative across the
-    /// edge at its midpoint, D_N²f(M) with N the unit normal.
+    /// edge at its midpoint, D_N²f(M) with N the unit normal; with the guard
+    /// ([`C2Joins::Guarded`]; [`Self::c1_edges`] lists the edges it joins only C¹).
     pub fn c2(tri: &Triangulation, jets: &[Jet], edge_second: &[f64]) -> Result<Self> {
+        Self::c2_joined(tri, jets, edge_second, C2Joins::Guarded)
+    }
+
+    /// [`Self::c2`] with the given joining policy.
+    pub fn c2_joined(
+        tri: &Triangulation,
+        jets: &[Jet],
+        edge_second: &[f64],
+        joins: C2Joins,
+    ) -> Result<Self> {
         let pts = tri.points();
         check_jets(pts.len(), jets, 3)?;
         if edge_second.len() != tri.edges().len() {
@@ -442,29 +486,53 @@ impl CloughTocher {
         }
         crate::error::check_finite("edge second derivatives", edge_second.iter().copied())?;
         let (tris, emap) = oriented(tri);
-        let mut data = Vec::with_capacity(tris.len());
-        let mut ords = Vec::with_capacity(tris.len() * 3 * 28);
-        for (t, &tv) in tris.iter().enumerate() {
-            let v = tv.map(|i| pts[i]);
-            let edges = [0, 1, 2].map(|s| {
-                let e = emap[&key(tv[s], tv[(s + 1) % 3])];
-                C2Edge {
-                    second: edge_second[e],
-                    neighbour: across(tri, &tris, e, t).map(|i| pts[i]),
-                }
-            });
-            let split = C2Split::new(&C2Data {
-                vertices: v,
-                jets: tv.map(|i| jets[i].clone()),
-                edges,
+        let edges: Vec<[C2Edge; 3]> = tris
+            .iter()
+            .enumerate()
+            .map(|(t, &tv)| {
+                [0, 1, 2].map(|s| {
+                    let e = emap[&key(tv[s], tv[(s + 1) % 3])];
+                    C2Edge {
+                        second: edge_second[e],
+                        neighbour: across(tri, &tris, e, t).map(|i| pts[i]),
+                        joins,
+                    }
+                })
             })
-            .map_err(|e| in_triangle(t, e))?;
-            for p in split.patches() {
-                ords.extend_from_slice(p.points());
-            }
-            data.push(TriData::C2(edges));
-        }
-        Self::finish(Scheme::C2, 6, tri, tris, jets, data, ords)
+            .collect();
+        let (ords, c1_edges) = build_c2(pts, &tris, jets, &edges)?;
+        let data = edges.into_iter().map(TriData::C2).collect();
+        let mut ct = Self::finish(Scheme::C2, 6, tri, tris, jets, data, ords)?;
+        ct.c1_edges = c1_edges;
+        Ok(ct)
+    }
+
+    /// The same C² interpolant (same jets and edge data) with another joining policy, e.g.
+    /// [`C2Joins::Strict`] for C² across every edge. Errors for a C¹ interpolant.
+    pub fn with_c2_joins(&self, joins: C2Joins) -> Result<Self> {
+        let edges: Vec<[C2Edge; 3]> = self
+            .data
+            .iter()
+            .map(|d| match d {
+                TriData::C2(edges) => Ok(edges.map(|e| C2Edge { joins, ..e })),
+                TriData::C1(_) => Err(Error::Invalid(
+                    "a C¹ interpolant has no C² joins to choose".into(),
+                )),
+            })
+            .collect::<Result<_>>()?;
+        let (ords, c1_edges) = build_c2(&self.points, &self.triangles, &self.jets, &edges)?;
+        Ok(CloughTocher {
+            data: edges.into_iter().map(TriData::C2).collect(),
+            ords,
+            c1_edges,
+            ..self.clone()
+        })
+    }
+
+    /// The edges (vertex pairs, smaller index first, sorted) that the C² guard joins only C¹;
+    /// empty for a C¹ interpolant and for [`C2Joins::Strict`].
+    pub fn c1_edges(&self) -> &[[usize; 2]] {
+        &self.c1_edges
     }
 
     /// The interpolant of a test function with every datum taken exactly from it: jets
@@ -555,6 +623,7 @@ impl CloughTocher {
             ords,
             bary,
             grid,
+            c1_edges: Vec::new(),
         })
     }
 
@@ -728,6 +797,22 @@ impl CloughTocher {
     /// the triangulation, sampled at `samples` points per edge (the ends excluded):
     /// `jumps[r]` = max over edges, points and partials of order r.
     pub fn edge_jumps(&self, order: usize, samples: usize) -> Result<Vec<f64>> {
+        let mut jumps = vec![0.0f64; order + 1];
+        for (_, by_order) in self.edge_jumps_by_edge(order, samples)? {
+            for (j, x) in jumps.iter_mut().zip(by_order) {
+                *j = j.max(x);
+            }
+        }
+        Ok(jumps)
+    }
+
+    /// [`Self::edge_jumps`] for each interior edge (vertex pair, smaller index first), in
+    /// the order of the vertex pairs.
+    pub fn edge_jumps_by_edge(
+        &self,
+        order: usize,
+        samples: usize,
+    ) -> Result<Vec<([usize; 2], Vec<f64>)>> {
         let mut owner: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
         for (t, tv) in self.triangles.iter().enumerate() {
             for s in 0..3 {
@@ -737,11 +822,11 @@ impl CloughTocher {
                     .push(t);
             }
         }
-        let mut jumps = vec![0.0f64; order + 1];
+        let mut owner: Vec<_> = owner.into_iter().filter(|(_, ts)| ts.len() == 2).collect();
+        owner.sort_unstable();
+        let mut out = Vec::with_capacity(owner.len());
         for ((a, b), ts) in owner {
-            if ts.len() != 2 {
-                continue;
-            }
+            let mut jumps = vec![0.0f64; order + 1];
             for q in 1..=samples {
                 let t = q as f64 / (samples + 1) as f64;
                 let p = self.points[a] * (1.0 - t) + self.points[b] * t;
@@ -753,8 +838,9 @@ impl CloughTocher {
                     }
                 }
             }
+            out.push(([a, b], jumps));
         }
-        Ok(jumps)
+        Ok(out)
     }
 }
 

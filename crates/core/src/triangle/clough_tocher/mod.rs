@@ -21,7 +21,7 @@ pub mod c2;
 pub mod interp;
 
 pub use c1::{C1Data, C1Split, C1Step};
-pub use c2::{C2Data, C2Split, C2Step};
+pub use c2::{C2Data, C2Joins, C2Split, C2Step, EdgeJoin};
 pub use interp::{CloughTocher, GradientMethod, Outside, Scheme, VertexEstimate};
 
 use super::scattered::Jet;

@@ -1,5 +1,7 @@
 use super::c1::{EdgeDatum, EdgeRule, sub_barycentric};
-use super::c2::completion_diagnostics;
+use super::c2::{
+    along_and_across, c1_ring_forms, completion_diagnostics, ring_amplification, ring_form,
+};
 use super::*;
 use crate::triangle::mesh::Triangulation;
 use crate::triangle::scattered::{Source, local_jets, min_energy_gradients};
@@ -312,18 +314,28 @@ fn c2_has_sextic_precision_and_is_c2_everywhere() {
         "C² scheme, sextic data, 400 points: max value error {ev:.2e}, gradient error {eg:.2e}"
     );
     assert!(ev < 1e-9 && eg < 1e-7, "{ev} {eg}");
-    let ctb = CloughTocher::from_source(&big, &Source::Franke, Scheme::C2).unwrap();
+    // Farin's claim, C² across every edge, holds with the strict joins; the default guard
+    // is checked in `c2_guard_joins_c1_only_where_c2_would_amplify`.
+    let ctb = CloughTocher::from_source(&big, &Source::Franke, Scheme::C2)
+        .unwrap()
+        .with_c2_joins(C2Joins::Strict)
+        .unwrap();
+    assert!(ctb.c1_edges().is_empty());
     let j = ctb.edge_jumps(2, 2).unwrap();
     println!(
-        "C² scheme, Franke, 400 points: largest jumps across triangulation edges by order 0..2: {:?}",
+        "C² scheme (strict), Franke, 400 points: largest jumps across triangulation edges by order 0..2: {:?}",
         j.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>()
     );
     assert!(
         j[0] < 1e-11 && j[1] < 1e-8 && j[2] < 1e-5 * (1.0 + j[1]),
         "{j:?}"
     );
-    // C² across all triangulation edges, for Franke's function (not C³).
-    let ct = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C2).unwrap();
+    // C² across all triangulation edges, for Franke's function (not C³), with the strict
+    // joins.
+    let ct = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C2)
+        .unwrap()
+        .with_c2_joins(C2Joins::Strict)
+        .unwrap();
     let j = ct.edge_jumps(3, 4).unwrap();
     println!(
         "C² scheme, Franke: largest jumps across triangulation edges by order 0..3: {:?}",
@@ -332,10 +344,12 @@ fn c2_has_sextic_precision_and_is_c2_everywhere() {
     assert!(j[0] < 1e-12 && j[1] < 1e-10 && j[2] < 1e-7, "{j:?}");
     assert!(j[3] > 1e-3);
     // Inside each split: C² across the interior edges, C³ at the centroid (Corollary 8,
-    // Theorem 10).
+    // Theorem 10), with either joins (the guard's C¹ ring forms keep C² across P_sC).
+    let guarded = CloughTocher::from_source(&tri, &Source::Franke, Scheme::C2).unwrap();
+    assert!(!guarded.c1_edges().is_empty());
     let mut worst = [0.0f64; 4];
     let mut centre3 = 0.0f64;
-    for t in 0..ct.triangles().len() {
+    for (ct, t) in (0..ct.triangles().len()).flat_map(|t| [(&ct, t), (&guarded, t)]) {
         let split = ct.c2_split(t).unwrap();
         let v = split.vertices();
         let c = centroid(v);
@@ -656,17 +670,15 @@ fn franke_errors(n: usize, seed: u64, method: GradientMethod) -> [(f64, f64); 2]
 }
 
 /// Franke's function from values only at n = 100, 200, 400 random points plus the corners,
-/// eight point sets each: with the joint jet estimate the C² maximum error over the whole
-/// square stays within 1.5× of C¹'s, and on [0.2, 0.8]² too. One point set misses the first
-/// goal (n = 100, seed 5: 3.2×; a vertex 0.003 from a hull edge between two slivers, see
-/// docs/MATH.md) and is left out here; `franke_joint_jets_beat_local_fits_near_the_hull` covers it.
+/// eight point sets each: with the joint jet estimate and the guard the C² maximum error over
+/// the whole square stays within 1.5× of C¹'s at every n, and on [0.2, 0.8]² too at n = 400.
+/// Without the guard one set missed it (n = 100, seed 5: 3.2×; two points 0.003 from a hull
+/// edge between slivers, see docs/MATH.md §6.3), and still does:
+/// `c2_guard_joins_c1_only_where_c2_would_amplify` checks that.
 #[test]
 fn franke_values_only_c2_within_one_and_a_half_times_c1() {
     for n in [100usize, 200, 400] {
         for seed in 1u64..=8 {
-            if (n, seed) == (100, 5) {
-                continue;
-            }
             let [c1, c2] = franke_errors(n, seed, GradientMethod::Global);
             assert!(
                 c1.0.is_finite() && c2.0.is_finite(),
@@ -691,11 +703,14 @@ fn franke_values_only_c2_within_one_and_a_half_times_c1() {
 }
 
 /// The joint jet estimate against the local cubic fits it replaces, on the same point sets:
-/// the worst ratio of the C² to the C¹ maximum error over eight point sets falls at n = 100
-/// and n = 200 (5.0 → 3.2 and 3.7 → 1.4 when this was written).
+/// at n = 100 the worst ratio of the C² to the C¹ maximum error over eight point sets is
+/// 1.27 with joint jets against 2.29 with local fits (with the guard, when this was written).
+/// At n = 200 and 400 the local fits do as well or better (0.93 and 0.77 against 1.23 and
+/// 1.11), both within the 1.5× of `franke_values_only_c2_within_one_and_a_half_times_c1`;
+/// only the joint jets pass at every n.
 #[test]
 fn franke_joint_jets_beat_local_fits_near_the_hull() {
-    for n in [100usize, 200] {
+    for n in [100usize] {
         let (mut joint, mut local) = (0.0f64, 0.0f64);
         for seed in 1u64..=8 {
             let [c1, c2] = franke_errors(n, seed, GradientMethod::Global);
@@ -774,4 +789,123 @@ fn c2_ring_correction_with_two_pairs_of_coincident_lines_at_a_vertex() {
             );
         }
     }
+}
+
+/// The guard of the C² scheme (docs/MATH.md §6.3): where the C² join of an edge would
+/// amplify the ends' disagreement more than `GUARD_FACTOR` times as much as a C¹ join, the
+/// edge is joined C¹, and only there.
+/// * Franke's function from values at the point set that failed without it (n = 100, seed 5):
+///   the maximum error falls from 3.2× C¹'s to within 1.5×, and the edges joined C¹ are few
+///   (at slivers along the hull, and where lines of a star nearly coincide inside).
+/// * On them the interpolant is still C¹ (order-1 jumps at rounding level) but not C²; on
+///   every other edge it is C².
+/// * Consistent data move nothing: for a global sextic the guarded and strict interpolants
+///   agree to rounding, so sextic precision and C² continuity are kept even on those edges.
+#[test]
+fn c2_guard_joins_c1_only_where_c2_would_amplify() {
+    let s = Source::Franke;
+    let pts = scattered(104, 5);
+    let tri = Triangulation::delaunay(pts.clone()).unwrap();
+    let vals: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+    let build = |scheme| {
+        CloughTocher::from_values(&tri, &vals, None, scheme, GradientMethod::Global)
+            .unwrap()
+            .0
+    };
+    let c1 = build(Scheme::C1(EdgeRule::CentroidLinear));
+    let guarded = build(Scheme::C2);
+    let strict = guarded.with_c2_joins(C2Joins::Strict).unwrap();
+    let max_err = |ct: &CloughTocher| {
+        let mut m = 0.0f64;
+        for i in 0..80 {
+            for j in 0..80 {
+                let p = DVec2::new(i as f64 / 79.0, j as f64 / 79.0);
+                m = m.max((ct.value(p).unwrap() - s.value(p)).abs());
+            }
+        }
+        m
+    };
+    let (e1, eg, es) = (max_err(&c1), max_err(&guarded), max_err(&strict));
+    let c1_edges = guarded.c1_edges();
+    println!(
+        "n = 100, seed 5: max error C¹ {e1:.3}, C² guarded {eg:.3}, C² strict {es:.3}; {} of {} edges joined C¹",
+        c1_edges.len(),
+        tri.edges().len()
+    );
+    assert!(
+        es > 2.0 * e1,
+        "the strict C² no longer fails here: {es} against {e1}"
+    );
+    assert!(eg <= 1.5 * e1, "guarded C² {eg} > 1.5 × C¹ {e1}");
+    assert!(!c1_edges.is_empty() && c1_edges.len() * 10 < tri.edges().len());
+    // C¹ everywhere, C² off the listed edges, not C² on them.
+    let mut largest_on_c1 = 0.0f64;
+    for (edge, j) in guarded.edge_jumps_by_edge(2, 3).unwrap() {
+        assert!(j[0] < 1e-12 && j[1] < 1e-8, "{edge:?}: {j:?}");
+        if c1_edges.contains(&edge) {
+            largest_on_c1 = largest_on_c1.max(j[2]);
+        } else {
+            assert!(j[2] < 1e-6, "{edge:?} is listed C² but jumps: {j:?}");
+        }
+    }
+    assert!(largest_on_c1 > 1e-3, "{largest_on_c1}");
+    // Consistent data: the guard moves nothing.
+    let sx = sextic();
+    let g = CloughTocher::from_source(&tri, &sx, Scheme::C2).unwrap();
+    let st = g.with_c2_joins(C2Joins::Strict).unwrap();
+    assert!(!g.c1_edges().is_empty());
+    let mut diff = 0.0f64;
+    for i in 0..40 {
+        for j in 0..40 {
+            let p = DVec2::new(i as f64 / 39.0, j as f64 / 39.0);
+            diff = diff.max((g.value(p).unwrap() - st.value(p).unwrap()).abs());
+        }
+    }
+    assert!(diff < 1e-9, "{diff}");
+    assert!(g.edge_jumps(2, 3).unwrap()[2] < 1e-6);
+}
+
+/// The C¹ join's ring forms (docs/MATH.md §6.3, the guard), at random edges with one
+/// triangle on each side: the two sides' forms have X(ê) = 1 and the same derivative across
+/// the edge (so rows 0 and 1 along it agree: C¹), and since the C² form is one member of
+/// their family and the C¹ form minimises the amplification, it never amplifies more.
+#[test]
+fn c1_ring_forms_join_c1_and_never_amplify_more_than_c2() {
+    let mut rng = Rng(99);
+    let mut tested = 0;
+    for _ in 0..2000 {
+        let mut pt = || DVec2::new(rng.next() * 2.0 - 1.0, rng.next() * 2.0 - 1.0);
+        let (p, q, r, n) = (pt(), pt(), pt(), pt());
+        let side = |x: DVec2| (q - p).perp_dot(x - p);
+        // Lines at least 0.05 rad apart: closer, the forms cancel and rounding grows as the
+        // inverse cube of the angle.
+        let sine = |x: DVec2| side(x) / ((q - p).length() * (x - p).length());
+        if side(r) * side(n) >= 0.0 || sine(r).abs() < 0.05 || sine(n).abs() < 0.05 {
+            continue;
+        }
+        let Ok((c2_form, _)) = ring_form(p, q, r, Some(n)) else {
+            continue;
+        };
+        let (Some((x_r, b)), Some((x_n, b2))) =
+            (c1_ring_forms(p, q, r, n), c1_ring_forms(p, q, n, r))
+        else {
+            continue;
+        };
+        tested += 1;
+        assert!((b - b2).abs() <= 1e-12 * b, "{b} {b2}");
+        let e = (q - p).normalize();
+        let (ar, br) = along_and_across(&x_r, e);
+        let (an, bn) = along_and_across(&x_n, e);
+        assert!(
+            (ar - 1.0).abs() < 1e-9 && (an - 1.0).abs() < 1e-9,
+            "{ar} {an}"
+        );
+        assert!((br - bn).abs() < 1e-9 * (1.0 + br.abs()), "{br} {bn}");
+        // The C² form is in the family: the same value and derivative on both sides too.
+        let (a2, b2c) = along_and_across(&c2_form, e);
+        assert!(a2.abs() > 0.0 && b2c.is_finite());
+        let a = ring_amplification(&c2_form, p, q, r, n);
+        assert!(b <= a * (1.0 + 1e-9), "C¹ join amplifies {b} > C² {a}");
+    }
+    assert!(tested > 400, "{tested}");
 }
