@@ -8,10 +8,10 @@
 //!  "source": {"terms": [[c,i,j],...]} | "franke"?, "query": [[x,y],...],
 //!  "gradient_method": "global"|"local"?, "patches": bool?,
 //!  "jets": [[f, fx, fy, fxx, fxy, fyy, fxxx, fxxy, fxyy, fyyy], ...]?,
-//!  "edge_second": {"a-b": d, ...}?}
+//!  "edge_second": {"a-b": d, ...}?, "c2_joins": "guarded"|"strict"?}
 //!   -> {"values": [v|null,...], "gradients": [[gx,gy]|null,...], "scheme", "edge"?,
-//!       "triangles": [[a,b,c],...], "vertex_gradients": [[gx,gy],...],
-//!       "gradient_estimate"?, "patches"?, "timing"?}
+//!       "c2_joins"?, "c1_edges"?, "triangles": [[a,b,c],...],
+//!       "vertex_gradients": [[gx,gy],...], "gradient_estimate"?, "patches"?, "timing"?}
 //! ```
 //!
 //! Without `"triangles"` the points are Delaunay-triangulated
@@ -30,7 +30,10 @@
 //! are then optional) and `"edge_second"` (per edge "a-b", the second derivative across the
 //! edge at its midpoint along the unit normal, the C² edge datum (E2)). `"edge"`
 //! defaults to `"data"` when edge data are available (`"edge_gradients"` or `"source"`), else
-//! to `"centroid-linear"`. `"patches": true` adds, per triangle, its three subtriangle
+//! to `"centroid-linear"`. The C² scheme joins neighbours C² except where that would amplify
+//! the two ends' disagreement far more than a C¹ join (`"c2_joins": "guarded"`, the default;
+//! docs/MATH.md §6.3); `"c1_edges"` lists those edges as [a, b] pairs, and
+//! `"c2_joins": "strict"` keeps C² across every edge. `"patches": true` adds, per triangle, its three subtriangle
 //! patches as triangle objects with domains. Query points outside the triangulation give
 //! `null`.
 
@@ -39,7 +42,9 @@ use crate::document::objects::points2;
 use crate::format::{FormatError, Num, TriangleIndices, nums_f64, parse_source, rows_f64};
 use blossom::glam::DVec2;
 use blossom::triangle::clough_tocher::c1::EdgeRule;
-use blossom::triangle::clough_tocher::{CloughTocher, GradientMethod, Scheme, VertexEstimate};
+use blossom::triangle::clough_tocher::{
+    C2Joins, CloughTocher, GradientMethod, Scheme, VertexEstimate,
+};
 use blossom::triangle::mesh::Triangulation;
 use blossom::triangle::scattered::Jet;
 use serde::Deserialize;
@@ -75,6 +80,8 @@ struct Input {
     jets: Option<Vec<Vec<Num>>>,
     #[serde(default)]
     edge_second: Option<HashMap<String, Num>>,
+    #[serde(default)]
+    c2_joins: Option<String>,
 }
 
 /// Parses an edge key "a-b" into (min, max).
@@ -92,6 +99,7 @@ struct Request {
     points: Vec<DVec2>,
     query: Vec<DVec2>,
     scheme_c2: bool,
+    joins: C2Joins,
     source: Option<blossom::triangle::scattered::Source>,
     given_jets: Option<Vec<Jet>>,
     values: Option<Vec<f64>>,
@@ -138,6 +146,18 @@ fn parse_request(text: &str) -> Result<Request, CliError> {
             return Err(input_err(format!("scheme \"{s}\" (use \"c1\" or \"c2\")")));
         }
     };
+    let joins = match input.c2_joins.as_deref() {
+        None | Some("guarded") => C2Joins::Guarded,
+        Some("strict") => C2Joins::Strict,
+        Some(s) => {
+            return Err(input_err(format!(
+                "c2_joins \"{s}\" (use \"guarded\" or \"strict\")"
+            )));
+        }
+    };
+    if input.c2_joins.is_some() && !scheme_c2 {
+        return Err(input_err("c2_joins: used by scheme \"c2\" only"));
+    }
     let source = input.source.as_ref().map(parse_source).transpose()?;
     let given_jets = match &input.jets {
         None => None,
@@ -231,6 +251,7 @@ fn parse_request(text: &str) -> Result<Request, CliError> {
         points,
         query,
         scheme_c2,
+        joins,
         source,
         given_jets,
         values,
@@ -256,6 +277,11 @@ fn interpolant(
         }
         (None, true) => c2_from_data(req, tri, &mut extra)?,
         (None, false) => c1_from_data(req, tri, &mut extra)?,
+    };
+    let ct = if req.scheme_c2 && req.joins == C2Joins::Strict {
+        ct.with_c2_joins(C2Joins::Strict)?
+    } else {
+        ct
     };
     Ok((ct, extra))
 }
@@ -411,7 +437,14 @@ fn output(req: &Request, ct: &CloughTocher, extra: Map<String, Value>) -> Result
         "scheme".into(),
         json!(if req.scheme_c2 { "c2" } else { "c1" }),
     );
-    if !req.scheme_c2 {
+    if req.scheme_c2 {
+        let joins = match req.joins {
+            C2Joins::Guarded => "guarded",
+            C2Joins::Strict => "strict",
+        };
+        out.insert("c2_joins".into(), json!(joins));
+        out.insert("c1_edges".into(), json!(ct.c1_edges()));
+    } else {
         out.insert("edge".into(), json!(req.rule.name()));
     }
     out.insert("triangles".into(), json!(ct.triangles()));
@@ -521,6 +554,43 @@ mod tests {
         assert_eq!(patches.len(), out["triangles"].as_array().unwrap().len());
         assert_eq!(patches[0][0]["degree"], 6);
         assert_eq!(patches[0][0]["points"].as_array().unwrap().len(), 28);
+    }
+
+    /// The C² guard: two points 0.003 and 0.004 from the side x = 1 between slivers. By
+    /// default the edges joined C¹ are listed; `"strict"` joins C² everywhere and lists none;
+    /// a misspelt policy, or one given to the C¹ scheme, is named.
+    #[test]
+    fn c2_joins_are_guarded_by_default_and_strict_on_request() {
+        let mut pts: Vec<[f64; 2]> = square_points();
+        pts.extend([[0.997, 0.13], [0.996, 0.41], [0.998, 0.77]]);
+        for i in 1..5 {
+            for j in 1..5 {
+                pts.push([i as f64 / 5.0 + 0.013 * j as f64, j as f64 / 5.0]);
+            }
+        }
+        let input = |joins: Option<&str>| {
+            let mut v = json!({"points": pts, "source": "franke", "scheme": "c2",
+                               "query": [[0.99, 0.25]]});
+            if let Some(j) = joins {
+                v["c2_joins"] = json!(j);
+            }
+            v
+        };
+        let guarded = run_json(input(None)).unwrap();
+        assert_eq!(guarded["c2_joins"], "guarded");
+        let listed = guarded["c1_edges"].as_array().unwrap();
+        assert!(!listed.is_empty(), "{guarded}");
+        assert!(listed.iter().all(|e| e.as_array().unwrap().len() == 2));
+        let strict = run_json(input(Some("strict"))).unwrap();
+        assert_eq!(strict["c2_joins"], "strict");
+        assert_eq!(strict["c1_edges"], json!([]));
+        assert_ne!(strict["values"][0], guarded["values"][0]);
+        let e = run_json(input(Some("loose"))).unwrap_err().to_string();
+        assert!(e.contains("c2_joins \"loose\""), "{e}");
+        let mut c1 = input(Some("strict"));
+        c1["scheme"] = json!("c1");
+        let e = run_json(c1).unwrap_err().to_string();
+        assert!(e.contains("c2_joins"), "{e}");
     }
 
     /// C² from values: the joint cubic estimate by default, the local fits on request; both
