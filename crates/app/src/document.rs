@@ -52,7 +52,8 @@ pub mod ffd;
 pub mod objects;
 pub mod triangulation;
 pub use triangulation::{
-    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SceneTriangulation, TriangleDisplay,
+    CloughTocherSettings, CtEdgeRule, CtJoins, CtScheme, MeshCurve, SceneTriangulation,
+    TriangleDisplay,
 };
 
 /// The document format version this build writes (and the newest it reads).

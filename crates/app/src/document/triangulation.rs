@@ -103,6 +103,28 @@ pub enum CtScheme {
     C2,
 }
 
+/// How the C² scheme joins neighbouring triangles (as `"c2_joins"` in `blossom clough-tocher`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CtJoins {
+    /// C², except C¹ across the edges where C² would amplify the data's disagreement
+    /// (docs/MATH.md §6.3, the guard).
+    #[default]
+    Guarded,
+    /// C² across every edge.
+    Strict,
+}
+
+impl CtJoins {
+    /// The core's policy.
+    pub fn joins(self) -> blossom::triangle::clough_tocher::C2Joins {
+        match self {
+            CtJoins::Guarded => blossom::triangle::clough_tocher::C2Joins::Guarded,
+            CtJoins::Strict => blossom::triangle::clough_tocher::C2Joins::Strict,
+        }
+    }
+}
+
 /// The C¹ edge rule (names as in `blossom clough-tocher`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -152,6 +174,9 @@ pub struct CloughTocherSettings {
     /// How many construction steps are shown (1 = the first of Fig. 9/11; absent: all).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step: Option<usize>,
+    /// How the C² scheme joins neighbours; absent: guarded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c2_joins: Option<CtJoins>,
 }
 
 impl CloughTocherSettings {

@@ -18,13 +18,14 @@
 //!   its split edges, the error against the test function (a label), and for the triangle in
 //!   `split` the subtriangle nets and the ordinates of the construction steps up to `step`
 //!   coloured by step ([`STEP_COLORS`]) and, for Fig. 9, drawn with Farin's symbols •, ■, ○,
-//!   × ([`Marker`]; Fig. 11's six steps by colour alone);
+//!   × ([`Marker`]; Fig. 11's six steps by colour alone); for C² the edges the guard joins
+//!   only C¹ (docs/MATH.md §6.3) in [`C1_JOIN`], in the plane and on the surface;
 //! * each curve in the plane and, piece by piece between the triangle edges it crosses, its
 //!   exact image on the patches (`blossom::spline::on_mesh::compose_on_mesh`: degree n·N,
 //!   Lasser 1991, Remark 1, split at the edge crossings).
 
 use super::scene::SceneError;
-use crate::document::{CtScheme, SceneTriangulation, SurfaceShading};
+use crate::document::{CtJoins, CtScheme, SceneTriangulation, SurfaceShading};
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
 use blossom::spline::on_mesh::compose_on_mesh;
@@ -59,6 +60,8 @@ pub const BADGE_OK: Color = Color::rgb(30, 130, 70);
 pub const BADGE_LOW: Color = Color::rgb(200, 40, 60);
 /// The Clough–Tocher surface.
 pub const CT_SURFACE: Color = Color::rgb(225, 195, 150);
+/// Colour of the edges a C² Clough–Tocher interpolant joins only C¹ (the guard).
+pub const C1_JOIN: Color = Color::rgb(200, 40, 140);
 /// Colours of the construction steps (Fig. 9: •, ■, o, x; Fig. 11: six steps).
 pub const STEP_COLORS: [Color; 6] = [
     Color::BLUE,
@@ -202,6 +205,12 @@ pub fn clough_tocher(
     let reference = ct
         .error_reference()
         .map_err(|e| serr(&format!("{what}.reference"), e))?;
+    let interp = match ct.c2_joins {
+        Some(CtJoins::Strict) if ct.scheme == CtScheme::C2 => interp
+            .with_c2_joins(CtJoins::Strict.joins())
+            .map_err(|e| serr(what, e))?,
+        _ => interp,
+    };
     Ok(CtModel {
         interp,
         source: reference,
@@ -336,6 +345,9 @@ pub fn draw(
         }
     }
     drawn.ct_error = clough_tocher_surfaces(list, t, model, opts);
+    if let Some(ct) = &model.ct {
+        guarded_edges(list, &ct.interp, mpts, base);
+    }
     drawn
 }
 
@@ -550,6 +562,22 @@ fn clough_tocher_surfaces(
         }
     }
     ct_error
+}
+
+/// The edges a C² interpolant joins only C¹ (`CloughTocher::c1_edges`): in [`C1_JOIN`], in the
+/// plane z = `base` and along the interpolant's graph, where its second derivatives jump.
+fn guarded_edges(list: &mut DisplayList, ct: &CloughTocher, pts: &[DVec2], base: f64) {
+    for &[a, b] in ct.c1_edges() {
+        let (pa, pb) = (pts[a], pts[b]);
+        list.polyline(&[pa.extend(base), pb.extend(base)], 2.5, C1_JOIN);
+        let line: Vec<DVec3> = (0..=24)
+            .filter_map(|s| {
+                let p = pa.lerp(pb, s as f64 / 24.0);
+                ct.value(p).map(|z| p.extend(z))
+            })
+            .collect();
+        list.polyline(&line, 2.0, C1_JOIN);
+    }
 }
 
 /// A patch's graph as a shaded mesh on the `grid`-fold subdivided triangle, with the exact
@@ -1091,5 +1119,55 @@ mod tests {
         );
         let img = blossom_render::render(&l, &blossom_render::RenderOptions::new(160, 120));
         assert!(img.is_ok());
+    }
+    /// The C² guard's edges are drawn: two lines per edge joined C¹ (in the plane and on the
+    /// graph, the latter at the interpolant's own values), none with the strict joins.
+    #[test]
+    fn edges_joined_c1_by_the_guard_are_drawn() {
+        let mut pts = vec![
+            "[0,0]".to_string(),
+            "[1,0]".into(),
+            "[1,1]".into(),
+            "[0,1]".into(),
+            "[0.997,0.13]".into(),
+            "[0.996,0.41]".into(),
+            "[0.998,0.77]".into(),
+        ];
+        for i in 1..5 {
+            for j in 1..5 {
+                pts.push(format!(
+                    "[{},{}]",
+                    i as f64 / 5.0 + 0.013 * j as f64,
+                    j as f64 / 5.0
+                ));
+            }
+        }
+        let text = format!(
+            r#"{{"version":1,"triangulations":[{{"points":[{}],
+            "clough_tocher":{{"scheme":"c2","source":"franke"}}}}]}}"#,
+            pts.join(",")
+        );
+        let d = Document::from_json(&text).unwrap();
+        let model = TriangleModel::new(&d.triangulations[0]).unwrap();
+        let ct = &model.ct.as_ref().unwrap().interp;
+        assert!(!ct.c1_edges().is_empty());
+        let l = display_list_from_document(&d, &SceneOptions::default()).unwrap();
+        let lines = items_with(&l, C1_JOIN);
+        assert_eq!(lines.len(), 2 * ct.c1_edges().len());
+        for i in lines {
+            if let Item::Polyline { points, .. } = i
+                && points.len() > 2
+            {
+                for q in points {
+                    assert!((q.z - ct.value(q.truncate()).unwrap()).abs() < 1e-12, "{q}");
+                }
+            }
+        }
+        let strict = ct
+            .with_c2_joins(blossom::triangle::clough_tocher::C2Joins::Strict)
+            .unwrap();
+        let mut list = DisplayList::plane(DVec2::ZERO, DVec2::ONE);
+        guarded_edges(&mut list, &strict, model.mesh.points(), 0.0);
+        assert!(list.items.is_empty());
     }
 }

@@ -3,8 +3,8 @@
 
 use super::{Tool, TrianglesState};
 use crate::document::{
-    CloughTocherSettings, CtEdgeRule, CtScheme, MeshCurve, SceneTriangulation, SurfaceShading,
-    Workspace,
+    CloughTocherSettings, CtEdgeRule, CtJoins, CtScheme, MeshCurve, SceneTriangulation,
+    SurfaceShading, Workspace,
 };
 use crate::format::{Num, ObjectJson, TensorJson};
 use crate::gui::EditorApp;
@@ -539,6 +539,7 @@ impl EditorApp {
         };
         let mut next = ct.clone();
         Self::ct_scheme_row(ui, t, &ct, &mut next);
+        self.ct_guard_row(ui, &mut next);
         Self::ct_data_row(ui, t, &ct, &mut next);
         Self::ct_edge_rule_row(ui, &ct, &mut next);
         self.ct_construction_rows(ui, &mut next);
@@ -600,6 +601,52 @@ impl EditorApp {
                     .color(ui.visuals().weak_text_color()),
             );
         }
+    }
+
+    /// For C²: the guard's switch and the edges it joins only C¹ (docs/MATH.md §6.3).
+    fn ct_guard_row(&mut self, ui: &mut egui::Ui, next: &mut CloughTocherSettings) {
+        if next.scheme != CtScheme::C2 {
+            return;
+        }
+        let mut guarded = next.c2_joins.unwrap_or_default() == CtJoins::Guarded;
+        if ui
+            .checkbox(&mut guarded, "guard slivers")
+            .on_hover_text(
+                "on: join C¹ only across the edges where keeping C² would multiply the small \
+                 disagreement of the two vertices' data by hundreds or thousands (stars of \
+                 nearly collinear lines, e.g. points a few thousandths from the hull); \
+                 off: C² across every edge, as Farin states the scheme",
+            )
+            .changed()
+        {
+            next.c2_joins = (!guarded).then_some(CtJoins::Strict);
+        }
+        let edges: Vec<[usize; 2]> = match self.active_triangulation().model() {
+            Some(m) => {
+                m.ct.as_ref()
+                    .map_or(Vec::new(), |c| c.interp.c1_edges().to_vec())
+            }
+            None => return,
+        };
+        if edges.is_empty() {
+            return;
+        }
+        let list = edges
+            .iter()
+            .map(|[a, b]| indices(&format!("P{a}–P{b}")))
+            .collect::<Vec<_>>()
+            .join(", ");
+        ui.label(
+            egui::RichText::new(format!(
+                "C² across every edge but {} (drawn in magenta): joined C¹ there",
+                edges.len()
+            ))
+            .small()
+            .color(ui.visuals().weak_text_color()),
+        )
+        .on_hover_text(format!(
+            "edges joined C¹, where the second derivatives jump: {list}"
+        ));
     }
 
     /// The data interpolated: the vertex values, or a test function.
