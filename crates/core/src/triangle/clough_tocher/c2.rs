@@ -336,13 +336,24 @@ pub(crate) fn along_and_across(c: &[f64; 4], e: DVec2) -> (f64, f64) {
     (along, e.perp().dot(DVec2::new(dx, dy)))
 }
 
+/// The polar form (blossom) X[u, v, w] of the binary cubic with coefficients
+/// (x³, x²y, xy², y³): symmetric, trilinear, X[u, u, u] = X(u).
+fn polar(c: &[f64; 4], u: DVec2, v: DVec2, w: DVec2) -> f64 {
+    c[0] * u.x * v.x * w.x
+        + c[1] * (u.x * v.x * w.y + u.x * v.y * w.x + u.y * v.x * w.x) / 3.0
+        + c[2] * (u.x * v.y * w.y + u.y * v.x * w.y + u.y * v.y * w.x) / 3.0
+        + c[3] * u.y * v.y * w.y
+}
+
 /// The changes of the ring ordinates (b_{3,2,1}, b_{3,1,2}) at vertex p of the edge towards q
 /// that the cubic form `form` makes in the subtriangle whose centroid is `centroid`, per unit
-/// change of b_{3,3,0}.
+/// change of b_{3,3,0}. For a cubic form only the third-order term of [`jet_ordinate`]
+/// remains, b_{3,j,k} = X[e^j, d^k]/20 with e = q − p, d = centroid − p, so the changes are
+/// X[e, e, d]/X[e, e, e] and X[e, d, d]/X[e, e, e].
 fn ring_changes(form: &[f64; 4], p: DVec2, q: DVec2, centroid: DVec2) -> [f64; 2] {
-    let raw = cubic_jet(*form);
-    let unit = jet_ordinate(&raw, q - p, centroid - p, 6, 3, 0);
-    [(2, 1), (1, 2)].map(|(j, k)| jet_ordinate(&raw, q - p, centroid - p, 6, j, k) / unit)
+    let (e, d) = (q - p, centroid - p);
+    let unit = polar(form, e, e, e);
+    [polar(form, e, e, d) / unit, polar(form, e, d, d) / unit]
 }
 
 /// The two triangles at the edge from p to q, in the order both of them use: by their third
@@ -386,13 +397,16 @@ pub(crate) fn c1_ring_forms(p: DVec2, q: DVec2, r: DVec2, n: DVec2) -> Option<([
         let z1 = [-a1 / det, a0 / det];
         (f, c, z0, z1)
     });
-    // The ring changes per unit change of b_{3,3,0}: for X(ê) = 1 that change is
-    // |q − p|³/20 (the blossom of a cubic form, D³ = 6X, over 6·5·4).
-    let scale = 20.0 / (q - p).length().powi(3);
+    // The ring changes per unit change of b_{3,3,0} ([`ring_changes`]); with X(ê) = 1 the
+    // divisor X[e, e, e] is |q − p|³.
+    let (e3, len3) = (q - p, (q - p).length().powi(3));
     let changes = |f: &[[f64; 4]; 2], c: DVec2, z: [f64; 2]| {
         let form = [0, 1, 2, 3].map(|i| z[0] * f[0][i] + z[1] * f[1][i]);
-        let raw = cubic_jet(form);
-        [(2, 1), (1, 2)].map(|(j, k)| jet_ordinate(&raw, q - p, c - p, 6, j, k) * scale)
+        let d = c - p;
+        [
+            polar(&form, e3, e3, d) / len3,
+            polar(&form, e3, d, d) / len3,
+        ]
     };
     let (mut v0, mut v1) = ([0.0; 4], [0.0; 4]);
     for (k, (f, c, z0, z1)) in per_side.iter().enumerate() {
