@@ -356,6 +356,7 @@ fn the_editor_runs_in_headless_chromium() {
     drag_and_click_edit_the_curve(&mut s, &doc);
     teapot_orbits(&mut s);
     address_opens_a_scene_in_its_workspace(&mut s);
+    guarded_edges_are_drawn(&mut s);
     long_dimension_keeps_the_page_drawing(&mut s);
     lesson_from_the_address(&mut s);
     bad_file_is_refused(&mut s);
@@ -516,6 +517,32 @@ fn address_opens_a_scene_in_its_workspace(s: &mut Site) {
     b.screenshot()
         .save_png(out.join("morgan-scott.png"))
         .unwrap();
+}
+
+/// The C² scene at hull slivers: the page draws the edges the guard joins only C¹ in their
+/// magenta (`picture::triangles::C1_JOIN`, rgb(200, 40, 140)), as the window does.
+fn guarded_edges_are_drawn(s: &mut Site) {
+    let (b, base, out) = (&mut s.b, &s.base, &s.out);
+    b.open(&format!(
+        "{base}/index.html?guard#scene=farin-c2-hull-slivers&workspace=triangles"
+    ));
+    b.wait_for(
+        "JSON.parse(window.blossom.document()).title.includes('hull slivers')",
+        30,
+    );
+    std::thread::sleep(Duration::from_secs(3));
+    let shot = b.screenshot();
+    shot.save_png(out.join("c2-guard.png")).unwrap();
+    let magenta = shot
+        .as_raw()
+        .chunks_exact(4)
+        .filter(|p| p[0].abs_diff(200) < 40 && p[1].abs_diff(40) < 40 && p[2].abs_diff(140) < 40)
+        .count();
+    eprintln!("browser: the C² guard's edges: {magenta} magenta pixels");
+    assert!(
+        magenta > 100,
+        "no edges joined C¹ drawn ({magenta} magenta pixels)"
+    );
 }
 
 /// A long exact dimension (S_12^10 on a Clough–Tocher split whose inner vertex has
