@@ -849,6 +849,20 @@ fn c2_guard_joins_c1_only_where_c2_would_amplify() {
         }
     }
     assert!(largest_on_c1 > 1e-3, "{largest_on_c1}");
+    // Both triangles at an edge make the same decision: C¹ across every edge of every Franke
+    // set of `franke_values_only_c2_within_one_and_a_half_times_c1` at n = 100 and 200.
+    for n in [100usize, 200] {
+        for seed in 1u64..=8 {
+            let pts = scattered(n + 4, seed);
+            let tri = Triangulation::delaunay(pts.clone()).unwrap();
+            let vals: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+            let (ct, _) =
+                CloughTocher::from_values(&tri, &vals, None, Scheme::C2, GradientMethod::Global)
+                    .unwrap();
+            let j = ct.edge_jumps(1, 3).unwrap();
+            assert!(j[0] < 1e-12 && j[1] < 1e-8, "n {n} seed {seed}: {j:?}");
+        }
+    }
     // Consistent data: the guard moves nothing.
     let sx = sextic();
     let g = CloughTocher::from_source(&tri, &sx, Scheme::C2).unwrap();
