@@ -33,8 +33,8 @@
 //! to `"centroid-linear"`. The C² scheme joins neighbours C² except where that would amplify
 //! the two ends' disagreement far more than a C¹ join (`"c2_joins": "guarded"`, the default;
 //! docs/MATH.md §6.3); `"c1_edges"` lists those edges as [a, b] pairs, and
-//! `"c2_joins": "strict"` keeps C² across every edge. `"patches": true` adds, per triangle, its three subtriangle
-//! patches as triangle objects with domains. Query points outside the triangulation give
+//! `"c2_joins": "strict"` keeps C² across every edge. `"patches": true` adds, per triangle,
+//! its three subtriangle patches as triangle objects with domains. Query points outside the triangulation give
 //! `null`.
 
 use super::{CliError, timed, with_timing};

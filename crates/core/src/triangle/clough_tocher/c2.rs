@@ -93,7 +93,7 @@
 //! the twelve C³ conditions across the three interior edges (Theorem 5 with ρ = 3). A global
 //! sextic satisfies all of them, so the rule keeps sextic precision (Theorem 10); the
 //! minimiser is unique (checked). Third derivatives are continuous at the centroid by
-//! Corollary 8 (checked numerically, as is C² across all edges).
+//! Corollary 8 (checked numerically, as is C² across all edges with [`C2Joins::Strict`]).
 //!
 //! With scattered data the vertex 3-jets are estimated jointly
 //! ([`crate::triangle::scattered::joint_cubic_jets`], or by the local cubic fits of
