@@ -34,8 +34,8 @@
 //! the two ends' disagreement far more than a C¹ join (`"c2_joins": "guarded"`, the default;
 //! docs/MATH.md §6.3); `"c1_edges"` lists those edges as [a, b] pairs, and
 //! `"c2_joins": "strict"` keeps C² across every edge. `"patches": true` adds, per triangle,
-//! its three subtriangle patches as triangle objects with domains. Query points outside the triangulation give
-//! `null`.
+//! its three subtriangle patches as triangle objects with domains. Query points outside the
+//! triangulation give `null`.
 
 use super::{CliError, timed, with_timing};
 use crate::document::objects::points2;
