@@ -23,7 +23,7 @@ use super::scene::SceneError;
 use super::teaching::{self, TeachingPicture};
 use super::triangles::{DrawOptions, Drawn, TriangleModel};
 use crate::document::{
-    CurveNet, Document, DomainCurve, OrbitCamera, Rgb, SceneTriangulation, Workspace,
+    CtScheme, CurveNet, Document, DomainCurve, OrbitCamera, Rgb, SceneTriangulation, Workspace,
 };
 use crate::format::{Num, ObjectJson};
 use blossom::curve::{BezierCurve, RationalCurve};
@@ -621,11 +621,14 @@ pub fn triangles_plane_view(t: &SceneTriangulation) -> View {
 }
 
 /// The display list of the triangles workspace's 2D view: the triangulation's edges (each
-/// once), the join edge of a C^r join, the Clough–Tocher split of the chosen triangle, the
-/// Bézier curves drawn over the mesh and the vertices P_i.
+/// once), the edges a C² Clough–Tocher interpolant joins only C¹ (`c1_edges`, from
+/// `CloughTocher::c1_edges`, in [`super::triangles::C1_JOIN`]), the join edge of a C^r join,
+/// the Clough–Tocher split of the chosen triangle, the Bézier curves drawn over the mesh and
+/// the vertices P_i.
 pub fn triangles_plane(
     doc: &Document,
     t: Option<&SceneTriangulation>,
+    c1_edges: &[[usize; 2]],
     colors: ViewColors,
 ) -> DisplayList {
     let empty = SceneTriangulation::from_points(&[]);
@@ -648,6 +651,11 @@ pub fn triangles_plane(
     for [a, b] in edges {
         if a < verts.len() && b < verts.len() {
             l.polyline(&[verts[a], verts[b]], 1.2, text.with_alpha(200));
+        }
+    }
+    for &[a, b] in c1_edges {
+        if a < verts.len() && b < verts.len() {
+            l.polyline(&[verts[a], verts[b]], 2.5, super::triangles::C1_JOIN);
         }
     }
     if let Some([a, b]) = t.display.join
@@ -802,7 +810,21 @@ fn triangles_of(
 ) -> Result<DisplayList, SceneError> {
     let t = doc.triangulations.first();
     if which == WorkspaceView::Domain {
-        return Ok(triangles_plane(doc, t, colors));
+        // The guard's edges need the C² interpolant; nothing else in the plane needs a model.
+        let c1_edges = match t {
+            Some(t)
+                if t.clough_tocher
+                    .as_ref()
+                    .is_some_and(|c| c.scheme == CtScheme::C2) =>
+            {
+                TriangleModel::new(t)
+                    .ok()
+                    .and_then(|m| m.ct.map(|c| c.interp.c1_edges().to_vec()))
+                    .unwrap_or_default()
+            }
+            _ => Vec::new(),
+        };
+        return Ok(triangles_plane(doc, t, &c1_edges, colors));
     }
     let model = match t.filter(|t| t.needs_mesh()) {
         Some(t) => Some(TriangleModel::new(t)?),

@@ -313,9 +313,16 @@ impl EditorApp {
     /// the Clough–Tocher split) in the colours of `visuals`, with the document's title and
     /// caption: what File ▸ Export writes as the workspace's domain view.
     pub fn tri_plane_export_list(&mut self, visuals: &egui::Visuals) -> DisplayList {
+        let c1_edges = self
+            .active_triangulation()
+            .model()
+            .and_then(|m| m.ct.as_ref())
+            .map(|c| c.interp.c1_edges().to_vec())
+            .unwrap_or_default();
         crate::picture::editor::triangles_plane(
             &self.doc,
             self.tri(),
+            &c1_edges,
             dl_view::view_colors(visuals),
         )
     }
