@@ -277,11 +277,7 @@ pub(crate) fn ring_form(p: DVec2, q: DVec2, r: DVec2, n: Option<DVec2>) -> Resul
     }
     let x_form = x_form.map(|c| c / big);
     let e = (q - p).normalize();
-    let kappa = (x_form[0] * e.x * e.x * e.x
-        + x_form[1] * e.x * e.x * e.y
-        + x_form[2] * e.x * e.y * e.y
-        + x_form[3] * e.y * e.y * e.y)
-        .abs();
+    let kappa = cubic_value(&x_form, e).abs();
     Ok((x_form, kappa))
 }
 
@@ -306,19 +302,13 @@ fn coincident_ring_form(cols: &[[f64; 4]; 5], e: DVec2) -> [f64; 4] {
         return [0.0; 4];
     };
     let top = svd.singular_values.max();
-    let at_e = |x: &[f64; 4]| {
-        x[0] * e.x * e.x * e.x
-            + x[1] * e.x * e.x * e.y
-            + x[2] * e.x * e.y * e.y
-            + x[3] * e.y * e.y * e.y
-    };
     let mut form = [0.0; 4];
     for (k, s) in svd.singular_values.iter().enumerate() {
         if *s > 1e-8 * top {
             continue;
         }
         let xk = [0, 1, 2, 3].map(|i| v_t[(k, 1)] * cols[1][i] + v_t[(k, 2)] * cols[2][i]);
-        let w = at_e(&xk);
+        let w = cubic_value(&xk, e);
         for i in 0..4 {
             form[i] += w * xk[i];
         }
@@ -326,11 +316,19 @@ fn coincident_ring_form(cols: &[[f64; 4]; 5], e: DVec2) -> [f64; 4] {
     form
 }
 
+/// The value X(v) of the binary cubic with coefficients (x³, x²y, xy², y³).
+fn cubic_value(c: &[f64; 4], v: DVec2) -> f64 {
+    c[0] * v.x * v.x * v.x
+        + c[1] * v.x * v.x * v.y
+        + c[2] * v.x * v.y * v.y
+        + c[3] * v.y * v.y * v.y
+}
+
 /// The value X(ê) and the derivative across the edge (along ê⊥) at ê of the binary cubic
 /// with coefficients (x³, x²y, xy², y³): the t³ and t²s coefficients of X(tê + sê⊥).
 pub(crate) fn along_and_across(c: &[f64; 4], e: DVec2) -> (f64, f64) {
     let (x, y) = (e.x, e.y);
-    let along = c[0] * x * x * x + c[1] * x * x * y + c[2] * x * y * y + c[3] * y * y * y;
+    let along = cubic_value(c, e);
     let dx = 3.0 * c[0] * x * x + 2.0 * c[1] * x * y + c[2] * y * y;
     let dy = c[1] * x * x + 2.0 * c[2] * x * y + 3.0 * c[3] * y * y;
     (along, e.perp().dot(DVec2::new(dx, dy)))
