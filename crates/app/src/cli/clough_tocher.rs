@@ -271,17 +271,16 @@ fn interpolant(
 ) -> Result<(CloughTocher, Map<String, Value>), CliError> {
     let mut extra = Map::new();
     let ct = match (&req.source, req.scheme_c2) {
-        (Some(src), c2) => {
-            let scheme = if c2 { Scheme::C2 } else { Scheme::C1(req.rule) };
-            CloughTocher::from_source(tri, src, scheme)?
+        (Some(src), false) => CloughTocher::from_source(tri, src, Scheme::C1(req.rule))?,
+        (Some(src), true) => {
+            let ct = CloughTocher::from_source(tri, src, Scheme::C2)?;
+            match req.joins {
+                C2Joins::Guarded => ct,
+                joins => ct.with_c2_joins(joins)?,
+            }
         }
         (None, true) => c2_from_data(req, tri, &mut extra)?,
         (None, false) => c1_from_data(req, tri, &mut extra)?,
-    };
-    let ct = if req.scheme_c2 && req.joins == C2Joins::Strict {
-        ct.with_c2_joins(C2Joins::Strict)?
-    } else {
-        ct
     };
     Ok((ct, extra))
 }
@@ -332,7 +331,7 @@ fn c2_from_data(
             per_edge(tri, &by_edge, "edge_second")?
         }
     };
-    Ok(CloughTocher::c2(tri, &jets, &second)?)
+    Ok(CloughTocher::c2_joined(tri, &jets, &second, req.joins)?)
 }
 
 /// The C¹ scheme from the values with given or estimated gradients and the edge rule.
