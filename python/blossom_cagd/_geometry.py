@@ -95,14 +95,17 @@ class Bezier:
             raise ShapeError(f"control_points: empty axis in shape {p.shape}")
         _dim_ok(p.shape[-1], "control_points")
         w = weights_array(weights, "weights", p.shape[:-1])
-        self._set(tuple(s - 1 for s in p.shape[:-1]), p.reshape(-1, p.shape[-1]), w)
+        self._set([int(s) - 1 for s in p.shape[:-1]], p.reshape(-1, p.shape[-1]), w)
 
     def _set(self, degree, flat, weights):
-        self._degree = tuple(int(d) for d in degree)
+        self._degree = tuple(degree)
         self._flat = flat
-        self._points = flat.reshape(tuple(d + 1 for d in self._degree) + (flat.shape[1],))
+        self._points = None
         self._flat_w = None if weights is None else np.ascontiguousarray(weights.reshape(-1))
-        self._weights = None if weights is None else self._flat_w.reshape(self._points.shape[:-1])
+        self._weights = None
+
+    def _shape(self):
+        return tuple([d + 1 for d in self._degree])
 
     @classmethod
     def _from_parts(cls, degree, flat, weights):
@@ -128,17 +131,23 @@ class Bezier:
     @property
     def control_points(self):
         """The control points, shape (l+1, m+1, ..., dim) (read-only view)."""
+        if self._points is None:
+            self._points = self._flat.reshape(self._shape() + (self._flat.shape[1],))
         return _readonly(self._points)
 
     @property
     def weights(self):
         """The weights, shape (l+1, m+1, ...), or None for a polynomial map."""
-        return None if self._weights is None else _readonly(self._weights)
+        if self._flat_w is None:
+            return None
+        if self._weights is None:
+            self._weights = self._flat_w.reshape(self._shape())
+        return _readonly(self._weights)
 
     @property
     def is_rational(self):
         """Whether the map has weights."""
-        return self._weights is not None
+        return self._flat_w is not None
 
     def evaluate(self, u):
         """The points at the parameters ``u``.
@@ -641,6 +650,13 @@ def compose(outer, inner, method="product", *, clip=False, tol=1e-10):
     >>> c.degree, c.control_points.tolist()
     ((2,), [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [1.0, 1.0, 1.0]])
     """
+    if type(outer) is Bezier and type(inner) is Bezier:
+        # The common case first, without further checks in Python (the core checks).
+        deg, pts, w = _core.tensor_compose(
+            outer._degree, outer._flat, outer._flat_w, inner._degree, inner._flat,
+            inner._flat_w, method,
+        )
+        return Bezier._from_parts(deg, pts, w)
     _method(method)
     if isinstance(outer, BSpline) or isinstance(inner, BSpline):
         for name, obj in (("outer", outer), ("inner", inner)):

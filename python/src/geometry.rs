@@ -10,7 +10,7 @@ use blossom::spline::BSplineTensor;
 use blossom::tensor::{TensorMap, TensorNet};
 use blossom::triangle::{Domain, TrianglePatch};
 use numpy::{
-    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+    IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 
@@ -77,7 +77,9 @@ fn opt_vec(w: &Option<PyReadonlyArray1<'_, f64>>) -> PyResult<Option<Vec<f64>>> 
 /// An array of shape (n, dim) from a flat vector.
 fn array2<'py>(py: Python<'py>, flat: Vec<f64>, dim: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let n = flat.len().checked_div(dim).unwrap_or(0);
-    PyArray1::from_vec(py, flat).reshape([n, dim])
+    let a = numpy::ndarray::Array2::from_shape_vec((n, dim), flat)
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    Ok(a.into_pyarray(py))
 }
 
 fn method_of(s: &str) -> Result<Method, Failure> {
