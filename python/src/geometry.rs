@@ -224,7 +224,6 @@ fn composed_py(py: Python<'_>, c: Composed) -> PyResult<ComposedPy<'_>> {
 /// `outer ∘ inner` for tensor-product Bézier maps (Lasser's Theorems 1–4): the degree, the
 /// control points (rows) and the weights (None when polynomial).
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 pub fn tensor_compose<'py>(
     py: Python<'py>,
     outer_degree: Vec<usize>,
@@ -253,7 +252,6 @@ pub fn tensor_compose<'py>(
 /// The core's own time per composition (seconds), the maps read once and composed `repeat`
 /// times natively: the reference for the per-call overhead of [`tensor_compose`].
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 pub fn tensor_compose_repeat<'py>(
     py: Python<'py>,
     outer_degree: Vec<usize>,
@@ -510,7 +508,6 @@ pub fn triangle_blossom<'py>(
 /// `outer ∘ inner` for a Bézier triangle `outer` (Lasser's Remark 1): inner points with 2
 /// cartesian coordinates (in `domain`, the unit triangle when None) or 3 barycentric ones.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 pub fn triangle_compose<'py>(
     py: Python<'py>,
     degree: usize,
