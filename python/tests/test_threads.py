@@ -49,8 +49,10 @@ def test_four_threads_at_once():
 
 
 def test_a_python_thread_runs_during_a_native_call():
-    # While one thread interpolates 400 000 points, another keeps counting: the count only
-    # grows if the interpreter is released during the native call.
+    # With a long switch interval a thread that holds the interpreter keeps it: the counting
+    # thread can only count while the main thread is inside a native call that released it.
+    import sys
+
     rng = np.random.default_rng(2)
     pts = rng.random((5000, 2))
     ip = bl.CloughTocher2DInterpolator(pts, pts[:, 0] * pts[:, 1])
@@ -62,12 +64,16 @@ def test_a_python_thread_runs_during_a_native_call():
         while not done.is_set():
             count[0] += 1
 
-    t = threading.Thread(target=counter)
-    t.start()
-    before = count[0]
-    ip(q)
-    ip(q)
-    during = count[0] - before
-    done.set()
-    t.join()
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(0.5)
+    try:
+        t = threading.Thread(target=counter)
+        t.start()
+        before = count[0]
+        ip._core.evaluate(q, np.nan, True)
+        during = count[0] - before
+        done.set()
+        t.join()
+    finally:
+        sys.setswitchinterval(old)
     assert during > 0
