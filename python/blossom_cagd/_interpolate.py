@@ -173,7 +173,8 @@ class CloughTocher2DInterpolator:
             raise ShapeError(f"xi: expected points with 2 coordinates, got shape {xi.shape}")
         shape = xi.shape[:-1]
         q = float_array(xi, "xi", finite=False).reshape(-1, 2)
-        q = np.ascontiguousarray((q - self.offset) / self.scale)
+        if self.rescale:
+            q = np.ascontiguousarray((q - self.offset) / self.scale)
         fill = complex(self.fill_value) if self.is_complex else float(self.fill_value)
         v, g = self._core.evaluate(q, np.nan if self.is_complex else fill, want_gradient)
         if self.is_complex:
@@ -198,10 +199,12 @@ class CloughTocher2DInterpolator:
         return v.reshape(shape + self.values_shape)
 
     def gradient(self, *args):
-        """Gradients (..., 2) + values.shape[1:] ... at the query points, with respect to the
-        original (not rescaled) coordinates: shape (...,) + values.shape[1:] + (2,)."""
+        """The gradients at the query points (an array (..., 2), or x and y separately),
+        with respect to the original (not rescaled) coordinates: shape
+        (...,) + values.shape[1:] + (2,); ``fill_value`` outside the triangulation."""
         _, g, shape = self._evaluate(args, True)
-        g = g / self.scale
+        if self.rescale:
+            g = g / self.scale
         return g.reshape(shape + self.values_shape + (2,))
 
     def __getstate__(self):

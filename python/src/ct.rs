@@ -92,7 +92,7 @@ impl CloughTocherCore {
     /// `c2_joins` "guarded" or "strict".
     #[new]
     #[pyo3(signature = (points, values, triangles, gradients, scheme, edge, gradient_method, c2_joins))]
-        fn new(
+    fn new(
         py: Python<'_>,
         points: PyReadonlyArray2<'_, f64>,
         values: PyReadonlyArray2<'_, f64>,

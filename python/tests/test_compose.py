@@ -109,3 +109,50 @@ def test_spline_composition_against_scipy_and_breakpoints():
         u, v = tensor_eval(inner_pts, [t])
         want = SciBSpline(tv, SciBSpline(tu, net, 2)(u), 2)(v)
         np.testing.assert_allclose(r.result(t), want, atol=1e-12)
+
+
+def scipy_surface(tu, tv, net, ku, kv):
+    from scipy.interpolate import BSpline as SciBSpline
+
+    return lambda u, v: SciBSpline(tv, SciBSpline(tu, net, ku)(u), kv)(v)
+
+
+def test_spline_curve_into_spline_surface_and_inner_surface():
+    from scipy.interpolate import BSpline as SciBSpline
+
+    tu = [0, 0, 0.5, 1, 1]
+    tv = [0, 0, 0, 1, 1, 1]
+    net = rng.random((3, 3, 3))
+    outer = bl.BSpline((1, 2), (tu, tv), net)
+    f = scipy_surface(tu, tv, net, 1, 2)
+    # An inner B-spline curve with an interior knot at 1/2 (C¹ there).
+    ti = [0, 0, 0, 0.5, 1, 1, 1]
+    ci = np.array([[0.1, 0.1], [0.2, 0.8], [0.45, 0.3], [0.4, 0.9]])
+    inner = bl.BSpline(2, ti, ci)
+    r = bl.compose(outer, inner)
+    for t in np.linspace(0, 1, 13):
+        u, v = SciBSpline(ti, ci, 2)(t)
+        np.testing.assert_allclose(r.result(t), f(u, v), atol=1e-12)
+    assert any(b.inner_continuity is not None for b in r.breakpoints)
+    # An inner Bézier surface inside the outer cell u ≤ 1/2.
+    patch = np.array([[[0.05, 0.1], [0.1, 0.9]], [[0.45, 0.2], [0.4, 0.8]]])
+    s = bl.compose(outer, bl.Bezier(patch))
+    assert s.cells == [(0, 0)] and len(s.knot_lines) == 2
+    for uv in rng.random((8, 2)):
+        u, v = tensor_eval(patch, uv)
+        np.testing.assert_allclose(s.result(uv), f(u, v), atol=1e-12)
+    with pytest.raises(bl.BlossomError, match="cell|knot line|crosses"):
+        bl.compose(outer, bl.Bezier(np.array([[[0.1, 0.1], [0.1, 0.9]], [[0.9, 0.1], [0.9, 0.9]]])))
+
+
+def test_rational_triangle_outer_and_rational_inner():
+    ords, w = rng.random((6, 2)), rng.random(6) + 0.5
+    tri = bl.Triangle(ords, weights=w)
+    curve, cw = np.array([[0.1, 0.2], [0.5, 0.1], [0.2, 0.6]]), np.array([1.0, 2.0, 0.7])
+    c = bl.compose(tri, bl.Bezier(curve, cw))
+    assert c.is_rational and c.degree == (4,)
+    for t in np.linspace(0, 1, 7):
+        x, y = tensor_eval(curve, [t], cw)
+        bary = (1 - x - y, x, y)
+        want = triangle_eval(2, ords * w[:, None], bary) / triangle_eval(2, w, bary)
+        np.testing.assert_allclose(c.evaluate(t), want, atol=1e-13)
