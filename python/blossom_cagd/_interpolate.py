@@ -120,6 +120,12 @@ class CloughTocher2DInterpolator:
         self._triangles_in = triangles
         if gradients is not None:
             g = np.asarray(gradients)
+            k = int(np.prod(self.values_shape, dtype=int))
+            if g.dtype.kind not in "iufc" or g.size != pts.shape[0] * k * 2 or g.shape[-1] != 2:
+                raise ShapeError(
+                    f"gradients: expected shape {(pts.shape[0],) + self.values_shape + (2,)}, "
+                    f"got {g.shape}"
+                )
             g = g.reshape(pts.shape[0], -1, 2) * self.scale
             self.grad = g.astype(complex if self.is_complex else float)
         else:

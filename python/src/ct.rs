@@ -34,6 +34,8 @@ pub struct CloughTocherCore {
     estimate: String,
 }
 
+/// One interpolant per column of `values` (row-major (n, k)) over one triangulation: the
+/// given triangles, or the Delaunay triangulation of the points.
 fn build(
     points: Vec<DVec2>,
     triangles: Option<Vec<[usize; 3]>>,
@@ -45,6 +47,26 @@ fn build(
     joins: C2Joins,
 ) -> Result<CloughTocherCore, Failure> {
     let npoints = points.len();
+    if values.len() != npoints * ncols {
+        return Err(kind(
+            "ShapeError",
+            format!(
+                "values: expected {npoints} rows (one per point), got {}",
+                values.len() / ncols.max(1)
+            ),
+        ));
+    }
+    if let Some(g) = gradients
+        && g.len() != npoints * ncols * 2
+    {
+        return Err(kind(
+            "ShapeError",
+            format!(
+                "gradients: expected shape ({npoints}, {ncols}, 2), got {} numbers",
+                g.len()
+            ),
+        ));
+    }
     let tri = match triangles {
         Some(t) => Triangulation::new(points, t)?,
         None => Triangulation::delaunay(points)?,

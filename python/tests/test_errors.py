@@ -32,6 +32,9 @@ def test_the_corpus_is_there():
 
 @pytest.mark.parametrize("name,command,words", CASES, ids=[c[0] for c in CASES])
 def test_bad_input_corpus_raises_one_line_errors(name, command, words):
+    # The corpus holds every input the fuzzers ever crashed on (README, "Fuzzing") and the
+    # words its message must contain; through the binding each is a BlossomError, never an
+    # InternalError (a caught panic).
     with open(os.path.join(CORPUS, name), encoding="utf-8", errors="replace") as f:
         text = f.read()
     with pytest.raises(bl.BlossomError) as e:
@@ -42,12 +45,9 @@ def test_bad_input_corpus_raises_one_line_errors(name, command, words):
     assert any(w.lower() in msg.lower() for w in words), msg
 
 
-def test_inputs_that_once_panicked_through_the_objects():
-    # Huge degrees whose products overflowed: refused before any work.
-    big = bl.Bezier([[0.0, 0.0, 0.0]] * 2)
-    with pytest.raises(bl.BlossomError):
+def test_huge_composed_degrees_are_refused_before_any_work():
+    with pytest.raises(bl.TooLargeError, match="exceeds the limit 1000"):
         bl.compose(bl.Bezier([[[0.0]] * 600] * 600), bl.Bezier([[0.5, 0.5]] * 3))
-    assert big.degree == (1,)
 
 
 def test_a_panic_becomes_internal_error():

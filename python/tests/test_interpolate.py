@@ -102,5 +102,7 @@ def test_bad_input():
         bl.CloughTocher2DInterpolator(bad, vals)
     with pytest.raises(bl.ShapeError, match=r"triangles\[0\]\[2\]"):
         bl.CloughTocher2DInterpolator(pts, vals, triangles=[[0, 1, 99]])
+    with pytest.raises(bl.ShapeError, match="gradients: expected shape"):
+        bl.CloughTocher2DInterpolator(pts, vals, gradients=np.zeros((len(pts), 3)))
     with pytest.raises(bl.DegenerateError):
         bl.CloughTocher2DInterpolator([[0, 0], [1, 1], [2, 2]], [1, 2, 3])
