@@ -559,7 +559,21 @@ class _Record:
         return f"{type(self).__name__}({inner})"
 
     def __eq__(self, other):
-        return type(self) is type(other) and self.as_dict() == other.as_dict()
+        if type(self) is not type(other):
+            return NotImplemented
+        a, b = self.as_dict(), other.as_dict()
+        if a.keys() != b.keys():
+            return False
+        for k in a:
+            x, y = a[k], b[k]
+            if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+                if not np.array_equal(x, y):
+                    return False
+            elif x != y:
+                return False
+        return True
+
+    __hash__ = None
 
 
 class Crossing(_Record):

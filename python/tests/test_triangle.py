@@ -124,6 +124,7 @@ def test_dimension_farin_and_morgan_scott():
     assert bl.dimension(moved, ms_tri, 2, 1).dimension == 6
     for f in sym.fields:
         assert hasattr(sym, f), f
+    assert sym == bl.dimension(ms_pts, ms_tri, 2, 1) and sym != bl.dimension(moved, ms_tri, 2, 1)
 
 
 def test_dimension_bad_input():
