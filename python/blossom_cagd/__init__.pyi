@@ -7,6 +7,36 @@ from typing import Any, Literal, Optional, Sequence, Tuple, Union, overload
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+__all__: list[str] = [
+    "__version__",
+    "Bezier",
+    "BSpline",
+    "Triangle",
+    "compose",
+    "join",
+    "dimension",
+    "SplineComposition",
+    "Breakpoint",
+    "Crossing",
+    "KnotLine",
+    "JoinResult",
+    "DimensionResult",
+    "CloughTocher2DInterpolator",
+    "Scene",
+    "render",
+    "BlossomError",
+    "ShapeError",
+    "CountError",
+    "NonFiniteError",
+    "WeightError",
+    "TooLargeError",
+    "DegenerateError",
+    "DomainError",
+    "BarycentricError",
+    "InputError",
+    "InternalError",
+]
+
 __version__: str
 
 _Path = Union[str, PathLike[str]]

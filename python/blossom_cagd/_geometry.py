@@ -545,7 +545,7 @@ class Triangle:
 class _Record:
     """A result with named fields (``fields`` lists them; ``as_dict()`` gives them all)."""
 
-    fields = ()
+    fields: tuple = ()
 
     def __init__(self, **kw):
         self.__dict__.update(kw)
@@ -573,7 +573,7 @@ class _Record:
                 return False
         return True
 
-    __hash__ = None
+    __hash__ = None  # type: ignore[assignment]
 
 
 class Crossing(_Record):
