@@ -1,7 +1,8 @@
 # The test class TestCloughTocher2DInterpolator of SciPy 1.17.1
 # (scipy/interpolate/tests/test_interpnd.py), run against Blossom's class of the same name.
-# Only the import of the module under test is changed: `interpnd` is blossom_cagd here. The
-# triangulation (scipy.spatial.Delaunay) and the assertion functions still come from SciPy.
+# The class is unchanged; of the file's imports, the ones it uses are kept, and only the import
+# of the module under test is changed: `interpnd` is blossom_cagd here. The triangulation
+# (scipy.spatial.Delaunay) and the assertion functions still come from SciPy.
 #
 # SciPy's license, under which this class is reproduced:
 #
