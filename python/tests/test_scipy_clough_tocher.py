@@ -2,7 +2,8 @@
 # (scipy/interpolate/tests/test_interpnd.py), run against Blossom's class of the same name.
 # The class is unchanged; of the file's imports, the ones it uses are kept, and only the import
 # of the module under test is changed: `interpnd` is blossom_cagd here. The triangulation
-# (scipy.spatial.Delaunay) and the assertion functions still come from SciPy.
+# (scipy.spatial.Delaunay) and the assertion functions still come from SciPy (numpy's
+# equivalents where an older SciPy lacks them).
 #
 # SciPy's license, under which this class is reproduced:
 #
@@ -40,7 +41,10 @@
 import numpy as np
 from pytest import raises as assert_raises
 import pytest
-from scipy._lib._array_api import xp_assert_close, assert_almost_equal
+try:
+    from scipy._lib._array_api import xp_assert_close, assert_almost_equal
+except ImportError:  # older SciPy (1.13 is the newest for Python 3.9): numpy's equivalents
+    from numpy.testing import assert_allclose as xp_assert_close, assert_almost_equal
 
 import blossom_cagd as interpnd  # changed: SciPy has `import scipy.interpolate._interpnd as interpnd`
 import scipy.spatial._qhull as qhull
