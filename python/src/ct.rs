@@ -71,23 +71,29 @@ fn build(
         Some(t) => Triangulation::new(points, t)?,
         None => Triangulation::delaunay(points)?,
     };
-    let mut cts = Vec::with_capacity(ncols);
-    let mut estimate = String::from("given");
-    for c in 0..ncols {
-        let col: Vec<f64> = (0..npoints).map(|i| values[i * ncols + c]).collect();
-        let grads: Option<Vec<DVec2>> = gradients.map(|g| {
-            (0..npoints)
-                .map(|i| DVec2::new(g[(i * ncols + c) * 2], g[(i * ncols + c) * 2 + 1]))
-                .collect()
-        });
-        let (ct, how) = CloughTocher::from_values(&tri, &col, grads.as_deref(), scheme, method)?;
-        let ct = match (scheme, joins) {
-            (Scheme::C2, C2Joins::Strict) => ct.with_c2_joins(C2Joins::Strict)?,
-            _ => ct,
-        };
-        estimate = format!("{how:?}");
-        cts.push(ct);
-    }
+    // The columns are independent: built in parallel.
+    let built: Vec<(CloughTocher, String)> = (0..ncols)
+        .into_par_iter()
+        .map(|c| {
+            let col: Vec<f64> = (0..npoints).map(|i| values[i * ncols + c]).collect();
+            let grads: Option<Vec<DVec2>> = gradients.map(|g| {
+                (0..npoints)
+                    .map(|i| DVec2::new(g[(i * ncols + c) * 2], g[(i * ncols + c) * 2 + 1]))
+                    .collect()
+            });
+            let (ct, how) =
+                CloughTocher::from_values(&tri, &col, grads.as_deref(), scheme, method)?;
+            let ct = match (scheme, joins) {
+                (Scheme::C2, C2Joins::Strict) => ct.with_c2_joins(C2Joins::Strict)?,
+                _ => ct,
+            };
+            Ok((ct, format!("{how:?}")))
+        })
+        .collect::<Result<_, Failure>>()?;
+    let estimate = built
+        .last()
+        .map_or_else(|| "given".to_string(), |b| b.1.clone());
+    let cts: Vec<CloughTocher> = built.into_iter().map(|b| b.0).collect();
     let triangles = cts
         .first()
         .map(|c| c.triangles().to_vec())
