@@ -1,18 +1,12 @@
 """Bézier maps, B-splines, Bézier triangles, composition, joins and dimensions."""
 
 import json
-from fractions import Fraction
+from fractions import Fraction  # noqa: F401 (the doctests use it)
 
 import numpy as np
 
 from . import _core
-from ._convert import (
-    check_finite,
-    float_array,
-    json_number,
-    json_rows,
-    weights_array,
-)
+from ._convert import float_array, json_rows, weights_array
 from ._errors import CountError, InputError, ShapeError
 
 __all__ = [
@@ -803,6 +797,3 @@ def dimension(points, triangles, degree, smoothness):
         out["determining_set"] = np.asarray(out["determining_set"], dtype=float).reshape(-1, 2)
     return DimensionResult(**out)
 
-
-# Keep check_finite and json_number importable from here for the other modules.
-_ = (check_finite, json_number)
