@@ -19,6 +19,8 @@
 //! * [`local_gradients`] and [`local_jets`]: cheap local estimates, weighted least-squares
 //!   polynomial fits (degree 1, or degree r for jets of order r) through the vertex value over
 //!   the nearest rings of neighbours; exact for polynomials of that degree.
+//! * [`families`]: test functions (Franke; Renka and Brown) and point-set families for
+//!   testing scattered-data interpolation on data it was not tuned on.
 //! * [`joint_cubic_jets`] ([`joint`]): the 3-jets of all points at once, the local cubic fits
 //!   coupled along the edges so that neighbours' Taylor polynomials agree; robust where the
 //!   neighbours of a point lie on one side of it (at the hull), and still exact for cubics.
@@ -27,8 +29,9 @@ use crate::{Error, Result};
 use glam::DVec2;
 use nalgebra::{DMatrix, DVector};
 
+pub mod families;
 pub mod joint;
-pub use joint::joint_cubic_jets;
+pub use joint::{joint_cubic_jets, joint_cubic_jets_guided};
 
 /// Position of ∂^{a+b}/∂xᵃ∂yᵇ in a jet: by total order t = a + b, then by b.
 #[inline]
