@@ -12,7 +12,8 @@ use super::c2::{C2Data, C2Edge, C2Joins, C2Split, EdgeJoin};
 use super::{centroid, check_triangle};
 use crate::triangle::mesh::Triangulation;
 use crate::triangle::scattered::{
-    Jet, Source, joint_cubic_jets, local_gradients, local_jets_up_to, min_energy_gradients,
+    Jet, Source, joint_cubic_jets, joint_cubic_jets_guided, local_gradients, local_jets_up_to,
+    min_energy_gradients,
 };
 use crate::triangle::{Domain, TrianglePatch, ordinate_count};
 use crate::{Error, Result};
@@ -154,6 +155,55 @@ pub struct CloughTocher {
     grid: Grid,
     /// Edges the C² guard joins only C¹ (see [`Self::c1_edges`]).
     c1_edges: Vec<[usize; 2]>,
+    /// What the C² safeguard replaced (see [`Self::c2_fallback`]).
+    fallback: Option<C2Fallback>,
+}
+
+/// A C² piece may stray from the C¹ interpolant this many times as far as the Taylor cubics
+/// of its vertices' jets do ([`CloughTocher::c2_safeguarded`]).
+pub const SAFEGUARD_FACTOR: f64 = 1.5;
+
+/// The most rebuilds of [`CloughTocher::c2_safeguarded`].
+pub const SAFEGUARD_PASSES: usize = 4;
+
+/// What the C² safeguard ([`CloughTocher::c2_safeguarded`]) did.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct C2Fallback {
+    /// The vertices whose jet estimate was guided by the C¹ interpolant.
+    pub guided: Vec<usize>,
+    /// The triangles whose piece strayed from the C¹ interpolant with the estimated jets.
+    pub triangles: Vec<usize>,
+    /// The triangles still straying after the last rebuild.
+    pub remaining: Vec<usize>,
+    /// The rebuilds made (0 when no triangle strayed).
+    pub passes: usize,
+}
+
+/// The points (i, j, k)/m, i + j + k = m, of a triangle in barycentric coordinates, with
+/// their multi-indices.
+fn grid_points(m: usize) -> impl Iterator<Item = (DVec3, [usize; 3])> {
+    (0..=m).flat_map(move |k| {
+        (0..=m - k).map(move |j| {
+            let i = m - j - k;
+            (
+                DVec3::new(i as f64, j as f64, k as f64) / m as f64,
+                [i, j, k],
+            )
+        })
+    })
+}
+
+/// The jets with their first derivatives replaced by `gradients`, where given.
+fn with_gradients(mut jets: Vec<Jet>, gradients: Option<&[DVec2]>) -> Result<Vec<Jet>> {
+    if let Some(g) = gradients {
+        for (j, gr) in jets.iter_mut().zip(g) {
+            let mut d = j.partials().to_vec();
+            d[1] = gr.x;
+            d[2] = gr.y;
+            *j = Jet::new(j.order(), d)?;
+        }
+    }
+    Ok(jets)
 }
 
 /// The C² splits of every triangle: their ordinates in order and the edges joined C¹ only.
@@ -347,7 +397,7 @@ impl CloughTocher {
                     GradientMethod::Global => joint_cubic_jets(pts, values, &adj).ok(),
                     GradientMethod::Local => None,
                 };
-                let (mut jets, how) = match joint {
+                let (jets, how) = match joint {
                     Some(j) => (j, VertexEstimate::JointCubic),
                     None => {
                         let (jets, orders) = local_jets_up_to(pts, values, &adj, 3)?;
@@ -355,15 +405,7 @@ impl CloughTocher {
                         (jets, VertexEstimate::LocalCubic { reduced })
                     }
                 };
-                if let Some(g) = gradients {
-                    for (j, gr) in jets.iter_mut().zip(g) {
-                        let mut d = j.partials().to_vec();
-                        d[1] = gr.x;
-                        d[2] = gr.y;
-                        *j = Jet::new(3, d)?;
-                    }
-                }
-                Ok((jets, how))
+                Ok((with_gradients(jets, gradients)?, how))
             }
         }
     }
@@ -384,10 +426,121 @@ impl CloughTocher {
             Scheme::C1(rule) => Self::c1(tri, &jets, rule, None)?,
             Scheme::C2 => {
                 let second = Self::edge_second_from_jets(tri, &jets)?;
-                Self::c2(tri, &jets, &second)?
+                let ct = Self::c2(tri, &jets, &second)?;
+                if how != VertexEstimate::JointCubic {
+                    ct
+                } else {
+                    let (c1_jets, _) = Self::vertex_jets(
+                        tri,
+                        values,
+                        gradients,
+                        Scheme::C1(EdgeRule::CentroidLinear),
+                        method,
+                    )?;
+                    let c1 = Self::c1(tri, &c1_jets, EdgeRule::CentroidLinear, None)?;
+                    Self::c2_safeguarded(tri, values, gradients, ct, &c1, C2Joins::Guarded)?
+                }
             }
         };
         Ok((ct, how))
+    }
+
+    /// The C² interpolant `ct` of `values` (from their joint jets, [`joint_cubic_jets`])
+    /// kept near the C¹ interpolant `c1` of the same values (docs/MATH.md §6.3, "The
+    /// safeguard"). A triangle *strays* when its C² piece is farther from `c1` than
+    /// [`SAFEGUARD_FACTOR`] times the distance of the nearest of its vertices' Taylor cubics
+    /// from `c1` (both sampled at the 28 points of the triangle's degree-6 grid): the C²
+    /// construction has then amplified a disagreement of the jets beyond what the jets
+    /// themselves say. The vertices of every straying triangle are then *guided*: their
+    /// local fits in the joint estimate also fit `c1`, sampled at the 15 points of the
+    /// degree-4 grid of each triangle around them ([`joint_cubic_jets_guided`]); the jets are
+    /// estimated again and the interpolant rebuilt, at most [`SAFEGUARD_PASSES`] times.
+    ///
+    /// Only the vertex jets change, and they are shared by every triangle at the vertex, so
+    /// the result is C² across every edge that the joins keep C² (`joins`), and C² on every
+    /// split. Cubic data give exact jets, a C² piece equal to the cubic and so no straying
+    /// triangle: cubic precision is kept.
+    pub fn c2_safeguarded(
+        tri: &Triangulation,
+        values: &[f64],
+        gradients: Option<&[DVec2]>,
+        mut ct: CloughTocher,
+        c1: &CloughTocher,
+        joins: C2Joins,
+    ) -> Result<Self> {
+        let adj = tri.adjacency();
+        let mut guided = vec![false; tri.points().len()];
+        let mut stars = vec![Vec::new(); tri.points().len()];
+        for (t, tv) in c1.triangles.iter().enumerate() {
+            for &v in tv {
+                stars[v].push(t);
+            }
+        }
+        let mut first_failed = None;
+        let mut pass = 0;
+        loop {
+            let failed: Vec<usize> = (0..ct.triangles.len())
+                .filter(|&t| ct.strays_from(c1, t, SAFEGUARD_FACTOR))
+                .collect();
+            let first = first_failed.get_or_insert_with(|| failed.clone());
+            if failed.is_empty() || pass == SAFEGUARD_PASSES {
+                ct.fallback = Some(C2Fallback {
+                    guided: (0..guided.len()).filter(|&v| guided[v]).collect(),
+                    triangles: std::mem::take(first),
+                    remaining: failed,
+                    passes: pass,
+                });
+                return Ok(ct);
+            }
+            for &t in &failed {
+                for v in ct.triangles[t] {
+                    guided[v] = true;
+                }
+            }
+            let samples = |v: usize| {
+                guided[v].then(|| {
+                    let mut out = Vec::with_capacity(15 * stars[v].len());
+                    for &t in &stars[v] {
+                        let p = c1.triangles[t].map(|i| c1.points[i]);
+                        for (l, _) in grid_points(4) {
+                            let x = p[0] * l.x + p[1] * l.y + p[2] * l.z;
+                            out.push((x, c1.eval_in(t, l).0));
+                        }
+                    }
+                    out
+                })
+            };
+            let jets = joint_cubic_jets_guided(tri.points(), values, &adj, samples)?;
+            let jets = with_gradients(jets, gradients)?;
+            let second = Self::edge_second_from_jets(tri, &jets)?;
+            ct = Self::c2_joined(tri, &jets, &second, joins)?;
+            pass += 1;
+        }
+    }
+
+    /// Whether the piece over triangle t strays from `c1` (see [`Self::c2_safeguarded`]).
+    fn strays_from(&self, c1: &CloughTocher, t: usize, factor: f64) -> bool {
+        let tv = self.triangles[t];
+        let v = tv.map(|i| self.points[i]);
+        let mut dev = 0.0f64;
+        let mut tol = [0.0f64; 3];
+        for (l, _) in grid_points(6) {
+            let p = v[0] * l.x + v[1] * l.y + v[2] * l.z;
+            let s1 = c1.eval_in(t, l).0;
+            dev = dev.max((self.eval_in(t, l).0 - s1).abs());
+            for (m, &vi) in tv.iter().enumerate() {
+                tol[m] = tol[m].max((self.jets[vi].taylor(p - self.points[vi]) - s1).abs());
+            }
+        }
+        let tol = tol[0].min(tol[1]).min(tol[2]);
+        // The margin keeps rounding from calling exactly reproduced data straying.
+        dev > factor * tol + 1e-12 * (1.0 + tol)
+    }
+
+    /// What the safeguard of [`Self::c2_safeguarded`] replaced (`None` where it did not run:
+    /// C¹, and C² from given or exact jets).
+    pub fn c2_fallback(&self) -> Option<&C2Fallback> {
+        self.fallback.as_ref()
     }
 
     /// The C¹ interpolant (Fig. 9) over `tri` from vertex jets (order ≥ 1, one per point) and
@@ -624,6 +777,7 @@ impl CloughTocher {
             bary,
             grid,
             c1_edges: Vec::new(),
+            fallback: None,
         })
     }
 

@@ -923,3 +923,135 @@ fn c1_ring_forms_join_c1_and_never_amplify_more_than_c2() {
     }
     assert!(tested > 400, "{tested}");
 }
+
+/// The maximum errors on an 80 × 80 grid of [0, 1]² of C¹ (centroid-linear), of C² with the
+/// guard only (the joint jets as estimated) and of the default C² (with the safeguard), from
+/// the values of `f` at a set of the test family, and the default C² interpolant.
+fn family_errors(
+    g: crate::triangle::scattered::families::Generator,
+    f: crate::triangle::scattered::families::TestFunction,
+    n: usize,
+    seed: u64,
+) -> ([f64; 3], CloughTocher) {
+    let pts = g.points(n, seed);
+    let tri = Triangulation::delaunay(pts.clone()).unwrap();
+    let vals: Vec<f64> = pts.iter().map(|p| f.value(*p)).collect();
+    let max_err = |ct: &CloughTocher| {
+        let mut m = 0.0f64;
+        for i in 0..80 {
+            for j in 0..80 {
+                let p = DVec2::new(i as f64 / 79.0, j as f64 / 79.0);
+                m = m.max((ct.value(p).unwrap_or(f64::INFINITY) - f.value(p)).abs());
+            }
+        }
+        m
+    };
+    let c1 = CloughTocher::from_values(
+        &tri,
+        &vals,
+        None,
+        Scheme::C1(EdgeRule::CentroidLinear),
+        GradientMethod::Global,
+    )
+    .unwrap()
+    .0;
+    let (jets, _) =
+        CloughTocher::vertex_jets(&tri, &vals, None, Scheme::C2, GradientMethod::Global).unwrap();
+    let second = CloughTocher::edge_second_from_jets(&tri, &jets).unwrap();
+    let bare = CloughTocher::c2(&tri, &jets, &second).unwrap();
+    let c2 = CloughTocher::from_values(&tri, &vals, None, Scheme::C2, GradientMethod::Global)
+        .unwrap()
+        .0;
+    ([max_err(&c1), max_err(&bare), max_err(&c2)], c2)
+}
+
+/// The safeguard on a set where the guarded C² scheme fails by far (Gaussian clusters,
+/// n = 50, the gentle hill: 5.8× C¹'s maximum error): triangles stray, their vertices are
+/// guided, the error falls by more than half, and the interpolant still interpolates and is
+/// C² across every edge the guard does not list (C¹ on those).
+#[test]
+fn c2_safeguard_guides_straying_triangles_and_keeps_c2() {
+    use crate::triangle::scattered::families::{Generator, TestFunction};
+    let (g, f) = (Generator::Clustered, TestFunction::Gentle);
+    let ([c1, bare, c2], ct) = family_errors(g, f, 50, 2);
+    assert!(bare > 3.0 * c1, "the guard alone: {bare} against C¹ {c1}");
+    assert!(c2 < 0.5 * bare, "with the safeguard {c2}, without {bare}");
+    let fb = ct.c2_fallback().expect("the safeguard ran");
+    assert!(
+        !fb.triangles.is_empty() && !fb.guided.is_empty() && fb.passes >= 1,
+        "{fb:?}"
+    );
+    let pts = g.points(50, 2);
+    for p in &pts {
+        let v = ct.value(*p).unwrap();
+        assert!((v - f.value(*p)).abs() < 1e-10, "at {p}: {v}");
+    }
+    let scale = pts.iter().map(|p| f.value(*p).abs()).fold(0.0, f64::max);
+    for (e, jumps) in ct.edge_jumps_by_edge(2, 5).unwrap() {
+        assert!(
+            jumps[0] < 1e-10 * scale && jumps[1] < 1e-7 * scale,
+            "{e:?}: {jumps:?}"
+        );
+        if !ct.c1_edges().contains(&e) {
+            assert!(jumps[2] < 1e-5 * scale, "{e:?} not listed as C¹: {jumps:?}");
+        }
+    }
+}
+
+/// Cubic data from values: the joint jets are exact, no triangle strays, nothing is guided,
+/// and the cubic is reproduced.
+#[test]
+fn c2_safeguard_leaves_cubic_data_alone() {
+    let s = cubic();
+    let pts = scattered(60, 11);
+    let tri = Triangulation::delaunay(pts.clone()).unwrap();
+    let vals: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+    let (ct, _) =
+        CloughTocher::from_values(&tri, &vals, None, Scheme::C2, GradientMethod::Global).unwrap();
+    let fb = ct.c2_fallback().expect("the safeguard ran");
+    assert!(
+        fb.triangles.is_empty() && fb.guided.is_empty() && fb.passes == 0,
+        "{fb:?}"
+    );
+    let mut r = Rng(5);
+    for _ in 0..200 {
+        let p = r.point();
+        if let Some(v) = ct.value(p) {
+            assert!(
+                (v - s.value(p)).abs() < 1e-9,
+                "at {p}: {v} vs {}",
+                s.value(p)
+            );
+        }
+    }
+}
+
+/// A third of the test family of docs/MATH.md §6.3 (every generator and every function at
+/// n = 50 and 200, seed 1; the whole family is `benches/c2_families.rs`): the safeguard makes
+/// no set fail 1.5× C¹'s maximum error that the guard alone kept within it, and leaves fewer
+/// sets beyond the bound.
+#[test]
+fn c2_safeguard_on_a_third_of_the_test_family() {
+    use crate::triangle::scattered::families::{Generator, TestFunction};
+    let (mut before, mut after, mut sets) = (0, 0, 0);
+    for g in Generator::ALL {
+        for f in TestFunction::ALL {
+            for n in [50usize, 200] {
+                let ([c1, bare, c2], _) = family_errors(g, f, n, 1);
+                let name = format!("{} {} n = {n}", g.name(), f.name());
+                assert!(c2.is_finite() && c1.is_finite(), "{name}");
+                if bare <= 1.5 * c1 {
+                    assert!(c2 <= 1.5 * c1, "{name}: {c2} > 1.5 × {c1}, passed before");
+                }
+                before += usize::from(bare > 1.5 * c1);
+                after += usize::from(c2 > 1.5 * c1);
+                sets += 1;
+            }
+        }
+    }
+    assert_eq!(sets, 84);
+    assert!(
+        after < before,
+        "beyond 1.5×: {after} with the safeguard, {before} without"
+    );
+}

@@ -100,6 +100,20 @@ pub fn joint_cubic_jets(
     values: &[f64],
     adjacency: &[Vec<usize>],
 ) -> Result<Vec<Jet>> {
+    joint_cubic_jets_guided(points, values, adjacency, |_| None)
+}
+
+/// [`joint_cubic_jets`] where the local fit of some points also fits samples of
+/// another function: `guide(v)` lists pairs (x, g(x)), fitted by v's Taylor polynomial
+/// beside the neighbours' values, with the same distance weights and a total weight equal
+/// to that of the neighbours. The safeguard of the C² scheme guides the points whose jets it
+/// distrusts by the C¹ interpolant sampled on their stars.
+pub fn joint_cubic_jets_guided(
+    points: &[DVec2],
+    values: &[f64],
+    adjacency: &[Vec<usize>],
+    guide: impl Fn(usize) -> Option<Vec<(DVec2, f64)>>,
+) -> Result<Vec<Jet>> {
     check_jet_inputs(points, values, adjacency, 3)?;
     let n = points.len();
     // Column scale of point v's unknowns: s_v^{a+b}, s_v its nearest neighbour distance.
@@ -132,16 +146,28 @@ pub fn joint_cubic_jets(
     };
     for v in 0..n {
         let nb = ring_neighbours(adjacency, v, 18);
-        let mut fit = DMatrix::<f64>::zeros(nb.len(), 9);
-        for (r, &u) in nb.iter().enumerate() {
-            let h = points[u] - points[v];
-            let sw = scale[v] / h.length();
+        let mut rows: Vec<(DVec2, f64, f64)> = nb
+            .iter()
+            .map(|&u| (points[u] - points[v], values[u], 1.0))
+            .collect();
+        if let Some(samples) = guide(v) {
+            let w = (nb.len() as f64 / samples.len().max(1) as f64).sqrt();
+            rows.extend(
+                samples
+                    .into_iter()
+                    .filter(|(x, _)| (*x - points[v]).length() > 0.0)
+                    .map(|(x, g)| (x - points[v], g, w)),
+            );
+        }
+        let mut fit = DMatrix::<f64>::zeros(rows.len(), 9);
+        for (r, &(h, value, w)) in rows.iter().enumerate() {
+            let sw = w * scale[v] / h.length();
             let row = unscale(v, &monomials(h).map(|c| c * sw));
             for (k, c) in row.iter().enumerate() {
                 fit[(r, k)] = *c;
             }
             outer(&mut diag[v], &row, &row, 1.0);
-            let b = sw * (values[u] - values[v]);
+            let b = sw * (value - values[v]);
             for k in 0..9 {
                 rhs[v][k] += row[k] * b;
             }
@@ -149,7 +175,7 @@ pub fn joint_cubic_jets(
         // The local fit must determine the cubic at every point: then the data term is
         // positive definite on each point's unknowns and the minimiser is unique.
         let sv = fit.singular_values();
-        if nb.len() < 9 || sv.min() <= 1e-10 * sv.max() {
+        if rows.len() < 9 || sv.min() <= 1e-10 * sv.max() {
             return Err(Error::Degenerate(format!(
                 "the neighbours of point {v} do not determine a cubic fit"
             )));
@@ -160,18 +186,19 @@ pub fn joint_cubic_jets(
             let d = points[b] - points[a];
             let l = d.length();
             let (ra, rb) = (coupling_rows(d * 0.5, l), coupling_rows(d * -0.5, l));
+            let mu = COUPLING;
             let mut block = [[0.0f64; 9]; 9];
             for q in 0..10 {
                 // Residual ca·x_a − cb·x_b − r, weighted by μ.
                 let (ca, cb) = (unscale(a, &ra[q]), unscale(b, &rb[q]));
-                outer(&mut diag[a], &ca, &ca, COUPLING);
-                outer(&mut diag[b], &cb, &cb, COUPLING);
-                outer(&mut block, &ca, &cb, -COUPLING);
+                outer(&mut diag[a], &ca, &ca, mu);
+                outer(&mut diag[b], &cb, &cb, mu);
+                outer(&mut block, &ca, &cb, -mu);
                 if q == 0 {
                     let r = values[b] - values[a];
                     for k in 0..9 {
-                        rhs[a][k] += COUPLING * ca[k] * r;
-                        rhs[b][k] -= COUPLING * cb[k] * r;
+                        rhs[a][k] += mu * ca[k] * r;
+                        rhs[b][k] -= mu * cb[k] * r;
                     }
                 }
             }
