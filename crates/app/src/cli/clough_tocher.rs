@@ -10,7 +10,7 @@
 //!  "jets": [[f, fx, fy, fxx, fxy, fyy, fxxx, fxxy, fxyy, fyyy], ...]?,
 //!  "edge_second": {"a-b": d, ...}?, "c2_joins": "guarded"|"strict"?}
 //!   -> {"values": [v|null,...], "gradients": [[gx,gy]|null,...], "scheme", "edge"?,
-//!       "c2_joins"?, "c1_edges"?, "triangles": [[a,b,c],...],
+//!       "c2_joins"?, "c1_edges"?, "c2_safeguard"?, "notes"?, "triangles": [[a,b,c],...],
 //!       "vertex_gradients": [[gx,gy],...], "gradient_estimate"?, "patches"?, "timing"?}
 //! ```
 //!
@@ -33,7 +33,11 @@
 //! to `"centroid-linear"`. The C² scheme joins neighbours C² except where that would amplify
 //! the two ends' disagreement far more than a C¹ join (`"c2_joins": "guarded"`, the default;
 //! docs/MATH.md §6.3); `"c1_edges"` lists those edges as [a, b] pairs, and
-//! `"c2_joins": "strict"` keeps C² across every edge. `"patches": true` adds, per triangle,
+//! `"c2_joins": "strict"` keeps C² across every edge. From values alone the C² jets are kept
+//! near the C¹ interpolant by the safeguard of `CloughTocher::c2_safeguarded`
+//! (docs/MATH.md §6.3); `"c2_safeguard"` says what it did (`straying_triangles`,
+//! `guided_vertices`, `still_straying`, `passes`), and `"notes"` says in words how many edges
+//! are joined C¹ and why, and what the safeguard changed. `"patches": true` adds, per triangle,
 //! its three subtriangle patches as triangle objects with domains. Query points outside the
 //! triangulation give `null`.
 
@@ -291,26 +295,28 @@ fn c2_from_data(
     tri: &Triangulation,
     extra: &mut Map<String, Value>,
 ) -> Result<CloughTocher, CliError> {
+    let method = if req.local {
+        GradientMethod::Local
+    } else {
+        GradientMethod::Global
+    };
+    // From values alone, with the edge data derived: the editor's path, with the safeguard
+    // of the joint estimate (`CloughTocher::from_values`).
+    if let (None, Some(vals), None) = (&req.given_jets, &req.values, &req.input.edge_second) {
+        let (ct, how) =
+            CloughTocher::from_values(tri, vals, req.gradients.as_deref(), Scheme::C2, method)?;
+        extra.insert("jet_estimate".into(), jet_estimate(how));
+        return Ok(match req.joins {
+            C2Joins::Guarded => ct,
+            joins => ct.with_c2_joins(joins)?,
+        });
+    }
     let jets = match (&req.given_jets, &req.values) {
         (Some(j), _) => j.clone(),
         (None, Some(vals)) => {
-            let method = if req.local {
-                GradientMethod::Local
-            } else {
-                GradientMethod::Global
-            };
             let (jets, how) =
                 CloughTocher::vertex_jets(tri, vals, req.gradients.as_deref(), Scheme::C2, method)?;
-            let mut est = match how {
-                VertexEstimate::JointCubic => json!({"method": "joint cubic least squares"}),
-                _ => json!({"method": "local cubic least squares"}),
-            };
-            if let VertexEstimate::LocalCubic { reduced } = how
-                && !reduced.is_empty()
-            {
-                est["lower_degree_points"] = json!(reduced);
-            }
-            extra.insert("jet_estimate".into(), est);
+            extra.insert("jet_estimate".into(), jet_estimate(how));
             jets
         }
         (None, None) => unreachable!("values or jets checked when parsing"),
@@ -332,6 +338,20 @@ fn c2_from_data(
         }
     };
     Ok(CloughTocher::c2_joined(tri, &jets, &second, req.joins)?)
+}
+
+/// The `"jet_estimate"` output field: how the C² vertex jets were estimated.
+fn jet_estimate(how: VertexEstimate) -> Value {
+    let mut est = match how {
+        VertexEstimate::JointCubic => json!({"method": "joint cubic least squares"}),
+        _ => json!({"method": "local cubic least squares"}),
+    };
+    if let VertexEstimate::LocalCubic { reduced } = how
+        && !reduced.is_empty()
+    {
+        est["lower_degree_points"] = json!(reduced);
+    }
+    est
 }
 
 /// The C¹ scheme from the values with given or estimated gradients and the edge rule.
@@ -412,6 +432,18 @@ fn per_edge<V: Copy>(
         .collect()
 }
 
+/// The number of interior edges (shared by two triangles) of the interpolant's triangulation.
+fn interior_edges(ct: &CloughTocher) -> usize {
+    let mut count: HashMap<(usize, usize), u8> = HashMap::new();
+    for t in ct.triangles() {
+        for s in 0..3 {
+            let (a, b) = (t[s], t[(s + 1) % 3]);
+            *count.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    count.values().filter(|&&c| c == 2).count()
+}
+
 /// The output object: the values and gradients at the query points (`null` outside), the
 /// triangulation, the vertex gradients, the patches when asked for, and `extra`.
 fn output(req: &Request, ct: &CloughTocher, extra: Map<String, Value>) -> Result<Value, CliError> {
@@ -443,6 +475,42 @@ fn output(req: &Request, ct: &CloughTocher, extra: Map<String, Value>) -> Result
         };
         out.insert("c2_joins".into(), json!(joins));
         out.insert("c1_edges".into(), json!(ct.c1_edges()));
+        let mut notes = Vec::new();
+        if !ct.c1_edges().is_empty() {
+            notes.push(format!(
+                "{} of {} edges are joined C¹ only: there a C² join would amplify the two \
+                 vertices' disagreement more than {} times as much as a C¹ join (stars of \
+                 nearly collinear lines, slivers at the hull)",
+                ct.c1_edges().len(),
+                interior_edges(ct),
+                blossom::triangle::clough_tocher::c2::GUARD_FACTOR
+            ));
+        }
+        if let Some(f) = ct.c2_fallback() {
+            out.insert(
+                "c2_safeguard".into(),
+                json!({"straying_triangles": f.triangles.len(),
+                       "guided_vertices": f.guided,
+                       "still_straying": f.remaining,
+                       "passes": f.passes}),
+            );
+            if !f.triangles.is_empty() {
+                notes.push(format!(
+                    "{} triangles strayed from the C¹ interpolant by more than {} times as \
+                     far as their vertices' Taylor cubics; the jets of {} vertices were \
+                     estimated again, guided by the C¹ interpolant ({} rebuilds, {} still \
+                     straying)",
+                    f.triangles.len(),
+                    blossom::triangle::clough_tocher::SAFEGUARD_FACTOR,
+                    f.guided.len(),
+                    f.passes,
+                    f.remaining.len()
+                ));
+            }
+        }
+        if !notes.is_empty() {
+            out.insert("notes".into(), json!(notes));
+        }
     } else {
         out.insert("edge".into(), json!(req.rule.name()));
     }
