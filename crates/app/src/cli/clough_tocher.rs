@@ -664,6 +664,47 @@ mod tests {
     /// reproduce a cubic, and a point set too small for the joint system falls back to the
     /// local fits and names the points fitted with a lower degree.
     #[test]
+    fn c2_from_values_reports_its_safeguard_and_says_why() {
+        use blossom::triangle::scattered::families::{Generator, TestFunction};
+        // Gaussian clusters, 50 points, the gentle hill: C² pieces stray from C¹ there.
+        let pts = Generator::Clustered.points(50, 2);
+        let vals: Vec<f64> = pts.iter().map(|p| TestFunction::Gentle.value(*p)).collect();
+        let pts: Vec<[f64; 2]> = pts.iter().map(|p| [p.x, p.y]).collect();
+        let out = run_json(json!({"points": pts, "values": vals, "scheme": "c2",
+                                  "query": [[0.5, 0.5]]}))
+        .unwrap();
+        let sg = &out["c2_safeguard"];
+        let straying = sg["straying_triangles"].as_u64().unwrap();
+        let guided = sg["guided_vertices"].as_array().unwrap().len();
+        assert!(straying > 0 && guided > 0, "{sg}");
+        let notes: Vec<&str> = out["notes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        let want = format!("{straying} triangles strayed");
+        assert!(notes.iter().any(|n| n.starts_with(&want)), "{notes:?}");
+        let c1 = out["c1_edges"].as_array().unwrap().len();
+        if c1 > 0 {
+            let want = format!("{c1} of ");
+            assert!(
+                notes
+                    .iter()
+                    .any(|n| n.starts_with(&want) && n.contains("amplify"))
+            );
+        }
+        // Given jets: no safeguard runs, and nothing is reported.
+        let cubic = json!({"points": square_points(), "scheme": "c2", "query": [[0.5, 0.5]],
+                           "jets": vec![vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]; 7]});
+        let out = run_json(cubic).unwrap();
+        assert!(
+            out.get("c2_safeguard").is_none() && out.get("notes").is_none(),
+            "{out}"
+        );
+    }
+
+    #[test]
     fn c2_jet_estimate_is_joint_by_default_and_local_on_request() {
         let pts: Vec<[f64; 2]> = (0..49)
             .map(|k| {
