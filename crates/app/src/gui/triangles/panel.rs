@@ -621,13 +621,39 @@ impl EditorApp {
         {
             next.c2_joins = (!guarded).then_some(CtJoins::Strict);
         }
-        let edges: Vec<[usize; 2]> = match self.active_triangulation().model() {
-            Some(m) => {
-                m.ct.as_ref()
-                    .map_or(Vec::new(), |c| c.interp.c1_edges().to_vec())
-            }
+        let (edges, safeguard) = match self.active_triangulation().model() {
+            Some(m) => m.ct.as_ref().map_or((Vec::new(), None), |c| {
+                (
+                    c.interp.c1_edges().to_vec(),
+                    c.interp.c2_fallback().cloned(),
+                )
+            }),
             None => return,
         };
+        if let Some(f) = safeguard.filter(|f| !f.triangles.is_empty()) {
+            ui.label(
+                egui::RichText::new(format!(
+                    "safeguard: on {} triangles the C² piece strayed from the C¹ interpolant; \
+                     the jets of {} vertices were estimated again, guided by it{}",
+                    f.triangles.len(),
+                    f.guided.len(),
+                    if f.remaining.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({} still stray)", f.remaining.len())
+                    }
+                ))
+                .small()
+                .color(ui.visuals().weak_text_color()),
+            )
+            .on_hover_text(
+                "with values alone the C² scheme needs second and third derivatives that the \
+                 values determine poorly (near the hull, between clusters); where a C² piece \
+                 departs from the C¹ interpolant by more than 1.5 times as far as its \
+                 vertices' Taylor cubics do, those vertices' derivatives are fitted to the C¹ \
+                 interpolant too. The result stays C² (docs/MATH.md §6.3).",
+            );
+        }
         if edges.is_empty() {
             return;
         }
