@@ -608,6 +608,18 @@ impl Document {
         }
     }
 
+    /// Whether the content differs from `other`'s: anything but the view settings (workspace,
+    /// display toggles, camera), which the editor changes without an undo step.
+    pub fn differs_beyond_view(&self, other: &Document) -> bool {
+        if self.view == other.view {
+            self != other
+        } else {
+            let mut d = self.clone();
+            d.view = other.view.clone();
+            &d != other
+        }
+    }
+
     /// The built-in example scene ([`DEFAULT_SCENE`]).
     pub fn default_scene() -> Document {
         // The asset is checked by a test; fall back to an empty document rather than panic.

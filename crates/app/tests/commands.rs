@@ -51,7 +51,7 @@ fn the_palette_moves_with_the_arrows_and_escape_closes_it_doing_nothing() {
     assert!(h.state().palette.is_none());
     assert_eq!(h.state().doc.view.workspace, Workspace::Composition);
     assert!(
-        h.state().selection.is_none() && !h.state().history.can_undo(),
+        h.state().selection.is_none() && !h.state().history().can_undo(),
         "Esc in the palette is not Edit › Clear selection of the document"
     );
 }
@@ -83,7 +83,7 @@ fn names_match_before_descriptions_and_words_by_their_beginnings() {
 #[test]
 fn disabled_commands_are_not_offered_and_do_not_run() {
     let mut h = harness();
-    assert!(!h.state().history.can_undo());
+    assert!(!h.state().history().can_undo());
     assert!(!h.state().command_enabled(Command::Undo));
     h.state_mut().palette = Some(Default::default());
     h.state_mut().palette.as_mut().unwrap().query = "undo".into();
@@ -215,7 +215,7 @@ fn the_palette_runs_a_workspace_command() {
     h.key_press(Key::Enter);
     h.run();
     assert_eq!(h.state().doc.surface_net(0).unwrap().degree, (l + 1, m));
-    assert!(h.state().history.can_undo(), "one undo step");
+    assert!(h.state().history().can_undo(), "one undo step");
     h.state_mut().run_command(Command::Triangles);
     h.run();
     assert!(!h.state().command_enabled(Command::ElevateU));

@@ -22,13 +22,13 @@ fn corpus() -> PathBuf {
 fn opening_a_bad_file_shows_the_message_and_keeps_the_document() {
     let mut h = harness_with(EditorApp::new(None));
     let before = h.state().doc.clone();
-    let undo_before = h.state().history.can_undo();
+    let undo_before = h.state().history().can_undo();
     let file = corpus().join("doc_path_point_bool.json");
     open_through_the_dialog(&mut h, &file);
     let app = h.state();
     assert_eq!(app.doc, before, "a failed open must not touch the document");
     assert_eq!(app.path, None);
-    assert_eq!(app.history.can_undo(), undo_before);
+    assert_eq!(app.history().can_undo(), undo_before);
     let m = app.message.as_ref().expect("a message");
     assert!(m.error, "{m:?}");
     assert!(

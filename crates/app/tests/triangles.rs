@@ -155,13 +155,14 @@ fn a_drag_at_degree_fifteen_keeps_c2() {
     let mut h = with_example("Cubic C¹ patches");
     assert!(
         h.state_mut()
-            .edit_triangulation("degree", |a| a.set_degree(15)),
+            .edit("degree", |app| app.active_triangulation().set_degree(15)),
         "{:?}",
         h.state().message
     );
     assert!(
-        h.state_mut()
-            .edit_triangulation("smoothness", |a| a.set_smoothness(2)),
+        h.state_mut().edit("smoothness", |app| app
+            .active_triangulation()
+            .set_smoothness(2)),
         "{:?}",
         h.state().message
     );
@@ -253,11 +254,13 @@ fn the_dimension_arrives_from_the_worker_and_a_large_space_says_how_it_is_proven
     let rep = rep.report.as_ref().unwrap();
     assert_eq!((rep.dimension(), rep.farin), (7, Some(6)));
     // Back to a space computed before: from the cache, at once (no worker).
-    h.state_mut()
-        .edit_triangulation("smoothness", |a| a.set_smoothness(0));
+    h.state_mut().edit("smoothness", |app| {
+        app.active_triangulation().set_smoothness(0)
+    });
     wait_for_dimension(&mut h);
-    h.state_mut()
-        .edit_triangulation("smoothness", |a| a.set_smoothness(1));
+    h.state_mut().edit("smoothness", |app| {
+        app.active_triangulation().set_smoothness(1)
+    });
     let v = h.state_mut().active_triangulation().report().unwrap();
     assert!(v.current && !h.state().triangles.report_busy(), "cached");
     // A jittered 7 × 7 grid (about 70 triangles) of degree 8: 45 local ordinates per triangle,
@@ -384,21 +387,17 @@ fn moving_a_vertex_refits_and_keeps_a_global_quadratic_exactly() {
     h.run();
     assert_eq!(h.state().doc, before);
     // The same through the operation, and a folding move is refused.
-    assert!(
-        h.state_mut()
-            .edit_triangulation("cannot move the vertex there", |a| {
-                a.move_vertex(4, DVec2::new(0.3, 0.7))
-            })
-    );
+    assert!(h.state_mut().edit("cannot move the vertex there", |app| {
+        app.active_triangulation()
+            .move_vertex(4, DVec2::new(0.3, 0.7))
+    }));
     let e = surface_error(h.state());
     assert!(e < 1e-9, "{e}");
     let kept = h.state().doc.clone();
-    assert!(
-        !h.state_mut()
-            .edit_triangulation("cannot move the vertex there", |a| {
-                a.move_vertex(4, DVec2::new(1.5, 0.5))
-            })
-    );
+    assert!(!h.state_mut().edit("cannot move the vertex there", |app| {
+        app.active_triangulation()
+            .move_vertex(4, DVec2::new(1.5, 0.5))
+    }));
     assert_eq!(h.state().doc, kept);
 }
 
@@ -501,9 +500,9 @@ fn refused_edits_keep_the_document_and_say_why() {
     let mut h = with_example("Cubic C¹ patches");
     // A triangle overlapping the Delaunay triangles.
     let before = h.state().doc.clone();
-    let ok = h
-        .state_mut()
-        .edit_triangulation("cannot add the triangle", |a| a.add_triangle([0, 1, 3]));
+    let ok = h.state_mut().edit("cannot add the triangle", |app| {
+        app.active_triangulation().add_triangle([0, 1, 3])
+    });
     h.run();
     assert!(!ok);
     assert_eq!(h.state().doc, before);
@@ -632,8 +631,9 @@ fn drags_that_start_on_an_ordinate_grab_it() {
     ] {
         if h.state().tri().unwrap().points.len() < 8 {
             assert!(
-                h.state_mut()
-                    .edit_triangulation("cannot add the vertex", |a| a.add_vertex(p)),
+                h.state_mut().edit("cannot add the vertex", |app| app
+                    .active_triangulation()
+                    .add_vertex(p)),
                 "{:?}",
                 h.state().message
             );
@@ -642,12 +642,11 @@ fn drags_that_start_on_an_ordinate_grab_it() {
     assert!(h.state().tri().unwrap().points.len() >= n0.min(8));
     assert!(
         h.state_mut()
-            .edit_triangulation("degree", |a| a.set_degree(4))
+            .edit("degree", |app| app.active_triangulation().set_degree(4))
     );
-    assert!(
-        h.state_mut()
-            .edit_triangulation("smoothness", |a| a.set_smoothness(2))
-    );
+    assert!(h.state_mut().edit("smoothness", |app| {
+        app.active_triangulation().set_smoothness(2)
+    }));
     h.run();
     wait_for_dimension(&mut h);
     let ords = h.state().triangles.drawn.ordinates.clone();

@@ -408,11 +408,11 @@ impl EditorApp {
                 self.info("click in the domain to start the new curve");
             }
             Command::Delaunay => {
-                self.edit_triangulation("Delaunay", |a| a.delaunay());
+                self.edit("Delaunay", |app| app.active_triangulation().delaunay());
             }
             Command::SplitTriangle => {
                 if let Some(t) = self.triangles.selected_triangle {
-                    self.edit_triangulation("split", |a| a.split(t));
+                    self.edit("split", |app| app.active_triangulation().split(t));
                 }
             }
             Command::Learn => self.learn.open = true,

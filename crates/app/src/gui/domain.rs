@@ -89,7 +89,7 @@ fn seg_dist(p: Pos2, a: Pos2, b: Pos2) -> f32 {
 
 impl EditorApp {
     /// Starts a new domain curve with its first point at `p`; returns its index.
-    pub fn add_curve_at(&mut self, p: DVec2) -> usize {
+    fn add_curve_at(&mut self, p: DVec2) -> usize {
         let i = self.doc.curves.len();
         let surface = 0;
         self.doc.curves.push(DomainCurve {
@@ -110,7 +110,14 @@ impl EditorApp {
             return;
         }
         let p = p.clamp(DVec2::ZERO, DVec2::ONE);
-        let before = self.doc.clone();
+        self.edit("add the point", |app| {
+            app.add_domain_point(p, insert);
+            crate::gui::DONE
+        });
+    }
+
+    /// [`EditorApp::click_domain`]'s change of the document (inside the edit path).
+    fn add_domain_point(&mut self, p: DVec2, insert: bool) {
         let target = self
             .active_curve
             .filter(|_| !self.new_curve_pending)
@@ -144,12 +151,11 @@ impl EditorApp {
                 self.new_curve_pending = false;
             }
         }
-        self.record(before);
     }
 
     /// Moves control point `point` of curve `curve` to `p` (during a drag; the history entry is
     /// made when the drag ends).
-    pub fn move_curve_point(&mut self, curve: usize, point: usize, p: DVec2) {
+    fn move_curve_point(&mut self, curve: usize, point: usize, p: DVec2) {
         if let Some(mut net) = self.doc.curve_net(curve)
             && point < net.points.len()
         {
@@ -201,7 +207,7 @@ impl EditorApp {
             self.domain.dragging = Some((i, k));
             self.active_curve = Some(i);
             self.selection = Some(Selection::CurvePoint { curve: i, point: k });
-            self.history.begin(&self.doc);
+            self.begin_gesture("move the point");
         }
         if resp.dragged()
             && let (Some((i, k)), Some(pos)) = (self.domain.dragging, resp.interact_pointer_pos())
@@ -209,7 +215,7 @@ impl EditorApp {
             self.move_curve_point(i, k, map.from_screen(pos));
         }
         if resp.drag_stopped() && self.domain.dragging.take().is_some() {
-            self.history.commit(&self.doc);
+            self.end_gesture();
         }
         // Pan (a drag on empty space, or with the right or middle button) and zoom (wheel).
         let square = View::Plane {

@@ -4,7 +4,7 @@
 //! Casteljau evaluation of the composed curve.
 
 use super::command::Command;
-use super::{EditorApp, Selection};
+use super::{DONE, EditorApp, Selection};
 use crate::document::{CurveNet, Surface, TeachingView, Workspace};
 use crate::format::{Num, ObjectJson, TensorJson};
 use crate::picture::teaching::TeachingPicture;
@@ -71,16 +71,11 @@ impl EditorApp {
         super::workspace::of(self.doc.view.workspace).inspector(self, ui);
         // Inspector edits: one undo step per completed interaction (the pending snapshot is
         // committed when the pointer is released and no field has keyboard focus).
-        if self.doc != before && !self.history.in_progress() && self.history.last() != Some(&before)
+        if self.doc.differs_beyond_view(&before)
+            && !self.gesture_in_progress()
+            && self.history().last() != Some(&before)
         {
-            let view_only = {
-                let mut a = before.clone();
-                a.view = self.doc.view.clone();
-                a == self.doc
-            };
-            if !view_only {
-                self.history.begin(&before);
-            }
+            self.begin_gesture_from(&before, "edit");
         }
     }
 
@@ -126,10 +121,11 @@ impl EditorApp {
                 )
                 .clicked()
             {
-                let before = self.doc.clone();
-                self.doc.surfaces[0] = flat_surface(deg.0, deg.1, self.doc.surfaces[0].color);
-                self.selection = None;
-                self.record(before);
+                self.edit("replace the surface", |app| {
+                    app.doc.surfaces[0] = flat_surface(deg.0, deg.1, app.doc.surfaces[0].color);
+                    app.selection = None;
+                    DONE
+                });
             }
         });
         self.rational_toggle(ui, net.weights.is_some());
@@ -164,9 +160,10 @@ impl EditorApp {
             .on_hover_text("turning weights on starts with all weights 1 (the same surface)")
             .changed()
         {
-            let before = self.doc.clone();
-            self.doc.set_surface_rational(0, rational);
-            self.record(before);
+            self.edit("weights", |app| {
+                app.doc.set_surface_rational(0, rational);
+                DONE
+            });
         }
     }
 
@@ -183,20 +180,21 @@ impl EditorApp {
         };
         match elevated {
             Ok(m) => {
-                let before = self.doc.clone();
                 let dim = net.dim;
                 let points = m
                     .points()
                     .iter()
                     .map(|p| p.to_array().into_iter().take(dim).map(Num::Float).collect())
                     .collect();
-                self.doc.surfaces[0].object = ObjectJson::Tensor(TensorJson {
-                    degree: m.degree().to_vec(),
-                    points,
-                    weights: m.weights().map(|w| w.into_iter().map(Num::Float).collect()),
+                self.edit("cannot elevate", |app| {
+                    app.doc.surfaces[0].object = ObjectJson::Tensor(TensorJson {
+                        degree: m.degree().to_vec(),
+                        points,
+                        weights: m.weights().map(|w| w.into_iter().map(Num::Float).collect()),
+                    });
+                    app.selection = None;
+                    DONE
                 });
-                self.selection = None;
-                self.record(before);
             }
             Err(e) => self.error(format!("cannot elevate: {e}")),
         }
@@ -252,18 +250,18 @@ impl EditorApp {
             });
         }
         if let Some(i) = delete {
-            let before = self.doc.clone();
-            self.doc.curves.remove(i);
-            self.selection = None;
-            self.active_curve = self.doc.curves.len().checked_sub(1);
-            self.record(before);
+            self.edit("delete the curve", |app| {
+                app.doc.curves.remove(i);
+                app.selection = None;
+                app.active_curve = app.doc.curves.len().checked_sub(1);
+                DONE
+            });
         }
         if let Some(i) = self.active_curve
             && let Some(net) = self.doc.curve_net(i)
         {
             ui.horizontal(|ui| {
                 let mut spline = net.spline.is_some();
-                let before = self.doc.clone();
                 let mut n = net.clone();
                 ui.label("Kind");
                 let bez = ui.radio_value(&mut spline, false, "Bézier");
@@ -275,8 +273,10 @@ impl EditorApp {
                         let p = 3.min(n.points.len().saturating_sub(1));
                         (p, crate::document::uniform_clamped_knots(p, n.points.len()))
                     });
-                    self.doc.set_curve_net(i, &n);
-                    self.record(before.clone());
+                    self.edit("curve kind", |app| {
+                        app.doc.set_curve_net(i, &n);
+                        DONE
+                    });
                 }
                 if let Some((p, _)) = &net.spline {
                     let mut deg = *p;
@@ -308,11 +308,12 @@ impl EditorApp {
                 )
                 .changed()
             {
-                let before = self.doc.clone();
                 let mut n = net.clone();
                 n.weights = rational.then(|| vec![1.0; n.points.len()]);
-                self.doc.set_curve_net(i, &n);
-                self.record(before);
+                self.edit("curve weights", |app| {
+                    app.doc.set_curve_net(i, &n);
+                    DONE
+                });
             }
             if let Some(Ok(k)) = self.derived.curves.get(i)
                 && !k.breakpoints.is_empty()
@@ -417,7 +418,6 @@ impl EditorApp {
             point / ctl.cols,
             point % ctl.cols
         ));
-        let before = self.doc.clone();
         let mut typed: Vec<(usize, String)> = Vec::new();
         egui::Grid::new("blossom_point_fields")
             .num_columns(2)
@@ -445,21 +445,19 @@ impl EditorApp {
                 doc.set_surface_coordinate(surface, point, c, n)
             }
         };
-        let mut edited = false;
         for (c, text) in typed {
             match parse_num(&text) {
                 Ok(n) => {
-                    if set(&mut self.doc, c, n) {
-                        edited = true;
-                    } else {
-                        self.error("a weight must be positive");
-                    }
+                    self.edit("control point", |app| {
+                        if set(&mut app.doc, c, n) {
+                            Ok(())
+                        } else {
+                            Err("a weight must be positive")
+                        }
+                    });
                 }
                 Err(e) => self.error(format!("not a number: {e}")),
             }
-        }
-        if edited {
-            self.record(before);
         }
     }
 

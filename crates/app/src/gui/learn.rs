@@ -215,14 +215,12 @@ impl EditorApp {
         let Some(p) = &self.learn.progress else {
             return;
         };
-        match p.lesson.solved(p.step, &self.doc) {
-            Ok(d) => {
-                let before = std::mem::replace(&mut self.doc, d);
-                self.record(before);
-                self.fix_selection();
-            }
-            Err(e) => self.error(e.0),
-        }
+        let step = p.step;
+        let solved = p.lesson.solved(step, &self.doc);
+        self.edit("show me", |app| {
+            app.doc = solved?;
+            Ok::<(), LessonError>(())
+        });
     }
 
     /// Whether the current step's task is done (`None`: no lesson, or no task).

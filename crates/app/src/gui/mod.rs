@@ -13,6 +13,7 @@ mod about;
 pub mod command;
 pub mod dl_view;
 mod domain;
+mod edit;
 mod files;
 pub mod gpu;
 mod inspector;
@@ -30,6 +31,7 @@ pub use dl_view::{
     DlInteraction, DlResponse, DlView, Navigation, PlaneNav, ScreenProjector, orbit_camera,
 };
 pub use domain::DomainMap;
+pub use edit::{DONE, EditError};
 pub use files::{Autosave, ExportView, FileDialog, FileDialogKind, default_folder, examples};
 pub use learn::{LearnState, Progress};
 pub use triangles::{
@@ -249,8 +251,8 @@ pub const INFO_SECONDS: f64 = 6.0;
 pub struct EditorApp {
     /// The document being edited.
     pub doc: Document,
-    /// Undo/redo.
-    pub history: History,
+    /// Undo/redo: changed only by the edit path (`edit`), read with [`EditorApp::history`].
+    history: History,
     /// Where the document was opened from / saved to.
     pub path: Option<PathBuf>,
     /// For an untitled scene opened from a file (an example, an import, an upload): that
@@ -616,34 +618,13 @@ impl EditorApp {
         }
     }
 
-    /// Records a completed single-step edit (`before` = the document before it).
-    pub fn record(&mut self, before: Document) {
-        self.history.record(before, &self.doc);
-    }
-
-    /// Ends an edit made since `before`: when the document is still valid, it is kept and
-    /// recorded as one undo step; otherwise `before` is restored and "`what`: error" shown.
-    /// Returns whether the edit was kept.
-    pub fn commit_edit(&mut self, before: Document, what: &str) -> bool {
-        match self.doc.validate() {
-            Ok(()) => {
-                self.record(before);
-                true
-            }
-            Err(e) => {
-                self.doc = before;
-                self.error(format!("{what}: {e}"));
-                false
-            }
-        }
-    }
-
-    /// Undo (Ctrl+Z).
+    /// Undo (Ctrl+Z). A gesture in progress is ended (validated) first; when it cannot be
+    /// kept, its end restored the document and nothing more is undone.
     pub fn undo(&mut self) {
-        let view = self.doc.view.clone();
+        if self.gesture_in_progress() && self.try_end_gesture_shown().is_none() {
+            return;
+        }
         if self.history.undo(&mut self.doc) {
-            // View settings are not edits: keep the current ones.
-            self.doc.view = view;
             self.fix_selection();
             self.info("undone");
         }
@@ -651,11 +632,23 @@ impl EditorApp {
 
     /// Redo (Ctrl+Shift+Z, Ctrl+Y).
     pub fn redo(&mut self) {
-        let view = self.doc.view.clone();
+        if self.gesture_in_progress() && self.try_end_gesture_shown().is_none() {
+            return;
+        }
         if self.history.redo(&mut self.doc) {
-            self.doc.view = view;
             self.fix_selection();
             self.info("redone");
+        }
+    }
+
+    /// Ends the gesture in progress; `None` (the error shown) when it was not kept.
+    fn try_end_gesture_shown(&mut self) -> Option<bool> {
+        match self.try_end_gesture(|_| edit::DONE) {
+            Ok(changed) => Some(changed),
+            Err(e) => {
+                self.error(e.to_string());
+                None
+            }
         }
     }
 
@@ -681,7 +674,8 @@ impl EditorApp {
         }
     }
 
-    /// Deletes the selected control point (a curve left without points is removed).
+    /// Deletes the selected control point (a curve left without points is removed); one undo
+    /// step.
     pub fn delete_selected(&mut self) {
         let Some(Selection::CurvePoint { curve, point }) = self.selection else {
             if self.selection.is_some() {
@@ -692,24 +686,28 @@ impl EditorApp {
         let Some(mut net) = self.doc.curve_net(curve) else {
             return;
         };
-        let before = self.doc.clone();
-        net.points.remove(point);
-        if let Some(w) = &mut net.weights {
-            w.remove(point);
-        }
-        if net.points.is_empty() {
-            self.doc.curves.remove(curve);
-            self.selection = None;
+        let mut removed = false;
+        let kept = self.edit("delete the point", |app| {
+            net.points.remove(point);
+            if let Some(w) = &mut net.weights {
+                w.remove(point);
+            }
+            if net.points.is_empty() {
+                app.doc.curves.remove(curve);
+                app.selection = None;
+                removed = true;
+            } else {
+                app.doc.set_curve_net(curve, &net);
+                app.selection = Some(Selection::CurvePoint {
+                    curve,
+                    point: point.min(net.points.len() - 1),
+                });
+            }
+            edit::DONE
+        });
+        if kept && removed {
             self.info("curve deleted");
-        } else {
-            self.doc.set_curve_net(curve, &net);
-            self.selection = Some(Selection::CurvePoint {
-                curve,
-                point: point.min(net.points.len() - 1),
-            });
         }
-        self.record(before);
-        self.fix_selection();
     }
 
     /// Draws one frame of the editor into `ui` (the whole window).
@@ -771,11 +769,11 @@ impl EditorApp {
         }
         // Inspector edits (drag values, text fields) end when the pointer is released and no
         // field has keyboard focus: that makes one undo step.
-        if self.history.in_progress()
+        if self.gesture_in_progress()
             && !ctx.input(|i| i.pointer.any_down())
             && !ctx.egui_wants_keyboard_input()
         {
-            self.history.commit(&self.doc);
+            self.end_gesture();
         }
         // An edit in this pass changed the document: the pass runs again at once.
         self.redrawn_at_once(&ctx);

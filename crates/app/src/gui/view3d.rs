@@ -167,7 +167,7 @@ impl EditorApp {
             self.view3d.plane_frozen = plane.clone();
             self.view3d.dragging = best;
             if let Some(h) = best {
-                self.history.begin(&self.doc);
+                self.begin_gesture("move the control point");
                 if let Handle::Surface(surface, point) = h {
                     self.selection = Some(Selection::SurfacePoint { surface, point });
                 }
@@ -199,7 +199,7 @@ impl EditorApp {
         }
         if resp.drag_stopped() && self.view3d.dragging.take().is_some() {
             self.view3d.plane_frozen = None;
-            self.history.commit(&self.doc);
+            self.end_gesture();
         }
         if self.view3d.dragging.is_some() {
             // The derived results must see the moved point before the list is built.

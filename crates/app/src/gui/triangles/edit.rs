@@ -1,7 +1,7 @@
 //! The edits of the triangles workspace on borrowed parts of the editor: the document and
 //! the workspace's state ([`ActiveTriangulation`]), apart from the history and the status
-//! line, which [`EditorApp::edit_triangulation`] adds (one undo step per edit, or the
-//! document restored and the message shown).
+//! line, which the editor's edit path adds ([`EditorApp::edit`]: one undo step per edit, or
+//! the document restored and the message shown).
 //!
 //! The mathematics of each edit (Farin 1980):
 //! * a change of the mesh refits the patches: the surface before the change is evaluated at
@@ -39,29 +39,6 @@ impl EditorApp {
         ActiveTriangulation {
             doc: &mut self.doc,
             state: &mut self.triangles,
-        }
-    }
-
-    /// Runs `edit` on the active triangulation as one undoable step: kept and recorded when it
-    /// reports a change (`Ok(true)`) and the document stays valid; otherwise the document is
-    /// restored, and an error is shown as "`what`: message". Returns whether it was kept.
-    pub fn edit_triangulation(
-        &mut self,
-        what: &str,
-        edit: impl FnOnce(&mut ActiveTriangulation) -> Result<bool, String>,
-    ) -> bool {
-        let before = self.doc.clone();
-        match edit(&mut self.active_triangulation()) {
-            Ok(true) => self.commit_edit(before, what),
-            Ok(false) => {
-                self.doc = before;
-                false
-            }
-            Err(e) => {
-                self.doc = before;
-                self.error(format!("{what}: {e}"));
-                false
-            }
         }
     }
 }

@@ -389,7 +389,10 @@ impl EditorApp {
                 _ => None,
             };
             if self.triangles.drag.is_some() {
-                self.history.begin(&self.doc);
+                self.begin_gesture(match self.triangles.drag {
+                    Some(Drag::Vertex(_)) => "cannot move the vertex there",
+                    _ => "cannot move the curve point there",
+                });
                 self.triangles.drag_before = Some(self.doc.clone());
                 if let Some(Drag::Vertex(v)) = self.triangles.drag {
                     self.triangles.selected_vertex = Some(v);
@@ -441,18 +444,19 @@ impl EditorApp {
             && let Some(d) = self.triangles.drag.take()
         {
             let before = self.triangles.drag_before.take();
-            if let (Drag::Vertex(_), Some(b)) = (d, before) {
-                // A moved vertex changes the domains: check the mesh, refit, re-project.
-                let old = b.triangulations.get(self.triangles.active).cloned();
-                let moved = old.map_or(Ok(()), |old| {
-                    self.active_triangulation().finish_vertex_move(&old)
-                });
-                if let Err(e) = moved {
-                    self.doc = b;
-                    self.error(format!("cannot move the vertex there: {e}"));
-                }
+            // A moved vertex changes the domains: check the mesh, refit, re-project (the
+            // drag is one undo step, or the document before it comes back).
+            let old = match (d, before) {
+                (Drag::Vertex(_), Some(b)) => b.triangulations.get(self.triangles.active).cloned(),
+                _ => None,
+            };
+            let ended = self.try_end_gesture(|app| match &old {
+                Some(old) => app.active_triangulation().finish_vertex_move(old),
+                None => Ok(()),
+            });
+            if let Err(e) = ended {
+                self.error(e.to_string());
             }
-            self.history.commit(&self.doc);
         }
         if resp.clicked()
             && let Some(pos) = resp.interact_pointer_pos()
@@ -496,7 +500,9 @@ impl EditorApp {
             Tool::Vertices => match hit {
                 Some(v) => self.triangles.selected_vertex = Some(v),
                 None => {
-                    self.edit_triangulation("cannot add the vertex", |a| a.add_vertex(w));
+                    self.edit("cannot add the vertex", |app| {
+                        app.active_triangulation().add_vertex(w)
+                    });
                 }
             },
             Tool::DrawTriangles => {
@@ -507,8 +513,8 @@ impl EditorApp {
                     if self.triangles.pending.len() == 3 {
                         let p = std::mem::take(&mut self.triangles.pending);
                         let tri = [p[0], p[1], p[2]];
-                        self.edit_triangulation(&format!("cannot add the triangle {tri:?}"), |a| {
-                            a.add_triangle(tri)
+                        self.edit(&format!("cannot add the triangle {tri:?}"), |app| {
+                            app.active_triangulation().add_triangle(tri)
                         });
                     }
                 }
@@ -534,15 +540,16 @@ impl EditorApp {
                     }
                 }
                 if let Some((_, edge)) = best {
-                    let before = self.doc.clone();
-                    if let Some(t) = self.tri_mut() {
-                        t.display.join = if t.display.join == Some(edge) {
-                            None
-                        } else {
-                            Some(edge)
-                        };
-                    }
-                    self.commit_edit(before, "join");
+                    self.edit("join", |app| {
+                        if let Some(t) = app.tri_mut() {
+                            t.display.join = if t.display.join == Some(edge) {
+                                None
+                            } else {
+                                Some(edge)
+                            };
+                        }
+                        crate::gui::DONE
+                    });
                 } else {
                     self.triangles.selected_triangle = mesh.locate(w).map(|x| x.0);
                 }
@@ -586,7 +593,7 @@ impl EditorApp {
                 }
             }
             if self.triangles.drag.is_some() {
-                self.history.begin(&self.doc);
+                self.begin_gesture("drag");
             }
         }
         if resp.dragged_by(egui::PointerButton::Primary) {
@@ -632,7 +639,7 @@ impl EditorApp {
             )
         {
             self.triangles.drag = None;
-            self.history.commit(&self.doc);
+            self.end_gesture();
         }
         let orbit = !matches!(
             self.triangles.drag,

@@ -88,7 +88,6 @@ fn next(seed: &mut u64) -> f64 {
 impl EditorApp {
     /// Adds an example triangulation, makes it active and shows the triangles workspace.
     pub fn tri_new_example(&mut self, e: Example) {
-        let before = self.doc.clone();
         let f = franke();
         let t = match e {
             Example::Cubic => {
@@ -161,16 +160,20 @@ impl EditorApp {
                 t
             }
         };
-        self.doc.triangulations.push(t);
-        self.triangles.active = self.doc.triangulations.len() - 1;
-        self.doc.view.workspace = Workspace::Triangles;
-        self.triangles.selected_triangle = None;
-        self.triangles.selected_vertex = None;
-        self.fit_camera();
-        if e == Example::Cubic {
-            let _ = self.active_triangulation().project();
-        }
-        if self.commit_edit(before, "example") {
+        let added = self.edit("example", |app| {
+            app.doc.triangulations.push(t);
+            app.triangles.active = app.doc.triangulations.len() - 1;
+            app.doc.view.workspace = Workspace::Triangles;
+            app.triangles.selected_triangle = None;
+            app.triangles.selected_vertex = None;
+            app.fit_camera();
+            if e == Example::Cubic {
+                // The example's ordinates are C¹ already where the projection fails.
+                let _ = app.active_triangulation().project();
+            }
+            crate::gui::DONE
+        });
+        if added {
             self.info(format!(
                 "added the example \"{}\"",
                 self.tri().map(|t| t.name.clone()).unwrap_or_default()
@@ -188,7 +191,6 @@ impl EditorApp {
     /// Generates `n` scattered points in [0, 1]² with values of test function `f`
     /// (index into [`TEST_FUNCTIONS`]) and the C¹ or C² interpolant of those values.
     pub fn tri_generate_scattered(&mut self, n: usize, f: usize, scheme: CtScheme) -> bool {
-        let before = self.doc.clone();
         let src = match crate::format::parse_source(&source(f)) {
             Ok(s) => s,
             Err(e) => {
@@ -209,16 +211,17 @@ impl EditorApp {
             reference: Some(source(f)),
             ..Default::default()
         });
-        self.doc.triangulations.push(t);
-        self.triangles.active = self.doc.triangulations.len() - 1;
-        self.fit_camera();
-        self.commit_edit(before, "scattered data")
+        self.edit("scattered data", |app| {
+            app.doc.triangulations.push(t);
+            app.triangles.active = app.doc.triangulations.len() - 1;
+            app.fit_camera();
+            crate::gui::DONE
+        })
     }
 
     /// Loads points `x y [z]` (one per line, or a JSON list of `[x, y, z?]`) as a new
     /// triangulation with the C¹ interpolant of the values (zero where none is given).
     pub fn tri_load_points(&mut self, path: &std::path::Path) -> bool {
-        let before = self.doc.clone();
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
             Err(e) => {
@@ -270,10 +273,12 @@ impl EditorApp {
                 .collect(),
         );
         t.clough_tocher = Some(CloughTocherSettings::default());
-        self.doc.triangulations.push(t);
-        self.triangles.active = self.doc.triangulations.len() - 1;
-        self.fit_camera();
-        self.commit_edit(before, &format!("{}", path.display()))
+        self.edit(&format!("{}", path.display()), |app| {
+            app.doc.triangulations.push(t);
+            app.triangles.active = app.doc.triangulations.len() - 1;
+            app.fit_camera();
+            crate::gui::DONE
+        })
     }
 
     /// The inspector of the triangles workspace.
@@ -349,10 +354,11 @@ impl EditorApp {
             self.fit_camera();
         }
         if ui.small_button("Delete this triangulation").clicked() {
-            let before = self.doc.clone();
-            self.doc.triangulations.remove(active);
-            self.triangles.active = 0;
-            self.commit_edit(before, "delete");
+            self.edit("delete", |app| {
+                app.doc.triangulations.remove(active);
+                app.triangles.active = 0;
+                crate::gui::DONE
+            });
             return false;
         }
         true
@@ -385,7 +391,9 @@ impl EditorApp {
             if let Some(v) = self.triangles.selected_vertex
                 && ui.button(format!("Delete P{v}")).clicked()
             {
-                self.edit_triangulation("cannot delete the vertex", |a| a.delete_vertex(v));
+                self.edit("cannot delete the vertex", |app| {
+                    app.active_triangulation().delete_vertex(v)
+                });
             }
         });
     }
@@ -403,15 +411,16 @@ impl EditorApp {
             .changed()
         {
             if patches {
-                self.edit_triangulation("degree 3", |a| a.set_degree(3));
+                self.edit("degree 3", |app| app.active_triangulation().set_degree(3));
             } else {
-                let before = self.doc.clone();
-                if let Some(tr) = self.tri_mut() {
-                    tr.degree = None;
-                    tr.smoothness = 0;
-                    tr.ordinates = None;
-                }
-                self.commit_edit(before, "patches");
+                self.edit("patches", |app| {
+                    if let Some(tr) = app.tri_mut() {
+                        tr.degree = None;
+                        tr.smoothness = 0;
+                        tr.ordinates = None;
+                    }
+                    crate::gui::DONE
+                });
             }
         }
         if let Some(n) = t.degree {
@@ -420,7 +429,9 @@ impl EditorApp {
             ui.add(egui::Slider::new(&mut nn, 1..=MAX_EDITOR_DEGREE.max(n)).text("degree n"))
                 .on_hover_text("the degree of every patch; raising it is exact (degree elevation)");
             if nn != n {
-                self.edit_triangulation(&format!("degree {nn}"), |a| a.set_degree(nn));
+                self.edit(&format!("degree {nn}"), |app| {
+                    app.active_triangulation().set_degree(nn)
+                });
             }
             ui.add(egui::Slider::new(&mut r, 0..=nn).text("smoothness r"))
                 .on_hover_text(
@@ -428,7 +439,9 @@ impl EditorApp {
                      changing it projects the patches onto the space Sₙʳ",
                 );
             if r != t.smoothness && nn == n {
-                self.edit_triangulation("smoothness", |a| a.set_smoothness(r));
+                self.edit("smoothness", |app| {
+                    app.active_triangulation().set_smoothness(r)
+                });
             }
             self.dimension_panel(ui);
         }
@@ -476,7 +489,13 @@ impl EditorApp {
             }
         }
         if self.doc != before {
-            self.commit_edit(before, "display");
+            // The switches changed the document as they were drawn: put it back and make the
+            // change through the edit path (one undo step).
+            let after = std::mem::replace(&mut self.doc, before);
+            self.edit("display", |app| {
+                app.doc = after;
+                crate::gui::DONE
+            });
         }
     }
 
@@ -547,8 +566,9 @@ impl EditorApp {
             return;
         }
         if next != ct {
-            self.edit_triangulation("Clough–Tocher", |a| {
-                a.set_clough_tocher(|c| *c = Some(next))
+            self.edit("Clough–Tocher", |app| {
+                app.active_triangulation()
+                    .set_clough_tocher(|c| *c = Some(next))
             });
         }
     }
@@ -565,8 +585,8 @@ impl EditorApp {
             .changed()
         {
             let has_values = t.values.is_some();
-            self.edit_triangulation("Clough–Tocher", |a| {
-                a.set_clough_tocher(|c| {
+            self.edit("Clough–Tocher", |app| {
+                app.active_triangulation().set_clough_tocher(|c| {
                     *c = on.then(|| CloughTocherSettings {
                         source: (!has_values).then(|| source(0)),
                         ..Default::default()
@@ -832,7 +852,7 @@ impl EditorApp {
                 tr.clough_tocher = Some(next.clone());
             }
             if self.doc != before {
-                self.history.begin(&before);
+                self.begin_gesture_from(&before, "vertex data");
             }
             return true;
         }
@@ -892,36 +912,38 @@ impl EditorApp {
                 )
                 .clicked()
             {
-                let before = self.doc.clone();
-                if let Some(t) = self.tri_mut() {
-                    let v = t.vertices();
-                    let (lo, hi) = v.iter().fold(
-                        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-                        |(a, b), p| (a.min(*p), b.max(*p)),
-                    );
-                    let at = |a: f64, b: f64| {
-                        let p = lo + (hi - lo) * DVec2::new(a, b);
-                        vec![Num::Float(p.x), Num::Float(p.y)]
-                    };
-                    t.curves.push(MeshCurve {
-                        name: format!("curve {}", t.curves.len() + 1),
-                        object: ObjectJson::Tensor(TensorJson {
-                            degree: vec![2],
-                            points: vec![at(0.15, 0.2), at(0.85, 0.35), at(0.5, 0.85)],
-                            weights: None,
-                        }),
-                        color: None,
-                    });
-                }
-                self.commit_edit(before, "curve");
+                self.edit("curve", |app| {
+                    if let Some(t) = app.tri_mut() {
+                        let v = t.vertices();
+                        let (lo, hi) = v.iter().fold(
+                            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                            |(a, b), p| (a.min(*p), b.max(*p)),
+                        );
+                        let at = |a: f64, b: f64| {
+                            let p = lo + (hi - lo) * DVec2::new(a, b);
+                            vec![Num::Float(p.x), Num::Float(p.y)]
+                        };
+                        t.curves.push(MeshCurve {
+                            name: format!("curve {}", t.curves.len() + 1),
+                            object: ObjectJson::Tensor(TensorJson {
+                                degree: vec![2],
+                                points: vec![at(0.15, 0.2), at(0.85, 0.35), at(0.5, 0.85)],
+                                weights: None,
+                            }),
+                            color: None,
+                        });
+                    }
+                    crate::gui::DONE
+                });
             }
             let has = self.tri().is_some_and(|t| !t.curves.is_empty());
             if has && ui.button("Remove curve").clicked() {
-                let before = self.doc.clone();
-                if let Some(t) = self.tri_mut() {
-                    t.curves.pop();
-                }
-                self.commit_edit(before, "curve");
+                self.edit("curve", |app| {
+                    if let Some(t) = app.tri_mut() {
+                        t.curves.pop();
+                    }
+                    crate::gui::DONE
+                });
             }
         });
     }
