@@ -4,8 +4,8 @@ use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
 use blossom_app::picture::scene::{Scene, SceneOptions};
 use blossom_render::{
-    Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, check_snapshot,
-    compare_images, render,
+    Camera, Color, DisplayList, GoldenOutcome, RenderOptions, SnapshotOutcome, Tolerance,
+    check_golden, check_snapshot, compare_images, render,
 };
 use std::path::Path;
 
@@ -22,8 +22,12 @@ fn my_curves_look_right() {
     list.bezier_curve(&curve, 2.5, Color::ROSE)
         .control_polygon(curve.points());
     // What the picture says, as text (items, labels, coordinates to 1e-6 of the view).
-    if let Err(e) = check_snapshot(&list, Path::new("snapshots/readme-parabola.txt")) {
-        panic!("{e}");
+    match check_snapshot(&list, Path::new("snapshots/readme-parabola.txt")) {
+        Ok(SnapshotOutcome::Matched) => {}
+        Ok(SnapshotOutcome::Updated { file, reason }) => {
+            panic!("wrote {} ({reason}): look at it", file.display())
+        }
+        Err(e) => panic!("{e}"),
     }
     let image = render(&list, &RenderOptions::new(480, 320)).unwrap(); // RGBA, deterministic
     assert_eq!(image.pixel(0, 0), [255, 255, 255, 255]);
@@ -54,15 +58,20 @@ fn my_curves_look_right() {
     assert!(c.matches(), "{c}");
 
     // ... or against goldens: a mismatch writes <name>.new.png and <name>.diff.png beside
-    // the golden and fails naming them; UPDATE_SNAPSHOTS=1 writes the goldens.
+    // the golden and fails naming them; UPDATE_SNAPSHOTS=missing writes the missing goldens,
+    // UPDATE_SNAPSHOTS=1 those that are missing or differ (never in CI), and says which.
     for (name, img) in [
         ("parabola", &image),
         ("patch", &image3d),
         ("default", &scene_image),
     ] {
         let golden = Path::new("snapshots").join(format!("readme-{name}.png"));
-        if let Err(e) = check_golden(img, &golden, Tolerance::default()) {
-            panic!("{e}");
+        match check_golden(img, &golden, Tolerance::default()) {
+            Ok(GoldenOutcome::Matched(_)) => {}
+            Ok(GoldenOutcome::Updated { golden, reason }) => {
+                panic!("wrote {} ({reason}): look at it", golden.display())
+            }
+            Err(e) => panic!("{e}"),
         }
     }
 }

@@ -9,10 +9,17 @@
 //!   mismatch prints a line diff and writes `<name>.new.txt`.
 //!
 //! * **The editor's views**: each scene in the workspace it opens in, as the window shows it
-//!   ([`blossom_app::picture::editor`]), must match `tests/snapshots/editor-<name>-<view>.png`.
+//!   ([`blossom_app::picture::editor`]), must match `tests/snapshots/editor-<name>-<view>.png`
+//!   and its display list `tests/snapshots/lists/editor-<name>-<view>.txt`.
 //!
-//! `UPDATE_SNAPSHOTS=1 cargo test -p blossom-tests --test screenshots` rewrites both (look at
-//! every changed picture and diff before committing it).
+//! The files under `tests/snapshots/` are exactly the goldens these tests and
+//! `readme_example.rs` check ([`goldens`]): an orphan or a missing one fails.
+//!
+//! `UPDATE_SNAPSHOTS=missing cargo test -p blossom-tests --test screenshots` writes the
+//! goldens that do not exist yet (a new scene's); `UPDATE_SNAPSHOTS=1` also rewrites those that
+//! differ beyond the tolerance, never one that matches. A run that wrote files fails with
+//! their list (look at each before committing it, then run again without the variable); with
+//! `CI` set an update is refused.
 
 use blossom::curve::{BezierCurve, de_casteljau};
 use blossom::glam::{DVec2, DVec3};
@@ -20,10 +27,11 @@ use blossom_app::document::Workspace;
 use blossom_app::picture::editor::{ViewColors, WorkspaceView, opened};
 use blossom_app::picture::scene::{Scene, SceneOptions};
 use blossom_render::{
-    Camera, Color, DisplayList, RenderOptions, Tolerance, check_golden, check_snapshot,
-    compare_images, render, snapshot,
+    Camera, Color, DisplayList, GoldenOutcome, RenderOptions, RgbaImage, SnapshotOutcome,
+    Tolerance, check_golden, check_snapshot, compare_images, render, snapshot,
 };
-use std::path::PathBuf;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
 
 /// Golden size: small, so the repository stays light and the suite fast.
 const SIZE: (u32, u32) = (480, 320);
@@ -32,12 +40,54 @@ fn snapshots() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("snapshots")
 }
 
+/// What the golden checks of one test found: the failures, and the files an update wrote.
+#[derive(Default)]
+struct Checks {
+    failures: Vec<String>,
+    written: Vec<String>,
+}
+
+impl Checks {
+    /// Checks `image` against the golden PNG `golden`.
+    fn image(&mut self, image: &RgbaImage, golden: &Path) {
+        match check_golden(image, golden, Tolerance::default()) {
+            Ok(GoldenOutcome::Matched(_)) => {}
+            Ok(GoldenOutcome::Updated { golden, reason }) => self
+                .written
+                .push(format!("{} ({reason})", golden.display())),
+            Err(e) => self.failures.push(e.to_string()),
+        }
+    }
+
+    /// Checks the display list `list` against the snapshot file `file`.
+    fn list(&mut self, list: &DisplayList, file: &Path) {
+        match check_snapshot(list, file) {
+            Ok(SnapshotOutcome::Matched) => {}
+            Ok(SnapshotOutcome::Updated { file, reason }) => {
+                self.written.push(format!("{} ({reason})", file.display()))
+            }
+            Err(e) => self.failures.push(e.to_string()),
+        }
+    }
+
+    /// Fails with every failure, and with the list of the files an update wrote.
+    fn finish(mut self) {
+        if !self.written.is_empty() {
+            self.failures.push(format!(
+                "UPDATE_SNAPSHOTS wrote {} file(s); look at each, then run again without it:\n  {}",
+                self.written.len(),
+                self.written.join("\n  ")
+            ));
+        }
+        assert!(self.failures.is_empty(), "{}", self.failures.join("\n"));
+    }
+}
+
 fn assert_snapshot(name: &str, list: &DisplayList) {
     let image = render(list, &RenderOptions::new(SIZE.0, SIZE.1)).unwrap();
-    let golden = snapshots().join(format!("{name}.png"));
-    if let Err(e) = check_golden(&image, &golden, Tolerance::default()) {
-        panic!("{e}");
-    }
+    let mut checks = Checks::default();
+    checks.image(&image, &snapshots().join(format!("{name}.png")));
+    checks.finish();
 }
 
 /// A hand-made 2D list through the public API: two Bézier curves with control polygons and
@@ -160,86 +210,165 @@ fn example_scenes_match_their_goldens() {
         scenes.len() >= 5,
         "expected the example scenes, found {scenes:?}"
     );
-    let mut failures = Vec::new();
+    let mut checks = Checks::default();
     for (name, text) in &scenes {
         let scene = match Scene::from_json(text) {
             Ok(s) => s,
             Err(e) => {
-                failures.push(format!("{name}: {e}"));
+                checks.failures.push(format!("{name}: {e}"));
                 continue;
             }
         };
         if scene.document.title.is_empty() || scene.caption.is_none() {
-            failures.push(format!(
+            checks.failures.push(format!(
                 "{name}: a scene needs a \"title\" and a \"caption\""
             ));
         }
         let list = match scene.display_list(&SceneOptions::default()) {
             Ok(l) => l,
             Err(e) => {
-                failures.push(format!("{name}: {e}"));
+                checks.failures.push(format!("{name}: {e}"));
                 continue;
             }
         };
         let image = render(&list, &RenderOptions::new(SIZE.0, SIZE.1)).unwrap();
-        let golden = snapshots().join(format!("scene-{name}.png"));
-        if let Err(e) = check_golden(&image, &golden, Tolerance::default()) {
-            failures.push(e.to_string());
-        }
-        let text = snapshots().join("lists").join(format!("{name}.txt"));
-        if let Err(e) = check_snapshot(&list, &text) {
-            failures.push(e.to_string());
-        }
+        checks.image(&image, &snapshots().join(format!("scene-{name}.png")));
+        checks.list(&list, &snapshots().join(format!("lists/{name}.txt")));
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    checks.finish();
 }
 
-/// The editor's views of every example scene in the workspace it opens in — the 3-D view and
-/// the domain view (the triangulation's plane in the triangles workspace; the FFD workspace
-/// has only its 3-D view) — rendered by tiny-skia at the golden size, must match
-/// `tests/snapshots/editor-<name>-3d.png` and `editor-<name>-domain.png`. These are the lists
-/// the window paints (the editor-equals-render test of the app checks that for every
-/// workspace), so the goldens guard the picture users see.
+/// The scenes that the editor shows by their own picture (Farin's Figs. 1, 3–5): their
+/// workspace has no domain view of the document.
+const NO_DOMAIN_VIEW: [&str; 4] = [
+    "farin-fig1-de-casteljau",
+    "farin-fig3-triangle",
+    "farin-fig4-elevation",
+    "farin-fig5-triangle-de-casteljau",
+];
+
+/// The golden files of the README example (`readme_example.rs`).
+const README_GOLDENS: [&str; 4] = [
+    "readme-default.png",
+    "readme-parabola.png",
+    "readme-parabola.txt",
+    "readme-patch.png",
+];
+
+/// The editor's views of the scene `name`: the 3-D view, and the domain view (the
+/// triangulation's plane in the triangles workspace) except in the FFD workspace, which has
+/// only its 3-D view, and in the scenes of [`NO_DOMAIN_VIEW`].
+fn editor_views(name: &str, ws: Workspace) -> Vec<(WorkspaceView, &'static str)> {
+    let mut views = vec![(WorkspaceView::View3d, "3d")];
+    if ws != Workspace::Ffd && !NO_DOMAIN_VIEW.contains(&name) {
+        views.push((WorkspaceView::Domain, "domain"));
+    }
+    views
+}
+
+/// Every golden file the picture tests check, relative to `tests/snapshots/`.
+fn goldens() -> BTreeSet<String> {
+    let mut out: BTreeSet<String> = ["api_curves_2d.png", "api_surface_3d.png"]
+        .into_iter()
+        .chain(README_GOLDENS)
+        .map(String::from)
+        .collect();
+    for (name, text) in asset_scenes() {
+        out.insert(format!("scene-{name}.png"));
+        out.insert(format!("lists/{name}.txt"));
+        let ws = blossom_app::document::Document::from_json(&text)
+            .map(|d| d.view.workspace)
+            .unwrap_or_default();
+        for (_, view) in editor_views(&name, ws) {
+            out.insert(format!("editor-{name}-{view}.png"));
+            out.insert(format!("lists/editor-{name}-{view}.txt"));
+        }
+    }
+    out
+}
+
+/// The files under `tests/snapshots/` (what a failed check writes beside a golden left out).
+fn golden_files(dir: &Path, prefix: &str, out: &mut BTreeSet<String>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if path.is_dir() {
+            golden_files(&path, &format!("{prefix}{name}/"), out);
+        } else if ![".new.png", ".diff.png", ".new.txt"]
+            .iter()
+            .any(|s| name.ends_with(s))
+        {
+            out.insert(format!("{prefix}{name}"));
+        }
+    }
+}
+
+/// The golden files are exactly those the tests check: a file no test reads (a scene that
+/// was removed or renamed) and a golden that is missing both fail.
+#[test]
+fn the_golden_files_are_exactly_the_checked_ones() {
+    let expected = goldens();
+    let mut found = BTreeSet::new();
+    golden_files(&snapshots(), "", &mut found);
+    let orphans: Vec<&String> = found.difference(&expected).collect();
+    let missing: Vec<&String> = expected.difference(&found).collect();
+    assert!(
+        orphans.is_empty() && missing.is_empty(),
+        "golden files that no test checks: {orphans:?}; goldens missing: {missing:?}"
+    );
+    // Each example scene has its scene picture, its list and its editor views.
+    assert!(
+        expected.len() >= 4 * asset_scenes().len(),
+        "{}",
+        expected.len()
+    );
+}
+
+/// The editor's views of every example scene in the workspace it opens in
+/// ([`editor_views`]), rendered by tiny-skia at the golden size, must match
+/// `tests/snapshots/editor-<name>-<view>.png`, and their display lists
+/// `tests/snapshots/lists/editor-<name>-<view>.txt`. These are the lists the window paints
+/// (the editor-equals-render test of the app checks that for every workspace), so the goldens
+/// guard the picture users see. A scene of [`NO_DOMAIN_VIEW`] must answer that it has none.
 #[test]
 fn editor_views_match_their_goldens() {
-    let mut failures = Vec::new();
+    let mut checks = Checks::default();
     for (name, text) in asset_scenes() {
         let doc = match blossom_app::document::Document::from_json(&text) {
             Ok(d) => d,
             Err(e) => {
-                failures.push(format!("{name}: {e}"));
+                checks.failures.push(format!("{name}: {e}"));
                 continue;
             }
         };
         let ws = doc.view.workspace;
-        let views: &[(WorkspaceView, &str)] = match ws {
-            Workspace::Ffd => &[(WorkspaceView::View3d, "3d")],
-            _ => &[
-                (WorkspaceView::View3d, "3d"),
-                (WorkspaceView::Domain, "domain"),
-            ],
-        };
-        for &(which, view) in views {
+        if NO_DOMAIN_VIEW.contains(&name.as_str()) {
+            match opened(&doc, ws, WorkspaceView::Domain, ViewColors::LIGHT) {
+                Err(e) if e.0.contains("no domain view") => {}
+                other => checks.failures.push(format!(
+                    "{name} is listed without a domain view, but the editor answers {:?}",
+                    other.map(|l| l.items.len())
+                )),
+            }
+        }
+        for (which, view) in editor_views(&name, ws) {
             let list = match opened(&doc, ws, which, ViewColors::LIGHT) {
                 Ok(l) => l,
-                // A scene the editor shows by its own picture (Farin's Figs. 1, 3–5) has no
-                // domain view.
-                Err(e) if which == WorkspaceView::Domain && e.0.contains("no domain view") => {
-                    continue;
-                }
                 Err(e) => {
-                    failures.push(format!("{name} {view}: {e}"));
+                    checks.failures.push(format!("{name} {view}: {e}"));
                     continue;
                 }
             };
             let image = render(&list, &RenderOptions::new(SIZE.0, SIZE.1)).unwrap();
-            let golden = snapshots().join(format!("editor-{name}-{view}.png"));
-            if let Err(e) = check_golden(&image, &golden, Tolerance::default()) {
-                failures.push(e.to_string());
-            }
+            checks.image(
+                &image,
+                &snapshots().join(format!("editor-{name}-{view}.png")),
+            );
+            let file = snapshots().join(format!("lists/editor-{name}-{view}.txt"));
+            checks.list(&list, &file);
         }
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    checks.finish();
 }
 
 /// The default scene's display list, and what a user's regression test must catch: a

@@ -268,16 +268,20 @@ fn composed_curves_equal_surface_of_curve() {
     assert_eq!(m.curves[0].degree, 18);
 }
 
+/// Compares the exported text with its golden file exactly (a line diff on a mismatch, the
+/// new text written beside it); `UPDATE_SNAPSHOTS` writes a missing or differing golden and
+/// fails naming it, as for the picture goldens.
 fn golden(name: &str, got: &[u8]) {
+    use blossom_render::SnapshotOutcome;
     let path = golden_dir().join(name);
-    if std::env::var_os("BLOSSOM_UPDATE_GOLDEN").is_some() {
-        std::fs::write(&path, got).unwrap();
+    let text = std::str::from_utf8(got).unwrap_or_else(|e| panic!("{name}: {e}"));
+    match blossom_render::check_text(text, &path) {
+        Ok(SnapshotOutcome::Matched) => {}
+        Ok(SnapshotOutcome::Updated { file, reason }) => {
+            panic!("wrote {} ({reason}): look at it", file.display())
+        }
+        Err(e) => panic!("{e}"),
     }
-    let want = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(
-        want == got,
-        "{name} differs from its golden file (BLOSSOM_UPDATE_GOLDEN=1 rewrites it)"
-    );
 }
 
 #[test]

@@ -12,8 +12,16 @@
 //!
 //! [`check_golden`] is the screenshot test: it compares an image with a golden PNG; on a
 //! mismatch it writes `<name>.new.png` (the image) and `<name>.diff.png` next to the golden
-//! and returns an error naming both; with the environment variable `UPDATE_SNAPSHOTS=1` it
-//! (re)writes the golden instead.
+//! and returns an error naming both.
+//!
+//! # Updating goldens
+//! The environment variable `UPDATE_SNAPSHOTS` lets a check write goldens ([`UpdateMode`]):
+//! `UPDATE_SNAPSHOTS=missing` writes only the goldens that do not exist yet (a new scene's)
+//! and still fails on every one that differs; `UPDATE_SNAPSHOTS=1` writes the goldens that are
+//! missing or differ beyond the tolerance. A golden that matches is never rewritten, so small
+//! drifts below the tolerance do not pile up unseen, and each check that wrote a file says so
+//! ([`GoldenOutcome::Updated`], which the tests list). With `CI` set, an update is refused
+//! ([`UpdateRefused`]): CI checks the goldens, it never blesses them.
 
 use super::image::{ImageError, RgbaImage};
 use std::path::{Path, PathBuf};
@@ -221,13 +229,93 @@ fn largest_cluster(mask: &[bool], w: usize, h: usize) -> (usize, Option<(u32, u3
     best
 }
 
+/// What a golden check may write ([`update_mode`] reads it from `UPDATE_SNAPSHOTS`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UpdateMode {
+    /// Compare only (unset, empty, `0` or `false`): a missing or differing golden fails.
+    Check,
+    /// `missing`: write the goldens that do not exist yet; a differing one still fails.
+    Missing,
+    /// Any other value (`1`): write the goldens that are missing or differ; a matching one is
+    /// left as it is.
+    Differing,
+}
+
+impl UpdateMode {
+    /// The mode that `UPDATE_SNAPSHOTS` = `value` asks for (`None`: unset).
+    pub fn from_value(value: Option<&str>) -> UpdateMode {
+        match value.map(str::trim) {
+            None | Some("" | "0") => UpdateMode::Check,
+            Some(v) if v.eq_ignore_ascii_case("false") => UpdateMode::Check,
+            Some(v) if v.eq_ignore_ascii_case("missing") => UpdateMode::Missing,
+            Some(_) => UpdateMode::Differing,
+        }
+    }
+
+    /// The mode for `UPDATE_SNAPSHOTS` = `value` when `CI` = `ci`: an update is refused in
+    /// CI (a `CI` that is set and not empty, `0` or `false`).
+    pub fn checked(value: Option<&str>, ci: Option<&str>) -> Result<UpdateMode, UpdateRefused> {
+        let mode = UpdateMode::from_value(value);
+        let in_ci = UpdateMode::from_value(ci) != UpdateMode::Check;
+        if mode != UpdateMode::Check && in_ci {
+            return Err(UpdateRefused {
+                value: value.unwrap_or_default().to_string(),
+                ci: ci.unwrap_or_default().to_string(),
+            });
+        }
+        Ok(mode)
+    }
+}
+
+/// `UPDATE_SNAPSHOTS` asked to write goldens while `CI` is set.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "UPDATE_SNAPSHOTS={value} is refused because CI={ci} is set: CI checks the goldens and \
+     never writes them; update them on a workstation and look at every one before committing"
+)]
+pub struct UpdateRefused {
+    /// The value of `UPDATE_SNAPSHOTS`.
+    pub value: String,
+    /// The value of `CI`.
+    pub ci: String,
+}
+
+/// The update mode of this process, from `UPDATE_SNAPSHOTS` and `CI`.
+pub fn update_mode() -> Result<UpdateMode, UpdateRefused> {
+    let var = |name: &str| std::env::var(name).ok();
+    UpdateMode::checked(var("UPDATE_SNAPSHOTS").as_deref(), var("CI").as_deref())
+}
+
+/// Why a check wrote a golden.
+#[derive(Debug, Clone, PartialEq)]
+pub enum UpdateReason {
+    /// There was none.
+    Missing,
+    /// The old one differed; what differed.
+    Differed(String),
+}
+
+impl std::fmt::Display for UpdateReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            UpdateReason::Missing => write!(f, "was missing"),
+            UpdateReason::Differed(what) => write!(f, "differed: {what}"),
+        }
+    }
+}
+
 /// What [`check_golden`] did when it succeeded.
 #[derive(Debug, Clone, PartialEq)]
 pub enum GoldenOutcome {
-    /// The image matched the golden.
+    /// The image matched the golden (which was left as it is).
     Matched(Comparison),
-    /// `UPDATE_SNAPSHOTS` was set: the golden was written.
-    Updated(PathBuf),
+    /// An update was asked for and the golden was missing or differed: it was written.
+    Updated {
+        /// The golden written.
+        golden: PathBuf,
+        /// Why.
+        reason: UpdateReason,
+    },
 }
 
 /// A failed golden-image check.
@@ -235,8 +323,8 @@ pub enum GoldenOutcome {
 pub enum GoldenError {
     /// The image differs from the golden; the new image and the diff were written.
     #[error(
-        "{golden} does not match: {summary}; wrote {new} and {diff} (rerun with \
-         UPDATE_SNAPSHOTS=1 to accept)"
+        "{golden} does not match: {summary}; wrote {new} and {diff} (look at them; \
+         UPDATE_SNAPSHOTS=1 writes the goldens that differ)"
     )]
     Mismatch {
         /// The golden file.
@@ -249,13 +337,19 @@ pub enum GoldenError {
         diff: String,
     },
     /// There is no golden yet; the new image was written.
-    #[error("{golden} is missing; wrote {new} (rerun with UPDATE_SNAPSHOTS=1 to accept)")]
+    #[error(
+        "{golden} is missing; wrote {new} (look at it; UPDATE_SNAPSHOTS=missing writes the \
+         missing goldens only)"
+    )]
     Missing {
         /// The golden file expected.
         golden: String,
         /// Where the new image was written.
         new: String,
     },
+    /// An update was asked for in CI.
+    #[error("{0}")]
+    Refused(#[from] UpdateRefused),
     /// Reading or writing a PNG failed.
     #[error("{0}")]
     Image(#[from] ImageError),
@@ -270,18 +364,22 @@ pub fn sibling(golden: &Path, suffix: &str) -> PathBuf {
     golden.with_file_name(format!("{stem}.{suffix}.png"))
 }
 
-/// Whether `UPDATE_SNAPSHOTS` asks to rewrite goldens (set, and not empty, `0` or `false`).
-pub fn update_requested() -> bool {
-    std::env::var("UPDATE_SNAPSHOTS")
-        .map(|v| !(v.is_empty() || v == "0" || v.eq_ignore_ascii_case("false")))
-        .unwrap_or(false)
-}
-
-/// Compares `image` with the golden PNG at `golden` (see the module documentation).
+/// Compares `image` with the golden PNG at `golden` in the update mode of the environment
+/// ([`update_mode`]; see the module documentation).
 pub fn check_golden(
     image: &RgbaImage,
     golden: &Path,
     tolerance: Tolerance,
+) -> Result<GoldenOutcome, GoldenError> {
+    check_golden_in(image, golden, tolerance, update_mode()?)
+}
+
+/// [`check_golden`] in the update mode `mode`.
+pub fn check_golden_in(
+    image: &RgbaImage,
+    golden: &Path,
+    tolerance: Tolerance,
+    mode: UpdateMode,
 ) -> Result<GoldenOutcome, GoldenError> {
     let new = sibling(golden, "new");
     let diff = sibling(golden, "diff");
@@ -289,7 +387,7 @@ pub fn check_golden(
         let _ = std::fs::remove_file(&new);
         let _ = std::fs::remove_file(&diff);
     };
-    if update_requested() {
+    let write = |reason: UpdateReason| -> Result<GoldenOutcome, GoldenError> {
         if let Some(dir) = golden.parent() {
             std::fs::create_dir_all(dir).map_err(|source| ImageError::Io {
                 path: dir.display().to_string(),
@@ -298,9 +396,15 @@ pub fn check_golden(
         }
         image.save_png(golden)?;
         clean();
-        return Ok(GoldenOutcome::Updated(golden.to_path_buf()));
-    }
+        Ok(GoldenOutcome::Updated {
+            golden: golden.to_path_buf(),
+            reason,
+        })
+    };
     if !golden.exists() {
+        if mode != UpdateMode::Check {
+            return write(UpdateReason::Missing);
+        }
         image.save_png(&new)?;
         return Err(GoldenError::Missing {
             golden: golden.display().to_string(),
@@ -308,21 +412,25 @@ pub fn check_golden(
         });
     }
     let expected = RgbaImage::load_png(golden)?;
-    let summary = match compare(image, &expected, tolerance) {
-        Ok(c) if c.matches() => {
-            clean();
-            return Ok(GoldenOutcome::Matched(c));
-        }
-        Ok(c) => {
-            c.diff.save_png(&diff)?;
-            c.to_string()
-        }
-        Err(e) => {
-            // No pixelwise diff for different sizes: the diff image is the golden itself.
-            expected.save_png(&diff)?;
-            e.to_string()
-        }
+    let compared = compare(image, &expected, tolerance);
+    if let Ok(c) = &compared
+        && c.matches()
+    {
+        clean();
+        return Ok(GoldenOutcome::Matched(c.clone()));
+    }
+    let summary = match &compared {
+        Ok(c) => c.to_string(),
+        Err(e) => e.to_string(),
     };
+    if mode == UpdateMode::Differing {
+        return write(UpdateReason::Differed(summary));
+    }
+    match compared {
+        Ok(c) => c.diff.save_png(&diff)?,
+        // No pixelwise diff for different sizes: the diff image is the golden itself.
+        Err(_) => expected.save_png(&diff)?,
+    }
     image.save_png(&new)?;
     Err(GoldenError::Mismatch {
         golden: golden.display().to_string(),
@@ -416,28 +524,36 @@ mod tests {
         );
     }
 
+    fn temp_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("blossom-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// The failure path, whatever `UPDATE_SNAPSHOTS` says: the mode is given.
     #[test]
     fn golden_check_writes_new_and_diff_on_mismatch() {
-        if update_requested() {
-            return; // this test checks the failure path
-        }
-        let dir = std::env::temp_dir().join(format!("blossom-golden-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = temp_dir("golden");
         let golden = dir.join("g.png");
         let a = RgbaImage::filled(8, 8, [0, 0, 0, 255]);
+        let check = |img: &RgbaImage| {
+            check_golden_in(img, &golden, Tolerance::default(), UpdateMode::Check)
+        };
         // Missing golden.
-        let e = check_golden(&a, &golden, Tolerance::default()).unwrap_err();
+        let e = check(&a).unwrap_err();
         assert!(matches!(e, GoldenError::Missing { .. }), "{e}");
         assert!(sibling(&golden, "new").exists());
+        assert!(!golden.exists(), "a check never writes the golden");
         // Matching golden: clean up the stale files.
         a.save_png(&golden).unwrap();
-        let ok = check_golden(&a, &golden, Tolerance::default()).unwrap();
+        let ok = check(&a).unwrap();
         assert!(matches!(ok, GoldenOutcome::Matched(_)));
         assert!(!sibling(&golden, "new").exists());
         // Mismatch: both files are written and named.
         let mut b = a.clone();
         b.set_pixel(3, 3, [255, 255, 255, 255]);
-        let e = check_golden(&b, &golden, Tolerance::default()).unwrap_err();
+        let e = check(&b).unwrap_err();
         let msg = e.to_string();
         assert!(
             msg.contains("g.new.png") && msg.contains("g.diff.png"),
@@ -446,6 +562,96 @@ mod tests {
         let diff = RgbaImage::load_png(sibling(&golden, "diff")).unwrap();
         assert_eq!(diff.pixel(3, 3), [255, 0, 0, 255]);
         assert_eq!(RgbaImage::load_png(sibling(&golden, "new")).unwrap(), b);
+        assert_eq!(
+            RgbaImage::load_png(&golden).unwrap(),
+            a,
+            "the golden is untouched"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// An update writes only what is missing or differs, and says why; a matching golden is
+    /// left byte for byte, also when the image differs within the tolerance; `missing` writes
+    /// a new golden and still fails on a differing one.
+    #[test]
+    fn an_update_writes_only_missing_or_differing_goldens() {
+        let dir = temp_dir("golden-update");
+        let golden = dir.join("g.png");
+        let a = RgbaImage::filled(40, 40, [0, 0, 0, 255]);
+        let run = |img: &RgbaImage, mode| check_golden_in(img, &golden, Tolerance::default(), mode);
+        let out = run(&a, UpdateMode::Missing).unwrap();
+        assert_eq!(
+            out,
+            GoldenOutcome::Updated {
+                golden: golden.clone(),
+                reason: UpdateReason::Missing
+            }
+        );
+        assert_eq!(RgbaImage::load_png(&golden).unwrap(), a);
+        // One pixel off: within the tolerance, so it matches, and the golden stays as it was.
+        let mut near = a.clone();
+        near.set_pixel(5, 5, [255, 255, 255, 255]);
+        let bytes = std::fs::read(&golden).unwrap();
+        assert!(matches!(
+            run(&near, UpdateMode::Differing).unwrap(),
+            GoldenOutcome::Matched(_)
+        ));
+        assert_eq!(
+            std::fs::read(&golden).unwrap(),
+            bytes,
+            "a matching golden is not rewritten"
+        );
+        // A block of four differs beyond the tolerance: `missing` fails, `1` writes it.
+        let mut far = a.clone();
+        for (x, y) in [(10, 10), (11, 10), (10, 11), (11, 11)] {
+            far.set_pixel(x, y, [255, 255, 255, 255]);
+        }
+        assert!(matches!(
+            run(&far, UpdateMode::Missing).unwrap_err(),
+            GoldenError::Mismatch { .. }
+        ));
+        assert_eq!(std::fs::read(&golden).unwrap(), bytes);
+        match run(&far, UpdateMode::Differing).unwrap() {
+            GoldenOutcome::Updated {
+                reason: UpdateReason::Differed(what),
+                ..
+            } => {
+                assert!(what.contains("cluster 4 pixels"), "{what}")
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(RgbaImage::load_png(&golden).unwrap(), far);
+        assert!(!sibling(&golden, "new").exists() && !sibling(&golden, "diff").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_update_mode_is_read_from_its_value_and_refused_in_ci() {
+        use UpdateMode::*;
+        for (v, m) in [
+            (None, Check),
+            (Some(""), Check),
+            (Some("0"), Check),
+            (Some("FALSE"), Check),
+            (Some("missing"), Missing),
+            (Some("1"), Differing),
+            (Some("yes"), Differing),
+        ] {
+            assert_eq!(UpdateMode::from_value(v), m, "{v:?}");
+            assert_eq!(UpdateMode::checked(v, None), Ok(m));
+            assert_eq!(UpdateMode::checked(v, Some("0")), Ok(m), "CI=0 is not CI");
+        }
+        assert_eq!(
+            UpdateMode::checked(None, Some("true")),
+            Ok(Check),
+            "CI checks"
+        );
+        let e = UpdateMode::checked(Some("1"), Some("true")).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("UPDATE_SNAPSHOTS=1 is refused because CI=true"),
+            "{e}"
+        );
+        assert!(UpdateMode::checked(Some("missing"), Some("1")).is_err());
     }
 }

@@ -18,7 +18,7 @@
 //! * [`side_by_side`]: several views in one picture under one title and one caption.
 //! * [`compare`]: image comparison that absorbs scattered antialiasing noise but rejects any
 //!   connected cluster of changed pixels, with diff images and golden files
-//!   ([`check_golden`], `UPDATE_SNAPSHOTS=1` rewrites).
+//!   ([`check_golden`]; `UPDATE_SNAPSHOTS` writes the missing or differing ones, never in CI).
 //! * [`snapshot`]: the display list written as stable text (items, labels, coordinates rounded
 //!   to a stated precision), compared exactly with a readable line diff
 //!   ([`check_snapshot`]): robust across CPUs, and it catches every label and geometry change.
@@ -54,12 +54,13 @@ pub mod text;
 pub use blossom;
 pub use camera::Camera;
 pub use compare::{
-    Comparison, GoldenError, GoldenOutcome, Tolerance, check_golden, compare as compare_images,
+    Comparison, GoldenError, GoldenOutcome, Tolerance, UpdateMode, UpdateReason, UpdateRefused,
+    check_golden, check_golden_in, compare as compare_images, update_mode,
 };
 pub use display_list::{Color, DisplayList, Item, LabelPlacement, Marker, Shading, ToWorld, View};
 pub use frame::RenderOptions;
 pub use image::RgbaImage;
 pub use raster::{RenderError, render};
 pub use side_by_side::SideBySide;
-pub use snapshot::{SnapshotOutcome, check_snapshot};
+pub use snapshot::{SnapshotOutcome, check_snapshot, check_text};
 pub use svg::to_svg;

@@ -22,11 +22,11 @@
 //! change of any vertex (through the hash) while its diff shows where (through the samples).
 //!
 //! [`check_snapshot`] is the test: it compares the text with a file, writes `<name>.new.txt`
-//! beside it and returns a line diff on a mismatch, and rewrites the file when the
-//! environment variable `UPDATE_SNAPSHOTS` is set (as [`crate::check_golden`] does for
-//! images).
+//! beside it and returns a line diff on a mismatch. `UPDATE_SNAPSHOTS` writes files under
+//! the rules of [`crate::check_golden`] ([`UpdateMode`]): `missing` only the missing ones,
+//! `1` the missing and differing ones, never a matching one, and never with `CI` set.
 
-use super::compare::update_requested;
+use super::compare::{UpdateMode, UpdateReason, UpdateRefused, update_mode};
 use super::display_list::{Color, DisplayList, Item, Marker, Shading, View};
 use blossom::glam::DVec3;
 use std::fmt::Write;
@@ -286,12 +286,17 @@ pub fn to_text(list: &DisplayList) -> String {
 }
 
 /// What [`check_snapshot`] did when it succeeded.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum SnapshotOutcome {
-    /// The text equals the file.
+    /// The text equals the file (which was left as it is).
     Matched,
-    /// `UPDATE_SNAPSHOTS` was set, or the file was written for the first time on request.
-    Updated(PathBuf),
+    /// An update was asked for and the file was missing or differed: it was written.
+    Updated {
+        /// The file written.
+        file: PathBuf,
+        /// Why.
+        reason: UpdateReason,
+    },
 }
 
 /// A failed snapshot check.
@@ -299,8 +304,8 @@ pub enum SnapshotOutcome {
 pub enum SnapshotError {
     /// The text differs from the file; the new text was written beside it.
     #[error(
-        "{file} does not match ({changed} lines differ); wrote {new} (rerun with \
-         UPDATE_SNAPSHOTS=1 to accept):\n{diff}"
+        "{file} does not match ({changed} lines differ); wrote {new} (look at it; \
+         UPDATE_SNAPSHOTS=1 writes the snapshots that differ):\n{diff}"
     )]
     Mismatch {
         /// The snapshot file.
@@ -313,13 +318,19 @@ pub enum SnapshotError {
         diff: String,
     },
     /// There is no snapshot yet; the new text was written beside where it belongs.
-    #[error("{file} is missing; wrote {new} (rerun with UPDATE_SNAPSHOTS=1 to accept)")]
+    #[error(
+        "{file} is missing; wrote {new} (look at it; UPDATE_SNAPSHOTS=missing writes the \
+         missing snapshots only)"
+    )]
     Missing {
         /// The snapshot file expected.
         file: String,
         /// Where the new text was written.
         new: String,
     },
+    /// An update was asked for in CI.
+    #[error("{0}")]
+    Refused(#[from] UpdateRefused),
     /// Reading or writing the file failed.
     #[error("{path}: {source}")]
     Io {
@@ -360,13 +371,17 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SnapshotError + '_ {
     }
 }
 
-/// `<dir>/<stem>.new.txt` beside the snapshot `<dir>/<stem>.txt`.
+/// `<dir>/<stem>.new.<ext>` beside the snapshot `<dir>/<stem>.<ext>` (`<stem>.new.txt` for
+/// `<stem>.txt`).
 pub fn new_path(file: &Path) -> PathBuf {
     let stem = file
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    file.with_file_name(format!("{stem}.new.txt"))
+    let ext = file
+        .extension()
+        .map_or("txt".into(), |e| e.to_string_lossy().into_owned());
+    file.with_file_name(format!("{stem}.new.{ext}"))
 }
 
 /// Compares `to_text(list)` with the snapshot file `file` (see the module documentation).
@@ -376,16 +391,31 @@ pub fn check_snapshot(list: &DisplayList, file: &Path) -> Result<SnapshotOutcome
 
 /// [`check_snapshot`] for text already written.
 pub fn check_text(text: &str, file: &Path) -> Result<SnapshotOutcome, SnapshotError> {
+    check_text_in(text, file, update_mode()?)
+}
+
+/// [`check_text`] in the update mode `mode`.
+pub fn check_text_in(
+    text: &str,
+    file: &Path,
+    mode: UpdateMode,
+) -> Result<SnapshotOutcome, SnapshotError> {
     let new = new_path(file);
-    if update_requested() {
+    let write = |reason: UpdateReason| -> Result<SnapshotOutcome, SnapshotError> {
         if let Some(dir) = file.parent() {
             std::fs::create_dir_all(dir).map_err(io(dir))?;
         }
         std::fs::write(file, text).map_err(io(file))?;
         let _ = std::fs::remove_file(&new);
-        return Ok(SnapshotOutcome::Updated(file.to_path_buf()));
-    }
+        Ok(SnapshotOutcome::Updated {
+            file: file.to_path_buf(),
+            reason,
+        })
+    };
     if !file.exists() {
+        if mode != UpdateMode::Check {
+            return write(UpdateReason::Missing);
+        }
         std::fs::write(&new, text).map_err(io(&new))?;
         return Err(SnapshotError::Missing {
             file: file.display().to_string(),
@@ -397,8 +427,11 @@ pub fn check_text(text: &str, file: &Path) -> Result<SnapshotOutcome, SnapshotEr
         let _ = std::fs::remove_file(&new);
         return Ok(SnapshotOutcome::Matched);
     }
-    std::fs::write(&new, text).map_err(io(&new))?;
     let (changed, diff) = line_diff(&expected, text, 60);
+    if mode == UpdateMode::Differing {
+        return write(UpdateReason::Differed(format!("{changed} lines")));
+    }
+    std::fs::write(&new, text).map_err(io(&new))?;
     Err(SnapshotError::Mismatch {
         file: file.display().to_string(),
         changed,
@@ -497,24 +530,56 @@ mod tests {
 
     #[test]
     fn check_snapshot_writes_new_and_reports_a_diff() {
-        if update_requested() {
-            return; // this test checks the failure path
-        }
+        // The failure path, whatever UPDATE_SNAPSHOTS says: the mode is given.
         let dir = std::env::temp_dir().join(format!("blossom-snapshot-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let file = dir.join("s.txt");
+        let check = |l: &DisplayList| check_text_in(&to_text(l), &file, UpdateMode::Check);
         let a = scene("one", DVec2::new(0.5, 0.9), Color::ROSE);
-        let e = check_snapshot(&a, &file).unwrap_err();
+        let e = check(&a).unwrap_err();
         assert!(matches!(e, SnapshotError::Missing { .. }), "{e}");
+        assert!(!file.exists(), "a check never writes the snapshot");
         std::fs::rename(new_path(&file), &file).unwrap();
-        assert_eq!(check_snapshot(&a, &file).unwrap(), SnapshotOutcome::Matched);
+        assert_eq!(check(&a).unwrap(), SnapshotOutcome::Matched);
         let b = scene("two", DVec2::new(0.5, 0.9), Color::ROSE);
-        let msg = check_snapshot(&b, &file).unwrap_err().to_string();
+        let msg = check(&b).unwrap_err().to_string();
         assert!(
             msg.contains("2 lines differ") && msg.contains("+caption \"two\""),
             "{msg}"
         );
         assert!(new_path(&file).exists());
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), to_text(&a));
+        // Updates: `missing` leaves a differing file and fails, `1` writes it and says so; a
+        // matching file is not written.
+        assert!(check_text_in(&to_text(&b), &file, UpdateMode::Missing).is_err());
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), to_text(&a));
+        let out = check_text_in(&to_text(&b), &file, UpdateMode::Differing).unwrap();
+        assert_eq!(
+            out,
+            SnapshotOutcome::Updated {
+                file: file.clone(),
+                reason: UpdateReason::Differed("2 lines".into())
+            }
+        );
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), to_text(&b));
+        assert!(!new_path(&file).exists());
+        let written = std::fs::metadata(&file).unwrap().modified().unwrap();
+        let again = check_text_in(&to_text(&b), &file, UpdateMode::Differing).unwrap();
+        assert_eq!(again, SnapshotOutcome::Matched);
+        assert_eq!(
+            std::fs::metadata(&file).unwrap().modified().unwrap(),
+            written
+        );
+        let other = dir.join("t.txt");
+        let out = check_text_in("x\n", &other, UpdateMode::Missing).unwrap();
+        assert!(matches!(
+            out,
+            SnapshotOutcome::Updated {
+                reason: UpdateReason::Missing,
+                ..
+            }
+        ));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
