@@ -350,6 +350,8 @@ mod tests {
     use super::*;
 
     /// Every instruction set this CPU runs: the baseline, and AVX2 and AVX-512 where present.
+    /// Prints which ones a test compares; with `CI` set, a CPU that has AVX2 or AVX-512 whose
+    /// path the tests cannot run fails ([`uncovered`]): CI must check what users' CPUs run.
     fn arches() -> Vec<pulp::Arch> {
         #[allow(unused_mut)]
         let mut v = vec![pulp::Arch::Scalar];
@@ -364,7 +366,86 @@ mod tests {
         }
         #[cfg(target_arch = "aarch64")]
         v.push(pulp::Arch::new());
+        let names: Vec<&str> = v.iter().map(arch_name).collect();
+        let detected = cpu_sets();
+        println!(
+            "instruction sets compared: {}; the CPU has: {}",
+            names.join(", "),
+            if detected.is_empty() {
+                "none of AVX2, AVX-512".to_string()
+            } else {
+                detected.join(", ")
+            }
+        );
+        let missing = uncovered(&detected, &names);
+        if in_ci() && !missing.is_empty() {
+            panic!(
+                "the CPU has {} but the kernel tests did not run it (CI must compare every \
+                 instruction set the CPU has)",
+                missing.join(", ")
+            );
+        }
         v
+    }
+
+    /// The name of an instruction set of [`pulp::Arch`].
+    fn arch_name(a: &pulp::Arch) -> &'static str {
+        match a {
+            pulp::Arch::Scalar => "scalar",
+            #[cfg(target_arch = "x86_64")]
+            pulp::Arch::V3(_) => "AVX2",
+            #[cfg(target_arch = "x86_64")]
+            pulp::Arch::V4(_) => "AVX-512",
+            _ => "native",
+        }
+    }
+
+    /// AVX2 and AVX-512 as the CPU reports them (not as pulp does).
+    fn cpu_sets() -> Vec<&'static str> {
+        #[allow(unused_mut)]
+        let mut v = Vec::new();
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                v.push("AVX2");
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                v.push("AVX-512");
+            }
+        }
+        v
+    }
+
+    /// The instruction sets of `detected` that `covered` lacks.
+    fn uncovered<'a>(detected: &[&'a str], covered: &[&str]) -> Vec<&'a str> {
+        detected
+            .iter()
+            .filter(|d| !covered.contains(d))
+            .copied()
+            .collect()
+    }
+
+    /// Whether `CI` is set (and not empty, `0` or `false`).
+    fn in_ci() -> bool {
+        std::env::var("CI").is_ok_and(|v| {
+            let v = v.trim();
+            !(v.is_empty() || v == "0" || v.eq_ignore_ascii_case("false"))
+        })
+    }
+
+    /// The coverage rule: a set the CPU has and the tests skipped is named; none is named
+    /// when every one was run, or when the CPU has none.
+    #[test]
+    fn an_instruction_set_the_cpu_has_and_the_tests_skip_is_named() {
+        assert_eq!(
+            uncovered(&["AVX2", "AVX-512"], &["scalar", "AVX2"]),
+            vec!["AVX-512"]
+        );
+        assert_eq!(uncovered(&["AVX2"], &["scalar"]), vec!["AVX2"]);
+        assert!(uncovered(&["AVX2"], &["scalar", "AVX2"]).is_empty());
+        assert!(uncovered(&[], &["scalar"]).is_empty());
+        // The baseline is always compared.
+        assert_eq!(arches().first().map(arch_name), Some("scalar"));
     }
 
     /// A deterministic sequence of numbers in (−1, 1), with some exact zeros.
