@@ -254,8 +254,11 @@ proptest! {
     #[test]
     fn compose_into_degenerate_bsplines(input in bspline_compose_case()) {
         check("compose", &input, &["result"], cli::compose::run)?;
-        // A constant inner curve (degree 0) is refused: its composition is a point.
-        if all_moderate(&input) && input["inner"]["degree"][0].as_u64() > Some(0) {
+        // A constant inner curve (degree 0) is refused (its composition is a point), and so is
+        // one that leaves the knot ranges [0, 1]² (docs/FORMATS.md §6.3): inner control points
+        // in [0, 1]² keep the curve inside.
+        let inside = floats(&input["inner"]["points"]).iter().flatten().all(|x| (0.0..=1.0).contains(x));
+        if all_moderate(&input) && inside && input["inner"]["degree"][0].as_u64() > Some(0) {
             verify_bspline_compose(&input)?;
         }
     }
@@ -490,7 +493,7 @@ fn basis(knots: &[f64], p: usize, t: f64) -> Vec<f64> {
 }
 
 /// A composition with a B-spline outer surface of ordinary magnitudes and an inner curve
-/// that is not constant must succeed, and at
+/// inside the knot ranges that is not constant must succeed, and at
 /// the ends of the inner curve (inside the knot range or not) the result is the surface at
 /// K(0) and K(1), the surface evaluated by [`basis`] (inside the knot range only).
 fn verify_bspline_compose(input: &Value) -> Result<(), TestCaseError> {
