@@ -16,6 +16,7 @@
 //! degenerate edge; they are left out, and [`CadModel::notes`] says so.
 
 use super::CadError;
+pub use super::basis::{expand_knots, multiplicities};
 use crate::document::compose::{compose_curve, compose_on_spline_surface};
 use crate::document::{Document, ffd};
 use crate::format::ObjectJson;
@@ -71,35 +72,6 @@ pub fn bezier_knots(p: usize) -> Vec<f64> {
     let mut k = vec![0.0; p + 1];
     k.extend(vec![1.0; p + 1]);
     k
-}
-
-/// The distinct knots of `knots` and their multiplicities (equal values counted together).
-pub fn multiplicities(knots: &[f64]) -> (Vec<f64>, Vec<usize>) {
-    let mut values: Vec<f64> = Vec::new();
-    let mut mult: Vec<usize> = Vec::new();
-    for &k in knots {
-        match values.last() {
-            Some(&last) if last == k => {
-                if let Some(m) = mult.last_mut() {
-                    *m += 1;
-                }
-            }
-            _ => {
-                values.push(k);
-                mult.push(1);
-            }
-        }
-    }
-    (values, mult)
-}
-
-/// The full knot vector of distinct `values` with multiplicities `mult`.
-pub fn expand_knots(values: &[f64], mult: &[usize]) -> Vec<f64> {
-    values
-        .iter()
-        .zip(mult)
-        .flat_map(|(&v, &m)| std::iter::repeat_n(v, m))
-        .collect()
 }
 
 fn check_knots(what: &str, p: usize, knots: &[f64], count: usize) -> Result<(), String> {
@@ -451,7 +423,7 @@ fn flat(v: &[DVec4]) -> Vec<f64> {
 /// S_u × S_v normalised (taken a little inside the domain where it vanishes, e.g. on a
 /// collapsed edge).
 pub fn tessellate_surface(s: &CadSurface, g: usize) -> Result<TriMesh, String> {
-    use super::approx::{Dir, grid_eval};
+    use super::basis::{Dir, grid_eval};
     let net = s.homogeneous()?;
     let [(u0, u1), (v0, v1)] = s.domain();
     let [p, q] = s.degree;

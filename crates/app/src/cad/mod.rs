@@ -18,6 +18,7 @@
 //! STEP, IGES and Newell `.bpt` files back into a scene.
 
 pub mod approx;
+pub mod basis;
 pub mod bspline;
 pub mod gltf;
 pub mod iges;

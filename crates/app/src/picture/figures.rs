@@ -27,7 +27,7 @@
 //! * [`Figure::Dimension`] — Theorem 11 ([`dimension_figure`]): a minimal determining set and
 //!   the exact dimension beside eq. (48) and Schumaker's lower bound.
 
-use super::scene::SceneError;
+use super::error::SceneError;
 use super::triangles::{NET_WIDTH, net_lines};
 use crate::document::objects::functional_patch;
 use crate::document::{Document, SceneTriangulation};

@@ -15,10 +15,12 @@
 //! * [`marks`]: marked points of the view (a lesson's targets).
 //! * [`teaching`]: Lasser's construction stages (Figs. 2a–2f) for the teaching view.
 //! * [`triangles`]: triangulations — Bézier patches, C^r badges, Clough–Tocher splits.
+//! * [`error`]: [`error::SceneError`], what every picture returns when it cannot be drawn.
 
 pub mod animation;
 pub mod derived;
 pub mod editor;
+pub mod error;
 pub mod figures;
 pub mod marks;
 pub mod scene;

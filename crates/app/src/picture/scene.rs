@@ -27,7 +27,7 @@ use super::teaching::TeachingPicture;
 use crate::document::compose::{ComposedCurve, compose_curve, compose_on_spline_surface};
 use crate::document::objects::{tensor_object3, triangle_map3};
 use crate::document::{CurveNet, Document};
-use crate::format::{FormatError, ObjectJson};
+use crate::format::ObjectJson;
 use blossom::Hom;
 use blossom::compose::{InnerMap, Method, TriangleMap, compose, compose_triangle};
 use blossom::glam::{DVec2, DVec3};
@@ -36,16 +36,7 @@ use blossom::triangle::Domain;
 use blossom_render::camera::Camera;
 use blossom_render::display_list::{Color, DisplayList, LabelPlacement, View, segments_for_degree};
 
-/// A scene that cannot be drawn; the message names the object.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct SceneError(pub String);
-
-impl From<FormatError> for SceneError {
-    fn from(e: FormatError) -> Self {
-        SceneError(e.0)
-    }
-}
+pub use super::error::SceneError;
 
 fn err(what: &str, e: impl std::fmt::Display) -> SceneError {
     SceneError(format!("{what}: {e}"))

@@ -24,7 +24,7 @@
 //!   exact image on the patches (`blossom::spline::on_mesh::compose_on_mesh`: degree n·N,
 //!   Lasser 1991, Remark 1, split at the edge crossings).
 
-use super::scene::SceneError;
+use super::error::SceneError;
 use crate::document::{CtJoins, CtScheme, SceneTriangulation, SurfaceShading};
 use blossom::curve::BezierCurve;
 use blossom::glam::{DVec2, DVec3};
