@@ -13,17 +13,12 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// Cycles that exist today, by crate directory and files (relative to its `src/`), sorted.
-const KNOWN_CYCLES: &[(&str, &[&str])] = &[(
-    "crates/app",
-    &[
-        "gui/command.rs",
-        "gui/files.rs",
-        "gui/menu.rs",
-        "gui/triangles/mod.rs",
-        "gui/web.rs",
-        "gui/workspace.rs",
-    ],
-)];
+const KNOWN_CYCLES: &[(&str, &[&str])] = &[
+    // The browser's uploads and downloads (wasm32 only) and the file dialogs they serve.
+    ("crates/app", &["gui/files.rs", "gui/web.rs"]),
+    // `workspace::of` hands out the triangles workspace, which implements `WorkspaceUi`.
+    ("crates/app", &["gui/triangles/mod.rs", "gui/workspace.rs"]),
+];
 
 /// Files of `picture/` that import from `lesson/` today (the animations of lessons).
 const KNOWN_UPWARD: &[&str] = &["picture/animation.rs"];

@@ -6,54 +6,6 @@ use super::{EditorApp, ExportView, FileDialogKind, files};
 use crate::document::Document;
 use eframe::egui;
 
-/// The gestures of every workspace (the keys of the commands, [`Command::shortcuts`], are
-/// listed beside them in Help › Shortcuts).
-pub const GESTURES: &[(&str, &str)] = &[
-    ("Ctrl+plus / Ctrl+minus", "zoom the interface"),
-    ("drag / right-drag / wheel (3-D view)", "orbit / pan / zoom"),
-];
-
-/// The keys and gestures of the composition workspace.
-pub const COMPOSITION_SHORTCUTS: &[(&str, &str)] = &[
-    ("click (domain)", "add a control point to the active curve"),
-    (
-        "Shift+click (domain)",
-        "insert a control point into the nearest polygon leg",
-    ),
-    ("drag (domain, 3-D view)", "move a control point"),
-    ("Shift+drag (3-D view)", "move a control point in depth"),
-    ("Delete", "delete the selected control point"),
-];
-
-/// The keys and gestures of the free-form deformation workspace.
-pub const FFD_SHORTCUTS: &[(&str, &str)] = &[
-    (
-        "drag (3-D view)",
-        "move a lattice point (the patches follow exactly)",
-    ),
-    ("Shift+drag (3-D view)", "move a lattice point in depth"),
-];
-
-/// The keys and gestures of the triangles workspace.
-pub const TRIANGLES_SHORTCUTS: &[(&str, &str)] = &[
-    (
-        "click (plane)",
-        "add a vertex, or select the vertex under the pointer",
-    ),
-    ("drag (plane)", "move a vertex (the patches are refitted)"),
-    ("Delete", "remove the selected vertex"),
-    (
-        "click × 3 (plane, Draw triangles)",
-        "make a triangle of three vertices",
-    ),
-    ("click (plane, Select)", "pick a triangle or an edge"),
-    (
-        "drag an ordinate (3-D view)",
-        "move it; the others follow onto the Cʳ space",
-    ),
-    ("right-drag / wheel (plane)", "pan / zoom"),
-];
-
 impl EditorApp {
     /// File › New: a new scene (asking first about unsaved changes).
     pub fn new_document(&mut self) {
@@ -375,14 +327,9 @@ impl EditorApp {
                 ui.separator();
                 ui.heading("Everywhere");
                 egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
-                    for &c in Command::ALL.iter().filter(|c| !c.shortcuts().is_empty()) {
-                        ui.strong(c.shortcut_text(ctx));
-                        ui.label(format!("{} › {}: {}", c.menu(), c.label(), c.tooltip()));
-                        ui.end_row();
-                    }
-                    for (k, what) in GESTURES {
-                        ui.strong(*k);
-                        ui.label(*what);
+                    for (k, what) in super::command::shortcut_rows(ctx) {
+                        ui.strong(k);
+                        ui.label(what);
                         ui.end_row();
                     }
                 });

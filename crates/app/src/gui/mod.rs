@@ -19,6 +19,7 @@ pub mod gpu;
 mod inspector;
 mod learn;
 mod menu;
+mod run;
 mod triangles;
 mod unsaved;
 mod view3d;

@@ -71,7 +71,7 @@ impl WorkspaceUi for CompositionWorkspace {
     }
 
     fn gestures(&self) -> &'static [(&'static str, &'static str)] {
-        super::menu::COMPOSITION_SHORTCUTS
+        super::command::COMPOSITION_SHORTCUTS
     }
 
     fn inspector(&self, app: &mut EditorApp, ui: &mut egui::Ui) {
@@ -125,7 +125,7 @@ impl WorkspaceUi for FfdWorkspace {
     }
 
     fn gestures(&self) -> &'static [(&'static str, &'static str)] {
-        super::menu::FFD_SHORTCUTS
+        super::command::FFD_SHORTCUTS
     }
 
     fn inspector(&self, app: &mut EditorApp, ui: &mut egui::Ui) {

@@ -134,7 +134,7 @@ impl super::workspace::WorkspaceUi for TrianglesWorkspace {
     }
 
     fn gestures(&self) -> &'static [(&'static str, &'static str)] {
-        super::menu::TRIANGLES_SHORTCUTS
+        super::command::TRIANGLES_SHORTCUTS
     }
 
     fn inspector(&self, app: &mut EditorApp, ui: &mut egui::Ui) {
