@@ -196,7 +196,7 @@ impl Generator {
                 })
             }
             Generator::Clustered => {
-                let mut r = Lcg(seed ^ 0x434c_5553_5445_52);
+                let mut r = Lcg(seed ^ 0x43_4c55_5354_4552);
                 let m = 3 + (r.next() * 4.0) as usize;
                 let centres: Vec<(DVec2, f64)> = (0..m)
                     .map(|_| {
