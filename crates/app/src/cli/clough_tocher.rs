@@ -37,7 +37,10 @@
 //! near the C¹ interpolant by the safeguard of `CloughTocher::c2_safeguarded`
 //! (docs/MATH.md §6.3); `"c2_safeguard"` says what it did (`straying_triangles`,
 //! `guided_vertices`, `still_straying`, `passes`), and `"notes"` says in words how many edges
-//! are joined C¹ and why, and what the safeguard changed. `"patches": true` adds, per triangle,
+//! are joined C¹ and why, and what the safeguard changed. With estimated gradients,
+//! `"leave_one_out"` gives both schemes' RMS errors in predicting 32 interior points from
+//! their neighbours ([`CloughTocher::leave_one_out`]), and a note warns when C²'s is larger.
+//! `"patches": true` adds, per triangle,
 //! its three subtriangle patches as triangle objects with domains. Query points outside the
 //! triangulation give `null`.
 
@@ -306,6 +309,15 @@ fn c2_from_data(
         let (ct, how) =
             CloughTocher::from_values(tri, vals, req.gradients.as_deref(), Scheme::C2, method)?;
         extra.insert("jet_estimate".into(), jet_estimate(how));
+        if req.gradients.is_none() && method == GradientMethod::Global {
+            let loo = CloughTocher::leave_one_out(tri, vals, LEAVE_ONE_OUT_POINTS)?;
+            if loo.points > 0 {
+                extra.insert(
+                    "leave_one_out".into(),
+                    json!({"points": loo.points, "c1_rms": loo.c1, "c2_rms": loo.c2}),
+                );
+            }
+        }
         return Ok(match req.joins {
             C2Joins::Guarded => ct,
             joins => ct.with_c2_joins(joins)?,
@@ -339,6 +351,9 @@ fn c2_from_data(
     };
     Ok(CloughTocher::c2_joined(tri, &jets, &second, req.joins)?)
 }
+
+/// How many points the leave-one-out check of C² from values predicts.
+const LEAVE_ONE_OUT_POINTS: usize = 32;
 
 /// The `"jet_estimate"` output field: how the C² vertex jets were estimated.
 fn jet_estimate(how: VertexEstimate) -> Value {
@@ -505,6 +520,19 @@ fn output(req: &Request, ct: &CloughTocher, extra: Map<String, Value>) -> Result
                     f.guided.len(),
                     f.passes,
                     f.remaining.len()
+                ));
+            }
+        }
+        if let Some(loo) = extra.get("leave_one_out") {
+            let (c1, c2) = (loo["c1_rms"].as_f64(), loo["c2_rms"].as_f64());
+            if let (Some(c1), Some(c2)) = (c1, c2)
+                && c2 > c1
+            {
+                notes.push(format!(
+                    "warning: on the leave-one-out check ({} points, each predicted from its \
+                     neighbours without it) C² errs more than C¹: RMS {c2:.3e} against \
+                     {c1:.3e}; these data may favour the C¹ scheme",
+                    loo["points"]
                 ));
             }
         }
@@ -694,6 +722,19 @@ mod tests {
                     .any(|n| n.starts_with(&want) && n.contains("amplify"))
             );
         }
+        let loo = &out["leave_one_out"];
+        assert!(loo["points"].as_u64().unwrap() > 0, "{loo}");
+        let (l1, l2) = (
+            loo["c1_rms"].as_f64().unwrap(),
+            loo["c2_rms"].as_f64().unwrap(),
+        );
+        assert!(l1 > 0.0 && l2 > 0.0, "{loo}");
+        assert_eq!(
+            notes
+                .iter()
+                .any(|n| n.starts_with("warning: on the leave-one-out")),
+            l2 > l1
+        );
         // Given jets: no safeguard runs, and nothing is reported.
         let cubic = json!({"points": square_points(), "scheme": "c2", "query": [[0.5, 0.5]],
                            "jets": vec![vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]; 7]});

@@ -179,6 +179,17 @@ pub struct C2Fallback {
     pub passes: usize,
 }
 
+/// The result of [`CloughTocher::leave_one_out`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeaveOneOut {
+    /// The points left out and predicted by both schemes.
+    pub points: usize,
+    /// The root-mean-square error of C¹'s predictions (NaN with no point).
+    pub c1: f64,
+    /// The root-mean-square error of C²'s predictions (NaN with no point).
+    pub c2: f64,
+}
+
 /// The points (i, j, k)/m, i + j + k = m, of a triangle in barycentric coordinates, with
 /// their multi-indices.
 fn grid_points(m: usize) -> impl Iterator<Item = (DVec3, [usize; 3])> {
@@ -443,6 +454,84 @@ impl CloughTocher {
             }
         };
         Ok((ct, how))
+    }
+
+    /// The leave-one-out check of the two schemes from values alone (docs/MATH.md §6.3): for
+    /// up to `samples` interior points, spread over the point list, the point is left out,
+    /// its neighbours up to three rings (at least 30 points where there are) are
+    /// triangulated, the C¹ (centroid-linear) and C² interpolants of their values are built
+    /// as [`Self::from_values`] builds them, and each predicts the value left out. Returns
+    /// the root-mean-square prediction errors of both over the points where both could
+    /// predict. It uses the data alone, so it tells a user which scheme their own data
+    /// favour; exact for cubic data with C² where the local jets are exact.
+    pub fn leave_one_out(
+        tri: &Triangulation,
+        values: &[f64],
+        samples: usize,
+    ) -> Result<LeaveOneOut> {
+        let pts = tri.points();
+        if values.len() != pts.len() {
+            return Err(Error::count(
+                "values (one per point)",
+                pts.len(),
+                values.len(),
+            ));
+        }
+        let adj = tri.adjacency();
+        let boundary = tri.boundary_flags();
+        let interior: Vec<usize> = (0..pts.len()).filter(|&v| !boundary[v]).collect();
+        let step = interior.len().div_ceil(samples.max(1)).max(1);
+        let (mut n, mut s1, mut s2) = (0usize, 0.0f64, 0.0f64);
+        for &i in interior.iter().step_by(step) {
+            // Rings of neighbours around i, without i.
+            let mut near = vec![i];
+            let mut frontier = vec![i];
+            for _ in 0..3 {
+                let mut next = Vec::new();
+                for &u in &frontier {
+                    for &w in &adj[u] {
+                        if !near.contains(&w) {
+                            near.push(w);
+                            next.push(w);
+                        }
+                    }
+                }
+                frontier = next;
+                if near.len() > 30 {
+                    break;
+                }
+            }
+            let local: Vec<usize> = near[1..].to_vec();
+            let Ok(sub) = Triangulation::delaunay(local.iter().map(|&v| pts[v]).collect()) else {
+                continue;
+            };
+            let vals: Vec<f64> = local.iter().map(|&v| values[v]).collect();
+            let predict = |scheme| {
+                Self::from_values(&sub, &vals, None, scheme, GradientMethod::Global)
+                    .ok()
+                    .and_then(|(ct, _)| ct.value(pts[i]))
+            };
+            if let (Some(a), Some(b)) = (
+                predict(Scheme::C1(EdgeRule::CentroidLinear)),
+                predict(Scheme::C2),
+            ) {
+                n += 1;
+                s1 += (a - values[i]).powi(2);
+                s2 += (b - values[i]).powi(2);
+            }
+        }
+        let rms = |s: f64| {
+            if n == 0 {
+                f64::NAN
+            } else {
+                (s / n as f64).sqrt()
+            }
+        };
+        Ok(LeaveOneOut {
+            points: n,
+            c1: rms(s1),
+            c2: rms(s2),
+        })
     }
 
     /// The C² interpolant `ct` of `values` (from their joint jets, [`joint_cubic_jets`])

@@ -23,8 +23,8 @@ pub mod interp;
 pub use c1::{C1Data, C1Split, C1Step};
 pub use c2::{C2Data, C2Joins, C2Split, C2Step, EdgeJoin};
 pub use interp::{
-    C2Fallback, CloughTocher, GradientMethod, Outside, SAFEGUARD_FACTOR, SAFEGUARD_PASSES, Scheme,
-    VertexEstimate,
+    C2Fallback, CloughTocher, GradientMethod, LeaveOneOut, Outside, SAFEGUARD_FACTOR,
+    SAFEGUARD_PASSES, Scheme, VertexEstimate,
 };
 
 use super::scattered::Jet;

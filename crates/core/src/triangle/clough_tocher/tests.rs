@@ -1055,3 +1055,18 @@ fn c2_safeguard_on_a_third_of_the_test_family() {
         "beyond 1.5×: {after} with the safeguard, {before} without"
     );
 }
+
+/// The leave-one-out check: cubic data are predicted exactly by C² (its local jets are exact)
+/// and not by C¹ (quadratic precision), so C² wins; the points predicted are interior ones, at
+/// most as many as asked for.
+#[test]
+fn leave_one_out_favours_c2_on_cubic_data() {
+    let s = cubic();
+    let pts = scattered(200, 9);
+    let tri = Triangulation::delaunay(pts.clone()).unwrap();
+    let vals: Vec<f64> = pts.iter().map(|p| s.value(*p)).collect();
+    let loo = CloughTocher::leave_one_out(&tri, &vals, 20).unwrap();
+    assert!(loo.points >= 15 && loo.points <= 20, "{loo:?}");
+    assert!(loo.c2 < 1e-8 && loo.c1 > 1e-5, "{loo:?}");
+    assert!(CloughTocher::leave_one_out(&tri, &vals[1..], 20).is_err());
+}
