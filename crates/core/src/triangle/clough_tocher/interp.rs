@@ -155,7 +155,7 @@ pub struct CloughTocher {
     grid: Grid,
     /// Edges the C² guard joins only C¹ (see [`Self::c1_edges`]).
     c1_edges: Vec<[usize; 2]>,
-    /// What the C² safeguard replaced (see [`Self::c2_fallback`]).
+    /// What the C² safeguard did (see [`Self::c2_fallback`]).
     fallback: Option<C2Fallback>,
 }
 
@@ -190,17 +190,10 @@ pub struct LeaveOneOut {
     pub c2: f64,
 }
 
-/// The points (i, j, k)/m, i + j + k = m, of a triangle in barycentric coordinates, with
-/// their multi-indices.
-fn grid_points(m: usize) -> impl Iterator<Item = (DVec3, [usize; 3])> {
+/// The points (i, j, k)/m, i + j + k = m, of a triangle in barycentric coordinates.
+fn grid_points(m: usize) -> impl Iterator<Item = DVec3> {
     (0..=m).flat_map(move |k| {
-        (0..=m - k).map(move |j| {
-            let i = m - j - k;
-            (
-                DVec3::new(i as f64, j as f64, k as f64) / m as f64,
-                [i, j, k],
-            )
-        })
+        (0..=m - k).map(move |j| DVec3::new((m - j - k) as f64, j as f64, k as f64) / m as f64)
     })
 }
 
@@ -591,7 +584,7 @@ impl CloughTocher {
                     let mut out = Vec::with_capacity(15 * stars[v].len());
                     for &t in &stars[v] {
                         let p = c1.triangles[t].map(|i| c1.points[i]);
-                        for (l, _) in grid_points(4) {
+                        for l in grid_points(4) {
                             let x = p[0] * l.x + p[1] * l.y + p[2] * l.z;
                             out.push((x, c1.eval_in(t, l).0));
                         }
@@ -613,7 +606,7 @@ impl CloughTocher {
         let v = tv.map(|i| self.points[i]);
         let mut dev = 0.0f64;
         let mut tol = [0.0f64; 3];
-        for (l, _) in grid_points(6) {
+        for l in grid_points(6) {
             let p = v[0] * l.x + v[1] * l.y + v[2] * l.z;
             let s1 = c1.eval_in(t, l).0;
             dev = dev.max((self.eval_in(t, l).0 - s1).abs());
@@ -626,7 +619,7 @@ impl CloughTocher {
         dev > factor * tol + 1e-12 * (1.0 + tol)
     }
 
-    /// What the safeguard of [`Self::c2_safeguarded`] replaced (`None` where it did not run:
+    /// What the safeguard of [`Self::c2_safeguarded`] did (`None` where it did not run:
     /// C¹, and C² from given or exact jets).
     pub fn c2_fallback(&self) -> Option<&C2Fallback> {
         self.fallback.as_ref()
